@@ -11,7 +11,17 @@
 //!
 //! Units are SI throughout. The structural frame `b` is the basic coordinate system of the BDF.
 //!
+//! ```
+//! let text = "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCONM2,10,2,,3.5\n";
+//! let deck = flexrom::bdf::parse_str(text, "inline.bdf").unwrap();
+//! let model = flexrom::model::Model::from_deck(&deck).unwrap();
+//! let mp = model.mass_properties();
+//! assert!((mp.total_kg - 3.5).abs() < 1e-12);
+//! assert!((mp.cg_m[0] - 1.0).abs() < 1e-12);
+//! ```
 
+pub mod bdf;
 pub mod cli;
 pub mod math;
+pub mod model;
 pub mod output;

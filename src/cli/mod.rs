@@ -1,6 +1,7 @@
 //! Command-line interface: one file per subcommand. `--json` output goes to stdout alone;
 //! progress and diagnostics go to stderr.
 
+mod inspect;
 
 use clap::{Parser, Subcommand};
 
@@ -15,17 +16,15 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Print the version.
-    Version,
+    /// Read BDF decks and report what is in them: card counts (supported and unsupported),
+    /// model sizes, subcases, and mass properties (total mass, CG, inertia about the CG, basic frame).
+    Inspect(inspect::InspectArgs),
 }
 
 /// Parse the process arguments and run the chosen subcommand.
 pub fn run() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Version => {
-            println!("flexrom {}", env!("CARGO_PKG_VERSION"));
-            Ok(())
-        }
+        Command::Inspect(args) => inspect::run(&args),
     }
 }

@@ -1,0 +1,14 @@
+//! Typed bulk data cards. Each struct's doc shows its Nastran field table; ids are still the
+//! BDF ids (cross-referencing happens in `model`).
+
+pub mod control;
+pub mod elements;
+pub mod geometry;
+pub mod loads;
+pub mod properties;
+
+pub use control::{Eigrl, Param, ParamValue};
+pub use elements::{Beam, BeamCard, Conm2, OffsetFrame, Orientation, Rbar, Rbe2};
+pub use geometry::{CoordKind, Cord1, Cord2, Grid};
+pub use loads::{Grav, LoadCombination, NodalLoad, NodalLoadKind, Spc, SpcEntry};
+pub use properties::{Mat1, PBar, PBeam, PShape, Section, ShapeStation, ShapeType, Station};

@@ -1,0 +1,161 @@
+//! Executive and case control: `SOL`, `CEND`, `SUBCASE`, `LOAD =`, `SPC =`, `METHOD =`,
+//! `TITLE`, `SUBTITLE`, `LABEL`. Commands before the first SUBCASE apply to every subcase
+//! unless a subcase sets its own. Other commands (output requests and the like) are kept and
+//! listed, but have no effect.
+
+use super::error::{BdfError, Location};
+use nom::{
+    IResult, Parser,
+    bytes::complete::{take_till, take_while, take_while1},
+    character::complete::{char, space0},
+    combinator::{opt, rest},
+    sequence::delimited,
+};
+
+/// One subcase: the load and constraint sets it selects.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct Subcase {
+    pub id: u32,
+    pub load: Option<u32>,
+    pub spc: Option<u32>,
+    pub method: Option<u32>,
+    pub title: Option<String>,
+    pub subtitle: Option<String>,
+    pub label: Option<String>,
+}
+
+/// The case control section of a deck.
+#[derive(Debug, Clone, Default, serde::Serialize)]
+pub struct CaseControl {
+    /// Solution sequence from the executive section (`SOL 101`), if any.
+    pub sol: Option<String>,
+    /// Defaults set above the first SUBCASE.
+    pub global: Subcase,
+    /// Subcases in input order, with the global defaults filled in.
+    pub subcases: Vec<Subcase>,
+    /// Commands without effect in flexrom (name only).
+    pub ignored: Vec<String>,
+}
+
+/// `KEY`, `KEY(options)`, then an optional `= value`.
+fn command(i: &str) -> IResult<&str, (&str, Option<&str>)> {
+    let (i, _) = space0(i)?;
+    let (i, key) = take_while1(|c: char| c.is_ascii_alphanumeric() || c == '_').parse(i)?;
+    let (i, _) = space0(i)?;
+    let (i, _) = opt(delimited(char('('), take_till(|c| c == ')'), char(')'))).parse(i)?;
+    let (i, _) = space0(i)?;
+    let (i, value) =
+        opt((char('='), space0, rest).map(|(_, _, v): (char, &str, &str)| v)).parse(i)?;
+    Ok((i, (key, value)))
+}
+
+fn subcase_id(i: &str) -> IResult<&str, &str> {
+    let (i, _) = space0(i)?;
+    let (i, d) = take_while1(|c: char| c.is_ascii_digit()).parse(i)?;
+    let (i, _) = take_while(|c: char| c == ' ').parse(i)?;
+    Ok((i, d))
+}
+
+impl CaseControl {
+    /// Feed one case-control line (comment already removed).
+    pub fn line(&mut self, text: &str, loc: &Location) -> Result<(), BdfError> {
+        let t = text.trim();
+        if t.is_empty() {
+            return Ok(());
+        }
+        let err = |msg: String| BdfError::CaseControl {
+            loc: loc.clone(),
+            msg,
+        };
+        let (_, (key, value)) = command(t).map_err(|_| err(format!("cannot read '{t}'")))?;
+        let key_up = key.to_ascii_uppercase();
+        if key_up == "SUBCASE" || key_up == "SUBC" {
+            let arg = &t[key.len()..];
+            let (_, d) =
+                subcase_id(arg).map_err(|_| err(format!("SUBCASE needs an integer id: '{t}'")))?;
+            let id: u32 = d
+                .parse()
+                .map_err(|_| err(format!("bad SUBCASE id '{d}'")))?;
+            if id == 0 || self.subcases.iter().any(|s| s.id == id) {
+                return Err(err(format!("SUBCASE {id} is zero or defined twice")));
+            }
+            let mut s = self.global.clone();
+            s.id = id;
+            self.subcases.push(s);
+            return Ok(());
+        }
+        let target = match self.subcases.last_mut() {
+            Some(s) => s,
+            None => &mut self.global,
+        };
+        let int_value = |v: Option<&str>| -> Result<u32, BdfError> {
+            let v = v.map(str::trim).unwrap_or("");
+            v.parse::<u32>()
+                .map_err(|_| err(format!("{key_up} needs a positive set id, found '{v}'")))
+        };
+        match key_up.as_str() {
+            "LOAD" => target.load = Some(int_value(value)?),
+            "SPC" => target.spc = Some(int_value(value)?),
+            "METHOD" | "METH" => target.method = Some(int_value(value)?),
+            "TITLE" => target.title = value.map(|v| v.trim().to_string()),
+            "SUBTITLE" | "SUBT" => target.subtitle = value.map(|v| v.trim().to_string()),
+            "LABEL" | "LABE" => target.label = value.map(|v| v.trim().to_string()),
+            _ => {
+                if !self.ignored.contains(&key_up) {
+                    self.ignored.push(key_up);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Subcases to solve: the explicit ones, or a single subcase 1 from the global settings
+    /// when the deck has none but selects a load or constraint set.
+    pub fn effective_subcases(&self) -> Vec<Subcase> {
+        if !self.subcases.is_empty() {
+            return self.subcases.clone();
+        }
+        if self.global.load.is_some() || self.global.spc.is_some() || self.global.method.is_some() {
+            let mut s = self.global.clone();
+            s.id = 1;
+            return vec![s];
+        }
+        Vec::new()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    #[test]
+    fn subcases_inherit_globals() {
+        let loc = Location {
+            file: PathBuf::from("x"),
+            line: 1,
+        };
+        let mut cc = CaseControl::default();
+        for l in [
+            "TITLE = wing",
+            "SPC = 1",
+            "DISP(PLOT) = ALL",
+            "SUBCASE 10",
+            "LOAD=5",
+            "LABEL = tip",
+            "SUBCASE 20",
+            "  LOAD = 6",
+            "SPC = 2",
+        ] {
+            cc.line(l, &loc).unwrap();
+        }
+        assert_eq!(cc.subcases.len(), 2);
+        assert_eq!(cc.subcases[0].spc, Some(1));
+        assert_eq!(cc.subcases[0].load, Some(5));
+        assert_eq!(cc.subcases[0].title.as_deref(), Some("wing"));
+        assert_eq!(cc.subcases[1].spc, Some(2));
+        assert_eq!(cc.ignored, vec!["DISP".to_string()]);
+        assert!(cc.line("LOAD = x", &loc).is_err());
+        assert!(cc.line("SUBCASE 10", &loc).is_err());
+    }
+}

@@ -1,0 +1,145 @@
+//! The Deck: every card of the input, typed where flexrom gives it meaning, raw otherwise.
+
+use super::cards::*;
+use super::case_control::CaseControl;
+use super::error::{BdfError, Location};
+use super::lines::CardBuffer;
+use super::reader::CardReader;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// A card flexrom does not interpret, kept with its fields and location.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct RawCard {
+    pub name: String,
+    pub fields: Vec<String>,
+    pub loc: Location,
+}
+
+/// The syntax-level content of one or more BDF files.
+#[derive(Debug, Default)]
+pub struct Deck {
+    /// Files read, in order (including INCLUDEd files).
+    pub files: Vec<PathBuf>,
+    pub case_control: CaseControl,
+    pub grids: Vec<Grid>,
+    pub cord2: Vec<Cord2>,
+    pub cord1: Vec<Cord1>,
+    pub beams: Vec<Beam>,
+    pub pbeams: Vec<PBeam>,
+    pub pbars: Vec<PBar>,
+    pub pshapes: Vec<PShape>,
+    pub mat1s: Vec<Mat1>,
+    pub conm2s: Vec<Conm2>,
+    pub rbe2s: Vec<Rbe2>,
+    pub rbars: Vec<Rbar>,
+    pub spcs: Vec<Spc>,
+    pub nodal_loads: Vec<NodalLoad>,
+    pub load_combinations: Vec<LoadCombination>,
+    pub gravs: Vec<Grav>,
+    pub params: Vec<Param>,
+    pub eigrls: Vec<Eigrl>,
+    /// Cards flexrom does not interpret.
+    pub unsupported: Vec<RawCard>,
+    /// Count of every bulk card by name (supported and unsupported).
+    pub card_counts: BTreeMap<String, usize>,
+    /// Count of the unsupported cards by name.
+    pub unsupported_counts: BTreeMap<String, usize>,
+    /// Non-fatal findings (ignored text, parameters without effect, ...).
+    pub warnings: Vec<String>,
+}
+
+fn bump(map: &mut BTreeMap<String, usize>, name: &str) {
+    match map.get_mut(name) {
+        Some(n) => *n += 1,
+        None => {
+            map.insert(name.to_string(), 1);
+        }
+    }
+}
+
+impl Deck {
+    /// Interpret one finished card.
+    pub(crate) fn add_card(&mut self, card: &CardBuffer, file: &Path) -> Result<(), BdfError> {
+        let r = CardReader::new(card, file);
+        let name = card.name.as_str();
+        bump(&mut self.card_counts, name);
+        match name {
+            "GRID" => self.grids.push(Grid::read(&r)?),
+            "CORD2R" => self.cord2.push(Cord2::read(&r, CoordKind::Rectangular)?),
+            "CORD2C" => self.cord2.push(Cord2::read(&r, CoordKind::Cylindrical)?),
+            "CORD2S" => self.cord2.push(Cord2::read(&r, CoordKind::Spherical)?),
+            "CORD1R" => self.cord1.extend(Cord1::read(&r, CoordKind::Rectangular)?),
+            "CORD1C" => self.cord1.extend(Cord1::read(&r, CoordKind::Cylindrical)?),
+            "CORD1S" => self.cord1.extend(Cord1::read(&r, CoordKind::Spherical)?),
+            "CBEAM" => self.beams.push(Beam::read(&r, BeamCard::Cbeam)?),
+            "CBAR" => self.beams.push(Beam::read(&r, BeamCard::Cbar)?),
+            "PBEAM" => self.pbeams.push(PBeam::read(&r)?),
+            "PBAR" => self.pbars.push(PBar::read(&r)?),
+            "PBEAML" => self.pshapes.push(PShape::read(&r, false)?),
+            "PBARL" => self.pshapes.push(PShape::read(&r, true)?),
+            "MAT1" => self.mat1s.push(Mat1::read(&r)?),
+            "CONM2" => self.conm2s.push(Conm2::read(&r)?),
+            "RBE2" => self.rbe2s.push(Rbe2::read(&r)?),
+            "RBAR" => self.rbars.push(Rbar::read(&r)?),
+            "RBAR1" => self.rbars.push(Rbar::read_rbar1(&r)?),
+            "SPC" => self.spcs.push(Spc::read_spc(&r)?),
+            "SPC1" => self.spcs.push(Spc::read_spc1(&r)?),
+            "FORCE" => self
+                .nodal_loads
+                .push(NodalLoad::read(&r, NodalLoadKind::Force)?),
+            "MOMENT" => self
+                .nodal_loads
+                .push(NodalLoad::read(&r, NodalLoadKind::Moment)?),
+            "LOAD" => self.load_combinations.push(LoadCombination::read(&r)?),
+            "GRAV" => self.gravs.push(Grav::read(&r)?),
+            "PARAM" => {
+                let p = Param::read(&r)?;
+                if p.name != "WTMASS" {
+                    self.warnings.push(format!(
+                        "{}: PARAM {} has no effect in flexrom",
+                        p.loc, p.name
+                    ));
+                }
+                self.params.push(p);
+            }
+            "EIGRL" => self.eigrls.push(Eigrl::read(&r)?),
+            _ => {
+                if name.is_empty()
+                    || !name.as_bytes()[0].is_ascii_alphabetic()
+                    || !name.bytes().all(|b| b.is_ascii_alphanumeric())
+                {
+                    return Err(BdfError::Syntax {
+                        loc: r.location(),
+                        msg: format!("'{name}' is not a card name"),
+                    });
+                }
+                bump(&mut self.unsupported_counts, name);
+                let n = r.nfields();
+                self.unsupported.push(RawCard {
+                    name: name.to_string(),
+                    fields: (1..=n).map(|i| r.text(i).to_string()).collect(),
+                    loc: r.location(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Total number of bulk cards read.
+    pub fn card_total(&self) -> usize {
+        self.card_counts.values().sum()
+    }
+
+    /// The WTMASS parameter (mass = WTMASS * input mass), 1.0 when absent.
+    pub fn wtmass(&self) -> f64 {
+        self.params
+            .iter()
+            .rev()
+            .find_map(|p| match (p.name.as_str(), &p.value) {
+                ("WTMASS", ParamValue::Real(x)) => Some(*x),
+                _ => None,
+            })
+            .unwrap_or(1.0)
+    }
+}

@@ -1,0 +1,186 @@
+//! Field values of Nastran bulk data: integers, reals in every Nastran spelling, strings.
+//!
+//! Nastran reals need a decimal point and may write the exponent as `E`, `D` or a bare sign:
+//! `7.0 = 7. = .7E1 = 0.7+1 = 70.-1 = 7.D0`. A field is classified once by a `nom` grammar
+//! and then converted exactly (the mantissa and exponent are re-assembled for `f64::from_str`).
+
+use nom::{
+    IResult, Parser,
+    branch::alt,
+    bytes::complete::{tag_no_case, take_while, take_while1},
+    character::complete::{char, one_of},
+    combinator::{all_consuming, opt, recognize},
+};
+
+/// What a (trimmed, non-blank) field holds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    Int(i64),
+    Real(f64),
+    /// Anything else that starts with a letter (names, `YES`, `THRU`, ...).
+    Text,
+}
+
+fn digits(i: &str) -> IResult<&str, &str> {
+    take_while1(|c: char| c.is_ascii_digit()).parse(i)
+}
+
+fn digits0(i: &str) -> IResult<&str, &str> {
+    take_while(|c: char| c.is_ascii_digit()).parse(i)
+}
+
+fn sign(i: &str) -> IResult<&str, Option<char>> {
+    opt(one_of("+-")).parse(i)
+}
+
+fn integer(i: &str) -> IResult<&str, &str> {
+    recognize((sign, digits)).parse(i)
+}
+
+/// Mantissa with a decimal point: `1.5`, `1.`, `.5`, `-2.`
+fn mantissa_dot(i: &str) -> IResult<&str, &str> {
+    recognize((
+        sign,
+        alt((
+            recognize((digits, char('.'), digits0)),
+            recognize((char('.'), digits)),
+        )),
+    ))
+    .parse(i)
+}
+
+/// Exponent: `E3`, `e-3`, `D+3`, or Nastran's bare `+3`/`-3`.
+fn exponent(i: &str) -> IResult<&str, (Option<char>, &str)> {
+    alt((
+        (one_of("eEdD"), sign, digits).map(|(_, s, d)| (s, d)),
+        (one_of("+-"), digits).map(|(s, d)| (Some(s), d)),
+    ))
+    .parse(i)
+}
+
+/// A Nastran real: a mantissa with a decimal point and an optional exponent, or an integer
+/// mantissa with an exponent (`1E3`, and `9+2` = 900 as older pre-processors write it).
+fn real_parts(i: &str) -> IResult<&str, (&str, Option<(Option<char>, &str)>)> {
+    alt(((mantissa_dot, opt(exponent)), (integer, exponent.map(Some)))).parse(i)
+}
+
+fn assemble_real(mantissa: &str, exp: Option<(Option<char>, &str)>) -> Option<f64> {
+    // Re-assemble as `<mantissa>e<sign><digits>` in a stack buffer: exact conversion, no allocation.
+    let mut buf = [0u8; 64];
+    let mut n = 0;
+    let mut push = |s: &[u8]| -> Option<()> {
+        if n + s.len() > buf.len() {
+            return None;
+        }
+        buf[n..n + s.len()].copy_from_slice(s);
+        n += s.len();
+        Some(())
+    };
+    push(mantissa.as_bytes())?;
+    if let Some((s, d)) = exp {
+        push(b"e")?;
+        if s == Some('-') {
+            push(b"-")?;
+        }
+        push(d.as_bytes())?;
+    }
+    std::str::from_utf8(&buf[..n]).ok()?.parse::<f64>().ok()
+}
+
+/// Parse a Nastran real; `None` if the text is not a real.
+pub fn parse_real(text: &str) -> Option<f64> {
+    let (_, (m, e)) = all_consuming(real_parts).parse(text).ok()?;
+    assemble_real(m, e)
+}
+
+/// Parse an integer; `None` if the text is not an integer (or overflows i64).
+pub fn parse_int(text: &str) -> Option<i64> {
+    let (_, s) = all_consuming(integer).parse(text).ok()?;
+    s.parse::<i64>().ok()
+}
+
+/// Classify a trimmed, non-blank field. `None` when it is neither a number nor a name
+/// (e.g. `1.2.3`, `1-`, `#x`).
+pub fn classify(text: &str) -> Option<Value> {
+    let first = text.as_bytes().first()?;
+    if first.is_ascii_alphabetic() {
+        return Some(Value::Text);
+    }
+    if let Some(i) = parse_int(text) {
+        return Some(Value::Int(i));
+    }
+    parse_real(text).map(Value::Real)
+}
+
+/// True if `text` is the keyword `THRU` (any case).
+pub fn is_thru(text: &str) -> bool {
+    all_consuming(tag_no_case::<&str, &str, nom::error::Error<&str>>("THRU"))
+        .parse(text)
+        .is_ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nastran_real_spellings() {
+        for (s, v) in [
+            ("1.5+3", 1.5e3),
+            ("-2.-4", -2.0e-4),
+            (".5", 0.5),
+            ("-.5", -0.5),
+            ("1.E3", 1.0e3),
+            ("1.D3", 1.0e3),
+            ("1.d-3", 1.0e-3),
+            ("7.", 7.0),
+            ("7.0", 7.0),
+            (".7E1", 7.0),
+            ("0.7+1", 7.0),
+            ("70.-1", 7.0),
+            ("7.E+0", 7.0),
+            ("+3.25", 3.25),
+            ("1E3", 1000.0),
+            ("5.0000-4", 5.0e-4),
+            ("9+2", 900.0),
+            ("1-3", 1.0e-3),
+            ("7", f64::NAN),
+        ] {
+            match parse_real(s) {
+                Some(x) if !v.is_nan() => assert_eq!(x, v, "{s}"),
+                None if v.is_nan() => {}
+                other => panic!("{s}: {other:?}"),
+            }
+        }
+        assert_eq!(parse_real("1.0000001"), Some(1.0000001));
+    }
+
+    #[test]
+    fn not_reals() {
+        for s in [
+            "1.2.3", "abc", "1.5++3", "1.e", "e5", "-", ".", "+.", "1.5-", "1,5", "1.5 3",
+        ] {
+            assert_eq!(parse_real(s), None, "{s}");
+        }
+    }
+
+    #[test]
+    fn integers() {
+        assert_eq!(parse_int("42"), Some(42));
+        assert_eq!(parse_int("-7"), Some(-7));
+        assert_eq!(parse_int("+7"), Some(7));
+        assert_eq!(parse_int("7."), None);
+        assert_eq!(parse_int("99999999999999999999999"), None);
+    }
+
+    #[test]
+    fn classification() {
+        assert_eq!(classify("12"), Some(Value::Int(12)));
+        assert_eq!(classify("12."), Some(Value::Real(12.0)));
+        assert_eq!(classify("9+2"), Some(Value::Real(900.0)));
+        assert_eq!(classify("YES"), Some(Value::Text));
+        assert_eq!(classify("1.2.3"), None);
+        assert!(is_thru("thru"));
+        assert!(!is_thru("THRUX"));
+    }
+}

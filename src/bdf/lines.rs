@@ -1,0 +1,272 @@
+//! Physical lines -> logical cards.
+//!
+//! Handles the three field formats (small: 8 columns, large: `*` with 16 columns, free: commas),
+//! tabs (to the next 8-column field), `$` comments (also after data), columns past 80, explicit
+//! continuations (`+name`, `*name`, a bare `+`) and implicit ones (blank first field), empty
+//! continuation lines (a marker alone: eight blank fields). Fields 1 and 10 of continuation
+//! lines are markers and carry no data. A card's data fields are numbered from 1 as pyNastran
+//! does: 1-8 on the first line, 9-16 on the first continuation, and so on.
+
+use super::error::{BdfError, Location};
+use std::path::Path;
+
+/// One data field of a card: its text is `buf[start..end]` (trimmed).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Span {
+    pub start: u32,
+    pub end: u32,
+    /// 1-based line number of the physical line the field is on.
+    pub line: u32,
+    /// Nastran field number on that line (2-9 for small field, 2-5 for large field).
+    pub column_field: u8,
+}
+
+/// A logical card being assembled from physical lines; buffers are reused from card to card.
+#[derive(Debug, Default)]
+pub(crate) struct CardBuffer {
+    pub name: String,
+    pub buf: String,
+    pub spans: Vec<Span>,
+    pub line: u32,
+    /// Number of consecutive large-field lines in the current logical line (0 or 1).
+    large_half: bool,
+    pub active: bool,
+}
+
+impl CardBuffer {
+    pub fn start(&mut self, name: &str, line: u32) {
+        self.name.clear();
+        self.name.push_str(name);
+        self.name.make_ascii_uppercase();
+        self.buf.clear();
+        self.spans.clear();
+        self.line = line;
+        self.large_half = false;
+        self.active = true;
+    }
+
+    fn push_field(&mut self, text: &str, line: u32, column_field: u8) {
+        let t = text.trim();
+        let start = self.buf.len() as u32;
+        self.buf.push_str(t);
+        self.spans.push(Span {
+            start,
+            end: self.buf.len() as u32,
+            line,
+            column_field,
+        });
+    }
+
+    /// Pad to a whole small-field line when a single large-field line is followed by a
+    /// small-field one (two large-field lines make one small-field line).
+    fn close_large_half(&mut self, line: u32) {
+        if self.large_half {
+            for k in 0..4 {
+                self.push_field("", line, 6 + k);
+            }
+            self.large_half = false;
+        }
+    }
+
+    /// Text of data field `i` (1-based, pyNastran numbering); empty when blank or absent.
+    pub fn field(&self, i: usize) -> &str {
+        match self.spans.get(i.wrapping_sub(1)) {
+            Some(s) => &self.buf[s.start as usize..s.end as usize],
+            None => "",
+        }
+    }
+}
+
+/// How a physical bulk-data line starts.
+pub(crate) enum LineKind<'a> {
+    /// A new card with this name (without a trailing `*`).
+    Card(&'a str),
+    /// A continuation of the current card.
+    Continuation,
+}
+
+/// Remove a `$` comment (if any) from a line.
+pub(crate) fn strip_comment(line: &str) -> &str {
+    match memchr_dollar(line.as_bytes()) {
+        Some(p) => &line[..p],
+        None => line,
+    }
+}
+
+fn memchr_dollar(b: &[u8]) -> Option<usize> {
+    b.iter().position(|&c| c == b'$')
+}
+
+/// Expand tabs to the next multiple of 8 columns into `out`.
+pub(crate) fn expand_tabs(line: &str, out: &mut String) {
+    out.clear();
+    let mut col = 0usize;
+    for c in line.chars() {
+        if c == '\t' {
+            let next = (col / 8 + 1) * 8;
+            while col < next {
+                out.push(' ');
+                col += 1;
+            }
+        } else {
+            out.push(c);
+            col += 1;
+        }
+    }
+}
+
+fn is_marker(first: &str) -> bool {
+    let t = first.trim();
+    t.is_empty() || t.starts_with('+') || t.starts_with('*')
+}
+
+/// Append the fields of one physical bulk line (comment stripped, tabs expanded, ASCII) to
+/// `card`, starting a new card when the line is not a continuation. Returns the line's kind so
+/// the caller can flush the previous card first: `on_new` is called with the finished card
+/// before a new one starts.
+pub(crate) fn add_line<E>(
+    line: &str,
+    lineno: u32,
+    card: &mut CardBuffer,
+    file: &Path,
+    warnings: &mut Vec<String>,
+    mut on_new: impl FnMut(&CardBuffer) -> Result<(), E>,
+) -> Result<(), E>
+where
+    E: From<BdfError>,
+{
+    if line.contains(',') {
+        return add_free_field(line, lineno, card, file, &mut on_new);
+    }
+    let bytes = line.as_bytes();
+    let len = bytes.len();
+    if len > 80 && !line[80..].trim().is_empty() {
+        warnings.push(format!(
+            "{}:{lineno}: text past column 80 ignored ('{}')",
+            file.display(),
+            line[80..].trim()
+        ));
+    }
+    let col = |a: usize, b: usize| -> &str { if a >= len { "" } else { &line[a..b.min(len)] } };
+    let first = col(0, 8);
+    let large = first.trim_end().ends_with('*') || first.trim_start().starts_with('*');
+    let kind = if is_marker(first) {
+        LineKind::Continuation
+    } else {
+        let name = first.trim();
+        LineKind::Card(name.strip_suffix('*').unwrap_or(name).trim())
+    };
+    match kind {
+        LineKind::Card(name) => {
+            if card.active {
+                on_new(card)?;
+            }
+            card.start(name, lineno);
+        }
+        LineKind::Continuation => {
+            if !card.active {
+                return Err(BdfError::Syntax {
+                    loc: Location {
+                        file: file.to_path_buf(),
+                        line: lineno,
+                    },
+                    msg: format!("continuation line '{}' does not follow a card", line.trim()),
+                }
+                .into());
+            }
+        }
+    }
+    if large {
+        for k in 0..4 {
+            let a = 8 + 16 * k;
+            card.push_field(col(a, a + 16), lineno, 2 + k as u8);
+        }
+        card.large_half = !card.large_half;
+    } else {
+        card.close_large_half(lineno);
+        for k in 0..8 {
+            let a = 8 + 8 * k;
+            card.push_field(col(a, a + 8), lineno, 2 + k as u8);
+        }
+    }
+    Ok(())
+}
+
+fn add_free_field<E>(
+    line: &str,
+    lineno: u32,
+    card: &mut CardBuffer,
+    file: &Path,
+    on_new: &mut impl FnMut(&CardBuffer) -> Result<(), E>,
+) -> Result<(), E>
+where
+    E: From<BdfError>,
+{
+    let mut tokens = line.split(',');
+    let first = tokens.next().unwrap_or("");
+    let large = first.trim_end().ends_with('*') || first.trim_start().starts_with('*');
+    if is_marker(first) {
+        if !card.active {
+            return Err(BdfError::Syntax {
+                loc: Location {
+                    file: file.to_path_buf(),
+                    line: lineno,
+                },
+                msg: format!("continuation line '{}' does not follow a card", line.trim()),
+            }
+            .into());
+        }
+    } else {
+        if card.active {
+            on_new(card)?;
+        }
+        let name = first.trim();
+        card.start(name.strip_suffix('*').unwrap_or(name).trim(), lineno);
+    }
+    // A free-field line holds one logical line (8 data fields, 4 for large field) and then an
+    // optional field-10 marker; a longer line carries further logical lines, each introduced by
+    // its field-1 marker.
+    let per_line = if large { 4 } else { 8 };
+    let rest: Vec<&str> = tokens.collect();
+    let mut k = 0usize;
+    let mut group = 0usize;
+    while k < rest.len() {
+        if group > 0 {
+            // Field 10 of the previous logical line and field 1 of this one are markers when
+            // they look like markers (blank, `+..`, `*..`); otherwise the line simply carries
+            // more data fields, as some writers produce.
+            let m10 = is_marker(rest[k]);
+            let m1 = rest.get(k + 1).is_none_or(|t| is_marker(t));
+            if m10 && m1 {
+                k += 2;
+                if k >= rest.len() {
+                    break;
+                }
+            }
+        }
+        if !large {
+            card.close_large_half(lineno);
+        }
+        let end = (k + per_line).min(rest.len());
+        for (j, t) in rest[k..end].iter().enumerate() {
+            card.push_field(t, lineno, 2 + j as u8);
+        }
+        for j in end - k..per_line {
+            card.push_field("", lineno, 2 + j as u8);
+        }
+        if large {
+            card.large_half = !card.large_half;
+        }
+        k = end;
+        group += 1;
+    }
+    if rest.is_empty() {
+        for j in 0..per_line {
+            card.push_field("", lineno, 2 + j as u8);
+        }
+        if large {
+            card.large_half = !card.large_half;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,305 @@
+//! BDF text -> [`Deck`]: the syntax stage of the reader. No physics here.
+//!
+//! A deck may hold an executive section (up to `CEND`), case control (up to `BEGIN BULK`) and
+//! bulk data (up to `ENDDATA`; text after it is ignored), or bulk data alone. `INCLUDE 'file'`
+//! (quoted or not, the quoted name possibly spread over lines) reads a file relative to the
+//! including one, in the section where it appears. Several files given together form one deck
+//! (e.g. a model and a separate constraint file). Field formats are handled in [`lines`],
+//! field values in [`field`], typed fields in [`reader`], cards in [`cards`].
+
+pub mod cards;
+pub mod case_control;
+mod deck;
+pub mod error;
+pub mod field;
+mod lines;
+pub mod reader;
+
+pub use case_control::{CaseControl, Subcase};
+pub use deck::{Deck, RawCard};
+pub use error::{BdfError, FieldProblem, Location};
+pub use reader::Components;
+
+use lines::CardBuffer;
+use std::path::{Path, PathBuf};
+
+/// Deepest INCLUDE nesting accepted (deeper means a file includes itself).
+const MAX_INCLUDE_DEPTH: usize = 32;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Section {
+    Executive,
+    CaseControl,
+    Bulk,
+    Done,
+}
+
+struct Reader {
+    deck: Deck,
+    card: CardBuffer,
+    tabs: String,
+    section: Section,
+}
+
+/// Read one or more files into a single deck.
+pub fn parse_files<P: AsRef<Path>>(paths: &[P]) -> Result<Deck, BdfError> {
+    let mut rd = Reader {
+        deck: Deck::default(),
+        card: CardBuffer::default(),
+        tabs: String::new(),
+        section: Section::Bulk,
+    };
+    for p in paths {
+        let path = p.as_ref();
+        let text = read_text(path)?;
+        rd.section = initial_section(&text);
+        rd.read_text(&text, path, 0)?;
+    }
+    if rd.deck.card_total() == 0 && rd.deck.case_control.effective_subcases().is_empty() {
+        let path = paths
+            .first()
+            .map(|p| p.as_ref().to_path_buf())
+            .unwrap_or_default();
+        return Err(BdfError::Empty { path });
+    }
+    Ok(rd.deck)
+}
+
+/// Read one file.
+pub fn parse_file(path: impl AsRef<Path>) -> Result<Deck, BdfError> {
+    parse_files(&[path.as_ref()])
+}
+
+/// Read a deck from text; `name` stands for the file in messages, INCLUDE resolves relative to
+/// the current directory.
+pub fn parse_str(text: &str, name: &str) -> Result<Deck, BdfError> {
+    let mut rd = Reader {
+        deck: Deck::default(),
+        card: CardBuffer::default(),
+        tabs: String::new(),
+        section: initial_section(text),
+    };
+    let path = PathBuf::from(name);
+    rd.read_text(text, &path, 0)?;
+    if rd.deck.card_total() == 0 && rd.deck.case_control.effective_subcases().is_empty() {
+        return Err(BdfError::Empty { path });
+    }
+    Ok(rd.deck)
+}
+
+fn read_text(path: &Path) -> Result<String, BdfError> {
+    let bytes = std::fs::read(path).map_err(|source| BdfError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    bytes_to_text(bytes, path)
+}
+
+fn bytes_to_text(bytes: Vec<u8>, path: &Path) -> Result<String, BdfError> {
+    if let Some(offset) = bytes.iter().position(|&b| b == 0) {
+        return Err(BdfError::NotText {
+            path: path.to_path_buf(),
+            offset,
+        });
+    }
+    String::from_utf8(bytes).map_err(|e| BdfError::NotText {
+        path: path.to_path_buf(),
+        offset: e.utf8_error().valid_up_to(),
+    })
+}
+
+/// Upper-cased first word of a line (for section keywords), cheaply.
+fn starts_with_word(line: &str, word: &str) -> bool {
+    let t = line.trim_start().as_bytes();
+    t.len() >= word.len()
+        && t[..word.len()].eq_ignore_ascii_case(word.as_bytes())
+        && t.get(word.len()).is_none_or(|c| !c.is_ascii_alphanumeric())
+}
+
+fn is_begin_bulk(line: &str) -> bool {
+    if !starts_with_word(line, "BEGIN") {
+        return false;
+    }
+    let rest = line.trim_start()[5..].trim_start();
+    rest.is_empty() || starts_with_word(rest, "BULK")
+}
+
+/// Where a top-level file starts: in the executive section if it has `CEND`, in case control if
+/// it has `BEGIN BULK` but no `CEND`, otherwise in the bulk data.
+fn initial_section(text: &str) -> Section {
+    let mut cend = false;
+    for line in text.lines() {
+        let first = line
+            .trim_start()
+            .as_bytes()
+            .first()
+            .copied()
+            .unwrap_or(b' ');
+        if !matches!(first, b'B' | b'b' | b'C' | b'c') {
+            continue;
+        }
+        let l = lines::strip_comment(line);
+        if starts_with_word(l, "CEND") {
+            cend = true;
+        } else if is_begin_bulk(l) {
+            return if cend {
+                Section::Executive
+            } else {
+                Section::CaseControl
+            };
+        }
+    }
+    if cend {
+        Section::Executive
+    } else {
+        Section::Bulk
+    }
+}
+
+impl Reader {
+    fn flush(&mut self, file: &Path) -> Result<(), BdfError> {
+        if self.card.active {
+            self.card.active = false;
+            self.deck.add_card(&self.card, file)?;
+        }
+        Ok(())
+    }
+
+    fn read_text(&mut self, text: &str, path: &Path, depth: usize) -> Result<(), BdfError> {
+        self.deck.files.push(path.to_path_buf());
+        let mut it = text.lines().enumerate();
+        while let Some((idx, raw)) = it.next() {
+            if self.section == Section::Done {
+                break;
+            }
+            let lineno = idx as u32 + 1;
+            let line = lines::strip_comment(raw);
+            let loc = || Location {
+                file: path.to_path_buf(),
+                line: lineno,
+            };
+            if line.trim().is_empty() {
+                continue;
+            }
+            if let Some(bad) = line
+                .bytes()
+                .position(|b| !(b.is_ascii() && (b >= 0x20 || b == b'\t')))
+            {
+                return Err(BdfError::Syntax {
+                    loc: loc(),
+                    msg: format!(
+                        "column {}: character {:?} is not allowed outside a comment",
+                        bad + 1,
+                        line[bad..].chars().next().unwrap_or('?')
+                    ),
+                });
+            }
+            if starts_with_word(line, "INCLUDE") {
+                self.flush(path)?;
+                let target = include_target(line, &mut it, &loc())?;
+                let base = path.parent().unwrap_or(Path::new(""));
+                let full = base.join(&target);
+                if depth >= MAX_INCLUDE_DEPTH {
+                    return Err(BdfError::IncludeDepth {
+                        loc: loc(),
+                        depth: MAX_INCLUDE_DEPTH,
+                    });
+                }
+                let sub = std::fs::read(&full).map_err(|source| BdfError::Include {
+                    loc: loc(),
+                    target: full.clone(),
+                    source,
+                })?;
+                let sub = bytes_to_text(sub, &full)?;
+                self.read_text(&sub, &full, depth + 1)?;
+                continue;
+            }
+            match self.section {
+                Section::Executive => {
+                    if starts_with_word(line, "CEND") {
+                        self.section = Section::CaseControl;
+                    } else if starts_with_word(line, "SOL") {
+                        self.deck.case_control.sol = Some(line.trim()[3..].trim().to_string());
+                    }
+                }
+                Section::CaseControl => {
+                    if is_begin_bulk(line) {
+                        self.section = Section::Bulk;
+                    } else {
+                        self.deck.case_control.line(line, &loc())?;
+                    }
+                }
+                Section::Bulk => {
+                    if starts_with_word(line, "ENDDATA") {
+                        self.flush(path)?;
+                        self.section = Section::Done;
+                        break;
+                    }
+                    if is_begin_bulk(line) {
+                        continue;
+                    }
+                    let Reader {
+                        deck, card, tabs, ..
+                    } = self;
+                    let text_line = if line.contains('\t') {
+                        lines::expand_tabs(line, tabs);
+                        tabs.as_str()
+                    } else {
+                        line
+                    };
+                    let mut warnings = std::mem::take(&mut deck.warnings);
+                    let res = lines::add_line(text_line, lineno, card, path, &mut warnings, |c| {
+                        deck.add_card(c, path)
+                    });
+                    deck.warnings = warnings;
+                    res?;
+                }
+                Section::Done => break,
+            }
+        }
+        // A card does not continue across the end of a file.
+        self.flush(path)?;
+        Ok(())
+    }
+}
+
+/// The file name of an INCLUDE statement; a quoted name may continue over following lines.
+fn include_target<'a>(
+    first: &str,
+    more: &mut impl Iterator<Item = (usize, &'a str)>,
+    loc: &Location,
+) -> Result<PathBuf, BdfError> {
+    let rest = first.trim_start()[7..].trim();
+    let err = |msg: &str| BdfError::Syntax {
+        loc: loc.clone(),
+        msg: msg.to_string(),
+    };
+    if rest.is_empty() {
+        return Err(err("INCLUDE needs a file name"));
+    }
+    let Some(q) = rest.chars().next().filter(|c| *c == '\'' || *c == '"') else {
+        return Ok(PathBuf::from(
+            rest.split_whitespace().next().unwrap_or(rest),
+        ));
+    };
+    let mut name = String::new();
+    let mut body = &rest[1..];
+    loop {
+        if let Some(end) = body.find(q) {
+            name.push_str(body[..end].trim());
+            break;
+        }
+        name.push_str(body.trim());
+        match more.next() {
+            Some((_, l)) => body = lines::strip_comment(l),
+            None => return Err(err("INCLUDE file name has no closing quote")),
+        }
+    }
+    if name.is_empty() {
+        return Err(err("INCLUDE file name is empty"));
+    }
+    Ok(PathBuf::from(name))
+}
+
+#[cfg(test)]
+mod tests;

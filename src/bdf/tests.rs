@@ -1,0 +1,238 @@
+//! Unit tests of the syntax stage: field formats, continuations, sections, INCLUDE.
+
+use super::*;
+
+fn deck(text: &str) -> Deck {
+    parse_str(text, "test.bdf").unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A small-field line from fields, each left-justified in 8 columns.
+fn sf(fields: &[&str]) -> String {
+    let mut s: String = fields.iter().map(|f| format!("{f:<8}")).collect();
+    s.push('\n');
+    s
+}
+
+/// A small-field line from fields, each right-justified in 8 columns.
+fn sfr(fields: &[&str]) -> String {
+    let mut s: String = fields.iter().map(|f| format!("{f:>8}")).collect();
+    s.push('\n');
+    s
+}
+
+fn err(text: &str) -> String {
+    parse_str(text, "test.bdf")
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_else(|| "no error".into())
+}
+
+#[test]
+fn small_large_free_fields_agree() {
+    let small = deck(&sfr(&["GRID", "1", "0", "1.5", "-2.0", "3.E-1"]));
+    let large = deck(
+        "GRID*                  1               0             1.5            -2.0\n*                  3.E-1\n",
+    );
+    let free = deck("GRID,1,0,1.5,-2.,.3\n");
+    let tabs = deck("GRID\t1\t0\t1.5\t-2.0\t3.E-1\n");
+    for d in [&small, &large, &free, &tabs] {
+        let g = &d.grids[0];
+        assert_eq!(g.id, 1);
+        assert_eq!(g.x, [1.5, -2.0, 0.3]);
+    }
+}
+
+#[test]
+fn left_and_right_justified_fields() {
+    let d = deck(
+        &(sf(&["GRID", "1", "", "1.", "2.", "3."]) + &sfr(&["GRID", "2", "", "1.0", "2.0", "3.0"])),
+    );
+    assert_eq!(d.grids[0].x, d.grids[1].x);
+}
+
+#[test]
+fn continuations_all_styles() {
+    // explicit +name markers, bare +, blank first field, empty continuation line
+    let text = [
+        sfr(&["CONM2", "10", "1", "", "2.5", "", "", "", "", "+C1"]),
+        sf(&["+C1", "1.0", "", "2.0", "", "", "3.0"]),
+        sfr(&["CONM2", "11", "1", "", "2.5"]),
+        sf(&["+", "1.0", "", "2.0", "", "", "3.0"]),
+        sfr(&["CONM2", "12", "1", "", "2.5"]),
+        sf(&["", "1.0", "", "2.0", "", "", "3.0"]),
+    ]
+    .concat();
+    let d = deck(&text);
+    assert_eq!(d.conm2s.len(), 3);
+    for m in &d.conm2s {
+        assert_eq!(m.inertia, [1.0, 0.0, 2.0, 0.0, 0.0, 3.0], "{}", m.id);
+    }
+    // PBEAM with empty continuation lines (a marker alone) and Nastran exponents
+    let pbeam = "\
+PBEAM       5000    50005.0000-41.4833-62.6158-8-1.082-83.4666-8        +
++
+        YES     1.0     5.0000-41.4833-62.6158-8-1.082-83.4666-8        +
++
+             9+2     9+2
+";
+    let d = deck(pbeam);
+    let p = &d.pbeams[0];
+    assert_eq!(p.stations.len(), 2);
+    assert_eq!(p.stations[1].section.i2, 2.6158e-8);
+    assert_eq!(p.stations[0].section.i12, -1.082e-8);
+    assert_eq!((p.k1, p.k2), (900.0, 900.0));
+}
+
+#[test]
+fn small_field_card_continued_by_large_field_lines() {
+    let text = sfr(&["CONM2", "10", "1", "", "2.5"])
+        + "*            1.0             0.0             2.0             0.0\n"
+        + "*            0.0             3.0\n";
+    let d = deck(&text);
+    assert_eq!(d.conm2s[0].inertia, [1.0, 0.0, 2.0, 0.0, 0.0, 3.0]);
+}
+
+#[test]
+fn comments_after_data_and_columns_past_80() {
+    let g1 = sfr(&["GRID", "1", "", "1.", "2.", "3."])
+        .trim_end()
+        .to_string()
+        + " $ a comment\n$ whole line\n";
+    let g2 = format!(
+        "{:<80}extra\n",
+        sfr(&["GRID", "2", "", "1.", "2.", "3."]).trim_end()
+    );
+    let d = deck(&(g1 + &g2));
+    assert_eq!(d.grids.len(), 2);
+    assert_eq!(d.warnings.len(), 1, "{:?}", d.warnings);
+}
+
+#[test]
+fn sections_and_case_control() {
+    let text = "\
+SOL 101
+CEND
+TITLE = my wing
+SPC = 1
+SUBCASE 1
+  LOAD = 10
+SUBCASE 2
+  LOAD = 20
+  LABEL = second
+BEGIN BULK
+GRID,1,,0.,0.,0.
+ENDDATA
+this is not bulk data
+";
+    let d = deck(text);
+    assert_eq!(d.case_control.sol.as_deref(), Some("101"));
+    assert_eq!(d.case_control.subcases.len(), 2);
+    assert_eq!(d.case_control.subcases[1].load, Some(20));
+    assert_eq!(d.case_control.subcases[1].spc, Some(1));
+    assert_eq!(d.grids.len(), 1);
+}
+
+#[test]
+fn free_field_long_lines_and_markers() {
+    let d = deck("CONM2,10,1,,2.5,,,,,+A\n+A,1.,,2.,,,3.\n");
+    assert_eq!(d.conm2s[0].inertia, [1.0, 0.0, 2.0, 0.0, 0.0, 3.0]);
+    let d = deck("SPC1,1,123456,1,2,3,4,5,6,7,8,9,10\n");
+    assert_eq!(d.spcs[0].entries.len(), 10);
+}
+
+#[test]
+fn thru_lists() {
+    let d = deck(&sfr(&["SPC1", "1", "123456", "1", "THRU", "5"]));
+    assert_eq!(
+        d.spcs[0].entries.iter().map(|e| e.grid).collect::<Vec<_>>(),
+        vec![1, 2, 3, 4, 5]
+    );
+}
+
+#[test]
+fn bad_fields_name_line_card_and_field() {
+    let e = err(&("GRID,1\n".to_string() + &sf(&["GRID", "2", "", "1.2.3", "2.", "3."])));
+    assert!(
+        e.contains("test.bdf:2") && e.contains("GRID") && e.contains("field 4") && e.contains("X1"),
+        "{e}"
+    );
+    let e = err(&sf(&["GRID", "2", "", "abc", "2.", "3."]));
+    assert!(e.contains("'abc' is not a number"), "{e}");
+    let e = err(&sf(&["GRID", "2", "", "1", "2.", "3."]));
+    assert!(e.contains("expects a real"), "{e}");
+    let e = err(&sf(&["GRID", "2.5", "", "1.", "2.", "3."]));
+    assert!(e.contains("expects an integer"), "{e}");
+    let e = err("CONM2         10\n");
+    assert!(
+        e.contains("field 3") && e.contains("(G)") && e.contains("required"),
+        "{e}"
+    );
+    let e = err("        1.0\n");
+    assert!(e.contains("does not follow a card"), "{e}");
+    assert!(err("").contains("empty"));
+    assert!(err("$ only a comment\n").contains("empty"));
+    let e = err(&sf(&["GRID", "1", "", "1.", "2.", "3.", "0", "0", "9"]));
+    assert!(e.contains("SEID"), "{e}");
+    let e = err("INCLUDE 'does/not/exist.bdf'\n");
+    assert!(
+        e.contains("does/not/exist.bdf") && e.contains("test.bdf:1"),
+        "{e}"
+    );
+    let e = err(&sf(&["GRID", "1", "0", "1.0", "2.0", "3.0", "7."]));
+    assert!(e.contains("CD"), "{e}");
+}
+
+#[test]
+fn unsupported_cards_are_kept_and_counted() {
+    let d = deck("GRID,1,,0.,0.,0.\nCQUAD4,1,1,1,2,3,4\nCQUAD4,2,1,1,2,3,4\n");
+    assert_eq!(d.unsupported_counts.get("CQUAD4"), Some(&2));
+    assert_eq!(d.card_counts.get("CQUAD4"), Some(&2));
+    assert_eq!(d.unsupported[0].fields[0], "1");
+}
+
+#[test]
+fn include_relative_multiline_quoted() {
+    let dir = std::env::temp_dir().join(format!("flexrom-inc-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    std::fs::write(
+        dir.join("sub/part.bdf"),
+        "GRID,2,,1.,0.,0.\nINCLUDE 'more.bdf'\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("sub/more.bdf"), "GRID,3,,2.,0.,0.\n").unwrap();
+    std::fs::write(
+        dir.join("main.bdf"),
+        "BEGIN BULK\nGRID,1,,0.,0.,0.\nINCLUDE 'sub/\n  part.bdf'\nENDDATA\n",
+    )
+    .unwrap();
+    let d = parse_file(dir.join("main.bdf")).unwrap();
+    assert_eq!(
+        d.grids.iter().map(|g| g.id).collect::<Vec<_>>(),
+        vec![1, 2, 3]
+    );
+    std::fs::write(dir.join("self.bdf"), "INCLUDE 'self.bdf'\n").unwrap();
+    assert!(matches!(
+        parse_file(dir.join("self.bdf")),
+        Err(BdfError::IncludeDepth { .. })
+    ));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn binary_garbage_is_rejected() {
+    let dir = std::env::temp_dir().join(format!("flexrom-bin-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("g.bdf"),
+        [0x7f, 0x45, 0x4c, 0x46, 0x00, 0x01, 0xff],
+    )
+    .unwrap();
+    assert!(matches!(
+        parse_file(dir.join("g.bdf")),
+        Err(BdfError::NotText { .. })
+    ));
+    std::fs::write(dir.join("h.bdf"), "GRID,1,,0.,0.,0.\nGR\u{e9}D\n").unwrap();
+    let e = parse_file(dir.join("h.bdf")).unwrap_err().to_string();
+    assert!(e.contains(":2:"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,0 +1,321 @@
+//! Coordinate systems resolved to the basic frame: chains of CORD2R/C/S (through RID) and
+//! CORD1R/C/S (through grids, whose positions depend on their own CP systems) are resolved
+//! together by repeated passes; a system that never resolves is a cycle or a missing reference.
+
+use super::error::ModelError;
+use crate::bdf::cards::{CoordKind, Cord1, Cord2};
+use crate::bdf::{Deck, Location};
+use crate::math::{Mat3, Vec3};
+use std::collections::HashMap;
+
+/// A coordinate system in the basic frame. Angles of cylindrical and spherical systems are in
+/// degrees in the BDF, as Nastran has them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoordSystem {
+    pub id: u32,
+    pub kind: CoordKind,
+    /// Origin in basic coordinates (m).
+    pub origin: Vec3,
+    /// Columns: the system's unit x, y, z axes in basic components.
+    pub axes: Mat3,
+}
+
+impl CoordSystem {
+    /// The basic system (id 0).
+    pub fn basic() -> Self {
+        CoordSystem {
+            id: 0,
+            kind: CoordKind::Rectangular,
+            origin: Vec3::zeros(),
+            axes: Mat3::identity(),
+        }
+    }
+
+    /// Local rectangular coordinates of a point given in this system's own coordinates.
+    fn local_rect(&self, p: &[f64; 3]) -> Vec3 {
+        match self.kind {
+            CoordKind::Rectangular => Vec3::new(p[0], p[1], p[2]),
+            CoordKind::Cylindrical => {
+                let t = p[1].to_radians();
+                Vec3::new(p[0] * t.cos(), p[0] * t.sin(), p[2])
+            }
+            CoordKind::Spherical => {
+                let (t, f) = (p[1].to_radians(), p[2].to_radians());
+                Vec3::new(
+                    p[0] * t.sin() * f.cos(),
+                    p[0] * t.sin() * f.sin(),
+                    p[0] * t.cos(),
+                )
+            }
+        }
+    }
+
+    /// Basic coordinates of a point given in this system.
+    pub fn to_basic(&self, p: &[f64; 3]) -> Vec3 {
+        self.origin + self.axes * self.local_rect(p)
+    }
+
+    /// The displacement basis of this system at a basic position: columns are the local
+    /// directions (x, y, z; or r, theta, z; or r, theta, phi) in basic components.
+    pub fn basis_at(&self, x_basic: &Vec3) -> Mat3 {
+        let q = self.axes.transpose() * (x_basic - self.origin);
+        let local = match self.kind {
+            CoordKind::Rectangular => return self.axes,
+            CoordKind::Cylindrical => {
+                let t = q.y.atan2(q.x);
+                let (s, c) = t.sin_cos();
+                Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+            }
+            CoordKind::Spherical => {
+                let r = q.norm();
+                let t = if r > 0.0 {
+                    (q.z / r).clamp(-1.0, 1.0).acos()
+                } else {
+                    0.0
+                };
+                let f = q.y.atan2(q.x);
+                let (st, ct) = t.sin_cos();
+                let (sf, cf) = f.sin_cos();
+                Mat3::new(st * cf, ct * cf, -sf, st * sf, ct * sf, cf, ct, -st, 0.0)
+            }
+        };
+        self.axes * local
+    }
+
+    /// A system from three basic points: origin `a`, `b` on +z, `c` in the x-z plane.
+    fn from_points(id: u32, kind: CoordKind, a: Vec3, b: Vec3, c: Vec3) -> Option<Self> {
+        let z = b - a;
+        if z.norm() == 0.0 {
+            return None;
+        }
+        let z = z.normalize();
+        let y = z.cross(&(c - a));
+        if y.norm() <= 1e-12 * (c - a).norm().max(1e-300) || y.norm() == 0.0 {
+            return None;
+        }
+        let y = y.normalize();
+        let x = y.cross(&z);
+        Some(CoordSystem {
+            id,
+            kind,
+            origin: a,
+            axes: Mat3::from_columns(&[x, y, z]),
+        })
+    }
+}
+
+/// Resolve every coordinate system and every grid position. Returns the systems by id and the
+/// basic positions of the grids in deck order.
+pub(crate) fn resolve(deck: &Deck) -> Result<(HashMap<u32, CoordSystem>, Vec<Vec3>), ModelError> {
+    let mut systems: HashMap<u32, CoordSystem> = HashMap::new();
+    systems.insert(0, CoordSystem::basic());
+    let mut defined: HashMap<u32, Location> = HashMap::new();
+    for (id, loc) in deck
+        .cord2
+        .iter()
+        .map(|c| (c.id, &c.loc))
+        .chain(deck.cord1.iter().map(|c| (c.id, &c.loc)))
+    {
+        if id == 0 {
+            return Err(ModelError::Invalid {
+                card: "CORD",
+                id,
+                msg: "system 0 is the basic system and cannot be redefined".into(),
+                loc: loc.clone(),
+            });
+        }
+        if let Some(first) = defined.insert(id, loc.clone()) {
+            return Err(ModelError::Duplicate {
+                card: "CORD",
+                id,
+                loc: loc.clone(),
+                first,
+            });
+        }
+    }
+    let grid_pos_index: HashMap<u32, usize> = deck
+        .grids
+        .iter()
+        .enumerate()
+        .map(|(i, g)| (g.id, i))
+        .collect();
+    let mut pos: Vec<Option<Vec3>> = vec![None; deck.grids.len()];
+    let mut pending2: Vec<&Cord2> = deck.cord2.iter().collect();
+    let mut pending1: Vec<&Cord1> = deck.cord1.iter().collect();
+    loop {
+        let mut progress = false;
+        for (i, g) in deck.grids.iter().enumerate() {
+            if pos[i].is_none()
+                && let Some(cs) = systems.get(&g.cp)
+            {
+                pos[i] = Some(cs.to_basic(&g.x));
+                progress = true;
+            }
+        }
+        let mut still2 = Vec::new();
+        for c in pending2 {
+            match systems.get(&c.rid) {
+                Some(r) => {
+                    let (a, b, cc) = (r.to_basic(&c.a), r.to_basic(&c.b), r.to_basic(&c.c));
+                    let cs = CoordSystem::from_points(c.id, c.kind, a, b, cc).ok_or_else(|| {
+                        ModelError::Coordinate {
+                            id: c.id,
+                            msg: "points A, B, C are coincident or collinear".into(),
+                            loc: c.loc.clone(),
+                        }
+                    })?;
+                    systems.insert(c.id, cs);
+                    progress = true;
+                }
+                None => still2.push(c),
+            }
+        }
+        pending2 = still2;
+        let mut still1 = Vec::new();
+        for c in pending1 {
+            let mut p = [Vec3::zeros(); 3];
+            let mut ok = true;
+            for k in 0..3 {
+                let gi = *grid_pos_index
+                    .get(&c.g[k])
+                    .ok_or(ModelError::MissingReference {
+                        card: "CORD1",
+                        id: c.id,
+                        what: "grid",
+                        target: c.g[k],
+                        loc: c.loc.clone(),
+                    })?;
+                match pos[gi] {
+                    Some(x) => p[k] = x,
+                    None => ok = false,
+                }
+            }
+            if ok {
+                let cs =
+                    CoordSystem::from_points(c.id, c.kind, p[0], p[1], p[2]).ok_or_else(|| {
+                        ModelError::Coordinate {
+                            id: c.id,
+                            msg: "its three grids are coincident or collinear".into(),
+                            loc: c.loc.clone(),
+                        }
+                    })?;
+                systems.insert(c.id, cs);
+                progress = true;
+            } else {
+                still1.push(c);
+            }
+        }
+        pending1 = still1;
+        if !progress {
+            break;
+        }
+    }
+    if let Some(c) = pending2.first() {
+        let msg = if defined.contains_key(&c.rid) {
+            format!("its reference system {} depends on it (a cycle)", c.rid)
+        } else {
+            return Err(ModelError::MissingReference {
+                card: "CORD2",
+                id: c.id,
+                what: "coordinate system (RID)",
+                target: c.rid,
+                loc: c.loc.clone(),
+            });
+        };
+        return Err(ModelError::Coordinate {
+            id: c.id,
+            msg,
+            loc: c.loc.clone(),
+        });
+    }
+    if let Some(c) = pending1.first() {
+        return Err(ModelError::Coordinate {
+            id: c.id,
+            msg: "its grids are located in systems that depend on it (a cycle)".into(),
+            loc: c.loc.clone(),
+        });
+    }
+    let mut out = Vec::with_capacity(pos.len());
+    for (i, p) in pos.into_iter().enumerate() {
+        let g = &deck.grids[i];
+        match p {
+            Some(x) => out.push(x),
+            None => {
+                return Err(ModelError::MissingReference {
+                    card: "GRID",
+                    id: g.id,
+                    what: "coordinate system (CP)",
+                    target: g.cp,
+                    loc: g.loc.clone(),
+                });
+            }
+        }
+    }
+    Ok((systems, out))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn cylindrical_point_and_basis() {
+        let cs = CoordSystem {
+            id: 1,
+            kind: CoordKind::Cylindrical,
+            origin: Vec3::new(1.0, 0.0, 0.0),
+            axes: Mat3::identity(),
+        };
+        let p = cs.to_basic(&[2.0, 90.0, 3.0]);
+        assert_relative_eq!(p, Vec3::new(1.0, 2.0, 3.0), epsilon = 1e-12);
+        let b = cs.basis_at(&p);
+        assert_relative_eq!(
+            b.column(0).into_owned(),
+            Vec3::new(0.0, 1.0, 0.0),
+            epsilon = 1e-12
+        );
+        assert_relative_eq!(
+            b.column(1).into_owned(),
+            Vec3::new(-1.0, 0.0, 0.0),
+            epsilon = 1e-12
+        );
+    }
+
+    #[test]
+    fn spherical_basis_is_orthonormal_and_radial() {
+        let cs = CoordSystem {
+            id: 2,
+            kind: CoordKind::Spherical,
+            origin: Vec3::zeros(),
+            axes: Mat3::identity(),
+        };
+        let p = cs.to_basic(&[2.0, 30.0, 60.0]);
+        let b = cs.basis_at(&p);
+        assert_relative_eq!(b.transpose() * b, Mat3::identity(), epsilon = 1e-12);
+        assert_relative_eq!(b.column(0).into_owned(), p / 2.0, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn from_points_right_handed() {
+        let cs = CoordSystem::from_points(
+            3,
+            CoordKind::Rectangular,
+            Vec3::zeros(),
+            Vec3::new(0.0, 0.0, 2.0),
+            Vec3::new(5.0, 0.0, 1.0),
+        )
+        .unwrap();
+        assert_relative_eq!(cs.axes, Mat3::identity(), epsilon = 1e-12);
+        assert!(
+            CoordSystem::from_points(
+                3,
+                CoordKind::Rectangular,
+                Vec3::zeros(),
+                Vec3::new(0.0, 0.0, 2.0),
+                Vec3::new(0.0, 0.0, 1.0)
+            )
+            .is_none()
+        );
+    }
+}

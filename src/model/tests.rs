@@ -1,0 +1,127 @@
+//! Unit tests of the cross-referencing stage.
+
+use super::*;
+use crate::bdf::parse_str;
+use approx::assert_relative_eq;
+
+fn model(text: &str) -> Result<Model, String> {
+    let deck = parse_str(text, "m.bdf").map_err(|e| e.to_string())?;
+    Model::from_deck(&deck).map_err(|e| e.to_string())
+}
+
+#[test]
+fn uniform_beam_mass_properties() {
+    // 2 m steel-like rod along x: rho A = 7.8 kg/m, plus NSM 0.2 kg/m.
+    let m = model("GRID,1,,0.,0.,0.\nGRID,2,,2.,0.,0.\nCBEAM,1,1,1,2,0.,1.,0.\nPBEAM,1,1,1.E-3,1.E-6,1.E-6,,2.E-6,0.2\nMAT1,1,2.E11,,0.3,7800.\n").unwrap();
+    let mp = m.mass_properties();
+    assert_relative_eq!(mp.total_kg, 16.0, max_relative = 1e-12);
+    assert_relative_eq!(mp.cg_m[0], 1.0, max_relative = 1e-12);
+    // Thin rod about its centre: m L^2 / 12.
+    assert_relative_eq!(
+        mp.inertia_cg_kgm2[1][1],
+        16.0 * 4.0 / 12.0,
+        max_relative = 1e-12
+    );
+    assert_relative_eq!(mp.inertia_cg_kgm2[0][0], 0.0, epsilon = 1e-12);
+    // MAT1 rule: blank G from E and NU.
+    assert_relative_eq!(
+        m.beam_properties[0].material.g,
+        2.0e11 / 2.6,
+        max_relative = 1e-12
+    );
+}
+
+#[test]
+fn tapered_beam_mass_centre() {
+    // A goes from 2e-3 at A to 1e-3 at B (rho 1000): mass 1.5 kg over 1 m, CG at 4/9 m.
+    let m = model("GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCBEAM,1,1,1,2,0.,1.,0.\nPBEAM,1,1,2.E-3,1.E-6,1.E-6,,2.E-6\n,YES,1.,1.E-3\nMAT1,1,1.E9,,0.3,1000.\n").unwrap();
+    let mp = m.mass_properties();
+    assert_relative_eq!(mp.total_kg, 1.5, max_relative = 1e-12);
+    assert_relative_eq!(mp.cg_m[0], 4.0 / 9.0, max_relative = 1e-12);
+}
+
+#[test]
+fn conm2_frames_offsets_and_wtmass() {
+    let text = "\
+PARAM,WTMASS,0.5
+CORD2R,5,,0.,0.,0.,0.,0.,1.,0.,1.,0.
+GRID,1,,1.,0.,0.
+CONM2,1,1,5,2.,0.,0.5,0.
+,1.,,2.,,,3.
+CONM2,2,1,-1,2.,1.,0.,1.
+";
+    let m = model(text).unwrap();
+    // System 5: z = basic z, x toward basic y; its y is basic -x.
+    let a = &m.masses[0];
+    assert_relative_eq!(a.mass, 1.0);
+    assert_relative_eq!(a.offset, Vec3::new(-0.5, 0.0, 0.0), epsilon = 1e-12);
+    // I11 = 1 about local x (basic y) scaled by WTMASS.
+    assert_relative_eq!(a.inertia[(1, 1)], 0.5, epsilon = 1e-12);
+    assert_relative_eq!(a.inertia[(0, 0)], 1.0, epsilon = 1e-12);
+    let b = &m.masses[1];
+    assert_relative_eq!(b.offset, Vec3::new(0.0, 0.0, 1.0), epsilon = 1e-12);
+    let mp = m.mass_properties();
+    assert_relative_eq!(mp.total_kg, 2.0);
+    assert_relative_eq!(mp.cg_m[0], 0.75, epsilon = 1e-12);
+}
+
+#[test]
+fn coordinate_chains_and_cord1() {
+    let text = "\
+CORD2R,1,,1.,0.,0.,1.,0.,1.,2.,0.,0.
+CORD2R,2,1,0.,1.,0.,0.,1.,1.,1.,1.,0.
+GRID,1,2,1.,0.,0.
+GRID,10,,0.,0.,0.
+GRID,11,,0.,0.,1.
+GRID,12,,0.,1.,0.
+CORD1R,3,10,11,12
+GRID,2,3,1.,0.,0.,3
+";
+    let m = model(text).unwrap();
+    // System 1: origin (1,0,0), axes = basic. System 2 in 1: origin (1,1,0) basic.
+    assert_relative_eq!(m.grids[0].x, Vec3::new(2.0, 1.0, 0.0), epsilon = 1e-12);
+    // System 3: origin 0, z = basic z, x toward basic y.
+    let g2 = &m.grids[m.node(GridId(2)).unwrap().0];
+    assert_relative_eq!(g2.x, Vec3::new(0.0, 1.0, 0.0), epsilon = 1e-12);
+    assert_relative_eq!(
+        g2.cd_basis.column(0).into_owned(),
+        Vec3::new(0.0, 1.0, 0.0),
+        epsilon = 1e-12
+    );
+}
+
+#[test]
+fn reference_errors_name_the_card() {
+    let e = model("GRID,1,,0.,0.,0.\nCBEAM,7,1,1,2,0.,1.,0.\n").unwrap_err();
+    assert!(e.contains("CBEAM 7") && e.contains("grid (GB) 2"), "{e}");
+    let e = model("GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCBEAM,7,1,1,2,0.,1.,0.\n").unwrap_err();
+    assert!(e.contains("property 1"), "{e}");
+    let e =
+        model("GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCBEAM,7,1,1,2,0.,1.,0.\nPBEAM,1,4,1.,1.,1.\n")
+            .unwrap_err();
+    assert!(e.contains("material 4"), "{e}");
+    let e = model("GRID,1,9,0.,0.,0.\n").unwrap_err();
+    assert!(e.contains("coordinate system (CP) 9"), "{e}");
+    let e = model("GRID,1,,0.,0.,0.\nGRID,1,,1.,0.,0.\n").unwrap_err();
+    assert!(
+        e.contains("GRID 1 is defined twice") && e.contains("m.bdf:1"),
+        "{e}"
+    );
+    let e = model("CORD2R,1,2,0.,0.,0.,0.,0.,1.,1.,0.,0.\nCORD2R,2,1,0.,0.,0.,0.,0.,1.,1.,0.,0.\nGRID,1,,0.,0.,0.\n").unwrap_err();
+    assert!(e.contains("cycle"), "{e}");
+    let e = model("GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCBEAM,7,1,1,2,1.,0.,0.\nPBEAM,1,1,1.,1.,1.\nMAT1,1,1.,,.3\n").unwrap_err();
+    assert!(e.contains("parallel"), "{e}");
+    let e = model("SOL 101\nCEND\nLOAD = 3\nBEGIN BULK\nGRID,1,,0.,0.,0.\n").unwrap_err();
+    assert!(e.contains("LOAD = 3"), "{e}");
+}
+
+#[test]
+fn load_combinations_resolve() {
+    let m = model(
+        "GRID,1,,0.,0.,0.\nFORCE,1,1,,10.,0.,0.,1.\nGRAV,2,,9.81,0.,0.,-1.\nLOAD,3,2.,1.,1,0.5,2\n",
+    )
+    .unwrap();
+    let lc = m.loads.load_case(3).unwrap();
+    assert_relative_eq!(lc.nodal[0].force, Vec3::new(0.0, 0.0, 20.0));
+    assert_relative_eq!(lc.gravity, Vec3::new(0.0, 0.0, -9.81));
+}
