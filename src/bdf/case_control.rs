@@ -132,7 +132,7 @@ mod tests {
     #[test]
     fn subcases_inherit_globals() {
         let loc = Location {
-            file: PathBuf::from("x"),
+            file: PathBuf::from("x").into(),
             line: 1,
         };
         let mut cc = CaseControl::default();

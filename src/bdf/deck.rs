@@ -7,6 +7,7 @@ use super::lines::CardBuffer;
 use super::reader::CardReader;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// A card flexrom does not interpret, kept with its fields and location.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -60,7 +61,7 @@ fn bump(map: &mut BTreeMap<String, usize>, name: &str) {
 
 impl Deck {
     /// Interpret one finished card.
-    pub(crate) fn add_card(&mut self, card: &CardBuffer, file: &Path) -> Result<(), BdfError> {
+    pub(crate) fn add_card(&mut self, card: &CardBuffer, file: &Arc<Path>) -> Result<(), BdfError> {
         let r = CardReader::new(card, file);
         let name = card.name.as_str();
         bump(&mut self.card_counts, name);
@@ -124,6 +125,61 @@ impl Deck {
             }
         }
         Ok(())
+    }
+
+    /// Append the cards of `other` (read after this deck's cards).
+    pub(crate) fn append(&mut self, other: Deck) {
+        let Deck {
+            files,
+            case_control: _,
+            grids,
+            cord2,
+            cord1,
+            beams,
+            pbeams,
+            pbars,
+            pshapes,
+            mat1s,
+            conm2s,
+            rbe2s,
+            rbars,
+            spcs,
+            nodal_loads,
+            load_combinations,
+            gravs,
+            params,
+            eigrls,
+            unsupported,
+            card_counts,
+            unsupported_counts,
+            warnings,
+        } = other;
+        self.files.extend(files);
+        self.grids.extend(grids);
+        self.cord2.extend(cord2);
+        self.cord1.extend(cord1);
+        self.beams.extend(beams);
+        self.pbeams.extend(pbeams);
+        self.pbars.extend(pbars);
+        self.pshapes.extend(pshapes);
+        self.mat1s.extend(mat1s);
+        self.conm2s.extend(conm2s);
+        self.rbe2s.extend(rbe2s);
+        self.rbars.extend(rbars);
+        self.spcs.extend(spcs);
+        self.nodal_loads.extend(nodal_loads);
+        self.load_combinations.extend(load_combinations);
+        self.gravs.extend(gravs);
+        self.params.extend(params);
+        self.eigrls.extend(eigrls);
+        self.unsupported.extend(unsupported);
+        for (k, v) in card_counts {
+            *self.card_counts.entry(k).or_insert(0) += v;
+        }
+        for (k, v) in unsupported_counts {
+            *self.unsupported_counts.entry(k).or_insert(0) += v;
+        }
+        self.warnings.extend(warnings);
     }
 
     /// Total number of bulk cards read.

@@ -1,12 +1,13 @@
 //! Errors of the BDF reader. Every error names where it happened: file, line, card and field.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Where a card or field came from in the input.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
 pub struct Location {
     /// The file, as given by the user or resolved from an INCLUDE.
-    pub file: PathBuf,
+    pub file: Arc<Path>,
     /// 1-based line number in `file`.
     pub line: u32,
 }

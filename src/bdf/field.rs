@@ -89,12 +89,127 @@ fn assemble_real(mantissa: &str, exp: Option<(Option<char>, &str)>) -> Option<f6
 
 /// Parse a Nastran real; `None` if the text is not a real.
 pub fn parse_real(text: &str) -> Option<f64> {
+    if let Some(v) = fast_real(text.as_bytes()) {
+        return Some(v);
+    }
     let (_, (m, e)) = all_consuming(real_parts).parse(text).ok()?;
     assemble_real(m, e)
 }
 
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// The same grammar as [`real_parts`] for the common case, converted by Clinger's exact fast
+/// path: at most 15 significant digits and a decimal exponent within ±22, where `m * 10^e` (or
+/// `m / 10^-e`) is one correctly rounded IEEE operation on exact operands. `None` sends the
+/// text to the general path (which also rejects what is not a real).
+fn fast_real(b: &[u8]) -> Option<f64> {
+    let mut i = 0;
+    let neg = match b.first()? {
+        b'-' => {
+            i = 1;
+            true
+        }
+        b'+' => {
+            i = 1;
+            false
+        }
+        _ => false,
+    };
+    let mut m: u64 = 0;
+    let mut ndig = 0u32;
+    let mut frac = 0i32;
+    let mut any_digit = false;
+    let mut dot = false;
+    while i < b.len() {
+        match b[i] {
+            c @ b'0'..=b'9' => {
+                any_digit = true;
+                if m == 0 && c == b'0' {
+                    // leading zeros carry no significant digit
+                } else {
+                    ndig += 1;
+                    if ndig > 15 {
+                        return None;
+                    }
+                    m = m * 10 + (c - b'0') as u64;
+                }
+                if dot {
+                    frac += 1;
+                }
+            }
+            b'.' if !dot => dot = true,
+            _ => break,
+        }
+        i += 1;
+    }
+    if !any_digit {
+        return None;
+    }
+    let mut exp = 0i32;
+    let has_exp = i < b.len();
+    if has_exp {
+        let c = b[i];
+        if matches!(c, b'e' | b'E' | b'd' | b'D') {
+            i += 1;
+        } else if !matches!(c, b'+' | b'-') {
+            return None;
+        }
+        let eneg = match b.get(i) {
+            Some(b'-') => {
+                i += 1;
+                true
+            }
+            Some(b'+') => {
+                i += 1;
+                false
+            }
+            _ => false,
+        };
+        let start = i;
+        while i < b.len() && b[i].is_ascii_digit() {
+            exp = exp.saturating_mul(10).saturating_add((b[i] - b'0') as i32);
+            i += 1;
+        }
+        if i == start || i != b.len() {
+            return None;
+        }
+        if eneg {
+            exp = -exp;
+        }
+    }
+    if !dot && !has_exp {
+        return None; // an integer, not a real
+    }
+    let e = exp - frac;
+    let v = m as f64;
+    let r = if m == 0 {
+        0.0
+    } else if (0..=22).contains(&e) {
+        v * POW10[e as usize]
+    } else if (-22..0).contains(&e) {
+        v / POW10[(-e) as usize]
+    } else {
+        return None;
+    };
+    Some(if neg { -r } else { r })
+}
+
 /// Parse an integer; `None` if the text is not an integer (or overflows i64).
 pub fn parse_int(text: &str) -> Option<i64> {
+    // Fast path: up to 18 digits cannot overflow.
+    let b = text.as_bytes();
+    let (neg, digits) = match b.first() {
+        Some(b'-') => (true, &b[1..]),
+        Some(b'+') => (false, &b[1..]),
+        _ => (false, b),
+    };
+    if !digits.is_empty() && digits.len() <= 18 && digits.iter().all(u8::is_ascii_digit) {
+        let v = digits.iter().fold(0i64, |a, &c| a * 10 + (c - b'0') as i64);
+        return Some(if neg { -v } else { v });
+    }
     let (_, s) = all_consuming(integer).parse(text).ok()?;
     s.parse::<i64>().ok()
 }
@@ -161,6 +276,24 @@ mod tests {
             "1.2.3", "abc", "1.5++3", "1.e", "e5", "-", ".", "+.", "1.5-", "1,5", "1.5 3",
         ] {
             assert_eq!(parse_real(s), None, "{s}");
+        }
+    }
+
+    /// The fast path and the grammar agree on every input (the fast path may only decline).
+    fn grammar_only(text: &str) -> Option<f64> {
+        let (_, (m, e)) = all_consuming(real_parts).parse(text).ok()?;
+        assemble_real(m, e)
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn fast_real_agrees_with_grammar(s in "[-+]?[0-9]{0,9}(\\.[0-9]{0,9})?([eEdD]?[-+]?[0-9]{0,3})?") {
+            let fast = fast_real(s.as_bytes());
+            let slow = grammar_only(&s);
+            if let Some(f) = fast {
+                proptest::prop_assert_eq!(Some(f), slow, "{}", s);
+            }
+            proptest::prop_assert_eq!(parse_real(&s), slow, "{}", s);
         }
     }
 

@@ -9,6 +9,7 @@
 
 use super::error::{BdfError, Location};
 use std::path::Path;
+use std::sync::Arc;
 
 /// One data field of a card: its text is `buf[start..end]` (trimmed).
 #[derive(Debug, Clone, Copy)]
@@ -46,7 +47,7 @@ impl CardBuffer {
     }
 
     fn push_field(&mut self, text: &str, line: u32, column_field: u8) {
-        let t = text.trim();
+        let t = trim_spaces(text);
         let start = self.buf.len() as u32;
         self.buf.push_str(t);
         self.spans.push(Span {
@@ -77,12 +78,107 @@ impl CardBuffer {
     }
 }
 
+/// Trim blanks (the text is ASCII: byte positions are char boundaries).
+fn trim_spaces(t: &str) -> &str {
+    let b = t.as_bytes();
+    let mut i = 0;
+    let mut j = b.len();
+    while i < j && b[i] == b' ' {
+        i += 1;
+    }
+    while j > i && b[j - 1] == b' ' {
+        j -= 1;
+    }
+    &t[i..j]
+}
+
 /// How a physical bulk-data line starts.
 pub(crate) enum LineKind<'a> {
     /// A new card with this name (without a trailing `*`).
     Card(&'a str),
     /// A continuation of the current card.
     Continuation,
+}
+
+/// Lines of a text with their 0-based index and byte offset; `\n` and `\r\n` endings removed.
+pub(crate) struct LineIter<'a> {
+    text: &'a str,
+    pos: usize,
+    idx: usize,
+}
+
+impl<'a> LineIter<'a> {
+    pub fn new(text: &'a str) -> Self {
+        LineIter {
+            text,
+            pos: 0,
+            idx: 0,
+        }
+    }
+}
+
+impl<'a> Iterator for LineIter<'a> {
+    type Item = (usize, usize, &'a str);
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.pos >= self.text.len() {
+            return None;
+        }
+        let rest = &self.text[self.pos..];
+        let (line, adv) = match rest.find('\n') {
+            Some(e) => (&rest[..e], e + 1),
+            None => (rest, rest.len()),
+        };
+        let line = line.strip_suffix('\r').unwrap_or(line);
+        let item = (self.idx, self.pos, line);
+        self.pos += adv;
+        self.idx += 1;
+        Some(item)
+    }
+}
+
+/// What one pass over a physical line found.
+pub(crate) struct LineScan {
+    /// End of the data part (the position of `$`, or the length).
+    pub data_end: usize,
+    pub has_comma: bool,
+    pub has_tab: bool,
+    /// Data part is empty or blank.
+    pub blank: bool,
+    /// Position of the first byte that is not printable ASCII (or a tab) before the comment.
+    pub bad: Option<usize>,
+}
+
+/// Scan a line once: comment start, commas, tabs, blank, invalid characters.
+pub(crate) fn scan_line(b: &[u8]) -> LineScan {
+    let mut s = LineScan {
+        data_end: b.len(),
+        has_comma: false,
+        has_tab: false,
+        blank: true,
+        bad: None,
+    };
+    for (i, &c) in b.iter().enumerate() {
+        match c {
+            b'$' => {
+                s.data_end = i;
+                break;
+            }
+            b' ' => {}
+            b',' => {
+                s.has_comma = true;
+                s.blank = false;
+            }
+            b'\t' => s.has_tab = true,
+            0x21..=0x7e => s.blank = false,
+            _ => {
+                if s.bad.is_none() {
+                    s.bad = Some(i);
+                }
+                s.blank = false;
+            }
+        }
+    }
+    s
 }
 
 /// Remove a `$` comment (if any) from a line.
@@ -124,18 +220,20 @@ fn is_marker(first: &str) -> bool {
 /// `card`, starting a new card when the line is not a continuation. Returns the line's kind so
 /// the caller can flush the previous card first: `on_new` is called with the finished card
 /// before a new one starts.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn add_line<E>(
     line: &str,
+    has_comma: bool,
     lineno: u32,
     card: &mut CardBuffer,
-    file: &Path,
+    file: &Arc<Path>,
     warnings: &mut Vec<String>,
     mut on_new: impl FnMut(&CardBuffer) -> Result<(), E>,
 ) -> Result<(), E>
 where
     E: From<BdfError>,
 {
-    if line.contains(',') {
+    if has_comma {
         return add_free_field(line, lineno, card, file, &mut on_new);
     }
     let bytes = line.as_bytes();
@@ -167,7 +265,7 @@ where
             if !card.active {
                 return Err(BdfError::Syntax {
                     loc: Location {
-                        file: file.to_path_buf(),
+                        file: file.clone(),
                         line: lineno,
                     },
                     msg: format!("continuation line '{}' does not follow a card", line.trim()),
@@ -196,7 +294,7 @@ fn add_free_field<E>(
     line: &str,
     lineno: u32,
     card: &mut CardBuffer,
-    file: &Path,
+    file: &Arc<Path>,
     on_new: &mut impl FnMut(&CardBuffer) -> Result<(), E>,
 ) -> Result<(), E>
 where
@@ -209,7 +307,7 @@ where
         if !card.active {
             return Err(BdfError::Syntax {
                 loc: Location {
-                    file: file.to_path_buf(),
+                    file: file.clone(),
                     line: lineno,
                 },
                 msg: format!("continuation line '{}' does not follow a card", line.trim()),

@@ -22,9 +22,13 @@ pub use reader::Components;
 
 use lines::CardBuffer;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Deepest INCLUDE nesting accepted (deeper means a file includes itself).
 const MAX_INCLUDE_DEPTH: usize = 32;
+
+/// Bulk data longer than this is split at card boundaries and read in parallel.
+const PARALLEL_BYTES: usize = 4 << 20;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Section {
@@ -53,7 +57,7 @@ pub fn parse_files<P: AsRef<Path>>(paths: &[P]) -> Result<Deck, BdfError> {
         let path = p.as_ref();
         let text = read_text(path)?;
         rd.section = initial_section(&text);
-        rd.read_text(&text, path, 0)?;
+        rd.read_text(&text, &Arc::from(path), 0)?;
     }
     if rd.deck.card_total() == 0 && rd.deck.case_control.effective_subcases().is_empty() {
         let path = paths
@@ -79,10 +83,12 @@ pub fn parse_str(text: &str, name: &str) -> Result<Deck, BdfError> {
         tabs: String::new(),
         section: initial_section(text),
     };
-    let path = PathBuf::from(name);
+    let path: Arc<Path> = Arc::from(Path::new(name));
     rd.read_text(text, &path, 0)?;
     if rd.deck.card_total() == 0 && rd.deck.case_control.effective_subcases().is_empty() {
-        return Err(BdfError::Empty { path });
+        return Err(BdfError::Empty {
+            path: path.to_path_buf(),
+        });
     }
     Ok(rd.deck)
 }
@@ -157,7 +163,7 @@ fn initial_section(text: &str) -> Section {
 }
 
 impl Reader {
-    fn flush(&mut self, file: &Path) -> Result<(), BdfError> {
+    fn flush(&mut self, file: &Arc<Path>) -> Result<(), BdfError> {
         if self.card.active {
             self.card.active = false;
             self.deck.add_card(&self.card, file)?;
@@ -165,38 +171,59 @@ impl Reader {
         Ok(())
     }
 
-    fn read_text(&mut self, text: &str, path: &Path, depth: usize) -> Result<(), BdfError> {
+    fn read_text(&mut self, text: &str, path: &Arc<Path>, depth: usize) -> Result<(), BdfError> {
         self.deck.files.push(path.to_path_buf());
-        let mut it = text.lines().enumerate();
-        while let Some((idx, raw)) = it.next() {
+        self.read_lines(text, path, depth, 0)
+    }
+
+    /// Read `text`, whose first line is line `first_line + 1` of `path`.
+    fn read_lines(
+        &mut self,
+        text: &str,
+        path: &Arc<Path>,
+        depth: usize,
+        first_line: u32,
+    ) -> Result<(), BdfError> {
+        let mut it = lines::LineIter::new(text);
+        while let Some((idx, line_start, raw)) = it.next() {
             if self.section == Section::Done {
                 break;
             }
-            let lineno = idx as u32 + 1;
-            let line = lines::strip_comment(raw);
+            if self.section == Section::Bulk
+                && text.len() - line_start > PARALLEL_BYTES
+                && !self.card.active
+            {
+                return self.read_bulk_parallel(
+                    &text[line_start..],
+                    path,
+                    depth,
+                    first_line + idx as u32,
+                );
+            }
+            let lineno = first_line + idx as u32 + 1;
+            let scan = lines::scan_line(raw.as_bytes());
+            let line = &raw[..scan.data_end];
             let loc = || Location {
-                file: path.to_path_buf(),
+                file: path.clone(),
                 line: lineno,
             };
-            if line.trim().is_empty() {
+            if scan.blank {
                 continue;
             }
-            if let Some(bad) = line
-                .bytes()
-                .position(|b| !(b.is_ascii() && (b >= 0x20 || b == b'\t')))
-            {
+            if let Some(bad) = scan.bad {
                 return Err(BdfError::Syntax {
                     loc: loc(),
                     msg: format!(
                         "column {}: character {:?} is not allowed outside a comment",
                         bad + 1,
-                        line[bad..].chars().next().unwrap_or('?')
+                        raw[bad..].chars().next().unwrap_or('?')
                     ),
                 });
             }
             if starts_with_word(line, "INCLUDE") {
                 self.flush(path)?;
-                let target = include_target(line, &mut it, &loc())?;
+                let target =
+                    include_target(line, &mut it.by_ref().map(|(i, _, l)| (i, l)), &loc())?;
                 let base = path.parent().unwrap_or(Path::new(""));
                 let full = base.join(&target);
                 if depth >= MAX_INCLUDE_DEPTH {
@@ -211,7 +238,7 @@ impl Reader {
                     source,
                 })?;
                 let sub = bytes_to_text(sub, &full)?;
-                self.read_text(&sub, &full, depth + 1)?;
+                self.read_text(&sub, &Arc::from(full.as_path()), depth + 1)?;
                 continue;
             }
             match self.section {
@@ -241,16 +268,22 @@ impl Reader {
                     let Reader {
                         deck, card, tabs, ..
                     } = self;
-                    let text_line = if line.contains('\t') {
+                    let text_line = if scan.has_tab {
                         lines::expand_tabs(line, tabs);
                         tabs.as_str()
                     } else {
                         line
                     };
                     let mut warnings = std::mem::take(&mut deck.warnings);
-                    let res = lines::add_line(text_line, lineno, card, path, &mut warnings, |c| {
-                        deck.add_card(c, path)
-                    });
+                    let res = lines::add_line(
+                        text_line,
+                        scan.has_comma,
+                        lineno,
+                        card,
+                        path,
+                        &mut warnings,
+                        |c| deck.add_card(c, path),
+                    );
                     deck.warnings = warnings;
                     res?;
                 }
@@ -261,6 +294,106 @@ impl Reader {
         self.flush(path)?;
         Ok(())
     }
+
+    /// Read a long bulk section in chunks that start at card boundaries, in parallel, and
+    /// append the chunks' decks in input order (the result equals a sequential read).
+    fn read_bulk_parallel(
+        &mut self,
+        text: &str,
+        path: &Arc<Path>,
+        depth: usize,
+        first_line: u32,
+    ) -> Result<(), BdfError> {
+        use rayon::prelude::*;
+        let nchunks = (rayon::current_num_threads() * 4).max(2);
+        let target = text.len() / nchunks + 1;
+        let mut bounds = vec![0usize];
+        let bytes = text.as_bytes();
+        let mut pos = target;
+        while pos < text.len() {
+            match next_card_start(bytes, pos) {
+                Some(p) if p < text.len() => {
+                    bounds.push(p);
+                    pos = p + target;
+                }
+                _ => break,
+            }
+        }
+        bounds.push(text.len());
+        let pieces: Vec<(&str, u32)> = {
+            let mut line = first_line;
+            let mut v = Vec::with_capacity(bounds.len() - 1);
+            for w in bounds.windows(2) {
+                let piece = &text[w[0]..w[1]];
+                v.push((piece, line));
+                line += bytecount_newlines(piece.as_bytes());
+            }
+            v
+        };
+        let results: Vec<Result<(Deck, bool), BdfError>> = pieces
+            .par_iter()
+            .map(|(piece, line)| {
+                let mut rd = Reader {
+                    deck: Deck::default(),
+                    card: CardBuffer::default(),
+                    tabs: String::new(),
+                    section: Section::Bulk,
+                };
+                // A path of its own per chunk: cloning one shared Arc for every card would make
+                // the threads fight over its reference count.
+                let own: Arc<Path> = Arc::from(&**path);
+                rd.read_lines(piece, &own, depth, *line)?;
+                let done = rd.section == Section::Done;
+                Ok((rd.deck, done))
+            })
+            .collect();
+        for r in results {
+            let (deck, done) = r?;
+            self.deck.append(deck);
+            if done {
+                self.section = Section::Done;
+                break;
+            }
+        }
+        Ok(())
+    }
+}
+
+fn bytecount_newlines(b: &[u8]) -> u32 {
+    b.iter().filter(|&&c| c == b'\n').count() as u32
+}
+
+/// The byte offset of the first line at or after `from` that starts a new card (a name in
+/// column 1, not a continuation, comment or the tail of a multi-line INCLUDE).
+fn next_card_start(b: &[u8], from: usize) -> Option<usize> {
+    let mut p = from;
+    // Move to the start of the next line.
+    while p < b.len() && b[p - 1] != b'\n' {
+        p += 1;
+    }
+    let mut prev_start = {
+        let mut q = p.saturating_sub(1);
+        while q > 0 && b[q - 1] != b'\n' {
+            q -= 1;
+        }
+        q
+    };
+    while p < b.len() {
+        let end = b[p..]
+            .iter()
+            .position(|&c| c == b'\n')
+            .map_or(b.len(), |e| p + e);
+        let first = b[p];
+        let prev = std::str::from_utf8(&b[prev_start..p]).unwrap_or("");
+        let prev_open_include = starts_with_word(prev, "INCLUDE")
+            && prev.bytes().filter(|&c| c == b'\'' || c == b'"').count() % 2 == 1;
+        if first.is_ascii_alphabetic() && !prev_open_include {
+            return Some(p);
+        }
+        prev_start = p;
+        p = end + 1;
+    }
+    None
 }
 
 /// The file name of an INCLUDE statement; a quoted name may continue over following lines.

@@ -5,6 +5,7 @@ use super::error::{BdfError, FieldProblem, Location};
 use super::field::{Value, classify, is_thru, parse_int, parse_real};
 use super::lines::CardBuffer;
 use std::path::Path;
+use std::sync::Arc;
 
 /// A DOF component list such as `123456` (bit k-1 set for component k).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -69,11 +70,11 @@ pub enum IntOrReal {
 /// Read access to the data fields of one card (1-based, pyNastran numbering).
 pub struct CardReader<'a> {
     pub(crate) card: &'a CardBuffer,
-    pub(crate) file: &'a Path,
+    pub(crate) file: &'a Arc<Path>,
 }
 
 impl<'a> CardReader<'a> {
-    pub(crate) fn new(card: &'a CardBuffer, file: &'a Path) -> Self {
+    pub(crate) fn new(card: &'a CardBuffer, file: &'a Arc<Path>) -> Self {
         CardReader { card, file }
     }
 
@@ -85,7 +86,7 @@ impl<'a> CardReader<'a> {
     /// Location of the card's first line.
     pub fn location(&self) -> Location {
         Location {
-            file: self.file.to_path_buf(),
+            file: self.file.clone(),
             line: self.card.line,
         }
     }
@@ -120,7 +121,7 @@ impl<'a> CardReader<'a> {
         };
         BdfError::Field {
             loc: Location {
-                file: self.file.to_path_buf(),
+                file: self.file.clone(),
                 line,
             },
             card: self.card.name.clone(),
@@ -132,29 +133,34 @@ impl<'a> CardReader<'a> {
 
     fn check_blanks(&self, i: usize, name: &'static str) -> Result<&str, BdfError> {
         let t = self.text(i);
-        if t.bytes().any(|b| b == b' ') {
+        if t.len() > 1 && t.bytes().any(|c| c == b' ') {
             return Err(self.error(i, name, FieldProblem::EmbeddedBlank(t.to_string())));
         }
         Ok(t)
     }
 
+    /// The problem with a field that did not parse as `kind`: an embedded blank, or `other`.
+    fn bad_field(&self, i: usize, name: &'static str, t: &str, other: FieldProblem) -> BdfError {
+        if t.bytes().any(|c| c == b' ') {
+            return self.error(i, name, FieldProblem::EmbeddedBlank(t.to_string()));
+        }
+        self.error(i, name, other)
+    }
+
     /// An optional integer.
     pub fn int_opt(&self, i: usize, name: &'static str) -> Result<Option<i64>, BdfError> {
-        let t = self.check_blanks(i, name)?;
+        let t = self.text(i);
         if t.is_empty() {
             return Ok(None);
         }
         if let Some(v) = parse_int(t) {
             return Ok(Some(v));
         }
-        Err(self.error(
-            i,
-            name,
-            match classify(t) {
-                Some(Value::Real(_)) => FieldProblem::RealForInteger(t.to_string()),
-                _ => FieldProblem::NotANumber(t.to_string()),
-            },
-        ))
+        let problem = match classify(t) {
+            Some(Value::Real(_)) => FieldProblem::RealForInteger(t.to_string()),
+            _ => FieldProblem::NotANumber(t.to_string()),
+        };
+        Err(self.bad_field(i, name, t, problem))
     }
 
     /// A required integer.
@@ -195,7 +201,7 @@ impl<'a> CardReader<'a> {
 
     /// An optional real.
     pub fn real_opt(&self, i: usize, name: &'static str) -> Result<Option<f64>, BdfError> {
-        let t = self.check_blanks(i, name)?;
+        let t = self.text(i);
         if t.is_empty() {
             return Ok(None);
         }
@@ -209,14 +215,11 @@ impl<'a> CardReader<'a> {
             }
             return Ok(Some(v));
         }
-        Err(self.error(
-            i,
-            name,
-            match classify(t) {
-                Some(Value::Int(_)) => FieldProblem::IntegerForReal(t.to_string()),
-                _ => FieldProblem::NotANumber(t.to_string()),
-            },
-        ))
+        let problem = match classify(t) {
+            Some(Value::Int(_)) => FieldProblem::IntegerForReal(t.to_string()),
+            _ => FieldProblem::NotANumber(t.to_string()),
+        };
+        Err(self.bad_field(i, name, t, problem))
     }
 
     /// A required real.
