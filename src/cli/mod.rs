@@ -1,7 +1,6 @@
 //! Command-line interface: one file per subcommand. `--json` output goes to stdout alone;
 //! progress and diagnostics go to stderr.
 
-
 use clap::{Parser, Subcommand};
 
 /// flexrom: Nastran beam models to nonlinear reduced-order models and flexible-aircraft flight

@@ -1,6 +1,9 @@
 //! Small fixed-size math shared by every stage: 3-vectors, 3x3 matrices and rotations
 //! (nalgebra). Big sparse and dense linear algebra uses faer.
 
+pub mod quadrature;
+pub mod rotation;
+
 pub use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// A point or vector in 3-D space, in metres unless stated otherwise.
