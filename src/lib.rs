@@ -13,5 +13,6 @@
 //!
 
 pub mod cli;
+pub mod fe;
 pub mod math;
 pub mod output;
