@@ -9,9 +9,11 @@
 //!
 //! Modules: [`section`] (section and material data, their variation along the element),
 //! [`beam`] (linear element matrices in the element frame), [`frame`] (element frame, offsets,
-//! basic-frame matrices).
+//! basic-frame matrices), [`corotational`] (nonlinear internal force and consistent tangent).
 
 pub mod beam;
+mod corotated_frame;
+pub mod corotational;
 pub mod frame;
 pub mod section;
 
@@ -60,6 +62,13 @@ pub enum FeError {
         i2: f64,
         /// Product of inertia, m^4.
         i12: f64,
+    },
+    /// The initial element frame given to the corotational element is not a rotation whose
+    /// x-axis points from end A to end B.
+    #[error("initial element frame inconsistent with the element axis (deviation {deviation:e})")]
+    InconsistentFrame {
+        /// Largest deviation from orthonormality or from the axis direction.
+        deviation: f64,
     },
     /// The corotated frame is undefined: the mean nodal y-axis is parallel to the current chord
     /// (a local rotation near 90 degrees, far outside the small-strain assumption).
