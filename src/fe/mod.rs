@@ -15,6 +15,8 @@ pub mod beam;
 mod corotated_frame;
 pub mod corotational;
 pub mod frame;
+#[cfg(test)]
+mod nonlinear_cantilever_tests;
 pub mod section;
 
 use nalgebra::{SMatrix, SVector};
