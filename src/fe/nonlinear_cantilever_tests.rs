@@ -13,6 +13,7 @@ use super::section::{BeamProperties, BeamSection, Material};
 use crate::math::Vec3;
 use crate::math::rotation::{quat_from_rotvec, rotvec_from_quat};
 use nalgebra::{DMatrix, DVector};
+use std::f64::consts::{FRAC_2_PI, PI};
 
 const LENGTH: f64 = 2.0;
 const EI: f64 = 3.0;
@@ -141,12 +142,13 @@ fn tip_dead_load_matches_the_elastica() {
 fn tip_moment_rolls_the_beam_up_into_a_circle() {
     // A3: tip moment M = lambda 2 pi EI / L about -y bends the beam towards +z
     let n = 20;
-    let m_full = 2.0 * std::f64::consts::PI * EI / LENGTH;
+    let m_full = 2.0 * PI * EI / LENGTH;
     let steps = 20;
     let history = solve(&cantilever(n), [0.0, 0.0, 0.0, 0.0, -m_full, 0.0], steps);
+    // exact tip: x/L = sin(2 pi lambda) / (2 pi lambda), z/L = (1 - cos(2 pi lambda)) / (2 pi lambda)
     for (lambda, x_exact, z_exact) in [
-        (0.25, 0.636620, 0.636620),
-        (0.5, 0.0, 0.636620),
+        (0.25, FRAC_2_PI, FRAC_2_PI),
+        (0.5, 0.0, FRAC_2_PI),
         (1.0, 0.0, 0.0),
     ] {
         let states = &history[(lambda * steps as f64).round() as usize - 1];
@@ -167,7 +169,7 @@ fn tip_moment_rolls_the_beam_up_into_a_circle() {
         // moment 2 EI th / l0 with end rotations -th, th about its chord, th = pi lambda / n, and
         // keeps its length, so every grid lies on the circle of radius l0 / (2 sin th) through
         // the root, and the tip has turned by exactly 2 pi lambda
-        let th = std::f64::consts::PI * lambda / n as f64;
+        let th = PI * lambda / n as f64;
         let radius = LENGTH / n as f64 / (2.0 * th.sin());
         for (i, g) in states.iter().enumerate() {
             let pos = Vec3::new(i as f64 * LENGTH / n as f64, 0.0, 0.0) + g.translation;
