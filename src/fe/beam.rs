@@ -19,10 +19,17 @@ use super::section::{BeamProperties, Compliance};
 use super::{FeError, Mat12};
 use crate::math::quadrature::composite_gauss_unit;
 use nalgebra::{Matrix6, SMatrix};
+use std::sync::OnceLock;
 
 /// Gauss points per segment and segments of the quadrature along the element.
 const GAUSS_POINTS: usize = 8;
 const GAUSS_SEGMENTS: usize = 4;
+
+/// The quadrature rule on `[0, 1]` along the element, built once.
+fn rule() -> &'static [(f64, f64)] {
+    static RULE: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
+    RULE.get_or_init(|| composite_gauss_unit(GAUSS_POINTS, GAUSS_SEGMENTS))
+}
 
 /// Which mass matrix to build.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -40,7 +47,7 @@ pub enum MassKind {
 /// rotations relative to the clamped end A) of an element of length `length` (m).
 pub fn tip_flexibility(length: f64, props: &BeamProperties) -> Matrix6<f64> {
     let mut f = Matrix6::zeros();
-    for (s, w) in composite_gauss_unit(GAUSS_POINTS, GAUSS_SEGMENTS) {
+    for &(s, w) in rule() {
         let arm = length * (1.0 - s);
         // section resultants [N, Vy, Vz, T, My, Mz] at x from end B forces:
         // M(x) = M_B + (L - x) e_x × F_B
@@ -92,7 +99,7 @@ pub fn local_mass(length: f64, props: &BeamProperties, kind: MassKind) -> Result
     check_length(length)?;
     props.validate()?;
     let mut m = Mat12::zeros();
-    for (s, w) in composite_gauss_unit(GAUSS_POINTS, GAUSS_SEGMENTS) {
+    for &(s, w) in rule() {
         let dx = w * length;
         let mu = props.mass_per_length_at(s) * dx;
         let ip = props.polar_inertia_per_length_at(s) * dx;

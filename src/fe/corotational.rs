@@ -369,24 +369,35 @@ mod tests {
     fn tangent_equals_central_difference_of_the_internal_force() {
         let elem = CorotationalBeam::from_element(&element()).unwrap();
         let s = deformed();
-        let err = check_tangent_by_central_differences(&elem, &s);
-        eprintln!("relative tangent error (deformed state): {err:e}");
-        assert!(err < 1e-6, "relative tangent error {err:e}");
         let resp = elem.evaluate(&s[0], &s[1]).unwrap();
-        // the state is far from linear and the tangent is not symmetric there
-        assert!(resp.local_deformation.fixed_rows::<3>(1).norm() > 0.1);
+        // the state is far from linear (local rotations beyond the 0.5 rad series switch of
+        // T^-1) and the tangent is not symmetric there
+        let th = |r: &CorotationalResponse, i: usize| {
+            r.local_deformation.fixed_rows::<3>(1 + 3 * i).norm()
+        };
+        assert!(th(&resp, 0).max(th(&resp, 1)) > 0.5);
         assert!((resp.tangent - resp.tangent.transpose()).norm() > 1e-4 * resp.tangent.norm());
-        // also after three full turns of both nodes on top of the deformation
+        // a mildly deformed state, local rotations in the series branch (< 0.1 rad)
+        let mild = [
+            state([1e-3, -2e-3, 1e-3], [0.02, -0.01, 0.03]),
+            state([-2e-3, 4e-3, -3e-3], [0.03, 0.01, 0.02]),
+        ];
+        let mild_resp = elem.evaluate(&mild[0], &mild[1]).unwrap();
+        assert!(th(&mild_resp, 0).max(th(&mild_resp, 1)) < 0.1);
+        // and the large state after three full turns of both nodes
         let turns = UnitQuaternion::from_scaled_axis(
             Vec3::new(1.0, -2.0, 0.5).normalize() * (6.0 * PI + 0.2),
         );
         let rotated = rigidly_moved(&elem, &s, &turns, &Vec3::new(3.0, -1.0, 2.0));
-        let err = check_tangent_by_central_differences(&elem, &rotated);
-        eprintln!("relative tangent error (after three turns): {err:e}");
-        assert!(
-            err < 1e-6,
-            "relative tangent error after three turns {err:e}"
-        );
+        for (name, st) in [
+            ("deformed", s),
+            ("mildly deformed", mild),
+            ("after three turns", rotated),
+        ] {
+            let err = check_tangent_by_central_differences(&elem, &st);
+            eprintln!("relative tangent error ({name}): {err:e}");
+            assert!(err < 1e-6, "relative tangent error ({name}) {err:e}");
+        }
     }
 
     /// Grid states after a rigid motion (rotation `q` about the origin, then translation `t`)

@@ -92,7 +92,8 @@ impl BeamProperties {
     }
 
     /// Check the ranges the element formulation needs: E, G, A, J > 0; the bending inertia
-    /// matrix positive definite at both ends (then also in between); rho, NSM >= 0; K1, K2 > 0.
+    /// matrix positive definite at both ends (then also in between); rho >= 0 and
+    /// rho A + NSM >= 0; K1, K2 > 0.
     pub fn validate(&self) -> Result<(), super::FeError> {
         use super::FeError::InvalidProperty;
         let positive = |name, value: f64| {
@@ -131,7 +132,11 @@ impl BeamProperties {
             let tag = |a: &'static str, b: &'static str| if end == 'A' { a } else { b };
             positive(tag("A (end A)", "A (end B)"), s.a)?;
             positive(tag("J (end A)", "J (end B)"), s.j)?;
-            non_negative(tag("NSM (end A)", "NSM (end B)"), s.nsm)?;
+            // NSM may be negative (a mass correction) as long as the total is not
+            non_negative(
+                tag("RHO A + NSM (end A)", "RHO A + NSM (end B)"),
+                m.rho * s.a + s.nsm,
+            )?;
             if !(s.i1 > 0.0 && s.i2 > 0.0 && s.i1 * s.i2 > s.i12 * s.i12 && s.i12.is_finite()) {
                 return Err(super::FeError::BendingInertiaNotPositive {
                     end,
