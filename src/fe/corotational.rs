@@ -18,7 +18,6 @@
 //! (chord rotation, corotated-frame variation, the `T^-1(th)` terms, offsets). The tangent is not
 //! symmetrised: it is the exact derivative, non-symmetric away from equilibrium.
 
-use super::beam::local_stiffness;
 use super::corotated_frame::FrameVariation;
 use super::frame::BeamElement;
 use super::{FeError, Mat12, Vec12};
@@ -124,8 +123,14 @@ impl CorotationalBeam {
     /// Corotational element of a linear beam element (its frame, offsets and stiffness).
     pub fn from_element(elem: &BeamElement) -> Result<Self, FeError> {
         let (a, b) = elem.ends();
-        let k = local_stiffness(elem.length(), &elem.props)?;
-        Self::new(a, b, elem.frame()?, elem.wa, elem.wb, &k)
+        Self::new(
+            a,
+            b,
+            elem.frame()?,
+            elem.wa,
+            elem.wb,
+            &elem.element_stiffness()?,
+        )
     }
 
     /// Reference length between the beam ends, m.
@@ -286,7 +291,7 @@ fn with_offsets(mut beam: CorotationalResponse, offsets: &[Vec3; 2]) -> Corotati
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fe::beam::MassKind;
+    use crate::fe::beam::{MassKind, local_stiffness};
     use crate::fe::frame::global_matrices;
     use crate::fe::section::{BeamProperties, BeamSection, Material};
     use crate::math::rotation::quat_from_rotvec;
@@ -321,6 +326,7 @@ mod tests {
             wa: Vec3::new(0.0, 0.05, -0.02),
             wb: Vec3::new(0.03, 0.0, 0.04),
             props,
+            pins: crate::fe::pins::PinFlags::NONE,
         }
     }
 
@@ -398,6 +404,21 @@ mod tests {
             eprintln!("relative tangent error ({name}): {err:e}");
             assert!(err < 1e-6, "relative tangent error ({name}) {err:e}");
         }
+    }
+
+    #[test]
+    fn pinned_element_has_a_consistent_tangent_and_no_released_moment() {
+        let mut e = element();
+        e.wb = Vec3::zeros();
+        e.pins = crate::fe::pins::PinFlags::from_nastran(0, 56).unwrap();
+        let elem = CorotationalBeam::from_element(&e).unwrap();
+        let s = deformed();
+        let err = check_tangent_by_central_differences(&elem, &s);
+        assert!(err < 1e-6, "relative tangent error {err:e}");
+        // end B (no offset) transmits no moment about the released element y and z axes:
+        // the local moments there vanish
+        let resp = elem.evaluate(&s[0], &s[1]).unwrap();
+        assert!(resp.local_force.fixed_rows::<2>(5).norm() < 1e-9 * resp.local_force.norm());
     }
 
     /// Grid states after a rigid motion (rotation `q` about the origin, then translation `t`)

@@ -11,6 +11,7 @@
 //! `K_b = T^T K_e T` and `M_b = T^T M_e T`.
 
 use super::beam::{MassKind, local_mass, local_stiffness};
+use super::pins::{PinFlags, condense_pins};
 use super::section::BeamProperties;
 use super::{FeError, Mat12};
 use crate::math::{Mat3, Vec3, skew};
@@ -74,6 +75,8 @@ pub struct BeamElement {
     pub wb: Vec3,
     /// Section and material.
     pub props: BeamProperties,
+    /// Pin flags PA, PB (element frame).
+    pub pins: PinFlags,
 }
 
 impl BeamElement {
@@ -93,6 +96,11 @@ impl BeamElement {
         let (a, b) = self.ends();
         element_frame(a, b, self.v)
     }
+
+    /// Stiffness in the element frame at the beam ends, pin flags condensed.
+    pub fn element_stiffness(&self) -> Result<Mat12, FeError> {
+        condense_pins(&local_stiffness(self.length(), &self.props)?, &self.pins)
+    }
 }
 
 /// Stiffness and mass (12x12 each) in basic components at the two grid points, DOFs per grid
@@ -101,7 +109,7 @@ impl BeamElement {
 pub fn global_matrices(elem: &BeamElement, mass: MassKind) -> Result<(Mat12, Mat12), FeError> {
     let rot = elem.frame()?;
     let length = elem.length();
-    let k = local_stiffness(length, &elem.props)?;
+    let k = elem.element_stiffness()?;
     let m = local_mass(length, &elem.props, mass)?;
     let t = grid_to_element(&rot, &elem.wa, &elem.wb);
     let kb = t.transpose() * k * t;
@@ -145,6 +153,7 @@ mod tests {
             wa: Vec3::new(0.0, 0.05, -0.02),
             wb: Vec3::new(0.03, 0.0, 0.04),
             props,
+            pins: PinFlags::NONE,
         }
     }
 
@@ -304,7 +313,7 @@ mod tests {
             v: rot * e.v,
             wa: rot * e.wa,
             wb: rot * e.wb,
-            props: e.props,
+            ..e
         };
         let mut big = Mat12::zeros();
         for b in 0..4 {

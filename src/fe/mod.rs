@@ -8,7 +8,8 @@
 //! node B. SI units: m, N, N m, kg, rad.
 //!
 //! Modules: [`section`] (section and material data, their variation along the element),
-//! [`beam`] (linear element matrices in the element frame), [`frame`] (element frame, offsets,
+//! [`beam`] (linear element matrices in the element frame), [`pins`] (pin flags),
+//! [`frame`] (element frame, offsets,
 //! basic-frame matrices), [`corotational`] (nonlinear internal force and consistent tangent).
 
 pub mod beam;
@@ -17,6 +18,7 @@ pub mod corotational;
 pub mod frame;
 #[cfg(test)]
 mod nonlinear_cantilever_tests;
+pub mod pins;
 pub mod section;
 
 use nalgebra::{SMatrix, SVector};
@@ -71,6 +73,14 @@ pub enum FeError {
     InconsistentFrame {
         /// Largest deviation from orthonormality or from the axis direction.
         deviation: f64,
+    },
+    /// Pin flags release a mechanism of the element itself (e.g. torsion at both ends).
+    #[error(
+        "pin flags release a mechanism of the element (smallest released stiffness {smallest_stiffness:e})"
+    )]
+    PinMechanism {
+        /// Smallest eigenvalue of the released-DOF stiffness block.
+        smallest_stiffness: f64,
     },
     /// The corotated frame is undefined: the mean nodal y-axis is parallel to the current chord
     /// (a local rotation near 90 degrees, far outside the small-strain assumption).

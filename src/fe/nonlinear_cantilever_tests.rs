@@ -47,6 +47,7 @@ fn cantilever(n: usize) -> Vec<CorotationalBeam> {
                 wa: Vec3::zeros(),
                 wb: Vec3::zeros(),
                 props,
+                pins: super::pins::PinFlags::NONE,
             };
             CorotationalBeam::from_element(&elem).unwrap()
         })
