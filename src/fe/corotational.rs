@@ -20,6 +20,7 @@
 
 use super::corotated_frame::FrameVariation;
 use super::frame::BeamElement;
+use super::rigid_link::{rigid_link_map, rigid_link_rotation_stiffness};
 use super::{FeError, Mat12, Vec12};
 use crate::math::rotation::{log_so3, tangent_inv, tangent_inv_transpose_derivative};
 use crate::math::{Mat3, UnitQuaternion, Vec3, skew};
@@ -267,21 +268,20 @@ impl CorotationalBeam {
     }
 }
 
-/// Moves beam-end forces and tangent to the grids through rigid offsets `c_i` (current, basic):
-/// `u_end = u_grid + w_grid × c`, `w_end = w_grid`.
+/// Moves beam-end forces and tangent to the grids through the rigid offsets `c_i` (current,
+/// basic), see [`super::rigid_link`].
 fn with_offsets(mut beam: CorotationalResponse, offsets: &[Vec3; 2]) -> CorotationalResponse {
-    let mut t = Mat12::identity();
+    let mut t = Mat12::zeros();
     for (i, c) in offsets.iter().enumerate() {
-        t.fixed_view_mut::<3, 3>(6 * i, 6 * i + 3)
-            .copy_from(&-skew(c));
+        t.fixed_view_mut::<6, 6>(6 * i, 6 * i)
+            .copy_from(&rigid_link_map(c));
     }
     let f_end = beam.force;
     let mut k = t.transpose() * beam.tangent * t;
     for (i, c) in offsets.iter().enumerate() {
-        // moment at the grid m_g = m_end + c × f varies with c at fixed f
         let f = f_end.fixed_rows::<3>(6 * i).into_owned();
         let mut blk = k.fixed_view_mut::<3, 3>(6 * i + 3, 6 * i + 3);
-        blk += skew(&f) * skew(c);
+        blk += rigid_link_rotation_stiffness(&f, c);
     }
     beam.force = t.transpose() * f_end;
     beam.tangent = k;

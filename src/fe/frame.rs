@@ -12,9 +12,10 @@
 
 use super::beam::{MassKind, local_mass, local_stiffness};
 use super::pins::{PinFlags, condense_pins};
+use super::rigid_link::rigid_link_map;
 use super::section::BeamProperties;
 use super::{FeError, Mat12};
-use crate::math::{Mat3, Vec3, skew};
+use crate::math::{Mat3, Vec3};
 
 /// Smallest admissible sine of the angle between the orientation vector and the element axis.
 const MIN_SIN_ORIENTATION: f64 = 1e-8;
@@ -48,14 +49,15 @@ pub fn element_frame(xa: Vec3, xb: Vec3, v: Vec3) -> Result<Mat3, FeError> {
 /// Transformation `T` (12x12) from grid DOFs in basic components to beam-end DOFs in the element
 /// frame, for rigid offsets `wa`, `wb` (m, basic, from grid to beam end).
 pub fn grid_to_element(rot_b_from_e: &Mat3, wa: &Vec3, wb: &Vec3) -> Mat12 {
-    let rt = rot_b_from_e.transpose();
+    let mut rt = nalgebra::Matrix6::zeros();
+    rt.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&rot_b_from_e.transpose());
+    rt.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&rot_b_from_e.transpose());
     let mut t = Mat12::zeros();
     for (node, w) in [wa, wb].into_iter().enumerate() {
-        let o = 6 * node;
-        t.fixed_view_mut::<3, 3>(o, o).copy_from(&rt);
-        t.fixed_view_mut::<3, 3>(o, o + 3)
-            .copy_from(&(-rt * skew(w)));
-        t.fixed_view_mut::<3, 3>(o + 3, o + 3).copy_from(&rt);
+        t.fixed_view_mut::<6, 6>(6 * node, 6 * node)
+            .copy_from(&(rt * rigid_link_map(w)));
     }
     t
 }

@@ -8,7 +8,7 @@
 //! node B. SI units: m, N, N m, kg, rad.
 //!
 //! Modules: [`section`] (section and material data, their variation along the element),
-//! [`beam`] (linear element matrices in the element frame), [`pins`] (pin flags),
+//! [`beam`] (linear element matrices in the element frame), [`pins`] (pin flags), [`rigid_link`] (offset kinematics),
 //! [`frame`] (element frame, offsets,
 //! basic-frame matrices), [`corotational`] (nonlinear internal force and consistent tangent).
 
@@ -19,6 +19,7 @@ pub mod frame;
 #[cfg(test)]
 mod nonlinear_cantilever_tests;
 pub mod pins;
+pub mod rigid_link;
 pub mod section;
 
 use nalgebra::{SMatrix, SVector};
