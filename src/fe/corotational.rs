@@ -407,6 +407,46 @@ mod tests {
     }
 
     #[test]
+    fn internal_force_is_the_gradient_of_the_strain_energy() {
+        // U = d_l . K_l d_l / 2; f_k = dU / d(p_k) with spin perturbations of the rotations
+        let elem = CorotationalBeam::from_element(&element()).unwrap();
+        let energy = |s: &[NodalState; 2]| {
+            let r = elem.evaluate(&s[0], &s[1]).unwrap();
+            0.5 * r.local_deformation.dot(&r.local_force)
+        };
+        let s = deformed();
+        let f = elem.evaluate(&s[0], &s[1]).unwrap().force;
+        let h = 1e-6;
+        let fd = Vec12::from_fn(|k, _| {
+            (energy(&perturb(&s, k, h)) - energy(&perturb(&s, k, -h))) / (2.0 * h)
+        });
+        let err = (f - fd).norm() / f.norm();
+        eprintln!("relative error of the force against the energy gradient: {err:e}");
+        assert!(err < 1e-7, "relative error {err:e}");
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+        #[test]
+        fn tangent_is_consistent_in_random_large_states(
+            u in proptest::array::uniform12(-0.15f64..0.15),
+            psi in proptest::array::uniform6(-1.2f64..1.2),
+            turn in proptest::array::uniform3(-4.0f64..4.0),
+        ) {
+            let elem = CorotationalBeam::from_element(&element()).unwrap();
+            let s = [
+                state([u[0], u[1], u[2]], [psi[0], psi[1], psi[2]]),
+                state([u[6], u[7], u[8]], [psi[0] + 0.3 * psi[3], psi[1] + 0.3 * psi[4], psi[2] + 0.3 * psi[5]]),
+            ];
+            // on top, a rigid rotation of up to 4 sqrt(3) rad
+            let q = UnitQuaternion::from_scaled_axis(Vec3::from(turn));
+            let s = rigidly_moved(&elem, &s, &q, &Vec3::new(u[3], u[4], u[5]));
+            let err = check_tangent_by_central_differences(&elem, &s);
+            proptest::prop_assert!(err < 1e-6, "relative tangent error {:e}", err);
+        }
+    }
+
+    #[test]
     fn pinned_element_has_a_consistent_tangent_and_no_released_moment() {
         let mut e = element();
         e.wb = Vec3::zeros();
