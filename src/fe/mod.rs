@@ -13,7 +13,6 @@
 //! basic-frame matrices), [`corotational`] (nonlinear internal force and consistent tangent).
 
 pub mod beam;
-mod corotated_frame;
 pub mod corotational;
 pub mod frame;
 #[cfg(test)]

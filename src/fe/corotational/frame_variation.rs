@@ -11,7 +11,7 @@
 //! `omega_2 = (du_A3 - du_B3) / l`, `omega_3 = (du_B2 - du_A2) / l`.
 //! A component of a rotating vector varies as `d(r_j . q_i) = (dw_i - omega) . (q_i × e_j)`.
 
-use super::Mat12;
+use crate::fe::Mat12;
 use crate::math::{Mat3, Vec3};
 use nalgebra::{RowSVector, SMatrix};
 
