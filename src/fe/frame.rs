@@ -24,14 +24,7 @@ const MIN_SIN_ORIENTATION: f64 = 1e-8;
 /// end A at `xa` to end B at `xb` (m, basic) with orientation vector `v` (basic; only its
 /// direction matters).
 pub fn element_frame(xa: Vec3, xb: Vec3, v: Vec3) -> Result<Mat3, FeError> {
-    let axis = xb - xa;
-    let length = axis.norm();
-    let scale = 1.0 + xa.norm().max(xb.norm());
-    // written so that NaN is rejected too
-    if length.is_nan() || length <= 1e-12 * scale {
-        return Err(FeError::ZeroLength { length });
-    }
-    let ex = axis / length;
+    let (ex, _) = chord(&xa, &xb)?;
     let z = ex.cross(&v);
     let sin_angle = if v.norm() > 0.0 {
         z.norm() / v.norm()
@@ -44,6 +37,19 @@ pub fn element_frame(xa: Vec3, xb: Vec3, v: Vec3) -> Result<Mat3, FeError> {
     let ez = z.normalize();
     let ey = ez.cross(&ex);
     Ok(Mat3::from_columns(&[ex, ey, ez]))
+}
+
+/// Unit vector from `xa` to `xb` and the distance (m); error if the points coincide (to 1e-12
+/// relative to their distance from the origin) or are not finite.
+pub(crate) fn chord(xa: &Vec3, xb: &Vec3) -> Result<(Vec3, f64), FeError> {
+    let axis = xb - xa;
+    let length = axis.norm();
+    let scale = 1.0 + xa.norm().max(xb.norm());
+    // written so that NaN is rejected too
+    if length.is_nan() || length <= 1e-12 * scale {
+        return Err(FeError::ZeroLength { length });
+    }
+    Ok((axis / length, length))
 }
 
 /// Transformation `T` (12x12) from grid DOFs in basic components to beam-end DOFs in the element

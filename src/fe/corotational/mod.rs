@@ -20,7 +20,7 @@
 
 mod frame_variation;
 
-use super::frame::BeamElement;
+use super::frame::{BeamElement, chord};
 use super::rigid_link::{rigid_link_map, rigid_link_rotation_stiffness};
 use super::{FeError, Mat12, Vec12};
 use crate::math::rotation::{log_so3, tangent_inv, tangent_inv_transpose_derivative};
@@ -102,13 +102,9 @@ impl CorotationalBeam {
         offset_b: Vec3,
         k_element: &Mat12,
     ) -> Result<Self, FeError> {
-        let chord = end_b - end_a;
-        let length0 = chord.norm();
-        if length0.is_nan() || length0 <= 1e-12 * (1.0 + end_a.norm().max(end_b.norm())) {
-            return Err(FeError::ZeroLength { length: length0 });
-        }
+        let (axis0, length0) = chord(&end_a, &end_b)?;
         let orth = (rot_b_from_e.transpose() * rot_b_from_e - Mat3::identity()).amax();
-        let axis = (rot_b_from_e.column(0) - chord / length0).amax();
+        let axis = (rot_b_from_e.column(0) - axis0).amax();
         let det = (rot_b_from_e.determinant() - 1.0).abs();
         let deviation = orth.max(axis).max(det);
         if deviation.is_nan() || deviation > 1e-9 {
