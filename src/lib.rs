@@ -22,6 +22,7 @@
 
 pub mod bdf;
 pub mod cli;
+pub mod fe;
 pub mod math;
 pub mod model;
 pub mod output;
