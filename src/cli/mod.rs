@@ -1,7 +1,9 @@
 //! Command-line interface: one file per subcommand. `--json` output goes to stdout alone;
 //! progress and diagnostics go to stderr.
 
+mod deck;
 mod inspect;
+mod modes;
 
 use clap::{Parser, Subcommand};
 
@@ -19,6 +21,10 @@ pub enum Command {
     /// Read BDF decks and report what is in them: card counts (supported and unsupported),
     /// model sizes, subcases, and mass properties (total mass, CG, inertia about the CG, basic frame).
     Inspect(inspect::InspectArgs),
+    /// Normal modes of the constrained structure: frequencies (Hz), generalized and effective
+    /// masses, mode shapes per grid (basic frame); `--json` for all of it, `--vtk DIR` for
+    /// ParaView files. Shift-invert Lanczos on the sparse stiffness and mass.
+    Modes(modes::ModesArgs),
 }
 
 /// Parse the process arguments and run the chosen subcommand.
@@ -26,5 +32,6 @@ pub fn run() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
         Command::Inspect(args) => inspect::run(&args),
+        Command::Modes(args) => modes::run(&args),
     }
 }

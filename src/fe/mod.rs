@@ -12,14 +12,17 @@
 //! [`frame`] (element frame, offsets,
 //! basic-frame matrices), [`corotational`] (nonlinear internal force and consistent tangent).
 
+pub mod assembly;
 pub mod beam;
 pub mod corotational;
 pub mod frame;
+pub mod modes;
 #[cfg(test)]
 mod nonlinear_cantilever_tests;
 pub mod pins;
 pub mod rigid_link;
 pub mod section;
+pub mod structure;
 
 use nalgebra::{SMatrix, SVector};
 

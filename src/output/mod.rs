@@ -1,6 +1,8 @@
 //! Output files: every file is written whole or not at all (temporary file in the same folder,
 //! then an atomic rename).
 
+pub mod vtk;
+
 use std::io::Write;
 use std::path::Path;
 

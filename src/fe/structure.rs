@@ -1,0 +1,416 @@
+//! Model -> [`Structure`]: the finite-element view of a model that the linear (modes, static)
+//! and nonlinear (corotational) solvers share.
+//!
+//! * Rigid elements (RBE2, RBAR, RBAR1 with all six dependent components) are eliminated by the
+//!   master-slave transformation: a dependent grid is carried by its (ultimate) independent grid
+//!   through a rigid arm `r = X_dependent - X_master` (reference positions, basic). Beams, masses
+//!   and loads at a dependent grid act on the master with that arm as an extra rigid offset, so
+//!   the arm rotates with the master exactly in the nonlinear solver.
+//! * DOFs: 6 per carrying grid, `[T1, T2, T3, R1, R2, R3]` in the grid's displacement (CD) frame;
+//!   components fixed by SPC/SPC1 (the selected set) and GRID PS are removed.
+//! * Units SI; matrices in N/m, kg; frames as in [`crate::model`].
+
+use super::beam::MassKind;
+use super::frame::BeamElement as FeBeam;
+use super::pins::PinFlags;
+use super::section::{BeamProperties, BeamSection, Material};
+use super::{FeError, Mat12};
+use crate::bdf::Components;
+use crate::math::{Mat3, Vec3, skew};
+use crate::model::loads::LoadCase;
+use crate::model::{GridId, Model, NodeIndex};
+
+/// Errors of building or using the finite-element structure.
+#[derive(Debug, thiserror::Error)]
+pub enum StructureError {
+    #[error("{card} {id}: {msg}")]
+    Unsupported {
+        card: &'static str,
+        id: u32,
+        msg: String,
+    },
+    #[error("{card} {id}: {source}")]
+    Element {
+        card: &'static str,
+        id: u32,
+        #[source]
+        source: FeError,
+    },
+    #[error("grid {grid}: {msg}")]
+    Grid { grid: u32, msg: String },
+    #[error(transparent)]
+    Model(#[from] crate::model::ModelError),
+    #[error("the structure has no free degree of freedom left after the constraints")]
+    NoFreeDofs,
+}
+
+/// How a grid moves: with its own DOFs, or rigidly with a master grid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Carrier {
+    Own,
+    Rigid {
+        master: NodeIndex,
+        /// Arm from the master to this grid in the reference configuration, m, basic.
+        arm: Vec3,
+    },
+}
+
+/// A beam as the solvers see it: attached to carrying grids, offsets include rigid arms.
+#[derive(Debug, Clone)]
+pub struct PlacedBeam {
+    /// Element id in the BDF.
+    pub id: u32,
+    /// Carrying grids of ends A and B.
+    pub nodes: [NodeIndex; 2],
+    /// Geometry, offsets (grid-to-end, incl. rigid arms), properties, pins.
+    pub element: FeBeam,
+}
+
+/// A rigid mass attached to a carrying grid (kg, offset m basic, inertia kg m^2 basic about
+/// the mass centre).
+#[derive(Debug, Clone, Copy)]
+pub struct PlacedMass {
+    pub node: NodeIndex,
+    pub offset: Vec3,
+    pub mass: f64,
+    pub inertia: Mat3,
+}
+
+/// Options for building a structure.
+#[derive(Debug, Clone, Copy)]
+pub struct StructureOptions {
+    /// Constraint set (SPC/SPC1 id); `None`: only GRID PS constraints.
+    pub spc_set: Option<u32>,
+    pub mass: MassKind,
+}
+
+impl Default for StructureOptions {
+    fn default() -> Self {
+        StructureOptions {
+            spc_set: None,
+            mass: MassKind::Consistent,
+        }
+    }
+}
+
+/// The finite-element structure: DOF map, placed beams and masses.
+#[derive(Debug, Clone)]
+pub struct Structure<'m> {
+    pub model: &'m Model,
+    pub options: StructureOptions,
+    /// Per grid: how it moves.
+    pub carrier: Vec<Carrier>,
+    /// Per grid: DOF frame (columns: CD axes in basic).
+    pub frame: Vec<Mat3>,
+    /// Per grid: free DOF index of each component (None: fixed, or the grid is carried).
+    pub dof: Vec<[Option<usize>; 6]>,
+    pub n_free: usize,
+    pub beams: Vec<PlacedBeam>,
+    pub masses: Vec<PlacedMass>,
+    pub warnings: Vec<String>,
+}
+
+/// 6x6 mass matrix at a grid of a rigid mass with offset `c` and inertia `j` about its centre:
+/// velocity of the centre `v = u' - skew(c) w`.
+pub fn point_mass_matrix(mass: f64, c: &Vec3, j: &Mat3) -> nalgebra::Matrix6<f64> {
+    let s = skew(c);
+    let mut m = nalgebra::Matrix6::zeros();
+    m.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(Mat3::identity() * mass));
+    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s * mass));
+    m.fixed_view_mut::<3, 3>(3, 0).copy_from(&(s * mass));
+    m.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(j - s * s * mass));
+    m
+}
+
+impl<'m> Structure<'m> {
+    /// Build the structure of `model` with the constraint set of `options`.
+    pub fn new(model: &'m Model, options: StructureOptions) -> Result<Self, StructureError> {
+        let n = model.grids.len();
+        let mut warnings = Vec::new();
+        // Direct masters of dependent grids.
+        let mut direct: Vec<Option<(NodeIndex, u32, &'static str)>> = vec![None; n];
+        for link in &model.rigid {
+            for &(d, comps) in &link.dependent {
+                if comps != Components::ALL {
+                    return Err(StructureError::Unsupported {
+                        card: link.card,
+                        id: link.id,
+                        msg: format!(
+                            "grid {} depends in components {comps} only; flexrom's rigid elements need all six (123456)",
+                            model.grids[d.0].id
+                        ),
+                    });
+                }
+                if let Some((_, other, _)) = direct[d.0] {
+                    return Err(StructureError::Unsupported {
+                        card: link.card,
+                        id: link.id,
+                        msg: format!(
+                            "grid {} is already dependent in rigid element {other}",
+                            model.grids[d.0].id
+                        ),
+                    });
+                }
+                direct[d.0] = Some((link.independent, link.id, link.card));
+            }
+        }
+        // Ultimate masters (chains of rigid elements), with cycle detection.
+        let mut carrier = vec![Carrier::Own; n];
+        for i in 0..n {
+            let mut m = i;
+            let mut steps = 0;
+            while let Some((next, id, card)) = direct[m] {
+                m = next.0;
+                steps += 1;
+                if steps > n {
+                    return Err(StructureError::Unsupported {
+                        card,
+                        id,
+                        msg: "rigid elements form a closed loop".into(),
+                    });
+                }
+            }
+            if m != i {
+                carrier[i] = Carrier::Rigid {
+                    master: NodeIndex(m),
+                    arm: model.grids[i].x - model.grids[m].x,
+                };
+            }
+        }
+        let carried = |g: NodeIndex| -> (NodeIndex, Vec3) {
+            match carrier[g.0] {
+                Carrier::Own => (g, Vec3::zeros()),
+                Carrier::Rigid { master, arm } => (master, arm),
+            }
+        };
+
+        // Fixed components: PS and the selected set.
+        let mut fixed = vec![Components::NONE; n];
+        for (i, g) in model.grids.iter().enumerate() {
+            fixed[i].0 |= g.ps.0;
+        }
+        if let Some(sid) = options.spc_set {
+            for item in model.loads.spc_set(sid)? {
+                if item.value != 0.0 {
+                    return Err(StructureError::Grid {
+                        grid: model.grids[item.node.0].id.0,
+                        msg: format!(
+                            "SPC set {sid} enforces a displacement of {}: only zero values are supported",
+                            item.value
+                        ),
+                    });
+                }
+                fixed[item.node.0].0 |= item.components.0;
+            }
+        }
+        for i in 0..n {
+            if !fixed[i].is_empty() && carrier[i] != Carrier::Own {
+                return Err(StructureError::Grid {
+                    grid: model.grids[i].id.0,
+                    msg: "is constrained (SPC/PS) and also dependent on a rigid element; constrain its independent grid".into(),
+                });
+            }
+        }
+        let frame: Vec<Mat3> = model.grids.iter().map(|g| g.cd_basis).collect();
+        let mut dof = vec![[None; 6]; n];
+        let mut n_free = 0;
+        for i in 0..n {
+            if carrier[i] != Carrier::Own {
+                continue;
+            }
+            for k in 0..6 {
+                if !fixed[i].has(k + 1) {
+                    dof[i][k] = Some(n_free);
+                    n_free += 1;
+                }
+            }
+        }
+        if n_free == 0 {
+            return Err(StructureError::NoFreeDofs);
+        }
+
+        let mut beams = Vec::with_capacity(model.beams.len());
+        for b in &model.beams {
+            let card = match b.card {
+                crate::bdf::cards::BeamCard::Cbar => "CBAR",
+                crate::bdf::cards::BeamCard::Cbeam => "CBEAM",
+            };
+            let (ma, arm_a) = carried(b.nodes[0]);
+            let (mb, arm_b) = carried(b.nodes[1]);
+            if ma == mb {
+                warnings.push(format!("{card} {}: both ends move with grid {} through rigid elements; the beam carries no load and is left out", b.id, model.grids[ma.0].id));
+                continue;
+            }
+            let p = &model.beam_properties[b.property];
+            if p.stations.len() > 2 {
+                warnings.push(format!(
+                    "{card} {}: property {} has {} stations; flexrom varies the section linearly from end A to end B",
+                    b.id,
+                    p.id,
+                    p.stations.len()
+                ));
+            }
+            let sec = |s: &crate::bdf::cards::Section| BeamSection {
+                a: s.a,
+                i1: s.i1,
+                i2: s.i2,
+                i12: s.i12,
+                j: s.j,
+                nsm: s.nsm,
+            };
+            let props = BeamProperties {
+                end_a: sec(&p.stations[0].section),
+                end_b: sec(&p.stations[p.stations.len() - 1].section),
+                material: Material {
+                    e: p.material.e,
+                    g: p.material.g,
+                    rho: p.material.rho,
+                },
+                k1: p.k1,
+                k2: p.k2,
+            };
+            let pins =
+                PinFlags::from_nastran(components_digits(b.pin_a), components_digits(b.pin_b))
+                    .map_err(|source| StructureError::Element {
+                        card,
+                        id: b.id,
+                        source,
+                    })?;
+            let element = FeBeam {
+                xa: model.grids[ma.0].x,
+                xb: model.grids[mb.0].x,
+                v: b.orientation,
+                wa: arm_a + b.offset_a,
+                wb: arm_b + b.offset_b,
+                props,
+                pins,
+            };
+            element
+                .props
+                .validate()
+                .map_err(|source| StructureError::Element {
+                    card,
+                    id: b.id,
+                    source,
+                })?;
+            element.frame().map_err(|source| StructureError::Element {
+                card,
+                id: b.id,
+                source,
+            })?;
+            beams.push(PlacedBeam {
+                id: b.id,
+                nodes: [ma, mb],
+                element,
+            });
+        }
+        let masses = model
+            .masses
+            .iter()
+            .map(|m| {
+                let (node, arm) = carried(m.node);
+                PlacedMass {
+                    node,
+                    offset: arm + m.offset,
+                    mass: m.mass,
+                    inertia: m.inertia,
+                }
+            })
+            .collect();
+        Ok(Structure {
+            model,
+            options,
+            carrier,
+            frame,
+            dof,
+            n_free,
+            beams,
+            masses,
+            warnings,
+        })
+    }
+
+    /// Free DOF indices of the 12 element DOFs of a beam (None: fixed).
+    pub fn element_dofs(&self, nodes: [NodeIndex; 2]) -> [Option<usize>; 12] {
+        let mut out = [None; 12];
+        for (e, n) in nodes.iter().enumerate() {
+            out[6 * e..6 * e + 6].copy_from_slice(&self.dof[n.0]);
+        }
+        out
+    }
+
+    /// 12x12 transformation from DOF-frame components to basic components at two grids.
+    pub fn frame_transform(&self, nodes: [NodeIndex; 2]) -> Mat12 {
+        let mut t = Mat12::zeros();
+        for (e, n) in nodes.iter().enumerate() {
+            let q = self.frame[n.0];
+            t.fixed_view_mut::<3, 3>(6 * e, 6 * e).copy_from(&q);
+            t.fixed_view_mut::<3, 3>(6 * e + 3, 6 * e + 3).copy_from(&q);
+        }
+        t
+    }
+
+    /// Grid (carrying or carried) by BDF id.
+    pub fn node(&self, id: GridId) -> Option<NodeIndex> {
+        self.model.node(id)
+    }
+
+    /// Carrying grid and arm of any grid.
+    pub fn carried(&self, g: NodeIndex) -> (NodeIndex, Vec3) {
+        match self.carrier[g.0] {
+            Carrier::Own => (g, Vec3::zeros()),
+            Carrier::Rigid { master, arm } => (master, arm),
+        }
+    }
+
+    /// Total mass per beam end of the distributed beam mass, as lumped forces for gravity:
+    /// `(carrying node, offset of the beam end, mass)` for both ends of every beam.
+    pub fn beam_end_masses(&self) -> Vec<(NodeIndex, Vec3, f64)> {
+        let mut out = Vec::with_capacity(2 * self.beams.len());
+        for b in &self.beams {
+            let p = &b.element.props;
+            let len = b.element.length();
+            let q = crate::math::quadrature::gauss_legendre_unit(3);
+            let (mut ma, mut mb) = (0.0, 0.0);
+            for (s, w) in q {
+                let m = p.mass_per_length_at(s) * len * w;
+                ma += m * (1.0 - s);
+                mb += m * s;
+            }
+            out.push((b.nodes[0], b.element.wa, ma));
+            out.push((b.nodes[1], b.element.wb, mb));
+        }
+        out
+    }
+
+    /// Resultant force and moment (about the carrying grid, basic) per carrying grid of a load
+    /// case in the reference configuration: nodal loads moved from carried grids through their
+    /// arms, gravity on the point masses (at their centres) and on the lumped beam mass.
+    pub fn reference_loads(&self, lc: &LoadCase) -> Vec<(NodeIndex, Vec3, Vec3)> {
+        let mut out = Vec::new();
+        for l in &lc.nodal {
+            let (m, arm) = self.carried(l.node);
+            out.push((m, l.force, l.moment + arm.cross(&l.force)));
+        }
+        if lc.gravity != Vec3::zeros() {
+            for pm in &self.masses {
+                let f = lc.gravity * pm.mass;
+                out.push((pm.node, f, pm.offset.cross(&f)));
+            }
+            for (node, off, m) in self.beam_end_masses() {
+                let f = lc.gravity * m;
+                out.push((node, f, off.cross(&f)));
+            }
+        }
+        out
+    }
+}
+
+/// Nastran component digits of a component list (e.g. 456 for R1-R3), 0 when empty.
+fn components_digits(c: Components) -> u32 {
+    (1..=6)
+        .filter(|&k| c.has(k))
+        .fold(0, |a, k| a * 10 + k as u32)
+}
