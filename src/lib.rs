@@ -26,3 +26,4 @@ pub mod fe;
 pub mod math;
 pub mod model;
 pub mod output;
+pub mod statics;
