@@ -572,10 +572,8 @@ fn section_library_areas_torsion_and_tapered_pbeam() {
 }
 
 /// Which of the two inertias is I1: the MSC library figures draw element y vertical and z
-/// horizontal, so for BAR (DIM1 width, DIM2 height) I1 = DIM1 DIM2^3 / 12. Ignored until the
-/// convention question reported against src/model/sections.rs is settled.
+/// horizontal, so for BAR (DIM1 width, DIM2 height) I1 = DIM1 DIM2^3 / 12.
 #[test]
-#[ignore = "section-axis convention of PBEAML/PBARL under review (I1 and I2 swapped?)"]
 fn section_library_i1_is_about_the_horizontal_figure_axis() {
     let m = model_of(&["sections.bdf"]);
     for (n, (name, [_, i1, i2, _, _])) in SECTIONS.iter().enumerate() {

@@ -44,13 +44,13 @@ pub enum FieldProblem {
 /// An error of the syntax stage (text -> Deck).
 #[derive(Debug, thiserror::Error)]
 pub enum BdfError {
-    #[error("{path}: cannot read file: {source}")]
+    #[error("{path}: cannot read file")]
     Io {
         path: PathBuf,
         #[source]
         source: std::io::Error,
     },
-    #[error("{loc}: INCLUDE file '{target}' cannot be read: {source}")]
+    #[error("{loc}: INCLUDE file '{target}' cannot be read")]
     Include {
         loc: Location,
         target: PathBuf,

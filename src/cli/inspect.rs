@@ -45,7 +45,16 @@ struct Report<'a> {
 pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
     let deck = crate::bdf::parse_files(&args.decks)?;
     let model = crate::model::Model::from_deck(&deck).context("the deck is inconsistent")?;
-    let mass = model.mass_properties();
+    let mut mass = model.mass_properties();
+    // Print a massless deck as 0, not -0.
+    mass.total_kg += 0.0;
+    for v in mass
+        .cg_m
+        .iter_mut()
+        .chain(mass.inertia_cg_kgm2.iter_mut().flatten())
+    {
+        *v += 0.0;
+    }
     let mut warnings = model.warnings.clone();
     for (name, n) in &deck.unsupported_counts {
         warnings.push(format!(

@@ -4,6 +4,7 @@
 mod deck;
 mod inspect;
 mod modes;
+mod run;
 
 use clap::{Parser, Subcommand};
 
@@ -25,6 +26,9 @@ pub enum Command {
     /// masses, mode shapes per grid (basic frame); `--json` for all of it, `--vtk DIR` for
     /// ParaView files. Shift-invert Lanczos on the sparse stiffness and mass.
     Modes(modes::ModesArgs),
+    /// The X-HALE pipeline on the bundled deck, results into outputs/xhale/ (deck summary,
+    /// clamped modes as JSON and VTK, and the later stages as they are added).
+    Run(run::RunArgs),
 }
 
 /// Parse the process arguments and run the chosen subcommand.
@@ -33,5 +37,6 @@ pub fn run() -> anyhow::Result<()> {
     match cli.command {
         Command::Inspect(args) => inspect::run(&args),
         Command::Modes(args) => modes::run(&args),
+        Command::Run(args) => run::run(&args),
     }
 }

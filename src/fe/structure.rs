@@ -29,7 +29,7 @@ pub enum StructureError {
         id: u32,
         msg: String,
     },
-    #[error("{card} {id}: {source}")]
+    #[error("{card} {id}")]
     Element {
         card: &'static str,
         id: u32,

@@ -1,19 +1,22 @@
 //! Section properties of the PBEAML/PBARL shapes (MSC library MSCBML0), from their dimensions.
 //!
-//! Element frame of the section: y horizontal, z vertical as in the library's figures. BAR and
-//! BOX: DIM1 is the width along y, DIM2 the height along z. I: DIM1 height, DIM2/DIM3 bottom/top
+//! Element frame of the section as in the library's figures (MSC/NX): element y along the
+//! figures' vertical axis, element z along their horizontal axis. Below, "width" runs along z
+//! and "height" along y. BAR and BOX: DIM1 is the width, DIM2 the height. I: DIM1 height, DIM2/DIM3 bottom/top
 //! flange widths, DIM4 web thickness, DIM5/DIM6 bottom/top flange thicknesses. T: DIM1 flange
 //! width, DIM2 height, DIM3 flange thickness, DIM4 web thickness. L: DIM1 width, DIM2 height,
 //! DIM3 horizontal-leg and DIM4 vertical-leg thickness. CHAN: DIM1 flange width, DIM2 height,
-//! DIM3 web and DIM4 flange thickness. I1 = ∫ y² dA (about z), I2 = ∫ z² dA (about y),
-//! I12 = ∫ y z dA, all about the centroid. Torsion: exact for ROD/TUBE, Saint-Venant series
+//! DIM3 web and DIM4 flange thickness. I1 = ∫ y² dA (about z: bending in plane 1 uses the
+//! height), I2 = ∫ z² dA (about y), I12 = ∫ y z dA with z = horizontal to the right and
+//! y = up in the figure, all about the centroid. Torsion: exact for ROD/TUBE, Saint-Venant series
 //! approximation a b³ (1/3 - 0.21 (b/a)(1 - b⁴/12a⁴)) for BAR, Bredt's thin-wall formula on the
 //! wall centre line for BOX, and Σ b t³/3 over the walls for the open shapes.
 
 use crate::bdf::cards::{Section, ShapeType};
 use std::f64::consts::PI;
 
-/// A rectangle of width `w` (along y) and height `h` (along z) centred at (yc, zc).
+/// A rectangle of width `w` (figure horizontal, element z) and height `h` (figure vertical,
+/// element y) centred at (yc, zc) in figure coordinates (horizontal, vertical).
 #[derive(Clone, Copy)]
 struct Rect {
     w: f64,
@@ -26,15 +29,16 @@ fn rect_union(rects: &[Rect]) -> (f64, f64, f64, f64) {
     let a: f64 = rects.iter().map(|r| r.w * r.h).sum();
     let yc = rects.iter().map(|r| r.w * r.h * r.yc).sum::<f64>() / a;
     let zc = rects.iter().map(|r| r.w * r.h * r.zc).sum::<f64>() / a;
-    let (mut i1, mut i2, mut i12) = (0.0, 0.0, 0.0);
+    let (mut i_horiz, mut i_vert, mut i12) = (0.0, 0.0, 0.0);
     for r in rects {
         let ar = r.w * r.h;
         let (dy, dz) = (r.yc - yc, r.zc - zc);
-        i1 += r.h * r.w.powi(3) / 12.0 + ar * dy * dy;
-        i2 += r.w * r.h.powi(3) / 12.0 + ar * dz * dz;
+        i_horiz += r.h * r.w.powi(3) / 12.0 + ar * dy * dy;
+        i_vert += r.w * r.h.powi(3) / 12.0 + ar * dz * dz;
         i12 += ar * dy * dz;
     }
-    (a, i1, i2, i12)
+    // Element y is the figure's vertical axis: I1 = ∫ y² dA = ∫ vertical², I2 = ∫ horizontal².
+    (a, i_vert, i_horiz, i12)
 }
 
 fn open_torsion(rects: &[Rect]) -> f64 {
@@ -78,8 +82,8 @@ pub fn shape_section(shape: ShapeType, d: &[f64], nsm: f64) -> Result<Section, S
             let (w, h) = (d[0], d[1]);
             (
                 w * h,
-                h * w.powi(3) / 12.0,
                 w * h.powi(3) / 12.0,
+                h * w.powi(3) / 12.0,
                 0.0,
                 solid_rect_torsion(w, h),
             )
@@ -95,8 +99,8 @@ pub fn shape_section(shape: ShapeType, d: &[f64], nsm: f64) -> Result<Section, S
             let ds_t = 2.0 * (w - t_s) / t_tb + 2.0 * (h - t_tb) / t_s;
             (
                 w * h - wi * hi,
-                (h * w.powi(3) - hi * wi.powi(3)) / 12.0,
                 (w * h.powi(3) - wi * hi.powi(3)) / 12.0,
+                (h * w.powi(3) - hi * wi.powi(3)) / 12.0,
                 0.0,
                 4.0 * am * am / ds_t,
             )
@@ -213,8 +217,8 @@ mod tests {
     fn closed_forms() {
         let s = shape_section(ShapeType::Bar, &[0.1, 0.2], 0.0).unwrap();
         assert_relative_eq!(s.a, 0.02);
-        assert_relative_eq!(s.i1, 0.2 * 0.001 / 12.0);
-        assert_relative_eq!(s.i2, 0.1 * 0.008 / 12.0);
+        assert_relative_eq!(s.i1, 0.1 * 0.008 / 12.0);
+        assert_relative_eq!(s.i2, 0.2 * 0.001 / 12.0);
         let s = shape_section(ShapeType::Rod, &[0.05], 1.5).unwrap();
         assert_relative_eq!(s.j, PI * 0.05f64.powi(4) / 2.0);
         assert_eq!(s.nsm, 1.5);
@@ -222,7 +226,7 @@ mod tests {
         let s = shape_section(ShapeType::I, &[0.3, 0.2, 0.2, 0.01, 0.02, 0.02], 0.0).unwrap();
         assert_relative_eq!(s.a, 2.0 * 0.2 * 0.02 + 0.01 * 0.26);
         let i2 = (0.2 * 0.3f64.powi(3) - 0.19 * 0.26f64.powi(3)) / 12.0;
-        assert_relative_eq!(s.i2, i2, max_relative = 1e-12);
+        assert_relative_eq!(s.i1, i2, max_relative = 1e-12);
         assert_relative_eq!(s.i12, 0.0, epsilon = 1e-18);
         // Equal-leg L has I1 = I2 and a negative-free, nonzero product.
         let s = shape_section(ShapeType::L, &[0.1, 0.1, 0.01, 0.01], 0.0).unwrap();

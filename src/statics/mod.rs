@@ -37,7 +37,13 @@ pub struct SolverOptions {
 
 impl Default for SolverOptions {
     fn default() -> Self {
-        SolverOptions { steps: 10, max_iterations: 25, tolerance: 1e-9, max_cutbacks: 8, behaviour: LoadBehaviour::Dead }
+        SolverOptions {
+            steps: 10,
+            max_iterations: 25,
+            tolerance: 1e-9,
+            max_cutbacks: 8,
+            behaviour: LoadBehaviour::Dead,
+        }
     }
 }
 
@@ -64,9 +70,18 @@ pub struct StepRecord {
 /// Why the solver stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum StaticsError {
-    #[error("did not converge: load step {load_step} (load factor {load_factor:.4}), {iterations} iterations, relative residual {residual:.3e}")]
-    DidNotConverge { load_step: usize, load_factor: f64, iterations: usize, residual: f64 },
-    #[error("the tangent stiffness is singular at load factor {load_factor:.4}: the structure is a mechanism or unconstrained")]
+    #[error(
+        "did not converge: load step {load_step} (load factor {load_factor:.4}), {iterations} iterations, relative residual {residual:.3e}"
+    )]
+    DidNotConverge {
+        load_step: usize,
+        load_factor: f64,
+        iterations: usize,
+        residual: f64,
+    },
+    #[error(
+        "the tangent stiffness is singular at load factor {load_factor:.4}: the structure is a mechanism or unconstrained"
+    )]
     Singular { load_factor: f64 },
     #[error(transparent)]
     Structure(#[from] crate::fe::structure::StructureError),
@@ -75,7 +90,10 @@ pub enum StaticsError {
 impl StaticSolution {
     /// Rotation vectors (rad, basic) of every grid.
     pub fn rotation_vectors(&self) -> Vec<Vec3> {
-        self.rotations.iter().map(crate::math::rotation::rotvec_from_quat).collect()
+        self.rotations
+            .iter()
+            .map(crate::math::rotation::rotvec_from_quat)
+            .collect()
     }
 
     /// The state as a vector over the structure's free DOFs (translations and rotation vectors
@@ -100,7 +118,11 @@ impl StaticSolution {
 }
 
 /// Solve the nonlinear static equilibrium of `s` under `load` (scaled to load factor 1).
-pub fn solve(s: &Structure, load: &LoadCase, options: &SolverOptions) -> Result<StaticSolution, StaticsError> {
+pub fn solve(
+    s: &Structure,
+    load: &LoadCase,
+    options: &SolverOptions,
+) -> Result<StaticSolution, StaticsError> {
     let _ = (s, load, options);
     todo!("corotational Newton-Raphson solver")
 }
