@@ -26,4 +26,5 @@ pub mod fe;
 pub mod math;
 pub mod model;
 pub mod output;
+pub mod rom;
 pub mod statics;

@@ -2,9 +2,11 @@
 //! progress and diagnostics go to stderr.
 
 mod deck;
+mod fit;
 mod inspect;
 mod modes;
 mod run;
+mod validate;
 
 use clap::{Parser, Subcommand};
 
@@ -26,6 +28,15 @@ pub enum Command {
     /// masses, mode shapes per grid (basic frame); `--json` for all of it, `--vtk DIR` for
     /// ParaView files. Shift-invert Lanczos on the sparse stiffness and mass.
     Modes(modes::ModesArgs),
+    /// Fit the enhanced-modal reduced-order model of a clamped deck: load cases shaped like the
+    /// lowest N modes, corotational solves in parallel, least squares of the quadratic to
+    /// quartic mode components and the stiffness tensors (and a strain-energy polynomial);
+    /// writes the ROM as JSON.
+    Fit(fit::FitArgs),
+    /// Validate a ROM against full nonlinear solutions it was not fitted on (other amplitudes
+    /// and mode combinations, tip, uniform and elliptic loads, gravity), or one subcase with
+    /// --subcase/--scale; JSON report and an error-vs-deflection plot.
+    Validate(validate::ValidateArgs),
     /// The X-HALE pipeline on the bundled deck, results into outputs/xhale/ (deck summary,
     /// clamped modes as JSON and VTK, and the later stages as they are added).
     Run(run::RunArgs),
@@ -38,5 +49,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Inspect(args) => inspect::run(&args),
         Command::Modes(args) => modes::run(&args),
         Command::Run(args) => run::run(&args),
+        Command::Fit(args) => fit::run(&args),
+        Command::Validate(args) => validate::run(&args),
     }
 }

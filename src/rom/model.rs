@@ -1,0 +1,341 @@
+//! The reduced-order model (enhanced modal approach) and its evaluation.
+//!
+//! Modal coordinates `q` (m, kg^(1/2) m: mass-normalized clamped modes). Displacement field
+//! over `rows` physical quantities: per grid `[ux, uy, uz, rx, ry, rz]` (translation m and
+//! rotation vector rad, basic frame, rows `6 g .. 6 g + 6`), then per mass point its
+//! translation (rows `6 G + 3 k ..`):
+//!
+//! `u(q) = Phi q + sum_a Phi_a q^a` over the monomials `a` of degree 2-4 (quadratic, cubic,
+//! quartic mode components).
+//!
+//! Equilibrium: `omega_p^2 q_p + G^p_a q^a = Q_p(q)` (stiffness tensors, monomials of degree
+//! 2-3), or with the conservative variant `omega_p^2 q_p + dU/dq_p = Q_p(q)` where `U` is a
+//! strain-energy polynomial of degree 3-4. `Q_p = (du/dq_p)^T f`: the consistent generalized
+//! force of dead nodal forces, of nodal moments (through the rotation tangent `T(psi)`), and of
+//! gravity on every mass point.
+
+use super::monomials::Monomials;
+use crate::math::Vec3;
+use crate::math::rotation::tangent;
+use serde::{Deserialize, Serialize};
+
+/// Version of the ROM file layout.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// A dense row-major matrix.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Matrix {
+    pub rows: usize,
+    pub cols: usize,
+    pub data: Vec<f64>,
+}
+
+impl Matrix {
+    pub fn zeros(rows: usize, cols: usize) -> Self {
+        Matrix { rows, cols, data: vec![0.0; rows * cols] }
+    }
+    #[inline]
+    pub fn at(&self, r: usize, c: usize) -> f64 {
+        self.data[r * self.cols + c]
+    }
+    #[inline]
+    pub fn set(&mut self, r: usize, c: usize, v: f64) {
+        self.data[r * self.cols + c] = v;
+    }
+    pub fn row(&self, r: usize) -> &[f64] {
+        &self.data[r * self.cols..(r + 1) * self.cols]
+    }
+}
+
+/// A retained clamped normal mode.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RetainedMode {
+    /// Mode number in the clamped spectrum (1-based).
+    pub number: usize,
+    pub frequency_hz: f64,
+    /// omega^2 (rad^2/s^2).
+    pub omega2: f64,
+}
+
+/// A grid of the model: id and reference position (m, basic).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RomGrid {
+    pub id: u32,
+    pub x: [f64; 3],
+}
+
+/// A point of the lumped mass model: mass at a reference position, moving rigidly with grid
+/// `grid` (index into `grids`); inertia about the point (kg m^2, basic, reference).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MassPoint {
+    pub grid: usize,
+    pub x: [f64; 3],
+    pub mass: f64,
+    pub inertia: [[f64; 3]; 3],
+}
+
+/// Where the model came from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Provenance {
+    pub decks: Vec<String>,
+    pub spc_set: Option<u32>,
+    pub load_cases_solved: usize,
+    pub load_cases_used: usize,
+    /// Largest tip deflection of the fitted cases (m) and the free length it refers to (m).
+    pub max_tip_deflection_m: f64,
+    pub reference_length_m: f64,
+    pub tip_grid: u32,
+    pub flexrom_version: String,
+}
+
+/// Fit diagnostics.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct FitReport {
+    /// Condition number of the scaled monomial matrix of the mode-component fit.
+    pub displacement_condition: f64,
+    /// RMS of the displacement-field residual relative to the RMS displacement of the cases.
+    pub displacement_residual_relative: f64,
+    pub stiffness_condition: f64,
+    /// RMS residual of the stiffness fit relative to the RMS generalized force.
+    pub stiffness_residual_relative: f64,
+    pub energy_condition: f64,
+    pub energy_residual_relative: f64,
+    /// Per-mode scale used for the monomials (typical |q_p| of the cases).
+    pub q_scale: Vec<f64>,
+    /// Notes (regularization, excluded cases, ...).
+    pub notes: Vec<String>,
+}
+
+/// Which elastic force the static solve uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum StiffnessForm {
+    /// Quadratic and cubic stiffness tensors fitted per mode.
+    Tensors,
+    /// Gradient of a fitted strain-energy polynomial (conservative by construction).
+    Energy,
+}
+
+/// The reduced-order model file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReducedModel {
+    pub schema_version: u32,
+    pub provenance: Provenance,
+    pub modes: Vec<RetainedMode>,
+    pub grids: Vec<RomGrid>,
+    pub mass_points: Vec<MassPoint>,
+    /// Linear mode components `Phi` (rows x m).
+    pub phi: Matrix,
+    /// Monomials of the higher-order mode components (degree 2-4).
+    pub field_monomials: Monomials,
+    /// Higher-order mode components (rows x monomials).
+    pub phi_higher: Matrix,
+    /// Monomials of the stiffness tensors (degree 2-3).
+    pub stiffness_monomials: Monomials,
+    /// Stiffness tensors `G^p_a` (m x monomials).
+    pub stiffness: Matrix,
+    /// Monomials of the strain-energy polynomial (degree 3-4) and its coefficients.
+    pub energy_monomials: Monomials,
+    pub energy: Vec<f64>,
+    /// The form the static solve uses by default.
+    pub stiffness_form: StiffnessForm,
+    pub fit: FitReport,
+}
+
+/// A load on the ROM: nodal forces and moments (N, N m, basic) at grid rows and a gravity
+/// acceleration on every mass point; dead loads.
+#[derive(Debug, Clone, Default)]
+pub struct RomLoad {
+    /// (grid index, force, moment).
+    pub nodal: Vec<(usize, Vec3, Vec3)>,
+    pub gravity: Vec3,
+}
+
+/// A dead load prepared for fast repeated evaluation of `Q(q)`.
+#[derive(Debug, Clone)]
+pub struct PreparedLoad {
+    /// `w^T Phi` (m) for the forces and gravity.
+    linear: Vec<f64>,
+    /// `w^T Phi_a` (monomials).
+    higher: Vec<f64>,
+    /// Moments, evaluated exactly: (grid, moment).
+    moments: Vec<(usize, Vec3)>,
+}
+
+impl ReducedModel {
+    pub fn m(&self) -> usize {
+        self.modes.len()
+    }
+
+    /// Number of field rows.
+    pub fn rows(&self) -> usize {
+        self.phi.rows
+    }
+
+    /// Row of the first translation component of mass point `k`.
+    pub fn mass_point_row(&self, k: usize) -> usize {
+        6 * self.grids.len() + 3 * k
+    }
+
+    /// The whole displacement field at `q`.
+    pub fn displacement(&self, q: &[f64]) -> Vec<f64> {
+        let mono = self.field_monomials.values(q);
+        (0..self.rows())
+            .map(|r| {
+                let l: f64 = self.phi.row(r).iter().zip(q).map(|(a, b)| a * b).sum();
+                let h: f64 = self.phi_higher.row(r).iter().zip(&mono).map(|(a, b)| a * b).sum();
+                l + h
+            })
+            .collect()
+    }
+
+    /// Value of rows `r0..r0+3` and their Jacobian (3 x m, row-major) at `q`.
+    pub fn rows3_with_jacobian(&self, r0: usize, q: &[f64]) -> ([f64; 3], Vec<f64>) {
+        let m = self.m();
+        let mono = self.field_monomials.values(q);
+        let mj = self.field_monomials.jacobian(q);
+        let mut val = [0.0; 3];
+        let mut jac = vec![0.0; 3 * m];
+        for k in 0..3 {
+            let r = r0 + k;
+            let pl = self.phi.row(r);
+            let ph = self.phi_higher.row(r);
+            val[k] = pl.iter().zip(q).map(|(a, b)| a * b).sum::<f64>() + ph.iter().zip(&mono).map(|(a, b)| a * b).sum::<f64>();
+            for p in 0..m {
+                let mut d = pl[p];
+                for (a, c) in ph.iter().enumerate() {
+                    if *c != 0.0 {
+                        d += c * mj[a * m + p];
+                    }
+                }
+                jac[k * m + p] = d;
+            }
+        }
+        (val, jac)
+    }
+
+    /// Prepare a dead load: forces and gravity become weights on the field rows.
+    pub fn prepare_load(&self, load: &RomLoad) -> PreparedLoad {
+        let mut w = vec![0.0; self.rows()];
+        let mut moments = Vec::new();
+        for (g, f, mo) in &load.nodal {
+            for k in 0..3 {
+                w[6 * g + k] += f[k];
+            }
+            if mo.norm() > 0.0 {
+                moments.push((*g, *mo));
+            }
+        }
+        if load.gravity.norm() > 0.0 {
+            for (k, p) in self.mass_points.iter().enumerate() {
+                let r = self.mass_point_row(k);
+                for c in 0..3 {
+                    w[r + c] += p.mass * load.gravity[c];
+                }
+            }
+        }
+        let m = self.m();
+        let nm = self.field_monomials.len();
+        let mut linear = vec![0.0; m];
+        let mut higher = vec![0.0; nm];
+        for (r, &wr) in w.iter().enumerate() {
+            if wr == 0.0 {
+                continue;
+            }
+            for (p, l) in linear.iter_mut().enumerate() {
+                *l += wr * self.phi.at(r, p);
+            }
+            for (a, h) in higher.iter_mut().enumerate() {
+                *h += wr * self.phi_higher.at(r, a);
+            }
+        }
+        PreparedLoad { linear, higher, moments }
+    }
+
+    /// Generalized force `Q(q)` (m) of a prepared load and its Jacobian dQ/dq (row-major m x m).
+    pub fn generalized_force(&self, load: &PreparedLoad, q: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let m = self.m();
+        let mut qf = load.linear.clone();
+        let g = self.field_monomials.weighted_gradient(q, &load.higher);
+        for p in 0..m {
+            qf[p] += g[p];
+        }
+        let mut jac = self.field_monomials.weighted_hessian(q, &load.higher);
+        for &(grid, mo) in &load.moments {
+            // Work of a dead moment through the spin w = T(psi) dpsi.
+            let jf = |q: &[f64]| -> Vec<f64> {
+                let (psi, jpsi) = self.rows3_with_jacobian(6 * grid + 3, q);
+                let t = tangent(&Vec3::new(psi[0], psi[1], psi[2]));
+                let tm = t.transpose() * mo;
+                (0..m).map(|p| (0..3).map(|k| tm[k] * jpsi[k * m + p]).sum()).collect()
+            };
+            let base = jf(q);
+            for p in 0..m {
+                qf[p] += base[p];
+            }
+            // Jacobian of the moment term by central differences (moments are rare loads).
+            for r in 0..m {
+                let h = 1e-6 * (1.0 + q[r].abs());
+                let mut qp = q.to_vec();
+                let mut qm = q.to_vec();
+                qp[r] += h;
+                qm[r] -= h;
+                let (fp, fm) = (jf(&qp), jf(&qm));
+                for p in 0..m {
+                    jac[p * m + r] += (fp[p] - fm[p]) / (2.0 * h);
+                }
+            }
+        }
+        (qf, jac)
+    }
+
+    /// Elastic force `K(q)` (m) and its Jacobian (row-major m x m) in the given form.
+    pub fn elastic_force(&self, q: &[f64], form: StiffnessForm) -> (Vec<f64>, Vec<f64>) {
+        let m = self.m();
+        let mut f: Vec<f64> = (0..m).map(|p| self.modes[p].omega2 * q[p]).collect();
+        let mut jac = vec![0.0; m * m];
+        for p in 0..m {
+            jac[p * m + p] = self.modes[p].omega2;
+        }
+        match form {
+            StiffnessForm::Tensors => {
+                let vals = self.stiffness_monomials.values(q);
+                let mj = self.stiffness_monomials.jacobian(q);
+                for p in 0..m {
+                    let g = self.stiffness.row(p);
+                    f[p] += g.iter().zip(&vals).map(|(a, b)| a * b).sum::<f64>();
+                    for (a, c) in g.iter().enumerate() {
+                        if *c != 0.0 {
+                            for r in 0..m {
+                                jac[p * m + r] += c * mj[a * m + r];
+                            }
+                        }
+                    }
+                }
+            }
+            StiffnessForm::Energy => {
+                let g = self.energy_monomials.weighted_gradient(q, &self.energy);
+                let h = self.energy_monomials.weighted_hessian(q, &self.energy);
+                for p in 0..m {
+                    f[p] += g[p];
+                }
+                for (j, v) in jac.iter_mut().zip(h) {
+                    *j += v;
+                }
+            }
+        }
+        (f, jac)
+    }
+
+    /// Strain energy of the conservative form at `q` (J).
+    pub fn strain_energy(&self, q: &[f64]) -> f64 {
+        let quad: f64 = (0..self.m()).map(|p| 0.5 * self.modes[p].omega2 * q[p] * q[p]).sum();
+        let vals = self.energy_monomials.values(q);
+        quad + vals.iter().zip(&self.energy).map(|(a, b)| a * b).sum::<f64>()
+    }
+
+    /// Translation and rotation vector of grid `g` in a field vector.
+    pub fn grid_state(&self, u: &[f64], g: usize) -> (Vec3, Vec3) {
+        let r = 6 * g;
+        (Vec3::new(u[r], u[r + 1], u[r + 2]), Vec3::new(u[r + 3], u[r + 4], u[r + 5]))
+    }
+}
