@@ -148,22 +148,23 @@ impl CorotationalBeam {
             b.rotation.to_rotation_matrix().into_inner(),
         ];
         let offsets = [rot[0] * self.offsets0[0], rot[1] * self.offsets0[1]];
-        let ends = [
-            self.ends0[0] + a.translation + offsets[0] - self.offsets0[0],
-            self.ends0[1] + b.translation + offsets[1] - self.offsets0[1],
-        ];
-        let beam = self.evaluate_ends(&ends, &rot)?;
+        // chord change from the displacements alone: forming the chord from absolute end
+        // positions would lose |x| eps of it, which EA / l0 turns into a spurious axial force
+        let chord_change = (b.translation + (offsets[1] - self.offsets0[1]))
+            - (a.translation + (offsets[0] - self.offsets0[0]));
+        let beam = self.evaluate_ends(&chord_change, &rot)?;
         Ok(with_offsets(beam, &offsets))
     }
 
-    /// Internal force and tangent at the beam ends (no offsets) for current end positions and
-    /// nodal rotation matrices.
+    /// Internal force and tangent at the beam ends (no offsets) for the change of the chord
+    /// `x_B - x_A` from the reference and the nodal rotation matrices.
     fn evaluate_ends(
         &self,
-        ends: &[Vec3; 2],
+        chord_change: &Vec3,
         rot: &[Mat3; 2],
     ) -> Result<CorotationalResponse, FeError> {
-        let chord = ends[1] - ends[0];
+        let chord0 = self.ends0[1] - self.ends0[0];
+        let chord = chord0 + chord_change;
         let l = chord.norm();
         if l.is_nan() || l <= 1e-9 * self.length0 {
             return Err(FeError::ZeroLength { length: l });
@@ -187,7 +188,8 @@ impl CorotationalBeam {
             log_so3(&(rr.transpose() * rot[1] * self.frame0)),
         ];
         let mut d = Vec7::zeros();
-        d[0] = l - self.length0;
+        // l - l0 without cancellation: (|c|^2 - |c0|^2) / (|c| + |c0|), c - c0 = chord_change
+        d[0] = chord_change.dot(&(chord + chord0)) / (l + self.length0);
         d.fixed_rows_mut::<3>(1).copy_from(&theta[0]);
         d.fixed_rows_mut::<3>(4).copy_from(&theta[1]);
         let fl = self.k_local * d;
