@@ -1,0 +1,90 @@
+//! The configuration of the structure during the nonlinear solution: translation and total
+//! rotation of every carrying grid, the multiplicative update from a free-DOF increment and the
+//! exact rigid-body expansion to the carried grids.
+
+use super::StaticSolution;
+use crate::fe::corotational::NodalState;
+use crate::fe::structure::{Carrier, Structure};
+use crate::math::Vec3;
+use crate::math::rotation::quat_from_rotvec;
+use nalgebra::UnitQuaternion;
+
+/// Translation (m, basic) and total rotation of every grid; only carrying grids are meaningful
+/// (carried grids keep the reference state here and are expanded by [`State::solution`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    pub nodes: Vec<NodalState>,
+}
+
+impl State {
+    /// The undeformed configuration of `s`.
+    pub fn reference(s: &Structure) -> Self {
+        State {
+            nodes: vec![NodalState::reference(); s.model.grids.len()],
+        }
+    }
+
+    /// Apply a free-DOF increment `dx` (translations m and spatial spins rad in each grid's DOF
+    /// frame): `u += Q du`, `R = exp(skew(Q dw)) R`. Returns the scaled size of the increment,
+    /// `max(|du| / length, |dw|)` over the grids (inf-norms per grid).
+    pub fn apply_increment(&mut self, s: &Structure, dx: &[f64], length: f64) -> f64 {
+        let mut size = 0.0f64;
+        for (g, dofs) in s.dof.iter().enumerate() {
+            if dofs.iter().all(Option::is_none) {
+                continue;
+            }
+            let (mut du, mut dw) = (Vec3::zeros(), Vec3::zeros());
+            for k in 0..3 {
+                if let Some(i) = dofs[k] {
+                    du[k] = dx[i];
+                }
+                if let Some(i) = dofs[k + 3] {
+                    dw[k] = dx[i];
+                }
+            }
+            let q = s.frame[g];
+            let (du, dw) = (q * du, q * dw);
+            size = size.max(du.amax() / length).max(dw.amax());
+            let n = &mut self.nodes[g];
+            n.translation += du;
+            n.rotation = quat_from_rotvec(&dw) * n.rotation;
+            n.rotation.renormalize();
+        }
+        size
+    }
+
+    /// Scaled size of the configuration, `max(|u| / length, |psi|)` over the carrying grids,
+    /// with the rotation measured by the angle of the total rotation.
+    pub fn size(&self, length: f64) -> f64 {
+        self.nodes
+            .iter()
+            .map(|n| (n.translation.amax() / length).max(n.rotation.angle()))
+            .fold(0.0, f64::max)
+    }
+
+    /// Every grid's translation and rotation: carried grids move rigidly with their master,
+    /// `u_d = u_m + R_m arm - arm`, `R_d = R_m` (exact for any rotation).
+    pub fn solution(&self, s: &Structure) -> StaticSolution {
+        let n = s.model.grids.len();
+        let mut translations = Vec::with_capacity(n);
+        let mut rotations: Vec<UnitQuaternion<f64>> = Vec::with_capacity(n);
+        for g in 0..n {
+            match s.carrier[g] {
+                Carrier::Own => {
+                    translations.push(self.nodes[g].translation);
+                    rotations.push(self.nodes[g].rotation);
+                }
+                Carrier::Rigid { master, arm } => {
+                    let m = &self.nodes[master.0];
+                    translations.push(m.translation + m.rotation * arm - arm);
+                    rotations.push(m.rotation);
+                }
+            }
+        }
+        StaticSolution {
+            translations,
+            rotations,
+            steps: Vec::new(),
+        }
+    }
+}
