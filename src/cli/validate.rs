@@ -46,35 +46,83 @@ struct Report {
 
 /// Run `flexrom validate`.
 pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
-    let (rom_path, decks) = args.files.split_last().context("give the deck and the ROM file")?;
-    let text = std::fs::read_to_string(rom_path).with_context(|| format!("cannot read {}", rom_path.display()))?;
-    let rom: ReducedModel = serde_json::from_str(&text).with_context(|| format!("{}: not a flexrom ROM file", rom_path.display()))?;
+    let (rom_path, decks) = args
+        .files
+        .split_last()
+        .context("give the deck and the ROM file")?;
+    let text = std::fs::read_to_string(rom_path)
+        .with_context(|| format!("cannot read {}", rom_path.display()))?;
+    let rom: ReducedModel = serde_json::from_str(&text)
+        .with_context(|| format!("{}: not a flexrom ROM file", rom_path.display()))?;
     if rom.schema_version != crate::rom::model::SCHEMA_VERSION {
-        bail!("{}: ROM schema version {} (this flexrom reads {})", rom_path.display(), rom.schema_version, crate::rom::model::SCHEMA_VERSION);
+        bail!(
+            "{}: ROM schema version {} (this flexrom reads {})",
+            rom_path.display(),
+            rom.schema_version,
+            crate::rom::model::SCHEMA_VERSION
+        );
     }
     let model = load_model(decks)?;
-    if model.grids.len() != rom.grids.len() || model.grids.iter().zip(&rom.grids).any(|(a, b)| a.id.0 != b.id) {
-        bail!("{}: the ROM was fitted on a deck with other grids than {}", rom_path.display(), decks.iter().map(|d| d.display().to_string()).collect::<Vec<_>>().join(" "));
+    if model.grids.len() != rom.grids.len()
+        || model
+            .grids
+            .iter()
+            .zip(&rom.grids)
+            .any(|(a, b)| a.id.0 != b.id)
+    {
+        bail!(
+            "{}: the ROM was fitted on a deck with other grids than {}",
+            rom_path.display(),
+            decks
+                .iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
     }
-    let s = Structure::new(&model, StructureOptions { spc_set: rom.provenance.spc_set, ..Default::default() })?;
+    let s = Structure::new(
+        &model,
+        StructureOptions {
+            spc_set: rom.provenance.spc_set,
+            ..Default::default()
+        },
+    )?;
     let sys = assemble(&s)?;
     let cases: Vec<ValidationCase> = match args.subcase {
         Some(id) => {
-            let sc = model.subcases.iter().find(|c| c.id == id).with_context(|| format!("--subcase {id}: no such subcase"))?;
-            let l = sc.load.with_context(|| format!("subcase {id} selects no LOAD set"))?;
-            vec![ValidationCase { name: format!("subcase {id} x {}", args.scale), kind: "subcase", load: model.loads.load_case(l)?.scaled(args.scale) }]
+            let sc = model
+                .subcases
+                .iter()
+                .find(|c| c.id == id)
+                .with_context(|| format!("--subcase {id}: no such subcase"))?;
+            let l = sc
+                .load
+                .with_context(|| format!("subcase {id} selects no LOAD set"))?;
+            vec![ValidationCase {
+                name: format!("subcase {id} x {}", args.scale),
+                kind: "subcase",
+                load: model.loads.load_case(l)?.scaled(args.scale),
+            }]
         }
         None => {
             let nmax = rom.modes.iter().map(|m| m.number).max().unwrap_or(1);
             let modes = lowest_modes(&sys.stiffness, &sys.mass, nmax).context("clamped modes")?;
-            let retained = RetainedModesOwned { modes, columns: rom.modes.iter().map(|m| m.number - 1).collect() };
+            let retained = RetainedModesOwned {
+                modes,
+                columns: rom.modes.iter().map(|m| m.number - 1).collect(),
+            };
             held_out_cases(&s, &sys, &retained, &args.levels).map_err(anyhow::Error::msg)?
         }
     };
     let pb = indicatif::ProgressBar::new(cases.len() as u64);
-    let reports = validate(&s, &rom, &cases, &SolverOptions::default(), &pb).map_err(anyhow::Error::msg)?;
+    let reports =
+        validate(&s, &rom, &cases, &SolverOptions::default(), &pb).map_err(anyhow::Error::msg)?;
     pb.finish_and_clear();
-    let report = Report { rom: rom_path.display().to_string(), modes: rom.m(), cases: reports };
+    let report = Report {
+        rom: rom_path.display().to_string(),
+        modes: rom.m(),
+        cases: reports,
+    };
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir)?;
         crate::output::write_json(&dir.join("validation.json"), &report)?;
@@ -82,22 +130,44 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
         kinds.dedup();
         let mut data: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
         for k in &kinds {
-            let pts: Vec<(f64, f64)> = report.cases.iter().filter(|c| c.kind == *k).filter_map(|c| c.error.as_ref().map(|e| (100.0 * c.tip_deflection_fraction, 100.0 * e.tip_relative))).collect();
+            let pts: Vec<(f64, f64)> = report
+                .cases
+                .iter()
+                .filter(|c| c.kind == *k)
+                .filter_map(|c| {
+                    c.error
+                        .as_ref()
+                        .map(|e| (100.0 * c.tip_deflection_fraction, 100.0 * e.tip_relative))
+                })
+                .collect();
             if !pts.is_empty() {
                 data.push((k.to_string(), pts));
             }
         }
-        let series: Vec<Series> = data.iter().map(|(n, p)| Series { name: n, points: p }).collect();
+        let series: Vec<Series> = data
+            .iter()
+            .map(|(n, p)| Series { name: n, points: p })
+            .collect();
         for ext in ["svg", "png"] {
-            plot_series(&dir.join(format!("validation.{ext}")), &format!("ROM ({} modes) vs corotational solution", rom.m()), "tip deflection (% of free length)", "tip displacement error (%)", &series, true)
-                .map_err(anyhow::Error::msg)?;
+            plot_series(
+                &dir.join(format!("validation.{ext}")),
+                &format!("ROM ({} modes) vs corotational solution", rom.m()),
+                "tip deflection (% of free length)",
+                "tip displacement error (%)",
+                &series,
+                true,
+            )
+            .map_err(anyhow::Error::msg)?;
         }
     }
     if args.json {
         println!("{}", serde_json::to_string(&report)?);
         return Ok(());
     }
-    println!("{:<45} {:>10} {:>10} {:>12} {:>12} {:>12} {:>10}", "case", "tip m", "tip %L", "tip err %", "rms err %", "max err %", "speed-up");
+    println!(
+        "{:<45} {:>10} {:>10} {:>12} {:>12} {:>12} {:>10}",
+        "case", "tip m", "tip %L", "tip err %", "rms err %", "max err %", "speed-up"
+    );
     for c in &report.cases {
         match (&c.error, &c.failure) {
             (Some(e), _) => println!(

@@ -124,6 +124,63 @@ fn shifted(k: &SparseMatrix, m: &SparseMatrix, sigma: f64) -> SparseMatrix {
     SparseColMat::try_new_from_triplets(k.nrows(), k.ncols(), &t).expect("same shape")
 }
 
+/// Dense shift-invert for small models (the Krylov solver needs a subspace smaller than the
+/// problem): `K - sigma M = L L^T`, `C = L^-1 M L^-T`, largest eigenvalues `mu = 1/(lambda -
+/// sigma)`.
+fn dense_modes_with_shift(
+    k: &SparseMatrix,
+    m: &SparseMatrix,
+    count: usize,
+    sigma: f64,
+) -> Result<Option<Modes>, ModesError> {
+    let n = k.nrows();
+    let a = shifted(k, m, sigma).to_dense();
+    let Ok(llt) = a.llt(Side::Lower) else {
+        return Ok(None);
+    };
+    let l = llt.L().to_owned();
+    let mut x = m.to_dense();
+    l.solve_lower_triangular_in_place(&mut x);
+    let mut c = x.transpose().to_owned();
+    l.solve_lower_triangular_in_place(&mut c);
+    let c = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
+    let evd = c
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|_| ModesError::NotConverged {
+            converged: 0,
+            asked: count,
+        })?;
+    let mut shapes = Mat::<f64>::zeros(n, count);
+    let mut eigenvalues = Vec::with_capacity(count);
+    for j in 0..count {
+        let col = n - 1 - j;
+        let mu = evd.S()[col];
+        if mu <= 0.0 {
+            return Err(ModesError::NotConverged {
+                converged: j,
+                asked: count,
+            });
+        }
+        for i in 0..n {
+            shapes[(i, j)] = evd.U()[(i, col)];
+        }
+        eigenvalues.push(sigma + 1.0 / mu);
+    }
+    // x = L^-T y, then x^T M x = mu: scale to unit generalized mass.
+    l.transpose().solve_upper_triangular_in_place(&mut shapes);
+    for j in 0..count {
+        let s = (1.0 / (eigenvalues[j] - sigma)).sqrt();
+        for i in 0..n {
+            shapes[(i, j)] /= s;
+        }
+    }
+    Ok(Some(Modes {
+        eigenvalues,
+        shapes,
+        shift: sigma,
+    }))
+}
+
 /// The lowest `count` modes with shift `sigma` (rad^2/s^2), or `None` when `K - sigma M` is
 /// not positive definite.
 fn modes_with_shift(
@@ -133,6 +190,11 @@ fn modes_with_shift(
     sigma: f64,
 ) -> Result<Option<Modes>, ModesError> {
     let n = k.nrows();
+    // The Krylov subspace must stay smaller than the problem.
+    let want = (count + 4).min(n);
+    if 2 * want + 20 >= n || n <= 200 {
+        return dense_modes_with_shift(k, m, count, sigma);
+    }
     let par = Par::rayon(0);
     let a = shifted(k, m, sigma);
     let params = CholeskySymbolicParams {
@@ -175,8 +237,7 @@ fn modes_with_shift(
         inv: &inv,
         m: m.as_ref(),
     };
-    // Ask for a few more than needed: the last converged ones are the least accurate.
-    let want = (count + 4).min(n);
+    // A few more than needed are asked for: the last converged ones are the least accurate.
     let params = PartialEigenParams {
         max_dim: (2 * want + 20).max(40).min(n),
         max_restarts: 1000,

@@ -14,20 +14,39 @@ fn register_font() {
     use std::sync::Once;
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
     });
 }
 
 /// Plot series as lines with markers; `log_y` for a logarithmic y axis (non-positive values
 /// are left out). The file is written atomically.
-pub fn plot_series(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[Series], log_y: bool) -> Result<(), String> {
+pub fn plot_series(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    log_y: bool,
+) -> Result<(), String> {
     register_font();
-    let pts: Vec<(f64, f64)> = series.iter().flat_map(|s| s.points.iter().copied()).filter(|(x, y)| x.is_finite() && y.is_finite() && (!log_y || *y > 0.0)).collect();
+    let pts: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| s.points.iter().copied())
+        .filter(|(x, y)| x.is_finite() && y.is_finite() && (!log_y || *y > 0.0))
+        .collect();
     if pts.is_empty() {
         return Err("nothing to plot".into());
     }
-    let (mut x0, mut x1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.0), a.1.max(p.0)));
-    let (mut y0, mut y1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.1), a.1.max(p.1)));
+    let (mut x0, mut x1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+        (a.0.min(p.0), a.1.max(p.0))
+    });
+    let (mut y0, mut y1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+        (a.0.min(p.1), a.1.max(p.1))
+    });
     if x1 <= x0 {
         x0 -= 0.5;
         x1 += 0.5;
@@ -40,12 +59,32 @@ pub fn plot_series(path: &Path, title: &str, x_label: &str, y_label: &str, serie
         y1 += 0.5;
     }
     let pad = 0.05 * (x1 - x0);
-    let tmp = path.with_extension(format!("tmp{}.{}", std::process::id(), path.extension().and_then(|e| e.to_str()).unwrap_or("svg")));
+    let tmp = path.with_extension(format!(
+        "tmp{}.{}",
+        std::process::id(),
+        path.extension().and_then(|e| e.to_str()).unwrap_or("svg")
+    ));
     let ranges = (x0, x1, y0, y1, pad);
     let res = if path.extension().and_then(|e| e.to_str()) == Some("png") {
-        draw(BitMapBackend::new(&tmp, (900, 600)).into_drawing_area(), title, x_label, y_label, series, log_y, ranges)
+        draw(
+            BitMapBackend::new(&tmp, (900, 600)).into_drawing_area(),
+            title,
+            x_label,
+            y_label,
+            series,
+            log_y,
+            ranges,
+        )
     } else {
-        draw(SVGBackend::new(&tmp, (900, 600)).into_drawing_area(), title, x_label, y_label, series, log_y, ranges)
+        draw(
+            SVGBackend::new(&tmp, (900, 600)).into_drawing_area(),
+            title,
+            x_label,
+            y_label,
+            series,
+            log_y,
+            ranges,
+        )
     };
     res.map_err(|e| e.to_string())?;
     std::fs::rename(&tmp, path).map_err(|e| e.to_string())
@@ -64,28 +103,58 @@ fn draw<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-        root.fill(&WHITE)?;
-        let colors = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK, RGBColor(255, 140, 0), RGBColor(128, 0, 128)];
-        let mut b = ChartBuilder::on(&root);
-        b.caption(title, ("sans-serif", 22)).margin(12).x_label_area_size(40).y_label_area_size(70);
-        macro_rules! body {
-            ($chart:expr) => {{
-                let mut chart = $chart;
-                chart.configure_mesh().x_desc(x_label).y_desc(y_label).draw()?;
-                for (k, s) in series.iter().enumerate() {
-                    let c = colors[k % colors.len()];
-                    let p: Vec<(f64, f64)> = s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite() && (!log_y || *y > 0.0)).collect();
-                    chart.draw_series(LineSeries::new(p.clone(), c.stroke_width(2)))?.label(s.name).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2)));
-                    chart.draw_series(p.iter().map(|&(x, y)| Circle::new((x, y), 3, c.filled())))?;
-                }
-                chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
-            }};
-        }
-        if log_y {
-            body!(b.build_cartesian_2d((x0 - pad)..(x1 + pad), (y0..y1).log_scale())?);
-        } else {
-            body!(b.build_cartesian_2d((x0 - pad)..(x1 + pad), y0..y1)?);
-        }
-        root.present()?;
-        Ok(())
+    root.fill(&WHITE)?;
+    let colors = [
+        BLUE,
+        RED,
+        GREEN,
+        MAGENTA,
+        CYAN,
+        BLACK,
+        RGBColor(255, 140, 0),
+        RGBColor(128, 0, 128),
+    ];
+    let mut b = ChartBuilder::on(&root);
+    b.caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70);
+    macro_rules! body {
+        ($chart:expr) => {{
+            let mut chart = $chart;
+            chart
+                .configure_mesh()
+                .x_desc(x_label)
+                .y_desc(y_label)
+                .draw()?;
+            for (k, s) in series.iter().enumerate() {
+                let c = colors[k % colors.len()];
+                let p: Vec<(f64, f64)> = s
+                    .points
+                    .iter()
+                    .copied()
+                    .filter(|(x, y)| x.is_finite() && y.is_finite() && (!log_y || *y > 0.0))
+                    .collect();
+                chart
+                    .draw_series(LineSeries::new(p.clone(), c.stroke_width(2)))?
+                    .label(s.name)
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
+                    });
+                chart.draw_series(p.iter().map(|&(x, y)| Circle::new((x, y), 3, c.filled())))?;
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()?;
+        }};
     }
+    if log_y {
+        body!(b.build_cartesian_2d((x0 - pad)..(x1 + pad), (y0..y1).log_scale())?);
+    } else {
+        body!(b.build_cartesian_2d((x0 - pad)..(x1 + pad), y0..y1)?);
+    }
+    root.present()?;
+    Ok(())
+}

@@ -16,7 +16,11 @@ pub struct GridState {
 }
 
 /// States of every grid from translations and rotation vectors indexed like `model.grids`.
-pub fn grid_states(model: &Model, translations: &[Vec3], rotations: &[Vec3]) -> BTreeMap<String, GridState> {
+pub fn grid_states(
+    model: &Model,
+    translations: &[Vec3],
+    rotations: &[Vec3],
+) -> BTreeMap<String, GridState> {
     model
         .grids
         .iter()
@@ -24,7 +28,14 @@ pub fn grid_states(model: &Model, translations: &[Vec3], rotations: &[Vec3]) -> 
         .map(|(i, g)| {
             let (u, r) = (translations[i], rotations[i]);
             let p = g.x + u;
-            (g.id.0.to_string(), GridState { position_m: [p.x, p.y, p.z], translation_m: [u.x, u.y, u.z], rotation_rad: [r.x, r.y, r.z] })
+            (
+                g.id.0.to_string(),
+                GridState {
+                    position_m: [p.x, p.y, p.z],
+                    translation_m: [u.x, u.y, u.z],
+                    rotation_rad: [r.x, r.y, r.z],
+                },
+            )
         })
         .collect()
 }

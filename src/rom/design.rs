@@ -24,7 +24,10 @@ pub struct RetainedModesOwned {
 
 impl RetainedModesOwned {
     pub fn as_ref(&self) -> RetainedModes<'_> {
-        RetainedModes { modes: &self.modes, columns: self.columns.clone() }
+        RetainedModes {
+            modes: &self.modes,
+            columns: self.columns.clone(),
+        }
     }
 }
 
@@ -50,7 +53,11 @@ impl std::str::FromStr for Deflection {
         if !(v > 0.0 && v.is_finite()) {
             return Err(format!("deflection '{s}' must be positive"));
         }
-        Ok(if metres { Deflection::Metres(v) } else { Deflection::Fraction(v) })
+        Ok(if metres {
+            Deflection::Metres(v)
+        } else {
+            Deflection::Fraction(v)
+        })
     }
 }
 
@@ -70,7 +77,7 @@ impl Default for DesignOptions {
         DesignOptions {
             max_deflection: Deflection::Fraction(0.4),
             max_rotation_rad: 0.6,
-            single_amplitudes: vec![0.25, 0.5, 0.75, 1.0],
+            single_amplitudes: vec![0.1, 0.25, 0.5, 0.75, 1.0],
             pair_amplitudes: vec![0.5, 1.0],
             triple_amplitudes: vec![0.8],
         }
@@ -90,18 +97,51 @@ pub struct DesignedCase {
 /// "tip"). `None` when nothing is constrained.
 pub fn reference_length(s: &Structure) -> Option<(f64, NodeIndex)> {
     let grids = &s.model.grids;
-    let fixed: Vec<usize> = (0..grids.len()).filter(|&g| s.carrier[g] == crate::fe::structure::Carrier::Own && s.dof[g].iter().any(|d| d.is_none())).collect();
+    let fixed: Vec<usize> = (0..grids.len())
+        .filter(|&g| {
+            s.carrier[g] == crate::fe::structure::Carrier::Own
+                && s.dof[g].iter().any(|d| d.is_none())
+        })
+        .collect();
     if fixed.is_empty() {
         return None;
     }
     let mut best = (0.0, NodeIndex(0));
     for (g, grid) in grids.iter().enumerate() {
-        let d = fixed.iter().map(|&f| (grid.x - grids[f].x).norm()).fold(f64::INFINITY, f64::min);
+        let d = fixed
+            .iter()
+            .map(|&f| (grid.x - grids[f].x).norm())
+            .fold(f64::INFINITY, f64::min);
         if d > best.0 {
             best = (d, NodeIndex(g));
         }
     }
     Some(best)
+}
+
+/// Grids whose free length is within 2 % of the largest (both wing tips of a symmetric
+/// aircraft, say).
+pub fn tip_candidates(s: &Structure) -> Vec<NodeIndex> {
+    let Some((lmax, _)) = reference_length(s) else {
+        return Vec::new();
+    };
+    let grids = &s.model.grids;
+    let fixed: Vec<usize> = (0..grids.len())
+        .filter(|&g| {
+            s.carrier[g] == crate::fe::structure::Carrier::Own
+                && s.dof[g].iter().any(|d| d.is_none())
+        })
+        .collect();
+    (0..grids.len())
+        .filter(|&g| {
+            fixed
+                .iter()
+                .map(|&f| (grids[g].x - grids[f].x).norm())
+                .fold(f64::INFINITY, f64::min)
+                >= 0.98 * lmax
+        })
+        .map(NodeIndex)
+        .collect()
 }
 
 /// Nodal loads (basic frame) of a free-DOF force vector.
@@ -123,17 +163,36 @@ pub fn load_from_free_vector(s: &Structure, f: &[f64]) -> LoadCase {
         }
         let q = s.frame[g];
         if fl.norm() > 0.0 || ml.norm() > 0.0 {
-            nodal.push(NodalLoad { node: NodeIndex(g), force: q * fl, moment: q * ml });
+            nodal.push(NodalLoad {
+                node: NodeIndex(g),
+                force: q * fl,
+                moment: q * ml,
+            });
         }
     }
-    LoadCase { nodal, gravity: Vec3::zeros() }
+    LoadCase {
+        nodal,
+        gravity: Vec3::zeros(),
+    }
 }
 
 /// The load whose linear response is `q = c`: `f = M Phi diag(omega^2) c`.
-pub fn modal_load(s: &Structure, sys: &LinearSystem, retained: &RetainedModes, c: &[f64]) -> LoadCase {
+pub fn modal_load(
+    s: &Structure,
+    sys: &LinearSystem,
+    retained: &RetainedModes,
+    c: &[f64],
+) -> LoadCase {
     let n = s.n_free;
     let v = faer::Col::<f64>::from_fn(n, |i| {
-        retained.columns.iter().zip(c).map(|(&col, cp)| retained.modes.shapes[(i, col)] * retained.modes.eigenvalues[col] * cp).sum()
+        retained
+            .columns
+            .iter()
+            .zip(c)
+            .map(|(&col, cp)| {
+                retained.modes.shapes[(i, col)] * retained.modes.eigenvalues[col] * cp
+            })
+            .sum()
     });
     let f = &sys.mass * &v;
     let fv: Vec<f64> = (0..n).map(|i| f[i]).collect();
@@ -142,17 +201,32 @@ pub fn modal_load(s: &Structure, sys: &LinearSystem, retained: &RetainedModes, c
 
 /// Amplitude of each retained mode that reaches the target deflection (or the rotation limit)
 /// in the linear response.
-pub fn mode_amplitudes(s: &Structure, retained: &RetainedModes, target_m: f64, max_rotation: f64) -> Vec<f64> {
+pub fn mode_amplitudes(
+    s: &Structure,
+    retained: &RetainedModes,
+    target_m: f64,
+    max_rotation: f64,
+) -> Vec<f64> {
     retained
         .columns
         .iter()
         .map(|&c| {
-            let x: Vec<f64> = (0..s.n_free).map(|i| retained.modes.shapes[(i, c)]).collect();
+            let x: Vec<f64> = (0..s.n_free)
+                .map(|i| retained.modes.shapes[(i, c)])
+                .collect();
             let e = expand_linear(s, &x);
             let ut = e.iter().map(|v| v[0].norm()).fold(0.0, f64::max);
             let ur = e.iter().map(|v| v[1].norm()).fold(0.0, f64::max);
-            let a = if ut > 0.0 { target_m / ut } else { f64::INFINITY };
-            let b = if ur > 0.0 { max_rotation / ur } else { f64::INFINITY };
+            let a = if ut > 0.0 {
+                target_m / ut
+            } else {
+                f64::INFINITY
+            };
+            let b = if ur > 0.0 {
+                max_rotation / ur
+            } else {
+                f64::INFINITY
+            };
             a.min(b)
         })
         .collect()
@@ -177,7 +251,13 @@ fn combos(m: usize, k: usize) -> Vec<Vec<usize>> {
 
 /// Design the fit cases: singles, pairs and triples of modes, all signs, the amplitudes of
 /// `opt` (fractions of each mode's amplitude), so that there are at least `min_cases`.
-pub fn design(s: &Structure, sys: &LinearSystem, retained: &RetainedModes, opt: &DesignOptions, min_cases: usize) -> Vec<DesignedCase> {
+pub fn design(
+    s: &Structure,
+    sys: &LinearSystem,
+    retained: &RetainedModes,
+    opt: &DesignOptions,
+    min_cases: usize,
+) -> Vec<DesignedCase> {
     let m = retained.columns.len();
     let length = reference_length(s).map(|r| r.0).unwrap_or(1.0);
     let target = match opt.max_deflection {
@@ -198,7 +278,11 @@ pub fn design(s: &Structure, sys: &LinearSystem, retained: &RetainedModes, opt: 
                     for (b, &p) in set.iter().enumerate() {
                         let sgn = if signs >> b & 1 == 1 { -1.0 } else { 1.0 };
                         c[p] = sgn * lev * amp[p] / (k as f64).sqrt();
-                        name.push_str(&format!("{}{}", if sgn > 0.0 { '+' } else { '-' }, retained.columns[p] + 1));
+                        name.push_str(&format!(
+                            "{}{}",
+                            if sgn > 0.0 { '+' } else { '-' },
+                            retained.columns[p] + 1
+                        ));
                     }
                     specs.push((format!("modes {name} at {lev:.3}"), c));
                 }
@@ -218,12 +302,24 @@ pub fn design(s: &Structure, sys: &LinearSystem, retained: &RetainedModes, opt: 
         }
         extra += 0.1;
     }
-    specs.into_iter().map(|(name, c)| DesignedCase { load: modal_load(s, sys, retained, &c), name, coefficients: c }).collect()
+    specs
+        .into_iter()
+        .map(|(name, c)| DesignedCase {
+            load: modal_load(s, sys, retained, &c),
+            name,
+            coefficients: c,
+        })
+        .collect()
 }
 
 /// Solve load cases with the corotational solver in parallel (one case per task; results in
 /// input order), ticking `progress` after each.
-pub fn solve_cases(s: &Structure, loads: &[LoadCase], options: &SolverOptions, progress: &indicatif::ProgressBar) -> Vec<Result<StaticSolution, StaticsError>> {
+pub fn solve_cases(
+    s: &Structure,
+    loads: &[LoadCase],
+    options: &SolverOptions,
+    progress: &indicatif::ProgressBar,
+) -> Vec<Result<StaticSolution, StaticsError>> {
     loads
         .par_iter()
         .map(|lc| {

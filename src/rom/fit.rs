@@ -10,7 +10,8 @@
 //!    and the conservative variant: coefficients of a strain-energy polynomial of degree 3-4
 //!    whose gradient matches the same forces (all modes in one system).
 //!
-//! Coefficients are returned for the physical `q`. The factorizations run sequentially, so a
+//! Each case is weighted by `1/|q/s|^2` (relative least squares, the fitted parts grow like
+//! `|q|^2`). Coefficients are returned for the physical `q`. The factorizations run sequentially, so a
 //! fit is bit-for-bit reproducible whatever the thread count.
 
 use super::model::*;
@@ -27,8 +28,14 @@ use faer::linalg::solvers::SolveLstsq;
 /// Errors of the fit.
 #[derive(Debug, thiserror::Error)]
 pub enum FitError {
-    #[error("only {cases} load cases converged, fewer than the {unknowns} coefficients of the {what} fit; add cases or retain fewer modes")]
-    TooFewCases { cases: usize, unknowns: usize, what: &'static str },
+    #[error(
+        "only {cases} load cases converged, fewer than the {unknowns} coefficients of the {what} fit; add cases or retain fewer modes"
+    )]
+    TooFewCases {
+        cases: usize,
+        unknowns: usize,
+        what: &'static str,
+    },
     #[error("the least-squares problem of the {0} fit is singular")]
     Singular(&'static str),
 }
@@ -51,15 +58,31 @@ pub struct RetainedModes<'a> {
 /// lumped at the beam ends, each moving with its carrying grid.
 pub fn mass_points(s: &Structure) -> Vec<MassPoint> {
     let mut out = Vec::new();
-    let arr = |m: &Mat3| [[m[(0, 0)], m[(0, 1)], m[(0, 2)]], [m[(1, 0)], m[(1, 1)], m[(1, 2)]], [m[(2, 0)], m[(2, 1)], m[(2, 2)]]];
+    let arr = |m: &Mat3| {
+        [
+            [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
+            [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
+            [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+        ]
+    };
     for pm in &s.masses {
         let x = s.model.grids[pm.node.0].x + pm.offset;
-        out.push(MassPoint { grid: pm.node.0, x: [x.x, x.y, x.z], mass: pm.mass, inertia: arr(&pm.inertia) });
+        out.push(MassPoint {
+            grid: pm.node.0,
+            x: [x.x, x.y, x.z],
+            mass: pm.mass,
+            inertia: arr(&pm.inertia),
+        });
     }
     for (node, off, m) in s.beam_end_masses() {
         if m > 0.0 {
             let x = s.model.grids[node.0].x + off;
-            out.push(MassPoint { grid: node.0, x: [x.x, x.y, x.z], mass: m, inertia: [[0.0; 3]; 3] });
+            out.push(MassPoint {
+                grid: node.0,
+                x: [x.x, x.y, x.z],
+                mass: m,
+                inertia: [[0.0; 3]; 3],
+            });
         }
     }
     out
@@ -95,7 +118,9 @@ pub fn linear_field(s: &Structure, points: &[MassPoint], retained: &RetainedMode
     let m = retained.columns.len();
     let mut phi = Matrix::zeros(6 * ng + 3 * points.len(), m);
     for (j, &c) in retained.columns.iter().enumerate() {
-        let x: Vec<f64> = (0..s.n_free).map(|i| retained.modes.shapes[(i, c)]).collect();
+        let x: Vec<f64> = (0..s.n_free)
+            .map(|i| retained.modes.shapes[(i, c)])
+            .collect();
         let grid = expand_linear(s, &x);
         for g in 0..ng {
             for k in 0..3 {
@@ -115,23 +140,47 @@ pub fn linear_field(s: &Structure, points: &[MassPoint], retained: &RetainedMode
 }
 
 /// Modal coordinates `q = Phi^T M u` of a solution.
-pub fn project(s: &Structure, sys: &LinearSystem, retained: &RetainedModes, sol: &StaticSolution) -> Vec<f64> {
+pub fn project(
+    s: &Structure,
+    sys: &LinearSystem,
+    retained: &RetainedModes,
+    sol: &StaticSolution,
+) -> Vec<f64> {
     let u = sol.free_dof_vector(s);
     let uc = faer::Col::<f64>::from_fn(s.n_free, |i| u[i]);
     let mu = &sys.mass * &uc;
-    retained.columns.iter().map(|&c| (0..s.n_free).map(|i| retained.modes.shapes[(i, c)] * mu[i]).sum()).collect()
+    retained
+        .columns
+        .iter()
+        .map(|&c| {
+            (0..s.n_free)
+                .map(|i| retained.modes.shapes[(i, c)] * mu[i])
+                .sum()
+        })
+        .collect()
 }
 
 /// The load of a case as a ROM load (grid indices are the model's).
 pub fn rom_load(lc: &LoadCase) -> RomLoad {
-    RomLoad { nodal: lc.nodal.iter().map(|l| (l.node.0, l.force, l.moment)).collect(), gravity: lc.gravity }
+    RomLoad {
+        nodal: lc
+            .nodal
+            .iter()
+            .map(|l| (l.node.0, l.force, l.moment))
+            .collect(),
+        gravity: lc.gravity,
+    }
 }
 
 /// Least squares `min |A X - B|` with a sequential QR; returns X, the relative residual and
 /// the condition number of A.
 fn lstsq(a: &Mat<f64>, b: &Mat<f64>, what: &'static str) -> Result<(Mat<f64>, f64, f64), FitError> {
     if a.nrows() < a.ncols() {
-        return Err(FitError::TooFewCases { cases: a.nrows(), unknowns: a.ncols(), what });
+        return Err(FitError::TooFewCases {
+            cases: a.nrows(),
+            unknowns: a.ncols(),
+            what,
+        });
     }
     let sv = a.singular_values().map_err(|_| FitError::Singular(what))?;
     let smax = sv.first().copied().unwrap_or(0.0);
@@ -175,8 +224,14 @@ fn fit_sequential(
     let phi = linear_field(s, &points, retained);
     let rows = phi.rows;
     let n = cases.len();
-    let qs: Vec<Vec<f64>> = cases.iter().map(|c| project(s, sys, retained, &c.solution)).collect();
-    let us: Vec<Vec<f64>> = cases.iter().map(|c| field_of_solution(s, &points, &c.solution)).collect();
+    let qs: Vec<Vec<f64>> = cases
+        .iter()
+        .map(|c| project(s, sys, retained, &c.solution))
+        .collect();
+    let us: Vec<Vec<f64>> = cases
+        .iter()
+        .map(|c| field_of_solution(s, &points, &c.solution))
+        .collect();
     let mut scale = vec![0.0f64; m];
     for q in &qs {
         for p in 0..m {
@@ -189,15 +244,42 @@ fn fit_sequential(
         }
     }
     let scaled = |q: &[f64]| -> Vec<f64> { q.iter().zip(&scale).map(|(a, b)| a / b).collect() };
-    let mut report = FitReport { q_scale: scale.clone(), ..Default::default() };
+    // Relative least squares: the higher-order parts grow like |q|^2, so each case is weighted
+    // by 1/|q/s|^2 and small-load cases count as much as large ones.
+    let weights: Vec<f64> = qs
+        .iter()
+        .map(|q| {
+            let n2: f64 = scaled(q).iter().map(|v| v * v).sum();
+            1.0 / n2.max(1e-4)
+        })
+        .collect();
+    let mut report = FitReport {
+        q_scale: scale.clone(),
+        ..Default::default()
+    };
 
     // 2. Mode components.
     let field_monomials = Monomials::new(m, 2..=4, 3);
     let nf = field_monomials.len();
-    let vals: Vec<Vec<f64>> = qs.iter().map(|q| field_monomials.values(&scaled(q))).collect();
-    let a = Mat::<f64>::from_fn(n, nf, |k, a| vals[k][a]);
-    let lin: Vec<Vec<f64>> = (0..n).map(|k| (0..rows).map(|r| phi.row(r).iter().zip(&qs[k]).map(|(x, y)| x * y).sum::<f64>()).collect()).collect();
-    let b = Mat::<f64>::from_fn(n, rows, |k, r| us[k][r] - lin[k][r]);
+    let vals: Vec<Vec<f64>> = qs
+        .iter()
+        .map(|q| field_monomials.values(&scaled(q)))
+        .collect();
+    let a = Mat::<f64>::from_fn(n, nf, |k, a| weights[k] * vals[k][a]);
+    let lin: Vec<Vec<f64>> = (0..n)
+        .map(|k| {
+            (0..rows)
+                .map(|r| {
+                    phi.row(r)
+                        .iter()
+                        .zip(&qs[k])
+                        .map(|(x, y)| x * y)
+                        .sum::<f64>()
+                })
+                .collect()
+        })
+        .collect();
+    let b = Mat::<f64>::from_fn(n, rows, |k, r| weights[k] * (us[k][r] - lin[k][r]));
     let (x, _rel, cond) = lstsq(&a, &b, "mode-component")?;
     report.displacement_condition = cond;
     let fscale = field_monomials.scale_factors(&scale);
@@ -208,20 +290,44 @@ fn fit_sequential(
         }
     }
     let resid = &a * &x - &b;
-    let u_rms = (us.iter().flatten().map(|v| v * v).sum::<f64>() / (n * rows) as f64).sqrt();
-    report.displacement_residual_relative = if u_rms > 0.0 { (resid.squared_norm_l2() / (n * rows) as f64).sqrt() / u_rms } else { 0.0 };
+    let u_rms = (us
+        .iter()
+        .zip(&weights)
+        .map(|(u, w)| u.iter().map(|v| (w * v).powi(2)).sum::<f64>())
+        .sum::<f64>()
+        / (n * rows) as f64)
+        .sqrt();
+    report.displacement_residual_relative = if u_rms > 0.0 {
+        (resid.squared_norm_l2() / (n * rows) as f64).sqrt() / u_rms
+    } else {
+        0.0
+    };
 
     let modes: Vec<RetainedMode> = retained
         .columns
         .iter()
         .map(|&c| {
             let l = retained.modes.eigenvalues[c];
-            RetainedMode { number: c + 1, frequency_hz: l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI), omega2: l }
+            RetainedMode {
+                number: c + 1,
+                frequency_hz: l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
+                omega2: l,
+            }
         })
         .collect();
-    let grids = s.model.grids.iter().map(|g| RomGrid { id: g.id.0, x: [g.x.x, g.x.y, g.x.z] }).collect();
+    let grids = s
+        .model
+        .grids
+        .iter()
+        .map(|g| RomGrid {
+            id: g.id.0,
+            x: [g.x.x, g.x.y, g.x.z],
+        })
+        .collect();
     let stiffness_monomials = Monomials::new(m, 2..=3, 3);
-    let energy_monomials = Monomials::new(m, 3..=4, 3);
+    // All quartic energy terms: a product of four different modes still has a gradient of
+    // three excited modes in the fourth equation, so triples identify it.
+    let energy_monomials = Monomials::new(m, 3..=4, 4);
     let mut rom = ReducedModel {
         schema_version: SCHEMA_VERSION,
         provenance,
@@ -252,9 +358,12 @@ fn fit_sequential(
 
     // 4a. Stiffness tensors.
     let ns = rom.stiffness_monomials.len();
-    let vals: Vec<Vec<f64>> = qs.iter().map(|q| rom.stiffness_monomials.values(&scaled(q))).collect();
-    let a = Mat::<f64>::from_fn(n, ns, |k, al| vals[k][al]);
-    let b = Mat::<f64>::from_fn(n, m, |k, p| rhs[k][p]);
+    let vals: Vec<Vec<f64>> = qs
+        .iter()
+        .map(|q| rom.stiffness_monomials.values(&scaled(q)))
+        .collect();
+    let a = Mat::<f64>::from_fn(n, ns, |k, al| weights[k] * vals[k][al]);
+    let b = Mat::<f64>::from_fn(n, m, |k, p| weights[k] * rhs[k][p]);
     let (x, rel, cond) = lstsq(&a, &b, "stiffness")?;
     report.stiffness_condition = cond;
     report.stiffness_residual_relative = rel;
@@ -267,9 +376,16 @@ fn fit_sequential(
 
     // 4b. Strain-energy polynomial: dU/dq_p = rhs_p, i.e. sum_b c_b d(qh^b)/dqh_p = s_p rhs_p.
     let ne = rom.energy_monomials.len();
-    let jacs: Vec<Vec<f64>> = qs.iter().map(|q| rom.energy_monomials.jacobian(&scaled(q))).collect();
-    let a = Mat::<f64>::from_fn(n * m, ne, |row, be| jacs[row / m][be * m + row % m]);
-    let b = Mat::<f64>::from_fn(n * m, 1, |row, _| rhs[row / m][row % m] * scale[row % m]);
+    let jacs: Vec<Vec<f64>> = qs
+        .iter()
+        .map(|q| rom.energy_monomials.jacobian(&scaled(q)))
+        .collect();
+    let a = Mat::<f64>::from_fn(n * m, ne, |row, be| {
+        weights[row / m] * jacs[row / m][be * m + row % m]
+    });
+    let b = Mat::<f64>::from_fn(n * m, 1, |row, _| {
+        weights[row / m] * rhs[row / m][row % m] * scale[row % m]
+    });
     let (x, rel, cond) = lstsq(&a, &b, "strain-energy")?;
     report.energy_condition = cond;
     report.energy_residual_relative = rel;

@@ -32,7 +32,11 @@ pub struct Matrix {
 
 impl Matrix {
     pub fn zeros(rows: usize, cols: usize) -> Self {
-        Matrix { rows, cols, data: vec![0.0; rows * cols] }
+        Matrix {
+            rows,
+            cols,
+            data: vec![0.0; rows * cols],
+        }
     }
     #[inline]
     pub fn at(&self, r: usize, c: usize) -> f64 {
@@ -182,7 +186,13 @@ impl ReducedModel {
         (0..self.rows())
             .map(|r| {
                 let l: f64 = self.phi.row(r).iter().zip(q).map(|(a, b)| a * b).sum();
-                let h: f64 = self.phi_higher.row(r).iter().zip(&mono).map(|(a, b)| a * b).sum();
+                let h: f64 = self
+                    .phi_higher
+                    .row(r)
+                    .iter()
+                    .zip(&mono)
+                    .map(|(a, b)| a * b)
+                    .sum();
                 l + h
             })
             .collect()
@@ -199,7 +209,8 @@ impl ReducedModel {
             let r = r0 + k;
             let pl = self.phi.row(r);
             let ph = self.phi_higher.row(r);
-            val[k] = pl.iter().zip(q).map(|(a, b)| a * b).sum::<f64>() + ph.iter().zip(&mono).map(|(a, b)| a * b).sum::<f64>();
+            val[k] = pl.iter().zip(q).map(|(a, b)| a * b).sum::<f64>()
+                + ph.iter().zip(&mono).map(|(a, b)| a * b).sum::<f64>();
             for p in 0..m {
                 let mut d = pl[p];
                 for (a, c) in ph.iter().enumerate() {
@@ -248,7 +259,11 @@ impl ReducedModel {
                 *h += wr * self.phi_higher.at(r, a);
             }
         }
-        PreparedLoad { linear, higher, moments }
+        PreparedLoad {
+            linear,
+            higher,
+            moments,
+        }
     }
 
     /// Generalized force `Q(q)` (m) of a prepared load and its Jacobian dQ/dq (row-major m x m).
@@ -266,7 +281,9 @@ impl ReducedModel {
                 let (psi, jpsi) = self.rows3_with_jacobian(6 * grid + 3, q);
                 let t = tangent(&Vec3::new(psi[0], psi[1], psi[2]));
                 let tm = t.transpose() * mo;
-                (0..m).map(|p| (0..3).map(|k| tm[k] * jpsi[k * m + p]).sum()).collect()
+                (0..m)
+                    .map(|p| (0..3).map(|k| tm[k] * jpsi[k * m + p]).sum())
+                    .collect()
             };
             let base = jf(q);
             for p in 0..m {
@@ -328,14 +345,23 @@ impl ReducedModel {
 
     /// Strain energy of the conservative form at `q` (J).
     pub fn strain_energy(&self, q: &[f64]) -> f64 {
-        let quad: f64 = (0..self.m()).map(|p| 0.5 * self.modes[p].omega2 * q[p] * q[p]).sum();
+        let quad: f64 = (0..self.m())
+            .map(|p| 0.5 * self.modes[p].omega2 * q[p] * q[p])
+            .sum();
         let vals = self.energy_monomials.values(q);
-        quad + vals.iter().zip(&self.energy).map(|(a, b)| a * b).sum::<f64>()
+        quad + vals
+            .iter()
+            .zip(&self.energy)
+            .map(|(a, b)| a * b)
+            .sum::<f64>()
     }
 
     /// Translation and rotation vector of grid `g` in a field vector.
     pub fn grid_state(&self, u: &[f64], g: usize) -> (Vec3, Vec3) {
         let r = 6 * g;
-        (Vec3::new(u[r], u[r + 1], u[r + 2]), Vec3::new(u[r + 3], u[r + 4], u[r + 5]))
+        (
+            Vec3::new(u[r], u[r + 1], u[r + 2]),
+            Vec3::new(u[r + 3], u[r + 4], u[r + 5]),
+        )
     }
 }

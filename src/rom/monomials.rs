@@ -21,7 +21,14 @@ impl Monomials {
     /// All monomials of the given degrees with at most `max_distinct` distinct indices, in
     /// degree order then lexicographic order.
     pub fn new(m: usize, degrees: std::ops::RangeInclusive<usize>, max_distinct: usize) -> Self {
-        fn build(m: usize, d: usize, start: usize, cur: &mut Vec<u16>, max_distinct: usize, out: &mut Vec<Vec<u16>>) {
+        fn build(
+            m: usize,
+            d: usize,
+            start: usize,
+            cur: &mut Vec<u16>,
+            max_distinct: usize,
+            out: &mut Vec<Vec<u16>>,
+        ) {
             if cur.len() == d {
                 let distinct = 1 + cur.windows(2).filter(|w| w[0] != w[1]).count();
                 if d == 0 || distinct <= max_distinct {
@@ -37,7 +44,14 @@ impl Monomials {
         }
         let mut terms = Vec::new();
         for d in degrees {
-            build(m, d, 0, &mut Vec::with_capacity(d), max_distinct, &mut terms);
+            build(
+                m,
+                d,
+                0,
+                &mut Vec::with_capacity(d),
+                max_distinct,
+                &mut terms,
+            );
         }
         Monomials { m, terms }
     }
@@ -52,7 +66,10 @@ impl Monomials {
 
     /// Values of every monomial at `q`.
     pub fn values(&self, q: &[f64]) -> Vec<f64> {
-        self.terms.iter().map(|t| t.iter().map(|&i| q[i as usize]).product()).collect()
+        self.terms
+            .iter()
+            .map(|t| t.iter().map(|&i| q[i as usize]).product())
+            .collect()
     }
 
     /// `sum_a w[a] * d(q^a)/dq_p` for every p.
@@ -127,7 +144,10 @@ impl Monomials {
     /// `prod_k scale[i_k]` for each monomial: coefficients fitted in scaled coordinates
     /// `q / scale` are divided by this to give coefficients in `q`.
     pub fn scale_factors(&self, scale: &[f64]) -> Vec<f64> {
-        self.terms.iter().map(|t| t.iter().map(|&i| scale[i as usize]).product()).collect()
+        self.terms
+            .iter()
+            .map(|t| t.iter().map(|&i| scale[i as usize]).product())
+            .collect()
     }
 }
 
@@ -145,14 +165,19 @@ mod tests {
         let m10 = Monomials::new(10, 2..=4, 3);
         assert_eq!(m10.len(), 55 + 220 + (715 - 210));
         assert_eq!(Monomials::new(1, 2..=4, 3).len(), 3);
-        assert_eq!(Monomials::new(3, 1..=1, 3).terms, vec![vec![0], vec![1], vec![2]]);
+        assert_eq!(
+            Monomials::new(3, 1..=1, 3).terms,
+            vec![vec![0], vec![1], vec![2]]
+        );
     }
 
     #[test]
     fn derivatives_match_finite_differences() {
         let mono = Monomials::new(3, 2..=4, 3);
         let q = [0.3, -0.7, 1.1];
-        let w: Vec<f64> = (0..mono.len()).map(|a| ((a * 37) % 11) as f64 - 5.0).collect();
+        let w: Vec<f64> = (0..mono.len())
+            .map(|a| ((a * 37) % 11) as f64 - 5.0)
+            .collect();
         let f = |q: &[f64]| -> f64 { mono.values(q).iter().zip(&w).map(|(v, w)| v * w).sum() };
         let g = mono.weighted_gradient(&q, &w);
         let h = mono.weighted_hessian(&q, &w);
@@ -164,7 +189,11 @@ mod tests {
             qp[p] += eps;
             qm[p] -= eps;
             let fd = (f(&qp) - f(&qm)) / (2.0 * eps);
-            assert!((fd - g[p]).abs() < 1e-6 * (1.0 + fd.abs()), "grad {p}: {fd} vs {}", g[p]);
+            assert!(
+                (fd - g[p]).abs() < 1e-6 * (1.0 + fd.abs()),
+                "grad {p}: {fd} vs {}",
+                g[p]
+            );
             let gp = mono.weighted_gradient(&qp, &w);
             let gm = mono.weighted_gradient(&qm, &w);
             for r in 0..3 {

@@ -18,7 +18,13 @@ pub struct RomSolveOptions {
 impl RomSolveOptions {
     /// Defaults with the model's own stiffness form.
     pub fn for_model(rom: &ReducedModel) -> Self {
-        RomSolveOptions { steps: 8, max_iterations: 30, tolerance: 1e-11, max_cutbacks: 10, form: rom.stiffness_form }
+        RomSolveOptions {
+            steps: 8,
+            max_iterations: 30,
+            tolerance: 1e-11,
+            max_cutbacks: 10,
+            form: rom.stiffness_form,
+        }
     }
 }
 
@@ -34,8 +40,14 @@ pub struct RomSolution {
 /// Why a ROM solve stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum RomSolveError {
-    #[error("ROM static solve did not converge at load factor {load_factor:.4} after {iterations} iterations (residual {residual:.3e})")]
-    DidNotConverge { load_factor: f64, iterations: usize, residual: f64 },
+    #[error(
+        "ROM static solve did not converge at load factor {load_factor:.4} after {iterations} iterations (residual {residual:.3e})"
+    )]
+    DidNotConverge {
+        load_factor: f64,
+        iterations: usize,
+        residual: f64,
+    },
 }
 
 fn norm(v: &[f64]) -> f64 {
@@ -43,7 +55,11 @@ fn norm(v: &[f64]) -> f64 {
 }
 
 /// Solve `omega^2 q + G(q) = Q(q)` for the dead load `load`.
-pub fn solve_static(rom: &ReducedModel, load: &RomLoad, opt: &RomSolveOptions) -> Result<RomSolution, RomSolveError> {
+pub fn solve_static(
+    rom: &ReducedModel,
+    load: &RomLoad,
+    opt: &RomSolveOptions,
+) -> Result<RomSolution, RomSolveError> {
     let m = rom.m();
     let prepared = rom.prepare_load(load);
     let mut q = vec![0.0; m];
@@ -96,11 +112,19 @@ pub fn solve_static(rom: &ReducedModel, load: &RomLoad, opt: &RomSolveOptions) -
         } else {
             cutbacks += 1;
             if cutbacks > opt.max_cutbacks {
-                return Err(RomSolveError::DidNotConverge { load_factor: target, iterations: total_iter, residual: last_res });
+                return Err(RomSolveError::DidNotConverge {
+                    load_factor: target,
+                    iterations: total_iter,
+                    residual: last_res,
+                });
             }
             dl *= 0.5;
         }
     }
     let field = rom.displacement(&q);
-    Ok(RomSolution { q, field, iterations: total_iter })
+    Ok(RomSolution {
+        q,
+        field,
+        iterations: total_iter,
+    })
 }

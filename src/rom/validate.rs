@@ -3,7 +3,10 @@
 //! uniform and elliptic distributed forces (vertical, +z basic) at several deflection levels,
 //! and gravity. Errors are measured on the translations of every grid.
 
-use super::design::{RetainedModesOwned, load_from_free_vector, modal_load, mode_amplitudes, reference_length};
+use super::design::{
+    RetainedModesOwned, load_from_free_vector, modal_load, mode_amplitudes, reference_length,
+    tip_candidates,
+};
 use super::fit::rom_load;
 use super::model::ReducedModel;
 use super::solve::{RomSolveOptions, solve_static};
@@ -60,7 +63,12 @@ pub struct CaseReport {
 }
 
 /// Linear tip deflection of a load (m) at `tip`.
-fn linear_tip(s: &Structure, llt: &faer::sparse::linalg::solvers::Llt<usize, f64>, lc: &LoadCase, tip: NodeIndex) -> f64 {
+fn linear_tip(
+    s: &Structure,
+    llt: &faer::sparse::linalg::solvers::Llt<usize, f64>,
+    lc: &LoadCase,
+    tip: NodeIndex,
+) -> f64 {
     let f = load_vector(s, lc);
     let b = faer::Col::<f64>::from_fn(s.n_free, |i| f[i]);
     let x = llt.solve(&b);
@@ -78,13 +86,21 @@ fn distributed(s: &Structure, length: f64, weight: impl Fn(f64) -> f64) -> LoadC
         trib[b.nodes[0].0] += 0.5 * l;
         trib[b.nodes[1].0] += 0.5 * l;
     }
-    let fixed: Vec<usize> = (0..ng).filter(|&g| s.dof[g].iter().any(|d| d.is_none()) && s.carrier[g] == crate::fe::structure::Carrier::Own).collect();
+    let fixed: Vec<usize> = (0..ng)
+        .filter(|&g| {
+            s.dof[g].iter().any(|d| d.is_none())
+                && s.carrier[g] == crate::fe::structure::Carrier::Own
+        })
+        .collect();
     let mut f = vec![0.0; s.n_free];
     for g in 0..ng {
         if trib[g] == 0.0 {
             continue;
         }
-        let d = fixed.iter().map(|&c| (s.model.grids[g].x - s.model.grids[c].x).norm()).fold(f64::INFINITY, f64::min);
+        let d = fixed
+            .iter()
+            .map(|&c| (s.model.grids[g].x - s.model.grids[c].x).norm())
+            .fold(f64::INFINITY, f64::min);
         let w = weight((d / length).min(1.0)) * trib[g];
         let fz = s.frame[g].transpose() * Vec3::new(0.0, 0.0, w);
         for k in 0..3 {
@@ -97,9 +113,18 @@ fn distributed(s: &Structure, length: f64, weight: impl Fn(f64) -> f64) -> LoadC
 }
 
 /// The held-out cases for a model with the given retained modes.
-pub fn held_out_cases(s: &Structure, sys: &LinearSystem, retained: &RetainedModesOwned, levels: &[f64]) -> Result<Vec<ValidationCase>, String> {
-    let (length, tip) = reference_length(s).ok_or("the structure has no constraint: the ROM needs a clamped model")?;
-    let llt = sys.stiffness.sp_cholesky(faer::Side::Lower).map_err(|_| "the stiffness matrix is not positive definite".to_string())?;
+pub fn held_out_cases(
+    s: &Structure,
+    sys: &LinearSystem,
+    retained: &RetainedModesOwned,
+    levels: &[f64],
+) -> Result<Vec<ValidationCase>, String> {
+    let (length, tip) = reference_length(s)
+        .ok_or("the structure has no constraint: the ROM needs a clamped model")?;
+    let llt = sys
+        .stiffness
+        .sp_cholesky(faer::Side::Lower)
+        .map_err(|_| "the stiffness matrix is not positive definite".to_string())?;
     let r = retained.as_ref();
     let m = r.columns.len();
     let mut out = Vec::new();
@@ -108,12 +133,22 @@ pub fn held_out_cases(s: &Structure, sys: &LinearSystem, retained: &RetainedMode
         for lev in [0.6, 0.9] {
             let mut c = vec![0.0; m];
             c[p] = lev * amp[p];
-            out.push(ValidationCase { name: format!("mode {} at {lev}", r.columns[p] + 1), kind: "mode amplitude", load: modal_load(s, sys, &r, &c) });
+            out.push(ValidationCase {
+                name: format!("mode {} at {lev}", r.columns[p] + 1),
+                kind: "mode amplitude",
+                load: modal_load(s, sys, &r, &c),
+            });
         }
     }
     if m >= 4 {
-        let c: Vec<f64> = (0..m).map(|p| if p < 4 { 0.35 * amp[p] } else { 0.0 }).collect();
-        out.push(ValidationCase { name: "modes 1-4 together".into(), kind: "mode combination", load: modal_load(s, sys, &r, &c) });
+        let c: Vec<f64> = (0..m)
+            .map(|p| if p < 4 { 0.35 * amp[p] } else { 0.0 })
+            .collect();
+        out.push(ValidationCase {
+            name: "modes 1-4 together".into(),
+            kind: "mode combination",
+            load: modal_load(s, sys, &r, &c),
+        });
     }
     let mut scaled = |name: &str, kind: &'static str, base: LoadCase| {
         let lin = linear_tip(s, &llt, &base, tip);
@@ -121,7 +156,11 @@ pub fn held_out_cases(s: &Structure, sys: &LinearSystem, retained: &RetainedMode
             return;
         }
         for &lev in levels {
-            out.push(ValidationCase { name: format!("{name} at {lev} of the free length"), kind, load: base.scaled(lev * length / lin) });
+            out.push(ValidationCase {
+                name: format!("{name} at {lev} of the free length"),
+                kind,
+                load: base.scaled(lev * length / lin),
+            });
         }
     };
     let mut tipf = vec![0.0; s.n_free];
@@ -136,17 +175,44 @@ pub fn held_out_cases(s: &Structure, sys: &LinearSystem, retained: &RetainedMode
     let tip_load = if s.dof[tip.0].iter().any(|d| d.is_some()) {
         load_from_free_vector(s, &tipf)
     } else {
-        LoadCase { nodal: vec![crate::model::loads::NodalLoad { node: tip, force: Vec3::new(0.0, 0.0, 1.0), moment: Vec3::zeros() }], gravity: Vec3::zeros() }
+        LoadCase {
+            nodal: vec![crate::model::loads::NodalLoad {
+                node: tip,
+                force: Vec3::new(0.0, 0.0, 1.0),
+                moment: Vec3::zeros(),
+            }],
+            gravity: Vec3::zeros(),
+        }
     };
     scaled("tip force", "tip force", tip_load);
     scaled("uniform load", "uniform", distributed(s, length, |_| 1.0));
-    scaled("elliptic load", "elliptic", distributed(s, length, |x| (1.0 - x * x).max(0.0).sqrt()));
-    out.push(ValidationCase { name: "gravity 1 g".into(), kind: "gravity", load: LoadCase { nodal: vec![], gravity: Vec3::new(0.0, 0.0, -9.80665) } });
+    scaled(
+        "elliptic load",
+        "elliptic",
+        distributed(s, length, |x| (1.0 - x * x).max(0.0).sqrt()),
+    );
+    out.push(ValidationCase {
+        name: "gravity 1 g".into(),
+        kind: "gravity",
+        load: LoadCase {
+            nodal: vec![],
+            gravity: Vec3::new(0.0, 0.0, -9.80665),
+        },
+    });
     Ok(out)
 }
 
-/// Compare the ROM with a full solution of one case.
-pub fn compare(s: &Structure, rom: &ReducedModel, case: &ValidationCase, full: Result<StaticSolution, String>, full_seconds: f64, length: f64, tip: NodeIndex) -> CaseReport {
+/// Compare the ROM with a full solution of one case. The tip is the tip candidate that moves
+/// most in the full solution.
+pub fn compare(
+    s: &Structure,
+    rom: &ReducedModel,
+    case: &ValidationCase,
+    full: Result<StaticSolution, String>,
+    full_seconds: f64,
+    length: f64,
+    tips: &[NodeIndex],
+) -> CaseReport {
     let t = std::time::Instant::now();
     let romsol = solve_static(rom, &rom_load(&case.load), &RomSolveOptions::for_model(rom));
     let rom_seconds = t.elapsed().as_secs_f64();
@@ -171,7 +237,19 @@ pub fn compare(s: &Structure, rom: &ReducedModel, case: &ValidationCase, full: R
         }
     };
     let frot = full.rotation_vectors();
-    rep.full = Some(SolveOut { converged: true, grids: grid_states(s.model, &full.translations, &frot) });
+    let tip = tips
+        .iter()
+        .copied()
+        .max_by(|a, b| {
+            full.translations[a.0]
+                .norm()
+                .total_cmp(&full.translations[b.0].norm())
+        })
+        .unwrap_or(NodeIndex(0));
+    rep.full = Some(SolveOut {
+        converged: true,
+        grids: grid_states(s.model, &full.translations, &frot),
+    });
     rep.tip_deflection_m = full.translations[tip.0].norm();
     rep.tip_deflection_fraction = rep.tip_deflection_m / length;
     let romsol = match romsol {
@@ -181,10 +259,21 @@ pub fn compare(s: &Structure, rom: &ReducedModel, case: &ValidationCase, full: R
             return rep;
         }
     };
-    let (rt, rr): (Vec<Vec3>, Vec<Vec3>) = (0..ng).map(|g| rom.grid_state(&romsol.field, g)).unzip();
-    rep.rom = Some(SolveOut { converged: true, grids: grid_states(s.model, &rt, &rr) });
-    let umax = full.translations.iter().map(|u| u.norm()).fold(0.0, f64::max).max(1e-300);
-    let diffs: Vec<f64> = (0..ng).map(|g| (rt[g] - full.translations[g]).norm()).collect();
+    let (rt, rr): (Vec<Vec3>, Vec<Vec3>) =
+        (0..ng).map(|g| rom.grid_state(&romsol.field, g)).unzip();
+    rep.rom = Some(SolveOut {
+        converged: true,
+        grids: grid_states(s.model, &rt, &rr),
+    });
+    let umax = full
+        .translations
+        .iter()
+        .map(|u| u.norm())
+        .fold(0.0, f64::max)
+        .max(1e-300);
+    let diffs: Vec<f64> = (0..ng)
+        .map(|g| (rt[g] - full.translations[g]).norm())
+        .collect();
     let rms = (diffs.iter().map(|d| d * d).sum::<f64>() / ng as f64).sqrt();
     rep.error = Some(ErrorMeasures {
         tip_relative: diffs[tip.0] / rep.tip_deflection_m.max(1e-300),
@@ -195,9 +284,16 @@ pub fn compare(s: &Structure, rom: &ReducedModel, case: &ValidationCase, full: R
 }
 
 /// Solve the validation cases fully (in parallel) and compare each with the ROM.
-pub fn validate(s: &Structure, rom: &ReducedModel, cases: &[ValidationCase], options: &SolverOptions, progress: &indicatif::ProgressBar) -> Result<Vec<CaseReport>, String> {
+pub fn validate(
+    s: &Structure,
+    rom: &ReducedModel,
+    cases: &[ValidationCase],
+    options: &SolverOptions,
+    progress: &indicatif::ProgressBar,
+) -> Result<Vec<CaseReport>, String> {
     use rayon::prelude::*;
-    let (length, tip) = reference_length(s).ok_or("the structure has no constraint")?;
+    let (length, _) = reference_length(s).ok_or("the structure has no constraint")?;
+    let tips = tip_candidates(s);
     let fulls: Vec<(Result<StaticSolution, String>, f64)> = cases
         .par_iter()
         .map(|c| {
@@ -207,5 +303,9 @@ pub fn validate(s: &Structure, rom: &ReducedModel, cases: &[ValidationCase], opt
             (r, t.elapsed().as_secs_f64())
         })
         .collect();
-    Ok(cases.iter().zip(fulls).map(|(c, (f, t))| compare(s, rom, c, f, t, length, tip)).collect())
+    Ok(cases
+        .iter()
+        .zip(fulls)
+        .map(|(c, (f, t))| compare(s, rom, c, f, t, length, &tips))
+        .collect())
 }
