@@ -23,6 +23,9 @@ use faer::sparse::linalg::triangular_solve::{
 use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
 use faer::{Accum, Conj, Mat, Par, Side};
 
+/// Smallest Krylov basis faer's partial eigensolver uses (twice its minimum dimension 32).
+const KRYLOV_MIN_BASIS: usize = 64;
+
 /// Errors of the eigenvalue solution.
 #[derive(Debug, thiserror::Error)]
 pub enum ModesError {
@@ -178,31 +181,58 @@ fn modes_with_shift(
     // Ask for a few more than needed: the last converged ones are the least accurate.
     let want = (count + 4).min(n);
     let params = PartialEigenParams {
-        max_dim: (2 * want + 20).max(40).min(n),
+        max_dim: (2 * want + 20).max(40),
         max_restarts: 1000,
         ..Default::default()
     };
-    let mut mem = MemBuffer::new(partial_self_adjoint_eigen_scratch::<f64>(
-        &op, want, par, params,
-    ));
     let mut y = Mat::<f64>::zeros(n, want);
     let mut mu = vec![0.0f64; want];
-    let v0 = Col::<f64>::from_fn(n, |i| 1.0 + ((i * 7919) % 101) as f64 * 1e-2);
-    let info = partial_self_adjoint_eigen(
-        y.as_mut(),
-        &mut mu,
-        &op,
-        v0.as_ref(),
-        1e-13,
-        par,
-        MemStack::new(&mut mem),
-        params,
-    );
-    if info.n_converged_eigen < count {
-        return Err(ModesError::NotConverged {
-            converged: info.n_converged_eigen,
-            asked: count,
-        });
+    // faer's Krylov-Schur raises the basis to at least 64 vectors and needs it smaller than n
+    // (it panics otherwise).
+    if params.max_dim.max(KRYLOV_MIN_BASIS).max(2 * want) >= n {
+        // The Krylov space would be the whole space (small models, or most of the modes asked
+        // for): form C densely and take its largest eigenpairs.
+        let mut c = Mat::<f64>::zeros(n, n);
+        op.apply(
+            c.as_mut(),
+            Mat::<f64>::identity(n, n).as_ref(),
+            par,
+            MemStack::new(&mut MemBuffer::new(StackReq::EMPTY)),
+        );
+        let c = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
+        let evd = c
+            .self_adjoint_eigen(Side::Lower)
+            .map_err(|_| ModesError::NotConverged {
+                converged: 0,
+                asked: count,
+            })?;
+        // Eigenvalues ascending: the wanted (largest) ones are the last `want`.
+        for k in 0..want {
+            let src = n - 1 - k;
+            mu[k] = evd.S()[src];
+            y.col_mut(k).copy_from(evd.U().col(src));
+        }
+    } else {
+        let mut mem = MemBuffer::new(partial_self_adjoint_eigen_scratch::<f64>(
+            &op, want, par, params,
+        ));
+        let v0 = Col::<f64>::from_fn(n, |i| 1.0 + ((i * 7919) % 101) as f64 * 1e-2);
+        let info = partial_self_adjoint_eigen(
+            y.as_mut(),
+            &mut mu,
+            &op,
+            v0.as_ref(),
+            1e-13,
+            par,
+            MemStack::new(&mut mem),
+            params,
+        );
+        if info.n_converged_eigen < count {
+            return Err(ModesError::NotConverged {
+                converged: info.n_converged_eigen,
+                asked: count,
+            });
+        }
     }
     solve_lower_triangular_transpose_in_place(l, Conj::No, y.as_mut(), par);
     // Order by lambda ascending (mu descending, mu > 0 for wanted modes).
