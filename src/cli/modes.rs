@@ -95,6 +95,37 @@ fn rigid_body_vectors(s: &Structure) -> Mat<f64> {
     r
 }
 
+/// Free DOFs with a zero diagonal in both `K` and `M` (grids that nothing holds or carries),
+/// as "grid G component C" names, the first few of them.
+fn unsupported_dofs(s: &Structure, sys: &crate::fe::assembly::LinearSystem) -> Option<String> {
+    let diag = |m: &crate::fe::assembly::SparseMatrix, i: usize| {
+        m.as_ref().get(i, i).copied().unwrap_or(0.0)
+    };
+    let mut names = Vec::new();
+    let mut total = 0;
+    for (g, dofs) in s.dof.iter().enumerate() {
+        for (k, d) in dofs.iter().enumerate() {
+            if let Some(i) = *d
+                && diag(&sys.stiffness, i) == 0.0
+                && diag(&sys.mass, i) == 0.0
+            {
+                total += 1;
+                if names.len() < 6 {
+                    names.push(format!("grid {} component {}", s.model.grids[g].id, k + 1));
+                }
+            }
+        }
+    }
+    (total > 0).then(|| {
+        let more = if total > names.len() {
+            format!(" and {} more", total - names.len())
+        } else {
+            String::new()
+        };
+        format!("{}{more}", names.join(", "))
+    })
+}
+
 /// Run `flexrom modes`.
 pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
     let model = load_model(&args.decks)?;
@@ -117,11 +148,19 @@ pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
             MassKind::Consistent
         },
     };
+    if count == 0 {
+        anyhow::bail!("--count 0: ask for at least one mode");
+    }
     let structure = Structure::new(&model, options)?;
     let sys = assemble(&structure)?;
     let t = std::time::Instant::now();
     let modes = lowest_modes(&sys.stiffness, &sys.mass, count.min(structure.n_free))
-        .context("normal modes")?;
+        .map_err(|e| match unsupported_dofs(&structure, &sys) {
+            Some(names) => anyhow::anyhow!(e).context(format!(
+                "normal modes: degrees of freedom with neither stiffness nor mass: {names} (constrain them or connect the grids)"
+            )),
+            None => anyhow::anyhow!(e).context("normal modes"),
+        })?;
     eprintln!(
         "{} modes of {} free DOFs in {:.3} s",
         modes.eigenvalues.len(),
