@@ -1,16 +1,16 @@
 //! Normal modes: the lowest N solutions of `K phi = omega^2 M phi` over the free DOFs,
-//! mass-normalized (`phi^T M phi = I`), by shift-invert Lanczos (faer's restarted Krylov-Schur
-//! eigensolver on `C = L^-1 P M P^T L^-T` with `K - sigma M = P^T L L^T P`, a simplicial sparse
-//! Cholesky). The largest eigenvalues `mu` of `C` are `1 / (lambda - sigma)`. Clamped models use
+//! mass-normalized (`phi^T M phi = I`), by shift-invert Lanczos (thick-restart Lanczos with full
+//! reorthogonalization, [`lanczos_largest`], on `C = L^-1 P M P^T L^-T` with
+//! `K - sigma M = P^T L L^T P`, a simplicial sparse Cholesky; a dense eigensolution of `C` when the
+//! model is too small for a Krylov basis). The largest eigenvalues `mu` of `C` are
+//! `1 / (lambda - sigma)`. Clamped models use
 //! `sigma = 0`; when `K` is singular (a free or partly free model) a negative shift is used, so
 //! rigid-body modes come out as modes with frequencies near zero.
 
 use super::assembly::SparseMatrix;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::matmul::matmul;
 use faer::matrix_free::LinOp;
-use faer::matrix_free::eigen::{
-    PartialEigenParams, partial_self_adjoint_eigen, partial_self_adjoint_eigen_scratch,
-};
 use faer::prelude::*;
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::{
@@ -23,8 +23,11 @@ use faer::sparse::linalg::triangular_solve::{
 use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
 use faer::{Accum, Conj, Mat, Par, Side};
 
-/// Smallest Krylov basis faer's partial eigensolver uses (twice its minimum dimension 32).
-const KRYLOV_MIN_BASIS: usize = 64;
+/// Convergence of a Ritz pair of the shift-inverted operator: residual norm below this times
+/// the Ritz value (eigenvalue errors are then of order its square).
+const RITZ_TOLERANCE: f64 = 1e-10;
+/// Restarts of the Lanczos iteration before giving up.
+const MAX_RESTARTS: usize = 500;
 
 /// Errors of the eigenvalue solution.
 #[derive(Debug, thiserror::Error)]
@@ -66,6 +69,166 @@ struct ShiftInvert<'a> {
     fwd: &'a [usize],
     inv: &'a [usize],
     m: SparseColMatRef<'a, usize, f64>,
+}
+
+impl ShiftInvert<'_> {
+    /// `out = C x` for one vector, with caller-owned work vectors `t`, `u` (n x 1): no
+    /// allocation per application.
+    fn apply_col(
+        &self,
+        x: ColRef<'_, f64>,
+        mut out: ColMut<'_, f64>,
+        t: &mut Mat<f64>,
+        u: &mut Mat<f64>,
+        par: Par,
+    ) {
+        let n = self.nrows();
+        t.col_mut(0).copy_from(x);
+        solve_lower_triangular_transpose_in_place(self.l, Conj::No, t.as_mut(), par);
+        for i in 0..n {
+            u[(i, 0)] = t[(self.inv[i], 0)];
+        }
+        sparse_dense_matmul(t.as_mut(), Accum::Replace, self.m, u.as_ref(), 1.0, par);
+        for i in 0..n {
+            out[i] = t[(self.fwd[i], 0)];
+        }
+        solve_lower_triangular_in_place(self.l, Conj::No, out.as_mat_mut(), par);
+    }
+}
+
+/// The `want` largest eigenpairs of the symmetric positive semi-definite operator `op` by
+/// thick-restart Lanczos (Wu and Simon) with a basis of `m` vectors and full
+/// reorthogonalization (classical Gram-Schmidt applied twice, as matrix-vector products).
+/// The projected matrix `H = V^T C V` is formed from the projections themselves, so it stays
+/// exact after restarts. Converged when the first `count` Ritz pairs have residuals below
+/// [`RITZ_TOLERANCE`] times their values. Returns the values (descending) and vectors.
+fn lanczos_largest(
+    op: &ShiftInvert,
+    want: usize,
+    count: usize,
+    m: usize,
+    par: Par,
+) -> Result<(Vec<f64>, Mat<f64>), ModesError> {
+    let n = op.nrows();
+    let mut v = Mat::<f64>::zeros(n, m + 1);
+    let mut h = nalgebra::DMatrix::<f64>::zeros(m, m);
+    let (mut t, mut u) = (Mat::<f64>::zeros(n, 1), Mat::<f64>::zeros(n, 1));
+    let mut w = Mat::<f64>::zeros(n, 1);
+    // Deterministic start (and replacement after a breakdown), not orthogonal to any mode.
+    let start = |i: usize, seed: usize| 1.0 + (((i + seed) * 7919) % 101) as f64 * 1e-2;
+    for i in 0..n {
+        v[(i, 0)] = start(i, 0);
+    }
+    let nrm = v.col(0).norm_l2();
+    for i in 0..n {
+        v[(i, 0)] /= nrm;
+    }
+    // Norm of a vector of O(1) entries: a plain sum of squares (no scaling needed).
+    let norm = |w: &Mat<f64>| w.col(0).iter().map(|x| x * x).sum::<f64>().sqrt();
+    // Classical Gram-Schmidt against `basis`, repeated when the first pass cancelled more than
+    // half of the norm (Daniel, Gragg, Kaufman and Stewart): returns the remaining norm.
+    let orthogonalize =
+        |w: &mut Mat<f64>, basis: MatRef<'_, f64>, coef: &mut [f64], before: f64| -> f64 {
+            let mut c = Mat::<f64>::zeros(basis.ncols(), 1);
+            let mut prev = before;
+            loop {
+                matmul(
+                    c.as_mut(),
+                    Accum::Replace,
+                    basis.transpose(),
+                    w.as_ref(),
+                    1.0,
+                    par,
+                );
+                matmul(w.as_mut(), Accum::Add, basis, c.as_ref(), -1.0, par);
+                for (k, x) in coef.iter_mut().enumerate() {
+                    *x += c[(k, 0)];
+                }
+                let now = norm(w);
+                if now > std::f64::consts::FRAC_1_SQRT_2 * prev || now == 0.0 {
+                    return now;
+                }
+                prev = now;
+            }
+        };
+    let mut kept = 0;
+    let mut last_beta = 0.0;
+    for restart in 0..MAX_RESTARTS {
+        for j in kept..m {
+            op.apply_col(v.col(j), w.col_mut(0), &mut t, &mut u, par);
+            let before = norm(&w);
+            let mut coef = vec![0.0; j + 1];
+            let mut beta = orthogonalize(&mut w, v.get(.., 0..j + 1), &mut coef, before);
+            for (i, c) in coef.iter().enumerate() {
+                h[(i, j)] = *c;
+                h[(j, i)] = *c;
+            }
+            let mut nw = beta;
+            if beta <= 1e-12 * before {
+                // Invariant subspace: continue with a fresh direction orthogonal to it.
+                for i in 0..n {
+                    w[(i, 0)] = start(i, 31 * (j + 1) + restart);
+                }
+                let mut scratch = vec![0.0; j + 1];
+                let fresh = norm(&w);
+                nw = orthogonalize(&mut w, v.get(.., 0..j + 1), &mut scratch, fresh);
+                beta = 0.0;
+            }
+            last_beta = beta;
+            for i in 0..n {
+                v[(i, j + 1)] = w[(i, 0)] / nw;
+            }
+        }
+        let eig = nalgebra::SymmetricEigen::new(h.clone());
+        let mut idx: Vec<usize> = (0..m).collect();
+        idx.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
+        let resid = |c: usize| (last_beta * eig.eigenvectors[(m - 1, c)]).abs();
+        let converged = idx[..count]
+            .iter()
+            .all(|&c| resid(c) <= RITZ_TOLERANCE * eig.eigenvalues[c].abs());
+        // Keep the wanted Ritz vectors and more (thick restart), or the wanted ones when done.
+        let keep = if converged {
+            want
+        } else {
+            ((m + count) / 2).max(want).min(m - 1)
+        };
+        let y = Mat::<f64>::from_fn(m, keep, |i, c| eig.eigenvectors[(i, idx[c])]);
+        // V[:, 0..keep] = V[:, 0..m] Y in row blocks, in place.
+        const BLOCK: usize = 4096;
+        let mut tmp = Mat::<f64>::zeros(BLOCK.min(n), keep);
+        let mut r0 = 0;
+        while r0 < n {
+            let rows = BLOCK.min(n - r0);
+            matmul(
+                tmp.get_mut(0..rows, ..),
+                Accum::Replace,
+                v.get(r0..r0 + rows, 0..m),
+                y.as_ref(),
+                1.0,
+                Par::Seq,
+            );
+            v.get_mut(r0..r0 + rows, 0..keep)
+                .copy_from(tmp.get(0..rows, ..));
+            r0 += rows;
+        }
+        if converged {
+            let values = idx[..want].iter().map(|&c| eig.eigenvalues[c]).collect();
+            return Ok((values, v.get(.., 0..want).to_owned()));
+        }
+        // The last Lanczos vector continues the basis; H restarts as diag(theta), its
+        // coupling to the continuation vector is recomputed by the next projection.
+        let cont = v.col(m).to_owned();
+        v.col_mut(keep).copy_from(&cont);
+        h.fill(0.0);
+        for c in 0..keep {
+            h[(c, c)] = eig.eigenvalues[idx[c]];
+        }
+        kept = keep;
+    }
+    Err(ModesError::NotConverged {
+        converged: 0,
+        asked: count,
+    })
 }
 
 impl LinOp<f64> for ShiftInvert<'_> {
@@ -180,16 +343,10 @@ fn modes_with_shift(
     };
     // Ask for a few more than needed: the last converged ones are the least accurate.
     let want = (count + 4).min(n);
-    let params = PartialEigenParams {
-        max_dim: (2 * want + 20).max(40),
-        max_restarts: 1000,
-        ..Default::default()
-    };
+    let basis = (2 * want + 20).max(40);
     let mut y = Mat::<f64>::zeros(n, want);
     let mut mu = vec![0.0f64; want];
-    // faer's Krylov-Schur raises the basis to at least 64 vectors and needs it smaller than n
-    // (it panics otherwise).
-    if params.max_dim.max(KRYLOV_MIN_BASIS).max(2 * want) >= n {
+    if basis + 1 >= n {
         // The Krylov space would be the whole space (small models, or most of the modes asked
         // for): form C densely and take its largest eigenpairs.
         let mut c = Mat::<f64>::zeros(n, n);
@@ -213,26 +370,9 @@ fn modes_with_shift(
             y.col_mut(k).copy_from(evd.U().col(src));
         }
     } else {
-        let mut mem = MemBuffer::new(partial_self_adjoint_eigen_scratch::<f64>(
-            &op, want, par, params,
-        ));
-        let v0 = Col::<f64>::from_fn(n, |i| 1.0 + ((i * 7919) % 101) as f64 * 1e-2);
-        let info = partial_self_adjoint_eigen(
-            y.as_mut(),
-            &mut mu,
-            &op,
-            v0.as_ref(),
-            1e-13,
-            par,
-            MemStack::new(&mut mem),
-            params,
-        );
-        if info.n_converged_eigen < count {
-            return Err(ModesError::NotConverged {
-                converged: info.n_converged_eigen,
-                asked: count,
-            });
-        }
+        let (values, vectors) = lanczos_largest(&op, want, count, basis, par)?;
+        mu = values;
+        y = vectors;
     }
     solve_lower_triangular_transpose_in_place(l, Conj::No, y.as_mut(), par);
     // Order by lambda ascending (mu descending, mu > 0 for wanted modes).
