@@ -130,15 +130,23 @@ fn unsupported_dofs(s: &Structure, sys: &crate::fe::assembly::LinearSystem) -> O
 pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
     let model = load_model(&args.decks)?;
     let spc = choose_spc(&model, args.spc, args.subcase)?;
+    // Mode count: --count, else ND of the EIGRL that the subcase's METHOD selects, else ND of
+    // the EIGRL with the smallest id that has one, else 10.
+    let subcase = match args.subcase {
+        Some(id) => model.subcases.iter().find(|s| s.id == id),
+        None => model.subcases.first(),
+    };
+    let method_nd = subcase
+        .and_then(|s| s.method)
+        .and_then(|sid| model.eigrl.get(&sid).copied().flatten());
+    let first_nd = {
+        let mut ids: Vec<(&u32, &Option<u32>)> = model.eigrl.iter().collect();
+        ids.sort();
+        ids.into_iter().find_map(|(_, nd)| *nd)
+    };
     let count = match args.count {
         Some(n) => n,
-        None => model
-            .eigrl
-            .values()
-            .flatten()
-            .next()
-            .map(|n| *n as usize)
-            .unwrap_or(10),
+        None => method_nd.or(first_nd).map(|n| n as usize).unwrap_or(10),
     };
     let options = StructureOptions {
         spc_set: spc,
