@@ -44,9 +44,12 @@ const ARM: [f64; 3] = [0.1, 0.05, -0.02];
 
 /// Cantilever along basic x, SPC set 1 at grid 1 and a second set 2 that clamps grid 1 only
 /// in translation, a grid 100 carried by the tip grid through an RBE2 with a CONM2 on it,
-/// EIGRL with ND = 7, and a case control that selects SPC 1 and METHOD 10.
+/// EIGRLs 5, 10 and 20 with ND = 9, 7, 3, and a case control whose subcase 1 selects SPC 1 and
+/// METHOD 10, subcase 2 SPC 1 and METHOD 20.
 fn deck() -> String {
-    let mut t = String::from("SOL 103\nCEND\nSUBCASE 1\n  SPC = 1\n  METHOD = 10\nBEGIN BULK\n");
+    let mut t = String::from(
+        "SOL 103\nCEND\nSUBCASE 1\n  SPC = 1\n  METHOD = 10\nSUBCASE 2\n  SPC = 1\n  METHOD = 20\nBEGIN BULK\n",
+    );
     for i in 0..=NEL {
         t.push_str(&format!(
             "GRID,{},,{:.12e},0.,0.\n",
@@ -67,7 +70,7 @@ fn deck() -> String {
         "GRID,100,,{x:.12e},{:.12e},{:.12e}\nRBE2,200,{tip},123456,100\nCONM2,300,100,,{TIP_MASS:.6e}\n",
         ARM[1], ARM[2]
     ));
-    t.push_str("SPC1,1,123456,1\nSPC1,2,123,1\nEIGRL,10,,,7\nENDDATA\n");
+    t.push_str("SPC1,1,123456,1\nSPC1,2,123,1\nEIGRL,5,,,9\nEIGRL,10,,,7\nEIGRL,20,,,3\nENDDATA\n");
     t
 }
 
@@ -162,6 +165,22 @@ fn json_document_shapes_and_eigrl_count() {
         "rigid-body mass {total_z} vs {mass}"
     );
     assert!(eff_z <= total_z * (1.0 + 1e-9) && eff_z > 0.6 * total_z);
+}
+
+/// The EIGRL of the selected subcase's METHOD gives the count (not the first EIGRL of the deck).
+#[test]
+fn eigrl_of_the_subcase_method() {
+    let dir = tmp_dir("method");
+    let bdf = write(&dir, "beam.bdf", &deck());
+    let bdf = bdf.to_str().unwrap();
+    for (args, n) in [
+        (vec!["modes", bdf, "--json"], 7),
+        (vec!["modes", bdf, "--subcase", "2", "--json"], 3),
+        (vec!["modes", bdf, "--subcase", "2", "-n", "5", "--json"], 5),
+    ] {
+        let v = json_of(&flexrom(&args));
+        assert_eq!(frequencies(&v).len(), n, "{args:?}");
+    }
 }
 
 #[test]
