@@ -186,6 +186,7 @@ fn lstsq(a: &Mat<f64>, b: &Mat<f64>, what: &'static str) -> Result<(Mat<f64>, f6
     let smax = sv.first().copied().unwrap_or(0.0);
     let smin = sv.last().copied().unwrap_or(0.0);
     if !(smin > smax * 1e-14) {
+        eprintln!("debug {what}: smax {smax:e} smin {smin:e} last {:?}", &sv[sv.len().saturating_sub(12)..]);
         return Err(FitError::Singular(what));
     }
     let x = a.qr().solve_lstsq(b);
