@@ -12,6 +12,7 @@
 //! Units are SI throughout. The structural frame `b` is the basic coordinate system of the BDF.
 //!
 
+pub mod aero;
 pub mod cli;
 pub mod math;
 pub mod output;

@@ -1,6 +1,7 @@
 //! Command-line interface: one file per subcommand. `--json` output goes to stdout alone;
 //! progress and diagnostics go to stderr.
 
+mod aero;
 
 use clap::{Parser, Subcommand};
 
@@ -17,6 +18,9 @@ pub struct Cli {
 pub enum Command {
     /// Print the version.
     Version,
+    /// Vortex-lattice aerodynamics of rigid or prescribed-motion surfaces from a TOML case: steady solves
+    /// (CL, induced drag, CM, span efficiency) or unsteady runs (time histories CSV, SVG plot, VTK of the wake).
+    Aero(aero::AeroArgs),
 }
 
 /// Parse the process arguments and run the chosen subcommand.
@@ -27,5 +31,6 @@ pub fn run() -> anyhow::Result<()> {
             println!("flexrom {}", env!("CARGO_PKG_VERSION"));
             Ok(())
         }
+        Command::Aero(args) => aero::run(&args),
     }
 }

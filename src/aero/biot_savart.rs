@@ -1,0 +1,410 @@
+//! Biot-Savart law for straight vortex segments: the one kernel every influence in the lattice uses.
+//!
+//! A segment from `a` to `b` with circulation `gamma` [m^2/s] induces at `p` (Katz & Plotkin 2001, eq. 10.115)
+//!   v = gamma / (4 pi) * (r1 x r2) / (|r1 x r2|^2 + rc^2 |r0|^2) * r0 . (r1/|r1| - r2/|r2|),
+//! with r0 = b - a, r1 = p - a, r2 = p - b. `rc` [m] is a core radius (the distance to the segment line at which the
+//! swirl is smoothed); rc -> 0 gives the singular line vortex, and a point on the segment's line induces nothing.
+//! Positions in m, velocities in m/s, any right-handed frame (the result is in the frame of the inputs).
+//!
+//! [`Segments`] stores many segments as structure-of-arrays; [`add_induced_velocities`] sums them at many points,
+//! in parallel over blocks of points (rayon), with the inner loop over points so it vectorizes (AVX2 when the CPU
+//! has it, chosen at run time).
+
+use crate::math::Vec3;
+use rayon::prelude::*;
+
+const FOUR_PI_INV: f64 = 1.0 / (4.0 * std::f64::consts::PI);
+/// Squared length [m^2] below which a distance counts as zero (keeps 0/0 out of the kernel).
+const TINY2: f64 = 1e-24;
+
+/// Velocity [m/s] induced at `p` by the segment `a -> b` of circulation `gamma` with core radius `rc` [m].
+pub fn segment_velocity(p: &Vec3, a: &Vec3, b: &Vec3, gamma: f64, rc: f64) -> Vec3 {
+    let r0 = b - a;
+    let r1 = p - a;
+    let r2 = p - b;
+    let c = r1.cross(&r2);
+    let n1 = (r1.norm_squared() + TINY2).sqrt();
+    let n2 = (r2.norm_squared() + TINY2).sqrt();
+    let denom = n1 * n2 * (c.norm_squared() + rc * rc * r0.norm_squared()) + 1e-300;
+    let k = gamma * FOUR_PI_INV * (r0.dot(&r1) * n2 - r0.dot(&r2) * n1) / denom;
+    c * k
+}
+
+/// Velocity [m/s] induced at `p` by a closed polygon of vertices `v` (in order) with circulation `gamma`.
+/// Positive `gamma` circulates in the vertex order (right-hand rule gives the induced velocity inside).
+pub fn ring_velocity(p: &Vec3, v: &[Vec3], gamma: f64, rc: f64) -> Vec3 {
+    let n = v.len();
+    (0..n)
+        .map(|k| segment_velocity(p, &v[k], &v[(k + 1) % n], gamma, rc))
+        .sum()
+}
+
+/// Many vortex segments as structure-of-arrays: endpoints `a`, `b` [m] and circulation `g` [m^2/s].
+#[derive(Debug, Clone, Default)]
+pub struct Segments {
+    ax: Vec<f64>,
+    ay: Vec<f64>,
+    az: Vec<f64>,
+    bx: Vec<f64>,
+    by: Vec<f64>,
+    bz: Vec<f64>,
+    g: Vec<f64>,
+}
+
+impl Segments {
+    /// An empty set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Remove all segments, keeping the allocation.
+    pub fn clear(&mut self) {
+        for v in [
+            &mut self.ax,
+            &mut self.ay,
+            &mut self.az,
+            &mut self.bx,
+            &mut self.by,
+            &mut self.bz,
+            &mut self.g,
+        ] {
+            v.clear();
+        }
+    }
+    /// Append the segment `a -> b` with circulation `g`. Zero-circulation segments are skipped.
+    pub fn push(&mut self, a: &Vec3, b: &Vec3, g: f64) {
+        if g == 0.0 {
+            return;
+        }
+        self.ax.push(a.x);
+        self.ay.push(a.y);
+        self.az.push(a.z);
+        self.bx.push(b.x);
+        self.by.push(b.y);
+        self.bz.push(b.z);
+        self.g.push(g);
+    }
+    /// Number of segments.
+    pub fn len(&self) -> usize {
+        self.g.len()
+    }
+    /// True when there are no segments.
+    pub fn is_empty(&self) -> bool {
+        self.g.is_empty()
+    }
+    /// Segment `k` as (a, b, gamma).
+    pub fn get(&self, k: usize) -> (Vec3, Vec3, f64) {
+        (
+            Vec3::new(self.ax[k], self.ay[k], self.az[k]),
+            Vec3::new(self.bx[k], self.by[k], self.bz[k]),
+            self.g[k],
+        )
+    }
+}
+
+/// Points per block: the block's coordinates and sums stay in L1 cache while all segments stream past.
+const BLOCK: usize = 64;
+
+/// Add to `out[i]` the velocity [m/s] that all `sets` induce at `points[i]`, core radius `rc` [m].
+pub fn add_induced_velocities(points: &[Vec3], sets: &[&Segments], rc: f64, out: &mut [Vec3]) {
+    assert_eq!(points.len(), out.len(), "one output per point");
+    let total: usize = sets.iter().map(|s| s.len()).sum();
+    if total == 0 || points.is_empty() {
+        return;
+    }
+    let rc2 = rc * rc;
+    points
+        .par_chunks(BLOCK)
+        .zip(out.par_chunks_mut(BLOCK))
+        .for_each(|(pts, res)| {
+            let n = pts.len();
+            let mut px = [0.0; BLOCK];
+            let mut py = [0.0; BLOCK];
+            let mut pz = [0.0; BLOCK];
+            for (i, p) in pts.iter().enumerate() {
+                px[i] = p.x;
+                py[i] = p.y;
+                pz[i] = p.z;
+            }
+            let mut vx = [0.0; BLOCK];
+            let mut vy = [0.0; BLOCK];
+            let mut vz = [0.0; BLOCK];
+            for s in sets {
+                block_kernel(
+                    &px[..n],
+                    &py[..n],
+                    &pz[..n],
+                    s,
+                    rc2,
+                    &mut vx[..n],
+                    &mut vy[..n],
+                    &mut vz[..n],
+                );
+            }
+            for (i, r) in res.iter_mut().enumerate() {
+                *r += Vec3::new(vx[i], vy[i], vz[i]);
+            }
+        });
+}
+
+#[allow(clippy::too_many_arguments)]
+fn block_kernel(
+    px: &[f64],
+    py: &[f64],
+    pz: &[f64],
+    s: &Segments,
+    rc2: f64,
+    vx: &mut [f64],
+    vy: &mut [f64],
+    vz: &mut [f64],
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+            unsafe { block_kernel_avx2(px, py, pz, s, rc2, vx, vy, vz) };
+            return;
+        }
+    }
+    block_kernel_generic(px, py, pz, s, rc2, vx, vy, vz);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn block_kernel_avx2(
+    px: &[f64],
+    py: &[f64],
+    pz: &[f64],
+    s: &Segments,
+    rc2: f64,
+    vx: &mut [f64],
+    vy: &mut [f64],
+    vz: &mut [f64],
+) {
+    block_kernel_generic(px, py, pz, s, rc2, vx, vy, vz);
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn block_kernel_generic(
+    px: &[f64],
+    py: &[f64],
+    pz: &[f64],
+    s: &Segments,
+    rc2: f64,
+    vx: &mut [f64],
+    vy: &mut [f64],
+    vz: &mut [f64],
+) {
+    let n = px.len();
+    let (py, pz, vx, vy, vz) = (&py[..n], &pz[..n], &mut vx[..n], &mut vy[..n], &mut vz[..n]);
+    for k in 0..s.len() {
+        let (ax, ay, az) = (s.ax[k], s.ay[k], s.az[k]);
+        let (bx, by, bz) = (s.bx[k], s.by[k], s.bz[k]);
+        let (r0x, r0y, r0z) = (bx - ax, by - ay, bz - az);
+        let core = rc2 * (r0x * r0x + r0y * r0y + r0z * r0z);
+        let g = s.g[k] * FOUR_PI_INV;
+        for i in 0..n {
+            let (r1x, r1y, r1z) = (px[i] - ax, py[i] - ay, pz[i] - az);
+            let (r2x, r2y, r2z) = (px[i] - bx, py[i] - by, pz[i] - bz);
+            let cx = r1y * r2z - r1z * r2y;
+            let cy = r1z * r2x - r1x * r2z;
+            let cz = r1x * r2y - r1y * r2x;
+            let n1 = (r1x * r1x + r1y * r1y + r1z * r1z + TINY2).sqrt();
+            let n2 = (r2x * r2x + r2y * r2y + r2z * r2z + TINY2).sqrt();
+            let d1 = r0x * r1x + r0y * r1y + r0z * r1z;
+            let d2 = r0x * r2x + r0y * r2y + r0z * r2z;
+            let denom = n1 * n2 * (cx * cx + cy * cy + cz * cz + core) + 1e-300;
+            let k = g * (d1 * n2 - d2 * n1) / denom;
+            vx[i] += k * cx;
+            vy[i] += k * cy;
+            vz[i] += k * cz;
+        }
+    }
+}
+
+/// Set `out[k]` to `n . v_k(p)`: the velocity [m/s per unit circulation] that segment `k` of `segs` (its stored
+/// circulation ignored) induces at `p`, projected on `n`. One row of an influence matrix, before rings are summed.
+pub fn unit_normalwash(p: &Vec3, n: &Vec3, segs: &Segments, rc: f64, out: &mut [f64]) {
+    assert_eq!(out.len(), segs.len(), "one output per segment");
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+            unsafe { unit_normalwash_avx2(p, n, segs, rc * rc, out) };
+            return;
+        }
+    }
+    unit_normalwash_generic(p, n, segs, rc * rc, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn unit_normalwash_avx2(p: &Vec3, n: &Vec3, segs: &Segments, rc2: f64, out: &mut [f64]) {
+    unit_normalwash_generic(p, n, segs, rc2, out);
+}
+
+#[inline(always)]
+fn unit_normalwash_generic(p: &Vec3, nrm: &Vec3, s: &Segments, rc2: f64, out: &mut [f64]) {
+    let m = s.len();
+    let (ax, ay, az) = (&s.ax[..m], &s.ay[..m], &s.az[..m]);
+    let (bx, by, bz) = (&s.bx[..m], &s.by[..m], &s.bz[..m]);
+    let out = &mut out[..m];
+    let (px, py, pz) = (p.x, p.y, p.z);
+    let (nx, ny, nz) = (
+        nrm.x * FOUR_PI_INV,
+        nrm.y * FOUR_PI_INV,
+        nrm.z * FOUR_PI_INV,
+    );
+    for k in 0..m {
+        let (r0x, r0y, r0z) = (bx[k] - ax[k], by[k] - ay[k], bz[k] - az[k]);
+        let (r1x, r1y, r1z) = (px - ax[k], py - ay[k], pz - az[k]);
+        let (r2x, r2y, r2z) = (px - bx[k], py - by[k], pz - bz[k]);
+        let cx = r1y * r2z - r1z * r2y;
+        let cy = r1z * r2x - r1x * r2z;
+        let cz = r1x * r2y - r1y * r2x;
+        let n1 = (r1x * r1x + r1y * r1y + r1z * r1z + TINY2).sqrt();
+        let n2 = (r2x * r2x + r2y * r2y + r2z * r2z + TINY2).sqrt();
+        let d1 = r0x * r1x + r0y * r1y + r0z * r1z;
+        let d2 = r0x * r2x + r0y * r2y + r0z * r2z;
+        let core = rc2 * (r0x * r0x + r0y * r0y + r0z * r0z);
+        let denom = n1 * n2 * (cx * cx + cy * cy + cz * cz + core) + 1e-300;
+        out[k] = (d1 * n2 - d2 * n1) / denom * (nx * cx + ny * cy + nz * cz);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// Closed form for a finite straight segment (Katz & Plotkin eq. 2.68b form):
+    /// |v| = gamma / (4 pi h) (cos beta1 - cos beta2), perpendicular to the plane of the segment and the point.
+    #[test]
+    fn finite_segment_matches_closed_form() {
+        let a = Vec3::new(0.0, -1.0, 0.0);
+        let b = Vec3::new(0.0, 2.0, 0.0);
+        let p = Vec3::new(0.5, 0.3, 0.0);
+        let h = 0.5;
+        let cos1 = (0.3 - -1.0) / ((1.3f64).powi(2) + h * h).sqrt();
+        let cos2 = (0.3 - 2.0) / ((1.7f64).powi(2) + h * h).sqrt();
+        let mag = 2.0 / (4.0 * std::f64::consts::PI * h) * (cos1 - cos2);
+        let v = segment_velocity(&p, &a, &b, 2.0, 0.0);
+        // segment along +y, point at +x: y x x = -z
+        assert_relative_eq!(v, Vec3::new(0.0, 0.0, -mag), epsilon = 1e-14);
+    }
+
+    /// A long segment tends to the 2-D line vortex gamma / (2 pi h).
+    #[test]
+    fn long_segment_is_line_vortex() {
+        let v = segment_velocity(
+            &Vec3::new(0.0, 0.0, 0.2),
+            &Vec3::new(0.0, -1e5, 0.0),
+            &Vec3::new(0.0, 1e5, 0.0),
+            1.0,
+            0.0,
+        );
+        assert_relative_eq!(
+            v.x,
+            1.0 / (2.0 * std::f64::consts::PI * 0.2),
+            max_relative = 1e-9
+        );
+    }
+
+    /// Centre of a square ring of side s: |v| = 2 sqrt(2) gamma / (pi s), along the ring axis.
+    #[test]
+    fn square_ring_centre() {
+        let s = 0.7;
+        let v = [
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(s, 0.0, 0.0),
+            Vec3::new(s, s, 0.0),
+            Vec3::new(0.0, s, 0.0),
+        ];
+        let w = ring_velocity(&Vec3::new(s / 2.0, s / 2.0, 0.0), &v, 1.0, 0.0);
+        assert_relative_eq!(
+            w,
+            Vec3::new(0.0, 0.0, 2.0 * 2f64.sqrt() / (std::f64::consts::PI * s)),
+            epsilon = 1e-13
+        );
+    }
+
+    #[test]
+    fn point_on_segment_line_induces_nothing_and_is_finite() {
+        let a = Vec3::new(0.0, 0.0, 0.0);
+        let b = Vec3::new(1.0, 0.0, 0.0);
+        for p in [Vec3::new(0.5, 0.0, 0.0), Vec3::new(2.0, 0.0, 0.0), a, b] {
+            let v = segment_velocity(&p, &a, &b, 1.0, 0.0);
+            assert!(v.norm() == 0.0, "{p:?}: {v:?}");
+        }
+        let v = segment_velocity(&a, &a, &a, 1.0, 0.0);
+        assert!(v.norm() == 0.0);
+    }
+
+    /// The core radius smooths the swirl near the line: v(h) = gamma h / (2 pi (h^2 + rc^2)) for a long segment.
+    #[test]
+    fn core_radius_regularises() {
+        let rc = 0.1;
+        let h = 0.05;
+        let v = segment_velocity(
+            &Vec3::new(0.0, 0.0, h),
+            &Vec3::new(0.0, -1e4, 0.0),
+            &Vec3::new(0.0, 1e4, 0.0),
+            1.0,
+            rc,
+        );
+        assert_relative_eq!(
+            v.x,
+            h / (2.0 * std::f64::consts::PI * (h * h + rc * rc)),
+            max_relative = 1e-6
+        );
+    }
+
+    #[test]
+    fn unit_normalwash_matches_scalar() {
+        let mut s = Segments::new();
+        for k in 0..11 {
+            let a = Vec3::new(0.2 * k as f64, 0.1, 0.0);
+            s.push(&a, &(a + Vec3::new(0.0, 0.5, 0.1)), 7.0);
+        }
+        let p = Vec3::new(0.33, 0.2, 0.05);
+        let n = Vec3::new(0.1, 0.2, 0.97).normalize();
+        let mut out = vec![0.0; s.len()];
+        unit_normalwash(&p, &n, &s, 0.0, &mut out);
+        for (k, o) in out.iter().enumerate() {
+            let (a, b, _) = s.get(k);
+            assert_relative_eq!(
+                *o,
+                segment_velocity(&p, &a, &b, 1.0, 0.0).dot(&n),
+                epsilon = 1e-13
+            );
+        }
+    }
+
+    #[test]
+    fn batched_sum_equals_scalar_sum() {
+        let mut s = Segments::new();
+        let mut segs = Vec::new();
+        for k in 0..37 {
+            let a = Vec3::new(0.1 * k as f64, (k as f64 * 0.7).sin(), 0.05 * k as f64);
+            let b = a + Vec3::new(0.3, 0.2 * (k as f64).cos(), -0.1);
+            let g = 1.0 + 0.1 * k as f64;
+            s.push(&a, &b, g);
+            segs.push((a, b, g));
+        }
+        let points: Vec<Vec3> = (0..150)
+            .map(|i| Vec3::new(0.03 * i as f64, 0.5, -0.2 + 0.01 * i as f64))
+            .collect();
+        let mut out = vec![Vec3::zeros(); points.len()];
+        add_induced_velocities(&points, &[&s], 1e-3, &mut out);
+        for (p, o) in points.iter().zip(&out) {
+            let want: Vec3 = segs
+                .iter()
+                .map(|(a, b, g)| segment_velocity(p, a, b, *g, 1e-3))
+                .sum();
+            assert_relative_eq!(*o, want, epsilon = 1e-12);
+        }
+    }
+}

@@ -1,0 +1,230 @@
+//! Bound-lattice topology and the aerodynamic influence matrix.
+//!
+//! The unknowns are the ring circulations of every surface (global panel order). The first wake ring row of each
+//! surface is tied to its trailing-edge rings (Kutta condition: gamma_wake,0 = gamma_TE), so it belongs to the
+//! bound system: per surface the "extended" vertex grid has `n_chord + 2` rows, the last being the first wake
+//! point row behind the trailing-edge ring vertices. Each unique segment of that grid stores which unknowns
+//! (with sign) it carries; the trailing-edge segment cancels exactly and is left out.
+//!
+//! Influence matrix: A[i][u] = n_i . v_u(c_i), the normalwash at collocation point i of ring u (plus its tied
+//! wake ring) with unit circulation, assembled row by row in parallel (rayon) from the unit normalwash of the
+//! ~2 N unique segments (half the work of summing 4 segments per ring). Cost O(N^2) per assembly.
+
+use crate::aero::biot_savart::{Segments, unit_normalwash};
+use crate::aero::lattice::Lattice;
+use crate::math::Vec3;
+use faer::Mat;
+use rayon::prelude::*;
+
+/// Where a bound segment's Kutta-Joukowski force goes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ForceShare {
+    /// A wake segment: force-free.
+    None,
+    /// All of it to one panel (global index).
+    One(usize),
+    /// Half to each of two panels.
+    Halves(usize, usize),
+}
+
+/// The unique segments of the bound system and how they relate to the unknowns and panels.
+#[derive(Debug, Clone)]
+pub struct BoundTopology {
+    /// Per surface, the index of its first vertex in the extended vertex array.
+    pub vertex_offsets: Vec<usize>,
+    /// Endpoint vertex indices (extended array) of each segment.
+    pub seg_vertices: Vec<[usize; 2]>,
+    /// Up to two (unknown, sign) pairs per segment; sign 0 marks an unused slot.
+    pub seg_unknowns: Vec<[(usize, f64); 2]>,
+    /// Force destination of each segment.
+    pub seg_force: Vec<ForceShare>,
+    /// Number of unknowns.
+    pub n_unknowns: usize,
+}
+
+impl BoundTopology {
+    /// The topology of `lat` (only its sizes are used).
+    pub fn new(lat: &Lattice) -> Self {
+        let mut t = BoundTopology {
+            vertex_offsets: Vec::new(),
+            seg_vertices: Vec::new(),
+            seg_unknowns: Vec::new(),
+            seg_force: Vec::new(),
+            n_unknowns: lat.len(),
+        };
+        let mut voff = 0;
+        for (s, surf) in lat.surfaces.iter().enumerate() {
+            let (nc, ns, off) = (surf.n_chord, surf.n_span, lat.offsets[s]);
+            let w = ns + 1;
+            let u = |i: usize, j: usize| off + i.min(nc - 1) * ns + j;
+            t.vertex_offsets.push(voff);
+            // spanwise segments: rows 0..nc-1 are bound, row nc (TE) cancels, row nc+1 closes the tied wake ring
+            for r in (0..=nc + 1).filter(|&r| r != nc) {
+                for j in 0..ns {
+                    let a = voff + r * w + j;
+                    let (slots, force) = if r == 0 {
+                        ([(u(0, j), 1.0), (0, 0.0)], ForceShare::One(u(0, j)))
+                    } else if r < nc {
+                        (
+                            [(u(r, j), 1.0), (u(r - 1, j), -1.0)],
+                            ForceShare::One(u(r, j)),
+                        )
+                    } else {
+                        ([(u(nc - 1, j), -1.0), (0, 0.0)], ForceShare::None)
+                    };
+                    t.seg_vertices.push([a, a + 1]);
+                    t.seg_unknowns.push(slots);
+                    t.seg_force.push(force);
+                }
+            }
+            // chordwise segments: rows 0..nc-1 bound, row nc the sides of the tied wake ring
+            for r in 0..=nc {
+                for j in 0..=ns {
+                    let a = voff + r * w + j;
+                    let left = (j > 0).then(|| u(r, j - 1));
+                    let right = (j < ns).then(|| u(r, j));
+                    let slots = [
+                        left.map_or((0, 0.0), |k| (k, 1.0)),
+                        right.map_or((0, 0.0), |k| (k, -1.0)),
+                    ];
+                    let force = if r == nc {
+                        ForceShare::None
+                    } else {
+                        match (left, right) {
+                            (Some(l), Some(rr)) => ForceShare::Halves(l, rr),
+                            (Some(k), None) | (None, Some(k)) => ForceShare::One(k),
+                            (None, None) => ForceShare::None,
+                        }
+                    };
+                    t.seg_vertices.push([a, a + w]);
+                    t.seg_unknowns.push(slots);
+                    t.seg_force.push(force);
+                }
+            }
+            voff += (nc + 2) * w;
+        }
+        t
+    }
+
+    /// The extended vertex array: each surface's ring vertices followed by `wake_row1[s]`, the point row that
+    /// closes its first (tied) wake ring.
+    pub fn extended_vertices(&self, lat: &Lattice, wake_row1: &[&[Vec3]]) -> Vec<Vec3> {
+        let mut v = Vec::with_capacity(self.vertex_offsets.last().copied().unwrap_or(0) + 1);
+        for (s, surf) in lat.surfaces.iter().enumerate() {
+            v.extend_from_slice(&surf.vertices);
+            v.extend_from_slice(wake_row1[s]);
+        }
+        v
+    }
+
+    /// Net circulation [m^2/s] of every segment for the unknowns `gamma`.
+    pub fn segment_gamma(&self, gamma: &[f64]) -> Vec<f64> {
+        self.seg_unknowns
+            .iter()
+            .map(|sl| {
+                sl.iter()
+                    .map(|&(u, s)| if s == 0.0 { 0.0 } else { s * gamma[u] })
+                    .sum()
+            })
+            .collect()
+    }
+
+    /// All segments with net circulation `seg_gamma` (zero ones skipped).
+    pub fn segments(&self, vertices: &[Vec3], seg_gamma: &[f64]) -> Segments {
+        let mut s = Segments::new();
+        for (k, [a, b]) in self.seg_vertices.iter().enumerate() {
+            s.push(&vertices[*a], &vertices[*b], seg_gamma[k]);
+        }
+        s
+    }
+
+    /// The influence matrix A (n x n) for collocation points `colloc`, normals `normals`; core radius `rc` [m].
+    pub fn influence_matrix(
+        &self,
+        vertices: &[Vec3],
+        colloc: &[Vec3],
+        normals: &[Vec3],
+        rc: f64,
+    ) -> Mat<f64> {
+        let n = self.n_unknowns;
+        let mut unit = Segments::new();
+        for [a, b] in &self.seg_vertices {
+            unit.push(&vertices[*a], &vertices[*b], 1.0);
+        }
+        let nseg = unit.len();
+        let mut rows = vec![0.0; n * n];
+        rows.par_chunks_mut(n).enumerate().for_each_init(
+            || vec![0.0; nseg],
+            |w, (i, row)| {
+                unit_normalwash(&colloc[i], &normals[i], &unit, rc, w);
+                for (k, sl) in self.seg_unknowns.iter().enumerate() {
+                    for &(u, s) in sl {
+                        if s != 0.0 {
+                            row[u] += s * w[k];
+                        }
+                    }
+                }
+            },
+        );
+        Mat::from_fn(n, n, |i, j| rows[i * n + j])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aero::biot_savart::ring_velocity;
+    use crate::aero::lattice::{SurfaceGrid, SurfaceState};
+    use approx::assert_relative_eq;
+
+    fn state() -> SurfaceState {
+        let (nc, ns) = (3, 4);
+        let mut c = Vec::new();
+        for i in 0..=nc {
+            for j in 0..=ns {
+                c.push(Vec3::new(
+                    0.3 * i as f64 + 0.05 * j as f64,
+                    j as f64 * 0.4,
+                    0.02 * (i * j) as f64,
+                ));
+            }
+        }
+        SurfaceState {
+            surfaces: vec![SurfaceGrid::at_rest(nc, ns, c)],
+        }
+    }
+
+    /// Each matrix entry equals the direct sum of the ring (plus, on the TE row, the tied wake ring).
+    #[test]
+    fn influence_matrix_equals_ring_sums() {
+        let lat = Lattice::new(&state()).unwrap();
+        let topo = BoundTopology::new(&lat);
+        let s = &lat.surfaces[0];
+        let wake1: Vec<Vec3> = s
+            .trailing_vertices()
+            .iter()
+            .map(|p| p + Vec3::new(0.2, 0.0, 0.01))
+            .collect();
+        let v = topo.extended_vertices(&lat, &[&wake1]);
+        let a = topo.influence_matrix(&v, &s.collocation, &s.normals, 0.0);
+        let w = s.n_span + 1;
+        for i in 0..lat.len() {
+            for u in 0..lat.len() {
+                let (r, j) = (u / s.n_span, u % s.n_span);
+                let ring = |r: usize| {
+                    [
+                        v[r * w + j],
+                        v[r * w + j + 1],
+                        v[(r + 1) * w + j + 1],
+                        v[(r + 1) * w + j],
+                    ]
+                };
+                let mut vel = ring_velocity(&s.collocation[i], &ring(r), 1.0, 0.0);
+                if r == s.n_chord - 1 {
+                    vel += ring_velocity(&s.collocation[i], &ring(r + 1), 1.0, 0.0);
+                }
+                assert_relative_eq!(a[(i, u)], vel.dot(&s.normals[i]), epsilon = 1e-12);
+            }
+        }
+    }
+}

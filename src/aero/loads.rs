@@ -1,0 +1,157 @@
+//! Panel loads: Kutta-Joukowski on every bound segment plus the unsteady (added-mass) term.
+//!
+//! For bound segment k with net circulation Gamma_k, vector l_k = b - a and midpoint m_k (Simpson, Palacios &
+//! Murua 2013, "Induced-drag calculations in the unsteady vortex lattice method", AIAA J. 51(7)):
+//!   F_k = rho Gamma_k (V_k x l_k),   V_k = v_air(m_k) - v_surface(m_k) + v_induced(m_k),
+//! with v_induced from all bound segments and the whole wake (a segment does not induce on its own midpoint).
+//! A quarter-chord (spanwise) segment loads the panel whose leading ring segment it is; a chordwise segment is
+//! shared half and half by its two panels. The unsteady term adds rho dGamma_u/dt A_u n_u per ring u (ring vector
+//! area). Evaluated with local velocities this gives the induced drag without a Trefftz-plane analysis.
+//! Units: N, N m, m; the frame of the solver.
+
+use crate::aero::AirField;
+use crate::aero::biot_savart::{Segments, add_induced_velocities};
+use crate::aero::influence::{BoundTopology, ForceShare};
+use crate::aero::lattice::Lattice;
+use crate::math::Vec3;
+
+/// Aerodynamic loads on every panel at one instant, in the solver frame, global panel order.
+#[derive(Debug, Clone)]
+pub struct PanelLoads {
+    /// Time [s] of the loads.
+    pub t_s: f64,
+    /// Force on each panel [N].
+    pub force: Vec<Vec3>,
+    /// Moment of each panel's forces about its centroid [N m].
+    pub moment: Vec<Vec3>,
+    /// Panel centroids [m].
+    pub centroid: Vec<Vec3>,
+    /// Ring circulations [m^2/s].
+    pub gamma: Vec<f64>,
+    /// Rate of change of the ring circulations [m^2/s^2].
+    pub dgamma_dt: Vec<f64>,
+    /// The unsteady part rho dGamma/dt A n of each panel force [N] (already included in `force`).
+    pub force_unsteady: Vec<Vec3>,
+}
+
+impl PanelLoads {
+    /// Sum of all panel forces [N].
+    pub fn total_force(&self) -> Vec3 {
+        self.force.iter().sum()
+    }
+    /// Total moment [N m] about `point` [m].
+    pub fn total_moment_about(&self, point: &Vec3) -> Vec3 {
+        self.force
+            .iter()
+            .zip(&self.centroid)
+            .zip(&self.moment)
+            .map(|((f, c), m)| m + (c - point).cross(f))
+            .sum()
+    }
+}
+
+/// Inputs of [`panel_loads`] beyond the lattice.
+pub(crate) struct LoadInputs<'a> {
+    pub topology: &'a BoundTopology,
+    pub vertices: &'a [Vec3],
+    pub seg_gamma: &'a [f64],
+    pub bound_segments: &'a Segments,
+    pub wake_segments: &'a Segments,
+    pub gamma: &'a [f64],
+    pub dgamma_dt: &'a [f64],
+    pub rho: f64,
+    pub rc: f64,
+    pub t: f64,
+}
+
+/// Compute the loads of every panel (see the module docs).
+pub(crate) fn panel_loads(lat: &Lattice, inp: &LoadInputs<'_>, air: &dyn AirField) -> PanelLoads {
+    let n = lat.len();
+    let topo = inp.topology;
+    // vertex velocities in the extended array (wake rows: force-free, never used)
+    let mut vvel = Vec::with_capacity(inp.vertices.len());
+    for s in &lat.surfaces {
+        vvel.extend_from_slice(&s.vertex_velocities);
+        vvel.extend(std::iter::repeat_n(Vec3::zeros(), s.n_span + 1));
+    }
+    let carrying: Vec<usize> = (0..topo.seg_vertices.len())
+        .filter(|&k| topo.seg_force[k] != ForceShare::None && inp.seg_gamma[k] != 0.0)
+        .collect();
+    let mids: Vec<Vec3> = carrying
+        .iter()
+        .map(|&k| {
+            let [a, b] = topo.seg_vertices[k];
+            0.5 * (inp.vertices[a] + inp.vertices[b])
+        })
+        .collect();
+    let mut vel: Vec<Vec3> = carrying
+        .iter()
+        .zip(&mids)
+        .map(|(&k, m)| {
+            let [a, b] = topo.seg_vertices[k];
+            air.velocity(m, inp.t) - 0.5 * (vvel[a] + vvel[b])
+        })
+        .collect();
+    add_induced_velocities(
+        &mids,
+        &[inp.bound_segments, inp.wake_segments],
+        inp.rc,
+        &mut vel,
+    );
+
+    let mut centroid = Vec::with_capacity(n);
+    let mut force_unsteady = Vec::with_capacity(n);
+    let mut ring_centre = Vec::with_capacity(n);
+    for s in &lat.surfaces {
+        centroid.extend_from_slice(&s.centroids);
+        let w = s.n_span + 1;
+        for i in 0..s.n_chord {
+            for j in 0..s.n_span {
+                let v = &s.vertices;
+                ring_centre.push(
+                    0.25 * (v[i * w + j]
+                        + v[i * w + j + 1]
+                        + v[(i + 1) * w + j]
+                        + v[(i + 1) * w + j + 1]),
+                );
+            }
+        }
+    }
+    let mut u = 0;
+    for s in &lat.surfaces {
+        for area in &s.ring_areas {
+            force_unsteady.push(inp.rho * inp.dgamma_dt[u] * area);
+            u += 1;
+        }
+    }
+    let mut force = force_unsteady.clone();
+    let mut moment: Vec<Vec3> = (0..n)
+        .map(|p| (ring_centre[p] - centroid[p]).cross(&force_unsteady[p]))
+        .collect();
+    for ((&k, m), v) in carrying.iter().zip(&mids).zip(&vel) {
+        let [a, b] = topo.seg_vertices[k];
+        let l = inp.vertices[b] - inp.vertices[a];
+        let f = inp.rho * inp.seg_gamma[k] * v.cross(&l);
+        let mut add = |p: usize, f: Vec3| {
+            force[p] += f;
+            moment[p] += (m - centroid[p]).cross(&f);
+        };
+        match topo.seg_force[k] {
+            ForceShare::One(p) => add(p, f),
+            ForceShare::Halves(p, q) => {
+                add(p, 0.5 * f);
+                add(q, 0.5 * f);
+            }
+            ForceShare::None => {}
+        }
+    }
+    PanelLoads {
+        t_s: inp.t,
+        force,
+        moment,
+        centroid,
+        gamma: inp.gamma.to_vec(),
+        dgamma_dt: inp.dgamma_dt.to_vec(),
+        force_unsteady,
+    }
+}

@@ -1,0 +1,31 @@
+//! Unsteady vortex-lattice aerodynamics (UVLM) for rigid or deforming lifting surfaces.
+//!
+//! Surfaces (TOML case -> [`geometry`]) become panel-corner grids ([`SurfaceGrid`], row 0 at the leading edge,
+//! columns spanwise); the solver lays vortex rings on them (leading segment at the panel quarter chord,
+//! collocation at three-quarter chord), sheds a wake every step and returns the loads of every panel
+//! ([`UvlmSolver::step`] -> [`PanelLoads`]). Frames: the solver works in any frame the caller chooses, given the
+//! corner positions and velocities in it and the air velocity field seen in it ([`AirField`]); the CLI uses the
+//! body frame `b` of DESIGN.md sec. 3 (x aft, y right, z up, air flowing in +x). SI units; degrees only in the
+//! case file (`_deg` keys). Method: Katz & Plotkin, Low-Speed Aerodynamics (2001), ch. 12-13; loads after
+//! Simpson, Palacios & Murua (2013).
+
+pub mod airfoil;
+pub mod biot_savart;
+pub mod case;
+pub mod error;
+pub mod flow;
+pub mod geometry;
+pub mod influence;
+pub mod lattice;
+pub mod loads;
+pub mod polar;
+pub mod report;
+pub mod run;
+pub mod solver;
+pub mod vtk;
+pub mod wake;
+
+pub use error::AeroError;
+pub use lattice::{Lattice, SurfaceGrid, SurfaceLattice, SurfaceState};
+pub use loads::PanelLoads;
+pub use solver::{AirField, SolverSettings, SolverStats, UniformFlow, UvlmSolver, WakeModel};

@@ -1,0 +1,206 @@
+//! Airfoil polar tables (alpha, Re) -> (cl, cd, cm) and the viscous drag of chordwise strips.
+//!
+//! CSV with a header naming at least `alpha_deg, reynolds, cl, cd, cm` (other columns ignored, `#` lines are
+//! comments). Bilinear interpolation: linear in alpha within each Reynolds number, then linear in Re (clamped to
+//! the table). A strip's effective angle is the angle at which the polar's cl equals the strip's vortex-lattice
+//! cl (inverse on the rising branch), so the profile drag matches the lift the strip actually carries; the drag
+//! q c cd per unit span acts along the strip's local relative air velocity.
+
+use crate::aero::AeroError;
+use std::path::Path;
+
+/// One Reynolds number's curve.
+#[derive(Debug, Clone)]
+struct Curve {
+    re: f64,
+    alpha: Vec<f64>,
+    cl: Vec<f64>,
+    cd: Vec<f64>,
+    cm: Vec<f64>,
+}
+
+/// A polar table.
+#[derive(Debug, Clone)]
+pub struct Polar {
+    curves: Vec<Curve>,
+}
+
+/// Interpolated section coefficients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coefficients {
+    /// Lift coefficient.
+    pub cl: f64,
+    /// Drag coefficient.
+    pub cd: f64,
+    /// Quarter-chord moment coefficient.
+    pub cm: f64,
+}
+
+impl Polar {
+    /// Read a polar CSV file.
+    pub fn from_csv_file(path: &Path) -> Result<Self, AeroError> {
+        let text = std::fs::read_to_string(path).map_err(|source| AeroError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_csv_text(&text).map_err(|(line, message)| AeroError::DataFile {
+            path: path.to_path_buf(),
+            line,
+            message,
+        })
+    }
+
+    /// Parse polar CSV text; errors carry (1-based line, message).
+    pub fn from_csv_text(text: &str) -> Result<Self, (usize, String)> {
+        let mut header: Option<Vec<String>> = None;
+        let mut idx = [0usize; 5];
+        let mut rows: Vec<[f64; 5]> = Vec::new();
+        for (k, line) in text.lines().enumerate() {
+            let l = line.trim();
+            if l.is_empty() || l.starts_with('#') {
+                continue;
+            }
+            let f: Vec<&str> = l.split(',').map(|s| s.trim()).collect();
+            match &header {
+                None => {
+                    let h: Vec<String> = f.iter().map(|s| s.to_string()).collect();
+                    for (n, name) in ["alpha_deg", "reynolds", "cl", "cd", "cm"]
+                        .iter()
+                        .enumerate()
+                    {
+                        idx[n] = h
+                            .iter()
+                            .position(|c| c == name)
+                            .ok_or((k + 1, format!("header lacks column `{name}`")))?;
+                    }
+                    header = Some(h);
+                }
+                Some(h) => {
+                    if f.len() != h.len() {
+                        return Err((k + 1, format!("{} fields, header has {}", f.len(), h.len())));
+                    }
+                    let mut r = [0.0; 5];
+                    for n in 0..5 {
+                        r[n] = f[idx[n]]
+                            .parse::<f64>()
+                            .map_err(|_| (k + 1, format!("`{}` is not a number", f[idx[n]])))?;
+                    }
+                    rows.push(r);
+                }
+            }
+        }
+        rows.sort_by(|a, b| a[1].total_cmp(&b[1]).then(a[0].total_cmp(&b[0])));
+        let mut curves: Vec<Curve> = Vec::new();
+        for r in rows {
+            if curves.last().is_none_or(|c| c.re != r[1]) {
+                curves.push(Curve {
+                    re: r[1],
+                    alpha: vec![],
+                    cl: vec![],
+                    cd: vec![],
+                    cm: vec![],
+                });
+            }
+            let c = curves.last_mut().expect("pushed above");
+            c.alpha.push(r[0].to_radians());
+            c.cl.push(r[2]);
+            c.cd.push(r[3]);
+            c.cm.push(r[4]);
+        }
+        if curves.is_empty() || curves.iter().any(|c| c.alpha.len() < 2) {
+            return Err((
+                0,
+                "needs at least two angles for every Reynolds number".into(),
+            ));
+        }
+        Ok(Self { curves })
+    }
+
+    fn bracket(&self, re: f64) -> (usize, usize, f64) {
+        let n = self.curves.len();
+        if n == 1 || re <= self.curves[0].re {
+            return (0, 0, 0.0);
+        }
+        if re >= self.curves[n - 1].re {
+            return (n - 1, n - 1, 0.0);
+        }
+        let k = self.curves.partition_point(|c| c.re < re).clamp(1, n - 1);
+        let (a, b) = (self.curves[k - 1].re, self.curves[k].re);
+        (k - 1, k, (re - a) / (b - a))
+    }
+
+    /// Coefficients at angle `alpha` [rad] and Reynolds number `re`.
+    pub fn at(&self, alpha: f64, re: f64) -> Coefficients {
+        let (i, j, t) = self.bracket(re);
+        let (a, b) = (self.curves[i].at(alpha), self.curves[j].at(alpha));
+        Coefficients {
+            cl: a.cl + t * (b.cl - a.cl),
+            cd: a.cd + t * (b.cd - a.cd),
+            cm: a.cm + t * (b.cm - a.cm),
+        }
+    }
+
+    /// The angle [rad] on the rising branch where cl(alpha, re) = `cl` (clamped to the branch ends).
+    pub fn alpha_for_cl(&self, cl: f64, re: f64) -> f64 {
+        let (i, _, _) = self.bracket(re);
+        let c = &self.curves[i];
+        let kmax = (0..c.cl.len())
+            .max_by(|&a, &b| c.cl[a].total_cmp(&c.cl[b]))
+            .unwrap_or(0);
+        let kmin = (0..=kmax)
+            .min_by(|&a, &b| c.cl[a].total_cmp(&c.cl[b]))
+            .unwrap_or(0);
+        let (mut lo, mut hi) = (c.alpha[kmin], c.alpha[kmax]);
+        if cl <= self.at(lo, re).cl {
+            return lo;
+        }
+        if cl >= self.at(hi, re).cl {
+            return hi;
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if self.at(mid, re).cl < cl {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        0.5 * (lo + hi)
+    }
+}
+
+impl Curve {
+    fn at(&self, alpha: f64) -> Coefficients {
+        let n = self.alpha.len();
+        let k = self.alpha.partition_point(|&a| a < alpha).clamp(1, n - 1);
+        let t = ((alpha - self.alpha[k - 1]) / (self.alpha[k] - self.alpha[k - 1])).clamp(0.0, 1.0);
+        let l = |v: &[f64]| v[k - 1] + t * (v[k] - v[k - 1]);
+        Coefficients {
+            cl: l(&self.cl),
+            cd: l(&self.cd),
+            cm: l(&self.cm),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const T: &str = "# test\nalpha_deg,reynolds,cl,cd,cm,confidence\n0,1e5,0.1,0.01,0,1\n10,1e5,1.1,0.03,0,1\n0,2e5,0.2,0.02,0,1\n10,2e5,1.2,0.04,0,1\n";
+
+    #[test]
+    fn bilinear_and_inverse() {
+        let p = Polar::from_csv_text(T).unwrap();
+        let c = p.at(5f64.to_radians(), 1.5e5);
+        assert!((c.cl - 0.65).abs() < 1e-12 && (c.cd - 0.025).abs() < 1e-12);
+        let a = p.alpha_for_cl(0.6, 1e5);
+        assert!((a.to_degrees() - 5.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn bad_number_names_the_line() {
+        let e = Polar::from_csv_text("alpha_deg,reynolds,cl,cd,cm\n0,1e5,x,0,0\n").unwrap_err();
+        assert_eq!(e.0, 2);
+    }
+}

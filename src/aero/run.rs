@@ -1,0 +1,255 @@
+//! Running a case: surface states over time, the solver, viscous strip drag and coefficients.
+//!
+//! Coefficients use q = rho U^2 / 2 and the reference area and chord. Wind axes from the mean angle of
+//! attack alpha (body frame): drag along d = (cos alpha, 0, sin alpha) (the free stream), lift along
+//! l = (-sin alpha, 0, cos alpha), CM = M_y / (q S c) about the reference point (nose-up positive). CD_induced is
+//! the inviscid (Kutta-Joukowski + unsteady) force along d; CD_viscous the polar drag of the strips. Span
+//! efficiency e = CL^2 / (pi AR CD_induced), AR = b^2 / S.
+
+use crate::aero::case::{AeroCase, RunMode};
+use crate::aero::flow::{BodyFrameAir, RigidMotion};
+use crate::aero::lattice::{Lattice, SurfaceGrid, SurfaceState};
+use crate::aero::solver::{AirField, SolverSettings, UvlmSolver};
+use crate::aero::{AeroError, PanelLoads};
+use crate::math::Vec3;
+
+/// One output row: coefficients and forces at one time (unsteady) or angle (steady).
+#[derive(Debug, Clone, Copy, serde::Serialize)]
+pub struct Row {
+    /// Time [s] (0 for steady rows).
+    pub t_s: f64,
+    /// Angle of attack [deg].
+    pub alpha_deg: f64,
+    /// Lift coefficient (inviscid + viscous).
+    pub cl: f64,
+    /// Induced (inviscid) drag coefficient.
+    pub cd_induced: f64,
+    /// Viscous (profile) drag coefficient.
+    pub cd_viscous: f64,
+    /// Pitching-moment coefficient about the reference point.
+    pub cm: f64,
+    /// Span efficiency (steady rows; NaN for unsteady rows).
+    pub span_efficiency: f64,
+    /// Total force [N], body frame.
+    pub force_n: [f64; 3],
+    /// Total moment [N m] about the reference point, body frame.
+    pub moment_nm: [f64; 3],
+}
+
+/// A snapshot of the lattice and the wake for VTK output.
+#[derive(Debug, Clone)]
+pub struct Snapshot {
+    /// Step number (0 for steady).
+    pub step: usize,
+    /// Panel corner grids.
+    pub surfaces: Vec<SurfaceGrid>,
+    /// Ring circulations [m^2/s].
+    pub gamma: Vec<f64>,
+    /// Wake point grids and ring circulations per surface.
+    pub wakes: Vec<crate::aero::wake::SurfaceWake>,
+}
+
+/// Result of a case run.
+#[derive(Debug, Clone)]
+pub struct CaseResult {
+    /// One row per step (unsteady) or angle (steady).
+    pub rows: Vec<Row>,
+    /// VTK snapshots.
+    pub snapshots: Vec<Snapshot>,
+    /// Panels and the largest wake ring count, for the log.
+    pub panels: usize,
+    /// Wake rings at the end.
+    pub wake_rings: usize,
+}
+
+impl AeroCase {
+    /// Surface state at time `t` [s] (hinge deflections; velocities by central difference of the schedule).
+    pub fn state_at(&self, t: f64, dt: f64) -> SurfaceState {
+        let surfaces = self
+            .surfaces
+            .iter()
+            .zip(&self.deflections)
+            .map(|(s, d)| match d {
+                Some(sched) if sched.varies() => {
+                    let h = 1e-3 * dt.max(1e-9);
+                    let mut g = s.grid(sched.at(t));
+                    let (gp, gm) = (s.grid(sched.at(t + h)), s.grid(sched.at(t - h)));
+                    g.velocities = gp
+                        .corners
+                        .iter()
+                        .zip(&gm.corners)
+                        .map(|(a, b)| (a - b) / (2.0 * h))
+                        .collect();
+                    g
+                }
+                Some(sched) => s.grid(sched.at(t)),
+                None => s.grid(0.0),
+            })
+            .collect();
+        SurfaceState { surfaces }
+    }
+
+    fn settings(&self) -> SolverSettings {
+        SolverSettings {
+            density_kg_m3: self.density_kg_m3,
+            wake: self.wake,
+            max_wake_rows: self.max_wake_rows,
+            shed_fraction: self.shed_fraction,
+            wake_core_radius_m: self.wake_core_radius_m,
+            ..SolverSettings::default()
+        }
+    }
+
+    /// Run the case. `vtk` enables the snapshots.
+    pub fn run(&self, vtk: bool) -> Result<CaseResult, AeroError> {
+        match self.mode {
+            RunMode::Steady => self.run_steady(vtk),
+            RunMode::Unsteady => self.run_unsteady(vtk),
+        }
+    }
+
+    fn run_steady(&self, vtk: bool) -> Result<CaseResult, AeroError> {
+        let alphas = if self.alpha_sweep_rad.is_empty() {
+            vec![self.motion.alpha_rad]
+        } else {
+            self.alpha_sweep_rad.clone()
+        };
+        let state = self.state_at(0.0, 1.0);
+        let mut solver = UvlmSolver::new(&state, self.settings(), 0.0)?;
+        let mut rows = Vec::new();
+        let mut snapshots = Vec::new();
+        for (k, &alpha) in alphas.iter().enumerate() {
+            let air = BodyFrameAir {
+                motion: RigidMotion::steady(self.motion.speed_m_s, alpha),
+                gusts: vec![],
+            };
+            let loads = solver.solve_steady(&state, &air, self.steady_wake_length_m)?;
+            let mut row = self.row(solver.lattice(), &loads, &air, alpha, 0.0);
+            let ar = self.reference.span_m.powi(2) / self.reference.area_m2;
+            row.span_efficiency = row.cl.powi(2) / (std::f64::consts::PI * ar * row.cd_induced);
+            rows.push(row);
+            if vtk && k == 0 {
+                snapshots.push(Snapshot {
+                    step: 0,
+                    surfaces: state.surfaces.clone(),
+                    gamma: loads.gamma.clone(),
+                    wakes: vec![],
+                });
+            }
+        }
+        Ok(CaseResult {
+            rows,
+            snapshots,
+            panels: solver.lattice().len(),
+            wake_rings: 0,
+        })
+    }
+
+    fn run_unsteady(&self, vtk: bool) -> Result<CaseResult, AeroError> {
+        let air = BodyFrameAir {
+            motion: self.motion,
+            gusts: self.gusts.clone(),
+        };
+        let dt = self.dt_s;
+        let mut solver = UvlmSolver::new(&self.state_at(0.0, dt), self.settings(), 0.0)?;
+        let mut rows = Vec::with_capacity(self.steps);
+        let mut snapshots = Vec::new();
+        for n in 1..=self.steps {
+            let t = n as f64 * dt;
+            let state = self.state_at(t, dt);
+            let loads = solver.step(&state, &air, dt)?;
+            rows.push(self.row(solver.lattice(), &loads, &air, self.motion.alpha_rad, t));
+            if vtk && self.vtk_steps.contains(&n) {
+                snapshots.push(Snapshot {
+                    step: n,
+                    surfaces: state.surfaces.clone(),
+                    gamma: loads.gamma.clone(),
+                    wakes: solver.wakes().to_vec(),
+                });
+            }
+        }
+        let wake_rings = solver.wakes().iter().map(|w| w.len()).sum();
+        Ok(CaseResult {
+            rows,
+            snapshots,
+            panels: solver.lattice().len(),
+            wake_rings,
+        })
+    }
+
+    /// Coefficients of one instant (see the module docs).
+    pub fn row(
+        &self,
+        lat: &Lattice,
+        loads: &PanelLoads,
+        air: &dyn AirField,
+        alpha: f64,
+        t: f64,
+    ) -> Row {
+        let q = 0.5 * self.density_kg_m3 * self.motion.speed_m_s.powi(2);
+        let (s, c) = (self.reference.area_m2, self.reference.chord_m);
+        let d = Vec3::new(alpha.cos(), 0.0, alpha.sin());
+        let l = Vec3::new(-alpha.sin(), 0.0, alpha.cos());
+        let f_inv = loads.total_force();
+        let m_inv = loads.total_moment_about(&self.reference.point_m);
+        let (f_visc, m_visc) = self.viscous(lat, loads, air, t);
+        let f = f_inv + f_visc;
+        let m = m_inv + m_visc;
+        Row {
+            t_s: t,
+            alpha_deg: alpha.to_degrees(),
+            cl: f.dot(&l) / (q * s),
+            cd_induced: f_inv.dot(&d) / (q * s),
+            cd_viscous: f_visc.dot(&d) / (q * s),
+            cm: m.y / (q * s * c),
+            span_efficiency: f64::NAN,
+            force_n: [f.x, f.y, f.z],
+            moment_nm: [m.x, m.y, m.z],
+        }
+    }
+
+    /// Viscous strip drag: total force [N] and moment [N m] about the reference point.
+    fn viscous(
+        &self,
+        lat: &Lattice,
+        loads: &PanelLoads,
+        air: &dyn AirField,
+        t: f64,
+    ) -> (Vec3, Vec3) {
+        let mut f_tot = Vec3::zeros();
+        let mut m_tot = Vec3::zeros();
+        for (k, surf) in lat.surfaces.iter().enumerate() {
+            let Some(polar) = &self.polars[k] else {
+                continue;
+            };
+            let (nc, ns) = (surf.n_chord, surf.n_span);
+            let w = ns + 1;
+            let off = lat.offsets[k];
+            for j in 0..ns {
+                let le = 0.5 * (surf.corners[j] + surf.corners[j + 1]);
+                let te = 0.5 * (surf.corners[nc * w + j] + surf.corners[nc * w + j + 1]);
+                let chord = (te - le).norm();
+                let span = surf.corners[j + 1] - surf.corners[j];
+                let sh = span.normalize();
+                let area: f64 = (0..nc).map(|i| surf.panel_areas[i * ns + j]).sum();
+                let x_qc = le + 0.25 * (te - le);
+                let v = air.velocity(&x_qc, t) - surf.collocation_velocities[j];
+                let vp = v - sh * v.dot(&sh);
+                let speed = vp.norm();
+                if speed <= 0.0 {
+                    continue;
+                }
+                let qs = 0.5 * self.density_kg_m3 * speed * speed;
+                let lift_dir = vp.cross(&sh).normalize();
+                let f_strip: Vec3 = (0..nc).map(|i| loads.force[off + i * ns + j]).sum();
+                let cl = f_strip.dot(&lift_dir) / (qs * area);
+                let re = self.density_kg_m3 * speed * chord / self.viscosity_pa_s;
+                let cd = polar.at(polar.alpha_for_cl(cl, re), re).cd;
+                let fd = vp * (qs * area * cd / speed);
+                f_tot += fd;
+                m_tot += (x_qc - self.reference.point_m).cross(&fd);
+            }
+        }
+        (f_tot, m_tot)
+    }
+}

@@ -1,0 +1,490 @@
+//! The unsteady vortex-lattice time step (Katz & Plotkin 2001, sec. 13.8-13.12) and the steady solve.
+//!
+//! One step from t to t + dt: (1) move the wake points with the air velocity at t (free wake: plus the velocity
+//! induced by every vortex); (2) take the new surface state; (3) shed a ring row from the trailing edge; (4) solve
+//!   A Gamma = -n . (v_air(c) - v_surface(c) + v_wake(c))
+//! for the ring circulations, the first wake row tied to the trailing edge (Kutta); (5) loads (see `loads`).
+//! The LU factorization of A is kept while the geometry (surface and first wake row) is unchanged; when it has
+//! moved, A is re-assembled in O(N^2) and the old factorization is used to iterate (iterative refinement),
+//! re-factoring only when that does not converge quickly. dGamma/dt: backward difference on the first two steps,
+//! then second-order backward (BDF2). Frame: the caller's solver frame (see [`AirField`]); SI units.
+
+use crate::aero::AeroError;
+use crate::aero::biot_savart::{Segments, add_induced_velocities};
+use crate::aero::influence::BoundTopology;
+use crate::aero::lattice::{Lattice, SurfaceState};
+use crate::aero::loads::{LoadInputs, PanelLoads, panel_loads};
+use crate::aero::wake::SurfaceWake;
+use crate::math::Vec3;
+use faer::linalg::solvers::{PartialPivLu, Solve};
+use faer::{Col, Mat};
+
+/// The undisturbed air velocity field seen in the solver frame (free stream, frame motion, gusts).
+pub trait AirField: Sync {
+    /// Velocity [m/s] of the undisturbed air at `x` [m] (solver frame) and time `t` [s], in the solver frame.
+    fn velocity(&self, x: &Vec3, t: f64) -> Vec3;
+}
+
+/// A uniform, steady stream [m/s].
+#[derive(Debug, Clone, Copy)]
+pub struct UniformFlow(pub Vec3);
+
+impl AirField for UniformFlow {
+    fn velocity(&self, _x: &Vec3, _t: f64) -> Vec3 {
+        self.0
+    }
+}
+
+/// How wake points move.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WakeModel {
+    /// With the undisturbed air (free stream and gusts): a flat, prescribed wake.
+    Prescribed,
+    /// With the local velocity, including the velocity every vortex induces (roll-up).
+    Free,
+}
+
+/// Solver settings.
+#[derive(Debug, Clone)]
+pub struct SolverSettings {
+    /// Air density [kg/m^3].
+    pub density_kg_m3: f64,
+    /// Wake convection model.
+    pub wake: WakeModel,
+    /// Ring rows kept per surface; older rows are dropped (wake truncation).
+    pub max_wake_rows: usize,
+    /// Core radius [m] for velocities at collocation points and bound segments (tiny: only avoids 0/0).
+    pub bound_core_radius_m: f64,
+    /// Core radius [m] for velocities at wake points in a free wake (smooths the roll-up).
+    pub wake_core_radius_m: f64,
+    /// Fraction of its step's travel by which the newest wake row moves in its first step (Katz & Plotkin
+    /// 2001, sec. 13.8: the latest wake vortex 0.2-0.3 U dt behind the trailing edge). With 0.25 and wake panels
+    /// as long as the bound ones, the vorticity shed during a step sits half a step's travel behind the
+    /// trailing edge, the mean position of vorticity shed uniformly over the step.
+    pub shed_fraction: f64,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            density_kg_m3: 1.225,
+            wake: WakeModel::Prescribed,
+            max_wake_rows: 200,
+            bound_core_radius_m: 1e-9,
+            wake_core_radius_m: 1e-3,
+            shed_fraction: 0.25,
+        }
+    }
+}
+
+/// Counters of the linear-algebra work, for diagnostics and benchmarks.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SolverStats {
+    /// Steps taken.
+    pub steps: usize,
+    /// LU factorizations.
+    pub factorizations: usize,
+    /// Influence-matrix assemblies.
+    pub assemblies: usize,
+    /// Iterative-refinement iterations (on a re-assembled matrix with an older factorization).
+    pub refinements: usize,
+}
+
+struct Factor {
+    aic: Mat<f64>,
+    lu: PartialPivLu<f64>,
+    key: Vec<Vec3>,
+}
+
+/// The unsteady vortex-lattice solver: owns the wake and the circulation history.
+pub struct UvlmSolver {
+    settings: SolverSettings,
+    topology: BoundTopology,
+    lattice: Lattice,
+    wakes: Vec<SurfaceWake>,
+    gamma: Vec<f64>,
+    gamma_hist: [Vec<f64>; 2],
+    factor: Option<Factor>,
+    bound_segments: Segments,
+    time: f64,
+    stats: SolverStats,
+}
+
+impl UvlmSolver {
+    /// A solver at time `t0` [s] with the surfaces in `initial` and no wake (an impulsive start from rest of the
+    /// circulation). The layout (surface count and panel counts) is fixed from here on.
+    pub fn new(
+        initial: &SurfaceState,
+        settings: SolverSettings,
+        t0: f64,
+    ) -> Result<Self, AeroError> {
+        if !(settings.density_kg_m3 > 0.0) {
+            return Err(AeroError::State("density must be positive".into()));
+        }
+        if !(settings.shed_fraction > 0.0 && settings.shed_fraction <= 1.0) {
+            return Err(AeroError::State("shed fraction must be in (0, 1]".into()));
+        }
+        let lattice = Lattice::new(initial)?;
+        let topology = BoundTopology::new(&lattice);
+        let wakes = lattice
+            .surfaces
+            .iter()
+            .map(|s| SurfaceWake::new(s.trailing_vertices()))
+            .collect();
+        let n = lattice.len();
+        Ok(Self {
+            settings,
+            topology,
+            lattice,
+            wakes,
+            gamma: vec![0.0; n],
+            gamma_hist: [vec![0.0; n], vec![0.0; n]],
+            factor: None,
+            bound_segments: Segments::new(),
+            time: t0,
+            stats: SolverStats::default(),
+        })
+    }
+
+    /// The current lattice (surfaces at the current time).
+    pub fn lattice(&self) -> &Lattice {
+        &self.lattice
+    }
+    /// The wake of every surface.
+    pub fn wakes(&self) -> &[SurfaceWake] {
+        &self.wakes
+    }
+    /// Current ring circulations [m^2/s], global panel order.
+    pub fn gamma(&self) -> &[f64] {
+        &self.gamma
+    }
+    /// Current time [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Work counters.
+    pub fn stats(&self) -> SolverStats {
+        self.stats
+    }
+    /// Settings in use.
+    pub fn settings(&self) -> &SolverSettings {
+        &self.settings
+    }
+
+    fn check_layout(&self, state: &SurfaceState) -> Result<(), AeroError> {
+        if state.surfaces.len() != self.lattice.surfaces.len() {
+            return Err(AeroError::State(format!(
+                "{} surfaces given, the solver was built with {}",
+                state.surfaces.len(),
+                self.lattice.surfaces.len()
+            )));
+        }
+        for (k, (g, s)) in state
+            .surfaces
+            .iter()
+            .zip(&self.lattice.surfaces)
+            .enumerate()
+        {
+            if g.n_chord != s.n_chord || g.n_span != s.n_span {
+                return Err(AeroError::State(format!(
+                    "surface {k}: panel counts changed"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Advance by `dt` [s] to the surface state `state` (positions and velocities at t + dt) and return the loads
+    /// at t + dt. `air` gives the undisturbed air velocity in the solver frame.
+    pub fn step(
+        &mut self,
+        state: &SurfaceState,
+        air: &dyn AirField,
+        dt: f64,
+    ) -> Result<PanelLoads, AeroError> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(AeroError::State(format!(
+                "time step must be positive, got {dt}"
+            )));
+        }
+        self.check_layout(state)?;
+        let t_old = self.time;
+        let t = t_old + dt;
+        // (1) wake convection with the velocities at t_old
+        let rc_w = self.settings.wake_core_radius_m;
+        let mut wake_rest = Segments::new();
+        for w in &self.wakes {
+            w.push_segments(1, &mut wake_rest);
+        }
+        let all_points: Vec<Vec3> = self
+            .wakes
+            .iter()
+            .flat_map(|w| w.points.iter().copied())
+            .collect();
+        let mut vel: Vec<Vec3> = all_points.iter().map(|p| air.velocity(p, t_old)).collect();
+        if self.settings.wake == WakeModel::Free && self.stats.steps > 0 {
+            add_induced_velocities(
+                &all_points,
+                &[&self.bound_segments, &wake_rest],
+                rc_w,
+                &mut vel,
+            );
+        }
+        let mut at = 0;
+        let f = self.settings.shed_fraction;
+        for w in &mut self.wakes {
+            let m = w.points.len();
+            for v in &mut vel[at..at + w.n_span + 1] {
+                *v *= f;
+            }
+            w.convect(&vel[at..at + m], dt);
+            at += m;
+        }
+        // (2) new geometry, (3) shed
+        self.lattice = Lattice::new(state)?;
+        for (w, s) in self.wakes.iter_mut().zip(&self.lattice.surfaces) {
+            w.shed(s.trailing_vertices(), self.settings.max_wake_rows);
+        }
+        let row1: Vec<&[Vec3]> = self
+            .wakes
+            .iter()
+            .map(|w| &w.points[w.n_span + 1..2 * (w.n_span + 1)])
+            .collect();
+        let vertices = self.topology.extended_vertices(&self.lattice, &row1);
+        // (4) right-hand side and solve
+        let mut wake_known = Segments::new();
+        for w in &self.wakes {
+            w.push_segments(1, &mut wake_known);
+        }
+        let colloc = self.lattice.collocation();
+        let normals = self.lattice.normals();
+        let rc_b = self.settings.bound_core_radius_m;
+        let mut vc: Vec<Vec3> = colloc.iter().map(|c| air.velocity(c, t)).collect();
+        let mut at = 0;
+        for s in &self.lattice.surfaces {
+            for v in &s.collocation_velocities {
+                vc[at] -= v;
+                at += 1;
+            }
+        }
+        add_induced_velocities(&colloc, &[&wake_known], rc_b, &mut vc);
+        let rhs: Vec<f64> = vc.iter().zip(&normals).map(|(v, n)| -v.dot(n)).collect();
+        let gamma = self.solve(&vertices, &colloc, &normals, &rhs, t)?;
+        // Kutta: the first wake row carries the trailing-edge circulation
+        for ((w, s), off) in self
+            .wakes
+            .iter_mut()
+            .zip(&self.lattice.surfaces)
+            .zip(&self.lattice.offsets)
+        {
+            let te = off + (s.n_chord - 1) * s.n_span;
+            w.set_first_row(&gamma[te..te + s.n_span]);
+        }
+        // (5) loads
+        let k = self.stats.steps + 1;
+        let dgdt: Vec<f64> = (0..gamma.len())
+            .map(|u| {
+                if k >= 3 {
+                    (3.0 * gamma[u] - 4.0 * self.gamma[u] + self.gamma_hist[0][u]) / (2.0 * dt)
+                } else {
+                    (gamma[u] - self.gamma[u]) / dt
+                }
+            })
+            .collect();
+        let seg_gamma = self.topology.segment_gamma(&gamma);
+        self.bound_segments = self.topology.segments(&vertices, &seg_gamma);
+        let loads = panel_loads(
+            &self.lattice,
+            &LoadInputs {
+                topology: &self.topology,
+                vertices: &vertices,
+                seg_gamma: &seg_gamma,
+                bound_segments: &self.bound_segments,
+                wake_segments: &wake_known,
+                gamma: &gamma,
+                dgamma_dt: &dgdt,
+                rho: self.settings.density_kg_m3,
+                rc: rc_b,
+                t,
+            },
+            air,
+        );
+        self.gamma_hist = [
+            std::mem::take(&mut self.gamma),
+            std::mem::take(&mut self.gamma_hist[0]),
+        ];
+        self.gamma = gamma;
+        self.time = t;
+        self.stats.steps += 1;
+        Ok(loads)
+    }
+
+    /// Steady solution for the surfaces in `state` (their velocities are ignored: a steady flow has none)
+    /// with a wake of one long ring row per surface, from the trailing-edge ring vertices along the local air
+    /// velocity for a distance `wake_length_m`. Replaces the wake; leaves the circulation history at this
+    /// solution (a later `step` continues from it as from a suddenly established steady flow).
+    pub fn solve_steady(
+        &mut self,
+        state: &SurfaceState,
+        air: &dyn AirField,
+        wake_length_m: f64,
+    ) -> Result<PanelLoads, AeroError> {
+        self.check_layout(state)?;
+        let t = self.time;
+        let mut still = state.clone();
+        for g in &mut still.surfaces {
+            g.velocities.iter_mut().for_each(|v| *v = Vec3::zeros());
+        }
+        self.lattice = Lattice::new(&still)?;
+        self.wakes = self
+            .lattice
+            .surfaces
+            .iter()
+            .map(|s| {
+                let te = s.trailing_vertices();
+                let far: Vec<Vec3> = te
+                    .iter()
+                    .map(|p| {
+                        let v = air.velocity(p, t);
+                        p + v * (wake_length_m / v.norm().max(1e-300))
+                    })
+                    .collect();
+                let mut w = SurfaceWake::new(&far);
+                w.shed(te, 1);
+                w
+            })
+            .collect();
+        let row1: Vec<&[Vec3]> = self
+            .wakes
+            .iter()
+            .map(|w| &w.points[w.n_span + 1..])
+            .collect();
+        let vertices = self.topology.extended_vertices(&self.lattice, &row1);
+        let colloc = self.lattice.collocation();
+        let normals = self.lattice.normals();
+        let rhs: Vec<f64> = colloc
+            .iter()
+            .zip(&normals)
+            .map(|(c, n)| -air.velocity(c, t).dot(n))
+            .collect();
+        let gamma = self.solve(&vertices, &colloc, &normals, &rhs, t)?;
+        for ((w, s), off) in self
+            .wakes
+            .iter_mut()
+            .zip(&self.lattice.surfaces)
+            .zip(&self.lattice.offsets)
+        {
+            let te = off + (s.n_chord - 1) * s.n_span;
+            w.set_first_row(&gamma[te..te + s.n_span]);
+        }
+        let seg_gamma = self.topology.segment_gamma(&gamma);
+        self.bound_segments = self.topology.segments(&vertices, &seg_gamma);
+        let zero = vec![0.0; gamma.len()];
+        let loads = panel_loads(
+            &self.lattice,
+            &LoadInputs {
+                topology: &self.topology,
+                vertices: &vertices,
+                seg_gamma: &seg_gamma,
+                bound_segments: &self.bound_segments,
+                wake_segments: &Segments::new(),
+                gamma: &gamma,
+                dgamma_dt: &zero,
+                rho: self.settings.density_kg_m3,
+                rc: self.settings.bound_core_radius_m,
+                t,
+            },
+            air,
+        );
+        // continue time stepping from here with a fresh wake at the trailing edge carrying this circulation
+        self.wakes = self
+            .lattice
+            .surfaces
+            .iter()
+            .map(|s| SurfaceWake::new(s.trailing_vertices()))
+            .collect();
+        self.gamma_hist = [gamma.clone(), gamma.clone()];
+        self.gamma = gamma;
+        Ok(loads)
+    }
+
+    /// Solve A gamma = rhs for the geometry `vertices`/`colloc`/`normals`, reusing or refreshing the factorization.
+    fn solve(
+        &mut self,
+        vertices: &[Vec3],
+        colloc: &[Vec3],
+        normals: &[Vec3],
+        rhs: &[f64],
+        t: f64,
+    ) -> Result<Vec<f64>, AeroError> {
+        let n = rhs.len();
+        let b = Col::<f64>::from_fn(n, |i| rhs[i]);
+        let key: Vec<Vec3> = vertices
+            .iter()
+            .chain(colloc)
+            .chain(normals)
+            .copied()
+            .collect();
+        let same = self.factor.as_ref().is_some_and(|f| {
+            f.key.len() == key.len()
+                && f.key
+                    .iter()
+                    .zip(&key)
+                    .all(|(a, b)| (a - b).amax() <= 1e-13 * (1.0 + a.amax()))
+        });
+        let rc = self.settings.bound_core_radius_m;
+        let x = if same {
+            self.factor
+                .as_ref()
+                .map(|f| f.lu.solve(&b))
+                .unwrap_or_else(|| Col::zeros(n))
+        } else {
+            let aic = self
+                .topology
+                .influence_matrix(vertices, colloc, normals, rc);
+            self.stats.assemblies += 1;
+            let refined = self.factor.as_ref().and_then(|f| {
+                let bnorm = b.norm_max().max(1e-300);
+                let mut x = f.lu.solve(&b);
+                for it in 1..=6 {
+                    let r = &b - &aic * &x;
+                    if r.norm_max() <= 1e-11 * bnorm {
+                        return Some((x, it));
+                    }
+                    x += f.lu.solve(&r);
+                }
+                None
+            });
+            match refined {
+                Some((x, it)) => {
+                    self.stats.refinements += it;
+                    if let Some(f) = &mut self.factor {
+                        f.aic = aic;
+                        if it > 3 {
+                            f.lu = f.aic.partial_piv_lu();
+                            self.stats.factorizations += 1;
+                        }
+                        f.key = key;
+                    }
+                    x
+                }
+                None => {
+                    let lu = aic.partial_piv_lu();
+                    self.stats.factorizations += 1;
+                    let x = lu.solve(&b);
+                    self.factor = Some(Factor { aic, lu, key });
+                    x
+                }
+            }
+        };
+        let g: Vec<f64> = (0..n).map(|i| x[i]).collect();
+        if g.iter().any(|v| !v.is_finite()) {
+            return Err(AeroError::Solve {
+                t_s: t,
+                message: "non-finite circulation (singular influence matrix?)".into(),
+            });
+        }
+        Ok(g)
+    }
+}
