@@ -115,35 +115,50 @@ pub fn add_induced_velocities(points: &[Vec3], sets: &[&Segments], rc: f64, out:
     points
         .par_chunks(BLOCK)
         .zip(out.par_chunks_mut(BLOCK))
-        .for_each(|(pts, res)| {
-            let n = pts.len();
-            let mut px = [0.0; BLOCK];
-            let mut py = [0.0; BLOCK];
-            let mut pz = [0.0; BLOCK];
-            for (i, p) in pts.iter().enumerate() {
-                px[i] = p.x;
-                py[i] = p.y;
-                pz[i] = p.z;
-            }
-            let mut vx = [0.0; BLOCK];
-            let mut vy = [0.0; BLOCK];
-            let mut vz = [0.0; BLOCK];
-            for s in sets {
-                block_kernel(
-                    &px[..n],
-                    &py[..n],
-                    &pz[..n],
-                    s,
-                    rc2,
-                    &mut vx[..n],
-                    &mut vy[..n],
-                    &mut vz[..n],
-                );
-            }
-            for (i, r) in res.iter_mut().enumerate() {
-                *r += Vec3::new(vx[i], vy[i], vz[i]);
-            }
-        });
+        .for_each(|(pts, res)| add_block(pts, sets, rc2, res));
+}
+
+/// Like [`add_induced_velocities`] on the calling thread only (for callers that parallelise themselves).
+pub fn add_induced_velocities_serial(
+    points: &[Vec3],
+    sets: &[&Segments],
+    rc: f64,
+    out: &mut [Vec3],
+) {
+    assert_eq!(points.len(), out.len(), "one output per point");
+    for (pts, res) in points.chunks(BLOCK).zip(out.chunks_mut(BLOCK)) {
+        add_block(pts, sets, rc * rc, res);
+    }
+}
+
+fn add_block(pts: &[Vec3], sets: &[&Segments], rc2: f64, res: &mut [Vec3]) {
+    let n = pts.len();
+    let mut px = [0.0; BLOCK];
+    let mut py = [0.0; BLOCK];
+    let mut pz = [0.0; BLOCK];
+    for (i, p) in pts.iter().enumerate() {
+        px[i] = p.x;
+        py[i] = p.y;
+        pz[i] = p.z;
+    }
+    let mut vx = [0.0; BLOCK];
+    let mut vy = [0.0; BLOCK];
+    let mut vz = [0.0; BLOCK];
+    for s in sets {
+        block_kernel(
+            &px[..n],
+            &py[..n],
+            &pz[..n],
+            s,
+            rc2,
+            &mut vx[..n],
+            &mut vy[..n],
+            &mut vz[..n],
+        );
+    }
+    for (i, r) in res.iter_mut().enumerate() {
+        *r += Vec3::new(vx[i], vy[i], vz[i]);
+    }
 }
 
 #[allow(clippy::too_many_arguments)]

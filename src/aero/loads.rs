@@ -11,6 +11,7 @@
 
 use crate::aero::AirField;
 use crate::aero::biot_savart::{Segments, add_induced_velocities};
+use crate::aero::far_field::WakeBlocks;
 use crate::aero::influence::{BoundTopology, ForceShare};
 use crate::aero::lattice::Lattice;
 use crate::math::Vec3;
@@ -56,7 +57,8 @@ pub(crate) struct LoadInputs<'a> {
     pub vertices: &'a [Vec3],
     pub seg_gamma: &'a [f64],
     pub bound_segments: &'a Segments,
-    pub wake_segments: &'a Segments,
+    pub wake: &'a WakeBlocks,
+    pub theta: f64,
     pub gamma: &'a [f64],
     pub dgamma_dt: &'a [f64],
     pub rho: f64,
@@ -92,12 +94,8 @@ pub(crate) fn panel_loads(lat: &Lattice, inp: &LoadInputs<'_>, air: &dyn AirFiel
             air.velocity(m, inp.t) - 0.5 * (vvel[a] + vvel[b])
         })
         .collect();
-    add_induced_velocities(
-        &mids,
-        &[inp.bound_segments, inp.wake_segments],
-        inp.rc,
-        &mut vel,
-    );
+    add_induced_velocities(&mids, &[inp.bound_segments], inp.rc, &mut vel);
+    inp.wake.add_velocities(&mids, inp.rc, inp.theta, &mut vel);
 
     let mut centroid = Vec::with_capacity(n);
     let mut force_unsteady = Vec::with_capacity(n);

@@ -13,6 +13,7 @@ pub mod airfoil;
 pub mod biot_savart;
 pub mod case;
 pub mod error;
+pub mod far_field;
 pub mod flow;
 pub mod geometry;
 pub mod influence;

@@ -11,6 +11,7 @@
 
 use crate::aero::AeroError;
 use crate::aero::biot_savart::{Segments, add_induced_velocities};
+use crate::aero::far_field::WakeBlocks;
 use crate::aero::influence::BoundTopology;
 use crate::aero::lattice::{Lattice, SurfaceState};
 use crate::aero::loads::{LoadInputs, PanelLoads, panel_loads};
@@ -63,6 +64,9 @@ pub struct SolverSettings {
     /// as long as the bound ones, the vorticity shed during a step sits half a step's travel behind the
     /// trailing edge, the mean position of vorticity shed uniformly over the step.
     pub shed_fraction: f64,
+    /// Far-field opening angle theta of the wake blocks (see `far_field`): a block of wake rings acts as one
+    /// doublet on points farther than its radius / theta. 0 sums every wake segment exactly.
+    pub far_field_theta: f64,
 }
 
 impl Default for SolverSettings {
@@ -74,6 +78,7 @@ impl Default for SolverSettings {
             bound_core_radius_m: 1e-9,
             wake_core_radius_m: 1e-3,
             shed_fraction: 0.25,
+            far_field_theta: 0.25,
         }
     }
 }
@@ -213,10 +218,7 @@ impl UvlmSolver {
         let t = t_old + dt;
         // (1) wake convection with the velocities at t_old
         let rc_w = self.settings.wake_core_radius_m;
-        let mut wake_rest = Segments::new();
-        for w in &self.wakes {
-            w.push_segments(1, &mut wake_rest);
-        }
+        let theta = self.settings.far_field_theta;
         let all_points: Vec<Vec3> = self
             .wakes
             .iter()
@@ -224,12 +226,8 @@ impl UvlmSolver {
             .collect();
         let mut vel: Vec<Vec3> = all_points.iter().map(|p| air.velocity(p, t_old)).collect();
         if self.settings.wake == WakeModel::Free && self.stats.steps > 0 {
-            add_induced_velocities(
-                &all_points,
-                &[&self.bound_segments, &wake_rest],
-                rc_w,
-                &mut vel,
-            );
+            add_induced_velocities(&all_points, &[&self.bound_segments], rc_w, &mut vel);
+            WakeBlocks::new(&self.wakes, 1).add_velocities(&all_points, rc_w, theta, &mut vel);
         }
         let mut at = 0;
         let f = self.settings.shed_fraction;
@@ -253,10 +251,7 @@ impl UvlmSolver {
             .collect();
         let vertices = self.topology.extended_vertices(&self.lattice, &row1);
         // (4) right-hand side and solve
-        let mut wake_known = Segments::new();
-        for w in &self.wakes {
-            w.push_segments(1, &mut wake_known);
-        }
+        let wake_known = WakeBlocks::new(&self.wakes, 1);
         let colloc = self.lattice.collocation();
         let normals = self.lattice.normals();
         let rc_b = self.settings.bound_core_radius_m;
@@ -268,7 +263,7 @@ impl UvlmSolver {
                 at += 1;
             }
         }
-        add_induced_velocities(&colloc, &[&wake_known], rc_b, &mut vc);
+        wake_known.add_velocities(&colloc, rc_b, theta, &mut vc);
         let rhs: Vec<f64> = vc.iter().zip(&normals).map(|(v, n)| -v.dot(n)).collect();
         let gamma = self.solve(&vertices, &colloc, &normals, &rhs, t)?;
         // Kutta: the first wake row carries the trailing-edge circulation
@@ -301,7 +296,8 @@ impl UvlmSolver {
                 vertices: &vertices,
                 seg_gamma: &seg_gamma,
                 bound_segments: &self.bound_segments,
-                wake_segments: &wake_known,
+                wake: &wake_known,
+                theta,
                 gamma: &gamma,
                 dgamma_dt: &dgdt,
                 rho: self.settings.density_kg_m3,
@@ -388,7 +384,8 @@ impl UvlmSolver {
                 vertices: &vertices,
                 seg_gamma: &seg_gamma,
                 bound_segments: &self.bound_segments,
-                wake_segments: &Segments::new(),
+                wake: &WakeBlocks::default(),
+                theta: 0.0,
                 gamma: &gamma,
                 dgamma_dt: &zero,
                 rho: self.settings.density_kg_m3,
