@@ -3,182 +3,18 @@
 //! Parsing is strict: unknown keys and wrong types are errors that name the key and line; values are then
 //! checked with errors naming the dotted key (`surface.wing.panels_chord`). Degrees only here (`_deg` keys);
 //! everything is converted to SI radians on the way in. Relative file paths are relative to the case file.
+// `!(x > 0.0)` is meant: NaN must fail these checks too.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::aero::AeroError;
 use crate::aero::airfoil::CamberLine;
+use crate::aero::case_toml::{Counts, Mode, RawCase, RawProfile};
 use crate::aero::flow::{Gust, GustProfile, RigidMotion, SpanwiseShape};
-use crate::aero::geometry::{Hinge, Spacing, SurfaceSpec};
+use crate::aero::geometry::{Hinge, SurfaceSpec};
 use crate::aero::polar::Polar;
 use crate::aero::solver::WakeModel;
 use crate::math::Vec3;
-use serde::Deserialize;
 use std::path::{Path, PathBuf};
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawCase {
-    title: Option<String>,
-    flow: RawFlow,
-    reference: RawReference,
-    run: RawRun,
-    motion: Option<RawMotion>,
-    #[serde(default)]
-    gust: Vec<RawGust>,
-    surface: Vec<RawSurface>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawFlow {
-    speed_m_s: f64,
-    density_kg_m3: f64,
-    #[serde(default = "default_mu")]
-    viscosity_pa_s: f64,
-    #[serde(default)]
-    alpha_deg: f64,
-}
-fn default_mu() -> f64 {
-    1.81e-5
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawReference {
-    area_m2: f64,
-    chord_m: f64,
-    span_m: f64,
-    #[serde(default)]
-    point_m: [f64; 3],
-}
-
-#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-enum Mode {
-    Steady,
-    Unsteady,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawRun {
-    mode: Mode,
-    dt_s: Option<f64>,
-    steps: Option<usize>,
-    #[serde(default = "default_wake")]
-    wake: WakeModel,
-    #[serde(default = "default_rows")]
-    max_wake_rows: usize,
-    #[serde(default = "default_shed")]
-    shed_fraction: f64,
-    #[serde(default = "default_core")]
-    wake_core_radius_m: f64,
-    steady_wake_length_m: Option<f64>,
-    #[serde(default)]
-    alpha_sweep_deg: Vec<f64>,
-    #[serde(default)]
-    vtk_steps: Vec<usize>,
-}
-fn default_wake() -> WakeModel {
-    WakeModel::Prescribed
-}
-fn default_rows() -> usize {
-    400
-}
-fn default_shed() -> f64 {
-    0.25
-}
-fn default_core() -> f64 {
-    1e-3
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawMotion {
-    #[serde(default)]
-    pitch_amplitude_deg: f64,
-    #[serde(default)]
-    pitch_phase_deg: f64,
-    #[serde(default)]
-    plunge_amplitude_m: f64,
-    frequency_hz: f64,
-    #[serde(default)]
-    axis_point_m: [f64; 3],
-}
-
-#[derive(Debug, Deserialize, Clone, Copy)]
-#[serde(rename_all = "snake_case")]
-enum RawProfile {
-    SharpEdged,
-    OneMinusCosine,
-    Darpa,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawGust {
-    profile: RawProfile,
-    amplitude_m_s: f64,
-    #[serde(default)]
-    length_m: f64,
-    #[serde(default)]
-    front_x_m: f64,
-    #[serde(default = "default_dir")]
-    direction: [f64; 3],
-    spanwise: Option<SpanwiseShape>,
-    #[serde(default = "default_semi")]
-    semi_span_m: f64,
-    #[serde(default = "default_sign")]
-    sign: f64,
-}
-fn default_dir() -> [f64; 3] {
-    [0.0, 0.0, 1.0]
-}
-fn default_semi() -> f64 {
-    1.0
-}
-fn default_sign() -> f64 {
-    1.0
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(untagged)]
-enum Counts {
-    One(usize),
-    Many(Vec<usize>),
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawSurface {
-    name: String,
-    leading_edge_m: Vec<[f64; 3]>,
-    trailing_edge_m: Vec<[f64; 3]>,
-    panels_span: Counts,
-    panels_chord: usize,
-    #[serde(default = "default_uniform")]
-    spacing_span: Spacing,
-    #[serde(default = "default_uniform")]
-    spacing_chord: Spacing,
-    camber_file: Option<PathBuf>,
-    polar_file: Option<PathBuf>,
-    hinge: Option<RawHinge>,
-}
-fn default_uniform() -> Spacing {
-    Spacing::Uniform
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawHinge {
-    axis_a_m: [f64; 3],
-    axis_b_m: [f64; 3],
-    #[serde(default)]
-    deflection_deg: f64,
-    #[serde(default)]
-    history_t_s: Vec<f64>,
-    #[serde(default)]
-    history_deflection_deg: Vec<f64>,
-}
 
 /// A hinge deflection schedule [rad] over time [s]: constant, or linear between samples (held at the ends).
 #[derive(Debug, Clone)]
@@ -264,6 +100,8 @@ pub struct AeroCase {
     pub shed_fraction: f64,
     /// Free-wake core radius [m].
     pub wake_core_radius_m: f64,
+    /// Far-field opening angle of the wake blocks (0: exact sums).
+    pub far_field_theta: f64,
     /// Length [m] of the steady wake.
     pub steady_wake_length_m: f64,
     /// Angles of attack [rad] of a steady sweep (the flow angle alone when empty).
@@ -537,6 +375,16 @@ impl AeroCase {
             max_wake_rows: raw.run.max_wake_rows,
             shed_fraction: raw.run.shed_fraction,
             wake_core_radius_m: positive("run.wake_core_radius_m", raw.run.wake_core_radius_m)?,
+            far_field_theta: {
+                let th = raw.run.far_field_theta;
+                if !(0.0..=0.5).contains(&th) {
+                    return Err(AeroError::config(
+                        "run.far_field_theta",
+                        "must be in [0, 0.5]",
+                    ));
+                }
+                th
+            },
             steady_wake_length_m,
             alpha_sweep_rad: raw
                 .run

@@ -12,6 +12,7 @@
 pub mod airfoil;
 pub mod biot_savart;
 pub mod case;
+pub mod case_toml;
 pub mod error;
 pub mod far_field;
 pub mod flow;

@@ -1,5 +1,7 @@
 //! Output of a case: history CSV (SI units in the column names), an SVG plot and the VTK snapshots, each
 //! written atomically.
+// `!(x > 0.0)` is meant: NaN must fail these checks too.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::aero::case::{AeroCase, RunMode};
 use crate::aero::run::{CaseResult, Row};

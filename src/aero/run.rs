@@ -96,6 +96,7 @@ impl AeroCase {
             max_wake_rows: self.max_wake_rows,
             shed_fraction: self.shed_fraction,
             wake_core_radius_m: self.wake_core_radius_m,
+            far_field_theta: self.far_field_theta,
             ..SolverSettings::default()
         }
     }

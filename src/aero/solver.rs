@@ -8,6 +8,8 @@
 //! moved, A is re-assembled in O(N^2) and the old factorization is used to iterate (iterative refinement),
 //! re-factoring only when that does not converge quickly. dGamma/dt: backward difference on the first two steps,
 //! then second-order backward (BDF2). Frame: the caller's solver frame (see [`AirField`]); SI units.
+// `!(x > 0.0)` is meant: NaN must fail these checks too.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::aero::AeroError;
 use crate::aero::biot_savart::{Segments, add_induced_velocities};
@@ -126,6 +128,11 @@ impl UvlmSolver {
     ) -> Result<Self, AeroError> {
         if !(settings.density_kg_m3 > 0.0) {
             return Err(AeroError::State("density must be positive".into()));
+        }
+        if !(0.0..=0.5).contains(&settings.far_field_theta) {
+            return Err(AeroError::State(
+                "far-field theta must be in [0, 0.5]".into(),
+            ));
         }
         if !(settings.shed_fraction > 0.0 && settings.shed_fraction <= 1.0) {
             return Err(AeroError::State("shed fraction must be in (0, 1]".into()));
