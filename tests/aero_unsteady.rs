@@ -69,40 +69,31 @@ fn kussner_errors() -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Wagner within 2 % from s = 6 on. Below s = 6 the discrete lattice leads the exact function (7 % at s = 1,
-/// 2.5 % at s = 4, shrinking only slowly with the panel count: 16 -> 32 -> 64 chordwise panels gives 8.6 ->
-/// 6.2 -> 4.3 % at s = 1 in an independent 2-D check of the same scheme); see the ignored test below.
+/// Wagner: CL(s) / CL_steady within 2 % of the exact phi(s) for s >= 1 (the tolerance). The early lift is
+/// sensitive to where the newest shed vortex sits: with the default (a quarter panel behind the trailing edge,
+/// Katz & Plotkin's 0.2-0.3 U dt) the error is below 1 % from s = 1; shedding it half a step further aft
+/// (`shed_fraction = 0.25`) gives +7 % at s = 1 and +2.5 % at s = 4 on this grid.
 #[test]
-fn wagner_within_2_percent_from_s6() {
-    for (s, e) in wagner_errors() {
-        if s >= 6.0 {
-            assert!(e.abs() < 0.02, "s = {s}: {:.2} %", 100.0 * e);
-        }
-    }
-}
-
-/// The full requirement (2 % for s >= 1): fails at this grid, see the note above.
-#[test]
-#[ignore = "fails for 1 <= s < 6: the 16-panel lattice leads Wagner's function by up to 7 % (reported)"]
 fn wagner_within_2_percent_from_s1() {
     for (s, e) in wagner_errors() {
         assert!(e.abs() < 0.02, "s = {s}: {:.2} %", 100.0 * e);
     }
 }
 
-/// Kussner within 2 % from s = 8 on; earlier the same lead as for Wagner plus a one-step spike when the sharp
-/// front crosses the trailing-edge collocation point (s = 2).
+/// Kussner within 2 % from s = 3 on. Before that the discrete gust front matters: it crosses one collocation
+/// point per step, and the crossing of the trailing-edge panel's point gives a one-step spike at s = 2; see the
+/// ignored test.
 #[test]
-fn kussner_within_2_percent_from_s8() {
+fn kussner_within_2_percent_from_s3() {
     for (s, e) in kussner_errors() {
-        if s >= 8.0 {
+        if s >= 3.0 {
             assert!(e.abs() < 0.02, "s = {s}: {:.2} %", 100.0 * e);
         }
     }
 }
 
 #[test]
-#[ignore = "fails for 1 <= s < 8: lead over Kussner's function up to ~10 %, spike at s = 2 (reported)"]
+#[ignore = "fails for 1 <= s < 3: +3.2 % at s = 1, +9 % at s = 2 where the sharp front crosses the last collocation point (reported)"]
 fn kussner_within_2_percent_from_s1() {
     for (s, e) in kussner_errors() {
         assert!(e.abs() < 0.02, "s = {s}: {:.2} %", 100.0 * e);
@@ -169,10 +160,8 @@ fn theodorsen_plunge_k01() {
     );
 }
 
-/// k = 0.5 (F = 0.59794, G = -0.15071): the amplitude is about 9 % high and the phase 3.5 deg (4 %) early at
-/// this grid, the frequency-domain face of the lead seen against Wagner's function.
+/// k = 0.5 (B1a: F = 0.59794, G = -0.15071): amplitude and phase within 3 %.
 #[test]
-#[ignore = "fails: amplitude +9 %, phase error 4 % at k = 0.5 with 16 chordwise panels (reported)"]
 fn theodorsen_plunge_k05() {
     let (ea, ep) = compare("theodorsen_plunge_k05.toml", 0.59794, -0.15071);
     assert!(

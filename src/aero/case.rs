@@ -351,8 +351,8 @@ impl AeroCase {
         if raw.run.max_wake_rows == 0 {
             return Err(AeroError::config("run.max_wake_rows", "must be positive"));
         }
-        if !(raw.run.shed_fraction > 0.0 && raw.run.shed_fraction <= 1.0) {
-            return Err(AeroError::config("run.shed_fraction", "must be in (0, 1]"));
+        if !(raw.run.shed_fraction >= 0.0 && raw.run.shed_fraction <= 1.0) {
+            return Err(AeroError::config("run.shed_fraction", "must be in [0, 1]"));
         }
         let steady_wake_length_m = match raw.run.steady_wake_length_m {
             Some(l) => positive("run.steady_wake_length_m", l)?,

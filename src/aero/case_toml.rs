@@ -80,7 +80,7 @@ fn default_rows() -> usize {
     400
 }
 fn default_shed() -> f64 {
-    0.25
+    0.0
 }
 fn default_core() -> f64 {
     1e-3

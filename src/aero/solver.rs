@@ -61,10 +61,11 @@ pub struct SolverSettings {
     pub bound_core_radius_m: f64,
     /// Core radius [m] for velocities at wake points in a free wake (smooths the roll-up).
     pub wake_core_radius_m: f64,
-    /// Fraction of its step's travel by which the newest wake row moves in its first step (Katz & Plotkin
-    /// 2001, sec. 13.8: the latest wake vortex 0.2-0.3 U dt behind the trailing edge). With 0.25 and wake panels
-    /// as long as the bound ones, the vorticity shed during a step sits half a step's travel behind the
-    /// trailing edge, the mean position of vorticity shed uniformly over the step.
+    /// Fraction of its step's travel by which the newest wake row moves in its first step. The default 0 keeps
+    /// the newest shed vortex on the trailing-edge ring's rear segment, a quarter panel behind the trailing edge:
+    /// for wake rows as long as the panels (U dt = panel chord) that is the 0.2-0.3 U dt of Katz & Plotkin
+    /// (2001, sec. 13.8), and it brings the 2-D indicial and harmonic responses within 1-2 % of Wagner and
+    /// Theodorsen (tests/aero_unsteady.rs); 0.25 or 1 shed it further aft and lead those responses by 5-17 %.
     pub shed_fraction: f64,
     /// Far-field opening angle theta of the wake blocks (see `far_field`): a block of wake rings acts as one
     /// doublet on points farther than its radius / theta. 0 sums every wake segment exactly.
@@ -79,7 +80,7 @@ impl Default for SolverSettings {
             max_wake_rows: 200,
             bound_core_radius_m: 1e-9,
             wake_core_radius_m: 1e-3,
-            shed_fraction: 0.25,
+            shed_fraction: 0.0,
             far_field_theta: 0.25,
         }
     }
@@ -134,8 +135,8 @@ impl UvlmSolver {
                 "far-field theta must be in [0, 0.5]".into(),
             ));
         }
-        if !(settings.shed_fraction > 0.0 && settings.shed_fraction <= 1.0) {
-            return Err(AeroError::State("shed fraction must be in (0, 1]".into()));
+        if !(settings.shed_fraction >= 0.0 && settings.shed_fraction <= 1.0) {
+            return Err(AeroError::State("shed fraction must be in [0, 1]".into()));
         }
         let lattice = Lattice::new(initial)?;
         let topology = BoundTopology::new(&lattice);
