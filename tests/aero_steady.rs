@@ -74,3 +74,70 @@ fn lift_slope_ar8() {
 fn lift_slope_ar20() {
     check(20.0, 5.434, 0.90);
 }
+
+/// Mirror symmetry: two half wings meeting at the centreline, each with a kink, 10 deg dihedral outboard, an
+/// incidence offset and cosine spacing (the X-HALE layout), must carry mirror-image loads, steady and unsteady,
+/// to 1e-6 relative: what is left is rounding noise d ~ 1e-16 m on the shared root edge, seen through the core
+/// radius as v ~ Gamma d / (2 pi rc^2) (about 3e-8 here). With a 1e-9 m core radius the same noise broke the
+/// symmetry by 2 %.
+#[test]
+fn mirrored_half_wings_carry_mirrored_loads() {
+    let d = 10f64.to_radians();
+    let half = |s: f64| {
+        let le = [
+            Vec3::new(-0.05, 0.0, 0.005),
+            Vec3::new(-0.05, 1.0, 0.005),
+            Vec3::new(-0.05, 1.0 + d.cos(), d.sin()),
+        ];
+        let te = [
+            Vec3::new(0.15, 0.0, -0.012),
+            Vec3::new(0.15, 1.0, -0.012),
+            Vec3::new(0.15, 1.0 + d.cos(), d.sin() - 0.012),
+        ];
+        let m = |v: &Vec3| Vec3::new(v.x, s * v.y, v.z);
+        let (mut le, mut te): (Vec<Vec3>, Vec<Vec3>) =
+            (le.iter().map(m).collect(), te.iter().map(m).collect());
+        if s < 0.0 {
+            le.reverse();
+            te.reverse();
+        }
+        SurfaceSpec {
+            name: "half".into(),
+            leading_edge: le,
+            trailing_edge: te,
+            panels_span: vec![8, 8],
+            panels_chord: 4,
+            spacing_span: Spacing::Cosine,
+            spacing_chord: Spacing::Cosine,
+            camber: None,
+            hinge: None,
+        }
+    };
+    let state = SurfaceState {
+        surfaces: vec![half(1.0).grid(0.0), half(-1.0).grid(0.0)],
+    };
+    let a = 3f64.to_radians();
+    let air = UniformFlow(Vec3::new(10.0 * a.cos(), 0.0, 10.0 * a.sin()));
+    let mut s = UvlmSolver::new(&state, SolverSettings::default(), 0.0).unwrap();
+    let split = |l: &flexrom::aero::PanelLoads| {
+        let n = l.force.len() / 2;
+        (
+            l.force[..n].iter().sum::<Vec3>(),
+            l.force[n..].iter().sum::<Vec3>(),
+        )
+    };
+    let (r, l) = split(&s.solve_steady(&state, &air, 1e3).unwrap());
+    assert!(
+        (r.z - l.z).abs() < 1e-6 * r.z && (r.y + l.y).abs() < 1e-6 * r.z,
+        "steady {r:?} {l:?}"
+    );
+    let mut last = None;
+    for _ in 0..20 {
+        last = Some(s.step(&state, &air, 0.005).unwrap());
+    }
+    let (r, l) = split(&last.unwrap());
+    assert!(
+        (r.z - l.z).abs() < 1e-6 * r.z && (r.y + l.y).abs() < 1e-6 * r.z,
+        "unsteady {r:?} {l:?}"
+    );
+}

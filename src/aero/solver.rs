@@ -57,7 +57,11 @@ pub struct SolverSettings {
     pub wake: WakeModel,
     /// Ring rows kept per surface; older rows are dropped (wake truncation).
     pub max_wake_rows: usize,
-    /// Core radius [m] for velocities at collocation points and bound segments (tiny: only avoids 0/0).
+    /// Core radius [m] for velocities at collocation points and bound segments. It must exceed the rounding
+    /// noise of coincident segments (surfaces sharing an edge, e.g. two half wings meeting at the centreline:
+    /// a point within d of a segment sees v ~ Gamma d / (2 pi rc^2), which for d ~ 1e-17 m and rc = 1e-9 m is
+    /// as large as the real velocities and breaks the mirror symmetry) and stay far below the panel size
+    /// (relative error (rc / distance)^2, 1e-6 at 1 mm).
     pub bound_core_radius_m: f64,
     /// Core radius [m] for velocities at wake points in a free wake (smooths the roll-up).
     pub wake_core_radius_m: f64,
@@ -78,7 +82,7 @@ impl Default for SolverSettings {
             density_kg_m3: 1.225,
             wake: WakeModel::Prescribed,
             max_wake_rows: 200,
-            bound_core_radius_m: 1e-9,
+            bound_core_radius_m: 1e-6,
             wake_core_radius_m: 1e-3,
             shed_fraction: 0.0,
             far_field_theta: 0.25,
