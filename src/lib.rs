@@ -20,6 +20,7 @@
 //! assert!((mp.cg_m[0] - 1.0).abs() < 1e-12);
 //! ```
 
+pub mod aero;
 pub mod bdf;
 pub mod cli;
 pub mod fe;

@@ -1,6 +1,7 @@
 //! Command-line interface: one file per subcommand. `--json` output goes to stdout alone;
 //! progress and diagnostics go to stderr.
 
+mod aero;
 mod deck;
 mod fit;
 mod inspect;
@@ -40,6 +41,9 @@ pub enum Command {
     /// The X-HALE pipeline on the bundled deck, results into outputs/xhale/ (deck summary,
     /// clamped modes as JSON and VTK, and the later stages as they are added).
     Run(run::RunArgs),
+    /// Vortex-lattice aerodynamics of rigid or prescribed-motion surfaces from a TOML case: steady solves
+    /// (CL, induced drag, CM, span efficiency) or unsteady runs (time histories CSV, SVG plot, VTK of the wake).
+    Aero(aero::AeroArgs),
 }
 
 /// Parse the process arguments and run the chosen subcommand.
@@ -51,5 +55,6 @@ pub fn run() -> anyhow::Result<()> {
         Command::Run(args) => run::run(&args),
         Command::Fit(args) => fit::run(&args),
         Command::Validate(args) => validate::run(&args),
+        Command::Aero(args) => aero::run(&args),
     }
 }
