@@ -3,7 +3,7 @@
 //! 1. Project every solution: `q = Phi^T M u` over the free DOFs (so `u - Phi q` is
 //!    M-orthogonal to the retained modes).
 //! 2. Mode components: least squares of `u - Phi q` on the monomials of `q / s` (degree 2-4;
-//!    `s_p` = largest |q_p| of the cases), one QR factorization shared by every field row.
+//!    `s_p` = largest |q_p| of the cases), one SVD shared by every field row.
 //! 3. Generalized forces `Q_p = (du/dq_p)^T f` of each case with the fitted field (forces,
 //!    moments through the rotation tangent, gravity on every mass point).
 //! 4. Stiffness tensors: least squares of `Q_p - omega_p^2 q_p` on the monomials of degree 2-3,
@@ -23,7 +23,6 @@ use crate::math::{Mat3, Vec3};
 use crate::model::loads::LoadCase;
 use crate::statics::StaticSolution;
 use faer::Mat;
-use faer::linalg::solvers::SolveLstsq;
 
 /// Errors of the fit.
 #[derive(Debug, thiserror::Error)]
@@ -172,9 +171,24 @@ pub fn rom_load(lc: &LoadCase) -> RomLoad {
     }
 }
 
-/// Least squares `min |A X - B|` with a sequential QR; returns X, the relative residual and
-/// the condition number of A.
-fn lstsq(a: &Mat<f64>, b: &Mat<f64>, what: &'static str) -> Result<(Mat<f64>, f64, f64), FitError> {
+/// Singular values below this fraction of the largest are treated as zero: the combinations
+/// of monomials they belong to are not identifiable from the cases (terms that vanish by a
+/// symmetry of the structure, say) and get the minimum-norm value zero instead of noise.
+const RANK_TOLERANCE: f64 = 1e-10;
+
+/// A least-squares solution with its diagnostics.
+struct Lstsq {
+    x: Mat<f64>,
+    relative_residual: f64,
+    /// Largest over smallest kept singular value.
+    condition: f64,
+    /// Number of singular values dropped.
+    dropped: usize,
+}
+
+/// Least squares `min |A X - B|` by the thin SVD, truncated at [`RANK_TOLERANCE`]
+/// (minimum-norm solution when A is rank deficient).
+fn lstsq(a: &Mat<f64>, b: &Mat<f64>, what: &'static str) -> Result<Lstsq, FitError> {
     if a.nrows() < a.ncols() {
         return Err(FitError::TooFewCases {
             cases: a.nrows(),
@@ -182,18 +196,32 @@ fn lstsq(a: &Mat<f64>, b: &Mat<f64>, what: &'static str) -> Result<(Mat<f64>, f6
             what,
         });
     }
-    let sv = a.singular_values().map_err(|_| FitError::Singular(what))?;
-    let smax = sv.first().copied().unwrap_or(0.0);
-    let smin = sv.last().copied().unwrap_or(0.0);
-    if !(smin > smax * 1e-14) {
-        eprintln!("debug {what}: smax {smax:e} smin {smin:e} last {:?}", &sv[sv.len().saturating_sub(12)..]);
+    let svd = a.thin_svd().map_err(|_| FitError::Singular(what))?;
+    let s = svd.S().column_vector();
+    let k = s.nrows();
+    let smax = if k > 0 { s[0] } else { 0.0 };
+    if !(smax > 0.0) {
         return Err(FitError::Singular(what));
     }
-    let x = a.qr().solve_lstsq(b);
+    let kept: Vec<usize> = (0..k).filter(|&i| s[i] > RANK_TOLERANCE * smax).collect();
+    let smin = kept.iter().map(|&i| s[i]).fold(f64::INFINITY, f64::min);
+    // X = V S^+ U^T B over the kept singular values.
+    let utb = svd.U().transpose() * b;
+    let mut scaled = Mat::<f64>::zeros(k, b.ncols());
+    for &i in &kept {
+        for j in 0..b.ncols() {
+            scaled[(i, j)] = utb[(i, j)] / s[i];
+        }
+    }
+    let x = svd.V() * &scaled;
     let r = a * &x - b;
     let bn = b.norm_l2();
-    let rel = if bn > 0.0 { r.norm_l2() / bn } else { 0.0 };
-    Ok((x, rel, smax / smin))
+    Ok(Lstsq {
+        relative_residual: if bn > 0.0 { r.norm_l2() / bn } else { 0.0 },
+        condition: smax / smin,
+        dropped: k - kept.len(),
+        x,
+    })
 }
 
 /// Fit the reduced-order model from solved cases.
@@ -281,8 +309,16 @@ fn fit_sequential(
         })
         .collect();
     let b = Mat::<f64>::from_fn(n, rows, |k, r| weights[k] * (us[k][r] - lin[k][r]));
-    let (x, _rel, cond) = lstsq(&a, &b, "mode-component")?;
-    report.displacement_condition = cond;
+    let Lstsq {
+        x,
+        condition,
+        dropped,
+        ..
+    } = lstsq(&a, &b, "mode-component")?;
+    report.displacement_condition = condition;
+    if dropped > 0 {
+        report.notes.push(format!("mode components: {dropped} of {nf} monomial combinations are not identifiable from the cases and were set to zero (truncated SVD)"));
+    }
     let fscale = field_monomials.scale_factors(&scale);
     let mut phi_higher = Matrix::zeros(rows, nf);
     for r in 0..rows {
@@ -365,9 +401,19 @@ fn fit_sequential(
         .collect();
     let a = Mat::<f64>::from_fn(n, ns, |k, al| weights[k] * vals[k][al]);
     let b = Mat::<f64>::from_fn(n, m, |k, p| weights[k] * rhs[k][p]);
-    let (x, rel, cond) = lstsq(&a, &b, "stiffness")?;
-    report.stiffness_condition = cond;
-    report.stiffness_residual_relative = rel;
+    let Lstsq {
+        x,
+        relative_residual,
+        condition,
+        dropped,
+    } = lstsq(&a, &b, "stiffness")?;
+    report.stiffness_condition = condition;
+    report.stiffness_residual_relative = relative_residual;
+    if dropped > 0 {
+        report.notes.push(format!(
+            "stiffness: {dropped} of {ns} monomial combinations not identifiable, set to zero"
+        ));
+    }
     let sscale = rom.stiffness_monomials.scale_factors(&scale);
     for p in 0..m {
         for al in 0..ns {
@@ -387,9 +433,19 @@ fn fit_sequential(
     let b = Mat::<f64>::from_fn(n * m, 1, |row, _| {
         weights[row / m] * rhs[row / m][row % m] * scale[row % m]
     });
-    let (x, rel, cond) = lstsq(&a, &b, "strain-energy")?;
-    report.energy_condition = cond;
-    report.energy_residual_relative = rel;
+    let Lstsq {
+        x,
+        relative_residual,
+        condition,
+        dropped,
+    } = lstsq(&a, &b, "strain-energy")?;
+    report.energy_condition = condition;
+    report.energy_residual_relative = relative_residual;
+    if dropped > 0 {
+        report.notes.push(format!(
+            "strain energy: {dropped} of {ne} monomial combinations not identifiable, set to zero"
+        ));
+    }
     let escale = rom.energy_monomials.scale_factors(&scale);
     for be in 0..ne {
         rom.energy[be] = x[(be, 0)] / escale[be];

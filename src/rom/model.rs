@@ -267,41 +267,50 @@ impl ReducedModel {
     }
 
     /// Generalized force `Q(q)` (m) of a prepared load and its Jacobian dQ/dq (row-major m x m).
+    /// Moments do work through the spin `w = T(psi) dpsi` of their grid: their force is exact;
+    /// their Jacobian keeps `T` at its current value (the derivative of `T` itself is left
+    /// out, which slows Newton slightly but does not change the converged solution).
     pub fn generalized_force(&self, load: &PreparedLoad, q: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let m = self.m();
-        let mut qf = load.linear.clone();
-        let g = self.field_monomials.weighted_gradient(q, &load.higher);
-        for p in 0..m {
-            qf[p] += g[p];
-        }
-        let mut jac = self.field_monomials.weighted_hessian(q, &load.higher);
-        for &(grid, mo) in &load.moments {
-            // Work of a dead moment through the spin w = T(psi) dpsi.
-            let jf = |q: &[f64]| -> Vec<f64> {
-                let (psi, jpsi) = self.rows3_with_jacobian(6 * grid + 3, q);
-                let t = tangent(&Vec3::new(psi[0], psi[1], psi[2]));
-                let tm = t.transpose() * mo;
-                (0..m)
-                    .map(|p| (0..3).map(|k| tm[k] * jpsi[k * m + p]).sum())
-                    .collect()
-            };
-            let base = jf(q);
-            for p in 0..m {
-                qf[p] += base[p];
-            }
-            // Jacobian of the moment term by central differences (moments are rare loads).
-            for r in 0..m {
-                let h = 1e-6 * (1.0 + q[r].abs());
-                let mut qp = q.to_vec();
-                let mut qm = q.to_vec();
-                qp[r] += h;
-                qm[r] -= h;
-                let (fp, fm) = (jf(&qp), jf(&qm));
-                for p in 0..m {
-                    jac[p * m + r] += (fp[p] - fm[p]) / (2.0 * h);
+        let mut lin = load.linear.clone();
+        let mut high = load.higher.clone();
+        if !load.moments.is_empty() {
+            let mono = self.field_monomials.values(q);
+            for &(grid, mo) in &load.moments {
+                let r0 = 6 * grid + 3;
+                let mut psi = Vec3::zeros();
+                for k in 0..3 {
+                    let r = r0 + k;
+                    psi[k] = self
+                        .phi
+                        .row(r)
+                        .iter()
+                        .zip(q)
+                        .map(|(a, b)| a * b)
+                        .sum::<f64>()
+                        + self
+                            .phi_higher
+                            .row(r)
+                            .iter()
+                            .zip(&mono)
+                            .map(|(a, b)| a * b)
+                            .sum::<f64>();
+                }
+                let v = tangent(&psi).transpose() * mo;
+                for k in 0..3 {
+                    let r = r0 + k;
+                    for (p, l) in lin.iter_mut().enumerate() {
+                        *l += v[k] * self.phi.at(r, p);
+                    }
+                    for (a, h) in high.iter_mut().enumerate() {
+                        *h += v[k] * self.phi_higher.at(r, a);
+                    }
                 }
             }
         }
+        let g = self.field_monomials.weighted_gradient(q, &high);
+        let qf: Vec<f64> = (0..m).map(|p| lin[p] + g[p]).collect();
+        let jac = self.field_monomials.weighted_hessian(q, &high);
         (qf, jac)
     }
 
