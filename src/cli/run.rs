@@ -1,6 +1,7 @@
 //! `flexrom run`: the X-HALE pipeline on the bundled deck, into `outputs/xhale/`: what is in
-//! the deck (inspect), its clamped normal modes (JSON + VTK), and the later stages as they
-//! exist.
+//! the deck (inspect), its clamped normal modes (JSON + VTK), the reduced-order model (fit on
+//! corotational solves) and its validation against held-out nonlinear solves, and the rigid
+//! aircraft's steady vortex-lattice aerodynamics at 16 m/s.
 
 use clap::Args;
 use std::path::PathBuf;
@@ -11,26 +12,29 @@ pub struct RunArgs {
     /// The structural deck (default: the bundled X-HALE deck).
     #[arg(long, default_value = "bdf-examples/xhale.bdf")]
     pub deck: PathBuf,
+    /// The aerodynamic case (default: the bundled X-HALE case).
+    #[arg(long, default_value = "bdf-examples/aero/xhale_steady.toml")]
+    pub aero: PathBuf,
     /// Output folder.
     #[arg(long, default_value = "outputs/xhale")]
     pub out: PathBuf,
-    /// Number of clamped modes.
+    /// Number of clamped modes written out.
     #[arg(long, default_value_t = 10)]
     pub modes: usize,
+    /// Number of modes retained in the reduced-order model.
+    #[arg(long, default_value_t = 10)]
+    pub rom_modes: usize,
 }
 
 /// Run the pipeline.
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&args.out)?;
-    eprintln!("[1/2] reading {}", args.deck.display());
-    let inspect = super::inspect::InspectArgs {
-        decks: vec![args.deck.clone()],
-        json: false,
-    };
-    super::inspect::run(&inspect)?;
-    eprintln!("[2/2] clamped normal modes");
-    let modes = super::modes::ModesArgs {
-        decks: vec![args.deck.clone()],
+    let deck = vec![args.deck.clone()];
+    eprintln!("[1/5] reading {}", args.deck.display());
+    super::inspect::run(&super::inspect::InspectArgs { decks: deck.clone(), json: false })?;
+    eprintln!("[2/5] clamped normal modes");
+    super::modes::run(&super::modes::ModesArgs {
+        decks: deck.clone(),
         count: Some(args.modes),
         spc: None,
         subcase: None,
@@ -38,8 +42,24 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         json: false,
         out: Some(args.out.join("modes.json")),
         vtk: Some(args.out.join("modes_vtk")),
-    };
-    super::modes::run(&modes)?;
+    })?;
+    eprintln!("[3/5] reduced-order model: load cases, corotational solves, fit");
+    let rom = args.out.join("rom.json");
+    super::fit::run(&super::fit::FitArgs {
+        decks: deck.clone(),
+        modes: args.rom_modes,
+        out: rom.clone(),
+        max_tip_deflection: crate::rom::design::Deflection::Fraction(0.4),
+        conservative: false,
+        spc: None,
+        steps: 8,
+    })?;
+    eprintln!("[4/5] validation against held-out nonlinear solutions");
+    let mut files = deck.clone();
+    files.push(rom);
+    super::validate::run(&super::validate::ValidateArgs { files, json: false, subcase: None, scale: 1.0, out: Some(args.out.join("validation")), levels: vec![0.1, 0.2, 0.3] })?;
+    eprintln!("[5/5] steady aerodynamics of the rigid aircraft");
+    super::aero::run(&super::aero::AeroArgs { case: args.aero.clone(), out: Some(args.out.join("aero_steady")) })?;
     eprintln!("results in {}", args.out.display());
     Ok(())
 }

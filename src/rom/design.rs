@@ -3,9 +3,9 @@
 //! every sign combination, at several amplitudes up to a target deflection; and their solution
 //! with the corotational solver in parallel.
 //!
-//! The amplitude of mode p is the smaller of (target deflection / largest grid translation of
-//! the mode) and (largest rotation / largest grid rotation of the mode), so torsion-like modes
-//! are not driven past a sensible twist.
+//! The amplitude of each mode is bounded by the target deflection, by a largest rotation and by
+//! the static response to the modal force of the first mode (see [`mode_amplitudes`]), so stiff
+//! modes are not driven past what realistic loads reach.
 
 use super::fit::RetainedModes;
 use crate::fe::assembly::{LinearSystem, expand_linear};
@@ -93,55 +93,40 @@ pub struct DesignedCase {
     pub load: LoadCase,
 }
 
-/// The largest free length from the constrained grids and the grid where it is reached (the
-/// "tip"). `None` when nothing is constrained.
-pub fn reference_length(s: &Structure) -> Option<(f64, NodeIndex)> {
+/// Grids that carry the structure: beam nodes, or every grid of a model without beams.
+fn structural_grids(s: &Structure) -> Vec<usize> {
+    let mut on_beam = vec![false; s.model.grids.len()];
+    for b in &s.beams {
+        on_beam[b.nodes[0].0] = true;
+        on_beam[b.nodes[1].0] = true;
+    }
+    let v: Vec<usize> = (0..on_beam.len()).filter(|&g| on_beam[g]).collect();
+    if v.is_empty() { (0..s.model.grids.len()).collect() } else { v }
+}
+
+/// Distance of each grid from the nearest constrained grid (`None` when nothing is
+/// constrained).
+fn free_lengths(s: &Structure) -> Option<Vec<f64>> {
     let grids = &s.model.grids;
-    let fixed: Vec<usize> = (0..grids.len())
-        .filter(|&g| {
-            s.carrier[g] == crate::fe::structure::Carrier::Own
-                && s.dof[g].iter().any(|d| d.is_none())
-        })
-        .collect();
+    let fixed: Vec<usize> = (0..grids.len()).filter(|&g| s.carrier[g] == crate::fe::structure::Carrier::Own && s.dof[g].iter().any(|d| d.is_none())).collect();
     if fixed.is_empty() {
         return None;
     }
-    let mut best = (0.0, NodeIndex(0));
-    for (g, grid) in grids.iter().enumerate() {
-        let d = fixed
-            .iter()
-            .map(|&f| (grid.x - grids[f].x).norm())
-            .fold(f64::INFINITY, f64::min);
-        if d > best.0 {
-            best = (d, NodeIndex(g));
-        }
-    }
-    Some(best)
+    Some(grids.iter().map(|grid| fixed.iter().map(|&f| (grid.x - grids[f].x).norm()).fold(f64::INFINITY, f64::min)).collect())
 }
 
-/// Grids whose free length is within 2 % of the largest (both wing tips of a symmetric
+/// The largest free length of a beam node from the constrained grids and the beam node where
+/// it is reached (the "tip"). `None` when nothing is constrained.
+pub fn reference_length(s: &Structure) -> Option<(f64, NodeIndex)> {
+    let d = free_lengths(s)?;
+    structural_grids(s).into_iter().map(|g| (d[g], NodeIndex(g))).max_by(|a, b| a.0.total_cmp(&b.0))
+}
+
+/// Beam nodes whose free length is within 2 % of the largest (both wing tips of a symmetric
 /// aircraft, say).
 pub fn tip_candidates(s: &Structure) -> Vec<NodeIndex> {
-    let Some((lmax, _)) = reference_length(s) else {
-        return Vec::new();
-    };
-    let grids = &s.model.grids;
-    let fixed: Vec<usize> = (0..grids.len())
-        .filter(|&g| {
-            s.carrier[g] == crate::fe::structure::Carrier::Own
-                && s.dof[g].iter().any(|d| d.is_none())
-        })
-        .collect();
-    (0..grids.len())
-        .filter(|&g| {
-            fixed
-                .iter()
-                .map(|&f| (grids[g].x - grids[f].x).norm())
-                .fold(f64::INFINITY, f64::min)
-                >= 0.98 * lmax
-        })
-        .map(NodeIndex)
-        .collect()
+    let (Some(d), Some((lmax, _))) = (free_lengths(s), reference_length(s)) else { return Vec::new() };
+    structural_grids(s).into_iter().filter(|&g| d[g] >= 0.98 * lmax).map(NodeIndex).collect()
 }
 
 /// Nodal loads (basic frame) of a free-DOF force vector.
@@ -199,37 +184,29 @@ pub fn modal_load(
     load_from_free_vector(s, &fv)
 }
 
-/// Amplitude of each retained mode that reaches the target deflection (or the rotation limit)
-/// in the linear response.
-pub fn mode_amplitudes(
-    s: &Structure,
-    retained: &RetainedModes,
-    target_m: f64,
-    max_rotation: f64,
-) -> Vec<f64> {
-    retained
+/// Amplitude of each retained mode: the smallest of (target deflection / largest grid
+/// translation of the mode), (largest rotation / largest grid rotation of the mode) and twice
+/// the static response of the mode to the generalized force that drives the first retained
+/// mode to its amplitude (`2 a_1 omega_1^2 / omega_p^2`). The last bound keeps stiff modes
+/// (in-plane bending, torsion) in the range that distributed loads of the same size reach,
+/// instead of driving every mode to the full deflection.
+pub fn mode_amplitudes(s: &Structure, retained: &RetainedModes, target_m: f64, max_rotation: f64) -> Vec<f64> {
+    let own: Vec<f64> = retained
         .columns
         .iter()
         .map(|&c| {
-            let x: Vec<f64> = (0..s.n_free)
-                .map(|i| retained.modes.shapes[(i, c)])
-                .collect();
+            let x: Vec<f64> = (0..s.n_free).map(|i| retained.modes.shapes[(i, c)]).collect();
             let e = expand_linear(s, &x);
             let ut = e.iter().map(|v| v[0].norm()).fold(0.0, f64::max);
             let ur = e.iter().map(|v| v[1].norm()).fold(0.0, f64::max);
-            let a = if ut > 0.0 {
-                target_m / ut
-            } else {
-                f64::INFINITY
-            };
-            let b = if ur > 0.0 {
-                max_rotation / ur
-            } else {
-                f64::INFINITY
-            };
+            let a = if ut > 0.0 { target_m / ut } else { f64::INFINITY };
+            let b = if ur > 0.0 { max_rotation / ur } else { f64::INFINITY };
             a.min(b)
         })
-        .collect()
+        .collect();
+    let (Some(&c1), Some(&a1)) = (retained.columns.first(), own.first()) else { return own };
+    let w1 = retained.modes.eigenvalues[c1];
+    retained.columns.iter().zip(&own).map(|(&c, &a)| a.min(2.0 * a1 * w1 / retained.modes.eigenvalues[c])).collect()
 }
 
 fn combos(m: usize, k: usize) -> Vec<Vec<usize>> {
