@@ -4,6 +4,7 @@
 mod deck;
 mod inspect;
 mod modes;
+mod solve;
 
 use clap::{Parser, Subcommand};
 
@@ -25,6 +26,12 @@ pub enum Command {
     /// masses, mode shapes per grid (basic frame); `--json` for all of it, `--vtk DIR` for
     /// ParaView files. Shift-invert Lanczos on the sparse stiffness and mass.
     Modes(modes::ModesArgs),
+    /// Static solution of a subcase's LOAD set (times `--scale`): geometrically nonlinear
+    /// (corotational beams, Newton-Raphson with load steps and automatic cutback; dead or
+    /// `--follower` loads, gravity on every mass) or `--linear`. Per grid the displaced position,
+    /// translation and rotation vector (basic frame); `--json` for all of it with the convergence
+    /// history, `--vtk DIR` for the deformed shape. Exit status 1 when Newton does not converge.
+    Solve(solve::SolveArgs),
 }
 
 /// Parse the process arguments and run the chosen subcommand.
@@ -33,5 +40,6 @@ pub fn run() -> anyhow::Result<()> {
     match cli.command {
         Command::Inspect(args) => inspect::run(&args),
         Command::Modes(args) => modes::run(&args),
+        Command::Solve(args) => solve::run(&args),
     }
 }
