@@ -143,6 +143,19 @@ impl CorotationalBeam {
         a: &NodalState,
         b: &NodalState,
     ) -> Result<CorotationalResponse, FeError> {
+        self.evaluate_relative(a, b, &(b.translation - a.translation))
+    }
+
+    /// Like [`Self::evaluate`], with the relative translation `u_B - u_A` (m, basic) given by the
+    /// caller. A solver that accumulates it from its (small) increments keeps it to round-off
+    /// of the element size, where `u_B - u_A` formed from large translations loses `|u| eps`,
+    /// which the stiffness of short elements (`EI / l0^3`) turns into spurious forces.
+    pub fn evaluate_relative(
+        &self,
+        a: &NodalState,
+        b: &NodalState,
+        relative_translation: &Vec3,
+    ) -> Result<CorotationalResponse, FeError> {
         let rot = [
             a.rotation.to_rotation_matrix().into_inner(),
             b.rotation.to_rotation_matrix().into_inner(),
@@ -150,8 +163,8 @@ impl CorotationalBeam {
         let offsets = [rot[0] * self.offsets0[0], rot[1] * self.offsets0[1]];
         // chord change from the displacements alone: forming the chord from absolute end
         // positions would lose |x| eps of it, which EA / l0 turns into a spurious axial force
-        let chord_change = (b.translation + (offsets[1] - self.offsets0[1]))
-            - (a.translation + (offsets[0] - self.offsets0[0]));
+        let chord_change = relative_translation + (offsets[1] - self.offsets0[1])
+            - (offsets[0] - self.offsets0[0]);
         let beam = self.evaluate_ends(&chord_change, &rot)?;
         Ok(with_offsets(beam, &offsets))
     }
