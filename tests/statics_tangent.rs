@@ -64,7 +64,7 @@ fn check(behaviour: LoadBehaviour) {
     let mut state = State::reference(&s);
     for g in 1..5 {
         let t = g as f64;
-        state.nodes[g].translation = Vec3::new(-0.05 * t, 0.03 * t * t, 0.1 * t);
+        state.set_translation(&s, g, Vec3::new(-0.05 * t, 0.03 * t * t, 0.1 * t));
         state.nodes[g].rotation = quat_from_rotvec(&Vec3::new(0.2 * t, -0.3 * t, 0.15 * t * t));
     }
     let lambda = 0.7;

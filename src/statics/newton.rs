@@ -5,8 +5,11 @@
 //! Convergence of an increment: the relative residual `|r| / |lambda f_ext|` falls to the
 //! tolerance, or the last correction is below the tolerance relative to the configuration
 //! (`max(|u| / L, |psi|)`, `L` the size of the structure) while the residual is below the square
-//! root of the tolerance. The second test accepts states whose residual sits at the round-off
-//! floor of very stiff (axially) structures; the guard keeps it from accepting a stalled iteration.
+//! root of the tolerance, or the residual has stopped falling (less than halved by the last
+//! iteration) below the estimate of its round-off floor ([`System::residual_floor`]). The last
+//! two tests accept states whose residual sits at the round-off floor of stiff or finely meshed
+//! structures (forces of order `eps EI / l0^2` per element); the guards keep them from accepting
+//! an iteration that stalls above it.
 
 use super::state::State;
 use super::system::{Evaluation, System};
@@ -179,7 +182,10 @@ fn increment(
             rises = if res > prev { rises + 1 } else { 0 };
         }
         residuals.push(res);
-        if res <= tol || (last_correction <= tol && res <= tol.sqrt()) {
+        // at the round-off floor: the residual no longer halves and is below the floor estimate
+        let stalled = residuals.len() >= 2 && res > 0.5 * residuals[residuals.len() - 2];
+        let at_floor = stalled && norm <= system.residual_floor;
+        if res <= tol || at_floor || (last_correction <= tol && res <= tol.sqrt()) {
             return Ok(StepRecord {
                 load_factor: lambda,
                 iterations: it,

@@ -11,9 +11,15 @@ use nalgebra::UnitQuaternion;
 
 /// Translation (m, basic) and total rotation of every grid; only carrying grids are meaningful
 /// (carried grids keep the reference state here and are expanded by [`State::solution`]).
+///
+/// Each beam also keeps the relative translation of its grids, `u_B - u_A` (m, basic), summed
+/// from the increments: on a fine mesh under large displacements, forming it as the difference
+/// of two large translations would lose `|u| eps`, a spurious chord rotation of `|u| eps / l0`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct State {
     pub nodes: Vec<NodalState>,
+    /// Per beam of the structure (same order as `Structure::beams`): `u_B - u_A`, m, basic.
+    pub beam_relative: Vec<Vec3>,
 }
 
 impl State {
@@ -21,6 +27,19 @@ impl State {
     pub fn reference(s: &Structure) -> Self {
         State {
             nodes: vec![NodalState::reference(); s.model.grids.len()],
+            beam_relative: vec![Vec3::zeros(); s.beams.len()],
+        }
+    }
+
+    /// Set the translation of grid `g` (m, basic), keeping the beams' relative translations
+    /// consistent.
+    pub fn set_translation(&mut self, s: &Structure, g: usize, translation: Vec3) {
+        self.nodes[g].translation = translation;
+        for (k, b) in s.beams.iter().enumerate() {
+            if b.nodes[0].0 == g || b.nodes[1].0 == g {
+                self.beam_relative[k] =
+                    self.nodes[b.nodes[1].0].translation - self.nodes[b.nodes[0].0].translation;
+            }
         }
     }
 
@@ -29,6 +48,19 @@ impl State {
     /// `max(|du| / length, |dw|)` over the grids (inf-norms per grid).
     pub fn apply_increment(&mut self, s: &Structure, dx: &[f64], length: f64) -> f64 {
         let mut size = 0.0f64;
+        let du_of = |g: usize| -> Vec3 {
+            let dofs = &s.dof[g];
+            let mut du = Vec3::zeros();
+            for k in 0..3 {
+                if let Some(i) = dofs[k] {
+                    du[k] = dx[i];
+                }
+            }
+            s.frame[g] * du
+        };
+        for (rel, b) in self.beam_relative.iter_mut().zip(&s.beams) {
+            *rel += du_of(b.nodes[1].0) - du_of(b.nodes[0].0);
+        }
         for (g, dofs) in s.dof.iter().enumerate() {
             if dofs.iter().all(Option::is_none) {
                 continue;

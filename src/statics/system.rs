@@ -54,6 +54,11 @@ pub struct System<'s, 'm> {
     pattern: SymbolicSparseColMat<usize>,
     /// Characteristic length of the structure (m): the diagonal of its bounding box.
     pub length: f64,
+    /// Estimate of the round-off floor of the residual norm (N, N m): per beam
+    /// `eps max_i sum_j |K_ij| s_j` (linear element stiffness, `s_j` = the element length for
+    /// translations, 1 rad for rotations: the digits that the relative translations and the
+    /// absolute rotations keep), summed in quadrature over the beams.
+    pub residual_floor: f64,
 }
 
 /// Scratch of one evaluation.
@@ -91,7 +96,25 @@ impl<'s, 'm> System<'s, 'm> {
             }
         };
         let mut beams = Vec::with_capacity(s.beams.len());
+        let mut floor2 = 0.0;
         for b in &s.beams {
+            let k = b
+                .element
+                .element_stiffness()
+                .map_err(|source| StructureError::Element {
+                    card: "CBEAM/CBAR",
+                    id: b.id,
+                    source,
+                })?;
+            let l0 = b.element.length();
+            let row = (0..12)
+                .map(|i| {
+                    (0..12)
+                        .map(|j| k[(i, j)].abs() * if j % 6 < 3 { l0 } else { 1.0 })
+                        .sum::<f64>()
+                })
+                .fold(0.0, f64::max);
+            floor2 += (f64::EPSILON * row).powi(2);
             let element = CorotationalBeam::from_element(&b.element).map_err(|source| {
                 StructureError::Element {
                     card: "CBEAM/CBAR",
@@ -166,6 +189,7 @@ impl<'s, 'm> System<'s, 'm> {
             node_slots,
             pattern,
             length,
+            residual_floor: floor2.sqrt(),
         })
     }
 
@@ -199,10 +223,11 @@ impl<'s, 'm> System<'s, 'm> {
             .par_iter_mut()
             .with_min_len(64)
             .zip(self.beams.par_iter())
-            .map(|(out, b)| {
+            .zip(state.beam_relative.par_iter())
+            .map(|((out, b), rel)| {
                 let r = b
                     .element
-                    .evaluate(&state.nodes[b.nodes[0]], &state.nodes[b.nodes[1]])
+                    .evaluate_relative(&state.nodes[b.nodes[0]], &state.nodes[b.nodes[1]], rel)
                     .map_err(|source| ElementFailure { element: 0, source })?;
                 match &b.frames {
                     None => *out = (r.force, r.tangent),
