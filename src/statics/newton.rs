@@ -1,6 +1,9 @@
 //! Newton-Raphson with load control: increments of the load factor towards a sequence of
 //! targets, automatic cutback (halving) of an increment that does not converge or diverges, and
-//! re-growth (doubling, up to the increment asked for) after converged increments.
+//! re-growth (doubling, up to the increment asked for) after converged increments. Each
+//! increment starts from the secant extrapolation of the last one (translations linearly,
+//! rotations along the geodesic), which saves the iterations that load control from the last
+//! equilibrium spends on the spurious stretching of its linear predictor.
 //!
 //! Convergence of an increment: the relative residual `|r| / |lambda f_ext|` falls to the
 //! tolerance, or the last correction is below the tolerance relative to the configuration
@@ -95,6 +98,8 @@ pub fn run(
     let mut state = State::reference(s);
     let mut records: Vec<StepRecord> = Vec::new();
     let mut lambda = 0.0;
+    // the converged state before the current one, for the secant predictor
+    let mut previous: Option<(State, f64)> = None;
     for &target in targets {
         let full = target - lambda;
         if !(full > 0.0) {
@@ -107,12 +112,19 @@ pub fn run(
             if trial > target || target - trial <= 1e-12 * full {
                 trial = target;
             }
-            let mut next = state.clone();
+            // predictor: secant extrapolation of the last converged increment (not beyond twice
+            // its length), else the last converged state
+            let mut next = match &previous {
+                Some((p, lp)) if lambda > *lp => {
+                    state.extrapolate(p, ((trial - lambda) / (lambda - lp)).min(2.0))
+                }
+                _ => state.clone(),
+            };
             match increment(system, &mut solver, &mut ev, &mut next, trial, options) {
                 Ok(record) => {
                     let easy = record.iterations <= (options.max_iterations / 3).max(2);
                     records.push(record);
-                    state = next;
+                    previous = Some((std::mem::replace(&mut state, next), lambda));
                     lambda = trial;
                     cutbacks = 0;
                     if easy && dl < full {

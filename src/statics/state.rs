@@ -6,7 +6,7 @@ use super::StaticSolution;
 use crate::fe::corotational::NodalState;
 use crate::fe::structure::{Carrier, Structure};
 use crate::math::Vec3;
-use crate::math::rotation::quat_from_rotvec;
+use crate::math::rotation::{quat_from_rotvec, rotvec_from_quat};
 use nalgebra::UnitQuaternion;
 
 /// Translation (m, basic) and total rotation of every grid; only carrying grids are meaningful
@@ -83,6 +83,35 @@ impl State {
             n.rotation.renormalize();
         }
         size
+    }
+
+    /// Secant extrapolation along the load path: `self + s (self - previous)`, with the
+    /// rotations extrapolated on the rotation group, `R = exp(s log(R_n R_p^T)) R_n`.
+    pub fn extrapolate(&self, previous: &State, s: f64) -> State {
+        let nodes = self
+            .nodes
+            .iter()
+            .zip(&previous.nodes)
+            .map(|(n, p)| {
+                let step = rotvec_from_quat(&(n.rotation * p.rotation.inverse()));
+                let mut rotation = quat_from_rotvec(&(step * s)) * n.rotation;
+                rotation.renormalize();
+                NodalState {
+                    translation: n.translation + (n.translation - p.translation) * s,
+                    rotation,
+                }
+            })
+            .collect();
+        let beam_relative = self
+            .beam_relative
+            .iter()
+            .zip(&previous.beam_relative)
+            .map(|(n, p)| n + (n - p) * s)
+            .collect();
+        State {
+            nodes,
+            beam_relative,
+        }
     }
 
     /// Scaled size of the configuration, `max(|u| / length, |psi|)` over the carrying grids,
