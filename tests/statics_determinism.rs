@@ -13,10 +13,28 @@ fn same_bits_with_one_and_several_threads() {
     let m = model(&cantilever_deck(n, ""));
     let s = structure(&m);
     let p = 3.0 * EI / (LENGTH * LENGTH);
-    let load = point_load(&m, n as u32 + 1, Vec3::new(0.0, 0.2 * p, p), Vec3::new(0.1 * p, 0.0, 0.0));
+    let load = point_load(
+        &m,
+        n as u32 + 1,
+        Vec3::new(0.0, 0.2 * p, p),
+        Vec3::new(0.1 * p, 0.0, 0.0),
+    );
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| solve(&s, &load, &SolverOptions { steps: 4, ..Default::default() }).expect("converges"))
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            solve(
+                &s,
+                &load,
+                &SolverOptions {
+                    steps: 4,
+                    ..Default::default()
+                },
+            )
+            .expect("converges")
+        })
     };
     let a = run(1);
     let b = run(3);

@@ -288,12 +288,50 @@ fn main() {
         let f = rows.iter().find(|(s, r)| *s == "flexrom" && r.n == n);
         let o = rows.iter().find(|(s, r)| *s != "flexrom" && r.n == n);
         if let (Some((_, f)), Some((_, o))) = (f, o) {
-            let _ = writeln!(
-                md,
-                "- {n} elements: OpenSees / flexrom wall time = {:.1}",
-                o.seconds / f.seconds
-            );
+            let per = |r: &Row| r.seconds / r.iterations.max(1) as f64;
+            match (f.outcome == "converged", o.outcome == "converged") {
+                (true, true) => {
+                    let _ = writeln!(
+                        md,
+                        "- {n} elements: OpenSees / flexrom wall time = {:.1}, per Newton iteration = {:.1}",
+                        o.seconds / f.seconds,
+                        per(o) / per(f)
+                    );
+                }
+                (true, false) => {
+                    let _ = writeln!(
+                        md,
+                        "- {n} elements: OpenSees did not converge ({}); flexrom did, in {:.1} s. Per Newton iteration OpenSees / flexrom = {:.1}",
+                        o.outcome,
+                        f.seconds,
+                        per(o) / per(f)
+                    );
+                }
+                _ => {
+                    let _ = writeln!(
+                        md,
+                        "- {n} elements: flexrom: {}; OpenSees: {}",
+                        f.outcome, o.outcome
+                    );
+                }
+            }
         }
+    }
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    let _ = writeln!(
+        md,
+        "- Machine load average at the end of the run: {} (other jobs share the {threads} cores, so absolute times are noisy).",
+        load.split_whitespace()
+            .take(3)
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    if opensees_available {
+        let _ = writeln!(
+            md,
+            "- OpenSees: elasticBeamColumn with geomTransf Corotational, BandGeneral, RCM, NormDispIncr 1e-9 L, 25 iterations, LoadControl 1/20, Newton; \
+             timed inside python around `analyze` only. The openseespy Linux wheel needs its bundled BLAS/LAPACK on LD_LIBRARY_PATH, which this benchmark sets."
+        );
     }
     if !opensees_available {
         let _ = writeln!(
