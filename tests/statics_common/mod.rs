@@ -1,4 +1,4 @@
-//! Decks and helpers shared by the statics tests.
+//! Decks and shared functions of the statics tests.
 #![allow(dead_code)]
 
 use flexrom::fe::structure::{Structure, StructureOptions};
