@@ -8,6 +8,7 @@ mod inspect;
 mod modes;
 mod run;
 mod validate;
+mod solve;
 
 use clap::{Parser, Subcommand};
 
@@ -44,6 +45,12 @@ pub enum Command {
     /// Vortex-lattice aerodynamics of rigid or prescribed-motion surfaces from a TOML case: steady solves
     /// (CL, induced drag, CM, span efficiency) or unsteady runs (time histories CSV, SVG plot, VTK of the wake).
     Aero(aero::AeroArgs),
+    /// Static solution of a subcase's LOAD set (times `--scale`): geometrically nonlinear
+    /// (corotational beams, Newton-Raphson with load steps and automatic cutback; dead or
+    /// `--follower` loads, gravity on every mass) or `--linear`. Per grid the displaced position,
+    /// translation and rotation vector (basic frame); `--json` for all of it with the convergence
+    /// history, `--vtk DIR` for the deformed shape. Exit status 1 when Newton does not converge.
+    Solve(solve::SolveArgs),
 }
 
 /// Parse the process arguments and run the chosen subcommand.
@@ -56,5 +63,6 @@ pub fn run() -> anyhow::Result<()> {
         Command::Fit(args) => fit::run(&args),
         Command::Validate(args) => validate::run(&args),
         Command::Aero(args) => aero::run(&args),
+        Command::Solve(args) => solve::run(&args),
     }
 }

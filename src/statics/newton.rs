@@ -1,12 +1,18 @@
 //! Newton-Raphson with load control: increments of the load factor towards a sequence of
 //! targets, automatic cutback (halving) of an increment that does not converge or diverges, and
-//! re-growth (doubling, up to the increment asked for) after converged increments.
+//! re-growth (doubling, up to the increment asked for) after converged increments. Each
+//! increment starts from the secant extrapolation of the last one (translations linearly,
+//! rotations along the geodesic), which saves the iterations that load control from the last
+//! equilibrium spends on the spurious stretching of its linear predictor.
 //!
 //! Convergence of an increment: the relative residual `|r| / |lambda f_ext|` falls to the
 //! tolerance, or the last correction is below the tolerance relative to the configuration
 //! (`max(|u| / L, |psi|)`, `L` the size of the structure) while the residual is below the square
-//! root of the tolerance. The second test accepts states whose residual sits at the round-off
-//! floor of very stiff (axially) structures; the guard keeps it from accepting a stalled iteration.
+//! root of the tolerance, or the residual has stopped falling (less than halved by the last
+//! iteration) below the estimate of its round-off floor ([`System::residual_floor`]). The last
+//! two tests accept states whose residual sits at the round-off floor of stiff or finely meshed
+//! structures (forces of order `eps EI / l0^2` per element); the guards keep them from accepting
+//! an iteration that stalls above it.
 
 use super::state::State;
 use super::system::{Evaluation, System};
@@ -92,6 +98,8 @@ pub fn run(
     let mut state = State::reference(s);
     let mut records: Vec<StepRecord> = Vec::new();
     let mut lambda = 0.0;
+    // the converged state before the current one, for the secant predictor
+    let mut previous: Option<(State, f64)> = None;
     for &target in targets {
         let full = target - lambda;
         if !(full > 0.0) {
@@ -104,12 +112,19 @@ pub fn run(
             if trial > target || target - trial <= 1e-12 * full {
                 trial = target;
             }
-            let mut next = state.clone();
+            // predictor: secant extrapolation of the last converged increment (not beyond twice
+            // its length), else the last converged state
+            let mut next = match &previous {
+                Some((p, lp)) if lambda > *lp => {
+                    state.extrapolate(p, ((trial - lambda) / (lambda - lp)).min(2.0))
+                }
+                _ => state.clone(),
+            };
             match increment(system, &mut solver, &mut ev, &mut next, trial, options) {
                 Ok(record) => {
                     let easy = record.iterations <= (options.max_iterations / 3).max(2);
                     records.push(record);
-                    state = next;
+                    previous = Some((std::mem::replace(&mut state, next), lambda));
                     lambda = trial;
                     cutbacks = 0;
                     if easy && dl < full {
@@ -179,7 +194,10 @@ fn increment(
             rises = if res > prev { rises + 1 } else { 0 };
         }
         residuals.push(res);
-        if res <= tol || (last_correction <= tol && res <= tol.sqrt()) {
+        // at the round-off floor: the residual no longer halves and is below the floor estimate
+        let stalled = residuals.len() >= 2 && res > 0.5 * residuals[residuals.len() - 2];
+        let at_floor = stalled && norm <= system.residual_floor;
+        if res <= tol || at_floor || (last_correction <= tol && res <= tol.sqrt()) {
             return Ok(StepRecord {
                 load_factor: lambda,
                 iterations: it,
