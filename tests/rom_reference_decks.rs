@@ -18,7 +18,9 @@ use flexrom::statics::SolverOptions;
 use std::path::PathBuf;
 
 fn shared(parts: &[&str]) -> Option<Vec<PathBuf>> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join("shared");
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("shared");
     let files: Vec<PathBuf> = parts.iter().map(|p| root.join(p)).collect();
     if files.iter().all(|f| f.exists()) {
         return Some(files);
@@ -34,16 +36,46 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm) {
     let deck = flexrom::bdf::parse_files(files).unwrap();
     let model = Model::from_deck(&deck).unwrap();
     let spc = *model.loads.spc_sets.keys().next().unwrap();
-    let s = Structure::new(&model, StructureOptions { spc_set: Some(spc), ..Default::default() }).unwrap();
+    let s = Structure::new(
+        &model,
+        StructureOptions {
+            spc_set: Some(spc),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let sys = assemble(&s).unwrap();
     let modes = lowest_modes(&sys.stiffness, &sys.mass, nmodes).unwrap();
-    let retained = RetainedModes { modes: &modes, columns: (0..nmodes).collect() };
+    let retained = RetainedModes {
+        modes: &modes,
+        columns: (0..nmodes).collect(),
+    };
     let need = Monomials::new(nmodes, 2..=4, 3).len();
-    let cases = design(&s, &sys, &retained, &DesignOptions::default(), need + need / 2);
+    let cases = design(
+        &s,
+        &sys,
+        &retained,
+        &DesignOptions::default(),
+        need + need / 2,
+    );
     let loads: Vec<_> = cases.iter().map(|c| c.load.clone()).collect();
-    let sols = solve_cases(&s, &loads, &SolverOptions::default(), &indicatif::ProgressBar::hidden());
-    let fit_cases: Vec<FitCase> = loads.into_iter().zip(sols).filter_map(|(load, r)| r.ok().map(|solution| FitCase { load, solution })).collect();
-    assert!(fit_cases.len() * 10 >= cases.len() * 9, "{} of {} fit cases failed", cases.len() - fit_cases.len(), cases.len());
+    let sols = solve_cases(
+        &s,
+        &loads,
+        &SolverOptions::default(),
+        &indicatif::ProgressBar::hidden(),
+    );
+    let fit_cases: Vec<FitCase> = loads
+        .into_iter()
+        .zip(sols)
+        .filter_map(|(load, r)| r.ok().map(|solution| FitCase { load, solution }))
+        .collect();
+    assert!(
+        fit_cases.len() * 10 >= cases.len() * 9,
+        "{} of {} fit cases failed",
+        cases.len() - fit_cases.len(),
+        cases.len()
+    );
     let prov = Provenance {
         decks: vec![],
         spc_set: Some(spc),
@@ -55,15 +87,39 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm) {
         flexrom_version: String::new(),
     };
     let rom = fit(&s, &sys, &retained, &fit_cases, prov, form).unwrap();
-    let owned = RetainedModesOwned { modes: modes.clone(), columns: (0..nmodes).collect() };
+    let owned = RetainedModesOwned {
+        modes: modes.clone(),
+        columns: (0..nmodes).collect(),
+    };
     let held = held_out_cases(&s, &sys, &owned, &[0.1, 0.2, 0.3]).unwrap();
-    let reports = validate(&s, &rom, &held, &SolverOptions::default(), &indicatif::ProgressBar::hidden()).unwrap();
+    let reports = validate(
+        &s,
+        &rom,
+        &held,
+        &SolverOptions::default(),
+        &indicatif::ProgressBar::hidden(),
+    )
+    .unwrap();
     let mut bad = Vec::new();
     println!("{} modes, {} fit cases", nmodes, fit_cases.len());
     for r in &reports {
-        let e = r.error.as_ref().unwrap_or_else(|| panic!("{}: {:?}", r.name, r.failure));
-        let bound = if r.tip_deflection_fraction <= 0.15 { 0.01 } else { 0.03 };
-        println!("{:<45} tip {:6.2} % of L, tip error {:.3} % (bound {} %), field rms {:.3} %", r.name, 100.0 * r.tip_deflection_fraction, 100.0 * e.tip_relative, 100.0 * bound, 100.0 * e.field_rms_relative);
+        let e = r
+            .error
+            .as_ref()
+            .unwrap_or_else(|| panic!("{}: {:?}", r.name, r.failure));
+        let bound = if r.tip_deflection_fraction <= 0.15 {
+            0.01
+        } else {
+            0.03
+        };
+        println!(
+            "{:<45} tip {:6.2} % of L, tip error {:.3} % (bound {} %), field rms {:.3} %",
+            r.name,
+            100.0 * r.tip_deflection_fraction,
+            100.0 * e.tip_relative,
+            100.0 * bound,
+            100.0 * e.field_rms_relative
+        );
         if e.tip_relative >= bound {
             bad.push(format!("{}: {:.3} %", r.name, 100.0 * e.tip_relative));
         }
@@ -73,6 +129,19 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm) {
 
 #[test]
 fn wing16m_rom_validates() {
-    let Some(files) = shared(&["wing16m/16MBEAM.bdf", "wing16m/SPC1.bdf"]) else { return };
+    let Some(files) = shared(&["wing16m/16MBEAM.bdf", "wing16m/SPC1.bdf"]) else {
+        return;
+    };
     check_deck(&files, 6, StiffnessForm::Tensors);
+}
+
+#[test]
+fn xhale_rom_validates() {
+    let Some(files) = shared(&["xhale/XHALE.bdf", "xhale/SPC1.bdf"]) else {
+        return;
+    };
+    // 12 modes: first and second bending, torsion, in-plane bending, second torsion and third
+    // bending of each wing (left and right pairs). With 10 the concentrated tip force misses the
+    // third bending pair: a linear truncation error of 1.9 % at any load level.
+    check_deck(&files, 12, StiffnessForm::Tensors);
 }

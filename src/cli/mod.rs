@@ -7,8 +7,8 @@ mod fit;
 mod inspect;
 mod modes;
 mod run;
-mod validate;
 mod solve;
+mod validate;
 
 use clap::{Parser, Subcommand};
 

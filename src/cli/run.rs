@@ -21,8 +21,9 @@ pub struct RunArgs {
     /// Number of clamped modes written out.
     #[arg(long, default_value_t = 10)]
     pub modes: usize,
-    /// Number of modes retained in the reduced-order model.
-    #[arg(long, default_value_t = 10)]
+    /// Number of modes retained in the reduced-order model (12 reaches the third bending pair
+    /// of the X-HALE wing).
+    #[arg(long, default_value_t = 12)]
     pub rom_modes: usize,
 }
 
@@ -31,7 +32,10 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&args.out)?;
     let deck = vec![args.deck.clone()];
     eprintln!("[1/5] reading {}", args.deck.display());
-    super::inspect::run(&super::inspect::InspectArgs { decks: deck.clone(), json: false })?;
+    super::inspect::run(&super::inspect::InspectArgs {
+        decks: deck.clone(),
+        json: false,
+    })?;
     eprintln!("[2/5] clamped normal modes");
     super::modes::run(&super::modes::ModesArgs {
         decks: deck.clone(),
@@ -57,9 +61,19 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     eprintln!("[4/5] validation against held-out nonlinear solutions");
     let mut files = deck.clone();
     files.push(rom);
-    super::validate::run(&super::validate::ValidateArgs { files, json: false, subcase: None, scale: 1.0, out: Some(args.out.join("validation")), levels: vec![0.1, 0.2, 0.3] })?;
+    super::validate::run(&super::validate::ValidateArgs {
+        files,
+        json: false,
+        subcase: None,
+        scale: 1.0,
+        out: Some(args.out.join("validation")),
+        levels: vec![0.1, 0.2, 0.3],
+    })?;
     eprintln!("[5/5] steady aerodynamics of the rigid aircraft");
-    super::aero::run(&super::aero::AeroArgs { case: args.aero.clone(), out: Some(args.out.join("aero_steady")) })?;
+    super::aero::run(&super::aero::AeroArgs {
+        case: args.aero.clone(),
+        out: Some(args.out.join("aero_steady")),
+    })?;
     eprintln!("results in {}", args.out.display());
     Ok(())
 }

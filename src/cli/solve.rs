@@ -43,16 +43,6 @@ pub struct SolveArgs {
 }
 
 #[derive(Serialize)]
-struct GridOut {
-    /// Displaced position, m, basic.
-    position_m: [f64; 3],
-    /// Translation from the reference position, m, basic.
-    translation_m: [f64; 3],
-    /// Total rotation as a rotation vector (principal value, |psi| <= pi), rad, basic.
-    rotation_rad: [f64; 3],
-}
-
-#[derive(Serialize)]
 struct SolveOut<'a> {
     converged: bool,
     analysis: &'static str,
@@ -64,13 +54,9 @@ struct SolveOut<'a> {
     free_dofs: usize,
     load_steps: usize,
     iterations: usize,
-    grids: BTreeMap<u32, GridOut>,
+    grids: BTreeMap<String, crate::output::solution::GridState>,
     history: &'a [StepRecord],
     warnings: Vec<String>,
-}
-
-fn arr(v: &Vec3) -> [f64; 3] {
-    [v.x, v.y, v.z]
 }
 
 /// Run `flexrom solve`.
@@ -181,21 +167,7 @@ pub fn run(args: &SolveArgs) -> anyhow::Result<()> {
     }
 
     if args.json {
-        let grids = model
-            .grids
-            .iter()
-            .enumerate()
-            .map(|(i, g)| {
-                (
-                    g.id.0,
-                    GridOut {
-                        position_m: arr(&positions[i]),
-                        translation_m: arr(&solution.translations[i]),
-                        rotation_rad: arr(&rotvec[i]),
-                    },
-                )
-            })
-            .collect();
+        let grids = crate::output::solution::grid_states(&model, &solution.translations, &rotvec);
         let out = SolveOut {
             converged: true,
             analysis: if args.linear { "linear" } else { "nonlinear" },

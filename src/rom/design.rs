@@ -101,32 +101,60 @@ fn structural_grids(s: &Structure) -> Vec<usize> {
         on_beam[b.nodes[1].0] = true;
     }
     let v: Vec<usize> = (0..on_beam.len()).filter(|&g| on_beam[g]).collect();
-    if v.is_empty() { (0..s.model.grids.len()).collect() } else { v }
+    if v.is_empty() {
+        (0..s.model.grids.len()).collect()
+    } else {
+        v
+    }
 }
 
 /// Distance of each grid from the nearest constrained grid (`None` when nothing is
 /// constrained).
 fn free_lengths(s: &Structure) -> Option<Vec<f64>> {
     let grids = &s.model.grids;
-    let fixed: Vec<usize> = (0..grids.len()).filter(|&g| s.carrier[g] == crate::fe::structure::Carrier::Own && s.dof[g].iter().any(|d| d.is_none())).collect();
+    let fixed: Vec<usize> = (0..grids.len())
+        .filter(|&g| {
+            s.carrier[g] == crate::fe::structure::Carrier::Own
+                && s.dof[g].iter().any(|d| d.is_none())
+        })
+        .collect();
     if fixed.is_empty() {
         return None;
     }
-    Some(grids.iter().map(|grid| fixed.iter().map(|&f| (grid.x - grids[f].x).norm()).fold(f64::INFINITY, f64::min)).collect())
+    Some(
+        grids
+            .iter()
+            .map(|grid| {
+                fixed
+                    .iter()
+                    .map(|&f| (grid.x - grids[f].x).norm())
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect(),
+    )
 }
 
 /// The largest free length of a beam node from the constrained grids and the beam node where
 /// it is reached (the "tip"). `None` when nothing is constrained.
 pub fn reference_length(s: &Structure) -> Option<(f64, NodeIndex)> {
     let d = free_lengths(s)?;
-    structural_grids(s).into_iter().map(|g| (d[g], NodeIndex(g))).max_by(|a, b| a.0.total_cmp(&b.0))
+    structural_grids(s)
+        .into_iter()
+        .map(|g| (d[g], NodeIndex(g)))
+        .max_by(|a, b| a.0.total_cmp(&b.0))
 }
 
 /// Beam nodes whose free length is within 2 % of the largest (both wing tips of a symmetric
 /// aircraft, say).
 pub fn tip_candidates(s: &Structure) -> Vec<NodeIndex> {
-    let (Some(d), Some((lmax, _))) = (free_lengths(s), reference_length(s)) else { return Vec::new() };
-    structural_grids(s).into_iter().filter(|&g| d[g] >= 0.98 * lmax).map(NodeIndex).collect()
+    let (Some(d), Some((lmax, _))) = (free_lengths(s), reference_length(s)) else {
+        return Vec::new();
+    };
+    structural_grids(s)
+        .into_iter()
+        .filter(|&g| d[g] >= 0.98 * lmax)
+        .map(NodeIndex)
+        .collect()
 }
 
 /// Nodal loads (basic frame) of a free-DOF force vector.
@@ -190,23 +218,45 @@ pub fn modal_load(
 /// mode to its amplitude (`2 a_1 omega_1^2 / omega_p^2`). The last bound keeps stiff modes
 /// (in-plane bending, torsion) in the range that distributed loads of the same size reach,
 /// instead of driving every mode to the full deflection.
-pub fn mode_amplitudes(s: &Structure, retained: &RetainedModes, target_m: f64, max_rotation: f64) -> Vec<f64> {
+pub fn mode_amplitudes(
+    s: &Structure,
+    retained: &RetainedModes,
+    target_m: f64,
+    max_rotation: f64,
+) -> Vec<f64> {
     let own: Vec<f64> = retained
         .columns
         .iter()
         .map(|&c| {
-            let x: Vec<f64> = (0..s.n_free).map(|i| retained.modes.shapes[(i, c)]).collect();
+            let x: Vec<f64> = (0..s.n_free)
+                .map(|i| retained.modes.shapes[(i, c)])
+                .collect();
             let e = expand_linear(s, &x);
             let ut = e.iter().map(|v| v[0].norm()).fold(0.0, f64::max);
             let ur = e.iter().map(|v| v[1].norm()).fold(0.0, f64::max);
-            let a = if ut > 0.0 { target_m / ut } else { f64::INFINITY };
-            let b = if ur > 0.0 { max_rotation / ur } else { f64::INFINITY };
+            let a = if ut > 0.0 {
+                target_m / ut
+            } else {
+                f64::INFINITY
+            };
+            let b = if ur > 0.0 {
+                max_rotation / ur
+            } else {
+                f64::INFINITY
+            };
             a.min(b)
         })
         .collect();
-    let (Some(&c1), Some(&a1)) = (retained.columns.first(), own.first()) else { return own };
+    let (Some(&c1), Some(&a1)) = (retained.columns.first(), own.first()) else {
+        return own;
+    };
     let w1 = retained.modes.eigenvalues[c1];
-    retained.columns.iter().zip(&own).map(|(&c, &a)| a.min(2.0 * a1 * w1 / retained.modes.eigenvalues[c])).collect()
+    retained
+        .columns
+        .iter()
+        .zip(&own)
+        .map(|(&c, &a)| a.min(2.0 * a1 * w1 / retained.modes.eigenvalues[c]))
+        .collect()
 }
 
 fn combos(m: usize, k: usize) -> Vec<Vec<usize>> {
