@@ -14,8 +14,8 @@ use flexrom::fe::structure::{Structure, StructureOptions};
 use flexrom::math::Vec3;
 use flexrom::model::loads::{LoadCase, NodalLoad};
 use flexrom::model::{GridId, Model};
-use flexrom::rom::design::{DesignOptions, design, solve_cases};
-use flexrom::rom::fit::{FitCase, RetainedModes, fit, rom_load};
+use flexrom::rom::design::DesignOptions;
+use flexrom::rom::fit::{RetainedModes, build, rom_load};
 use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
 use flexrom::rom::solve::{RomSolveOptions, solve_static};
 use flexrom::statics::SolverOptions;
@@ -69,41 +69,29 @@ fn fit_rom(model: &Model, nmodes: usize) -> ReducedModel {
         modes: &modes,
         columns: (0..nmodes).collect(),
     };
-    let cases = design(&s, &sys, &retained, &DesignOptions::default(), 0);
-    let loads: Vec<_> = cases.iter().map(|c| c.load.clone()).collect();
-    let sols = solve_cases(
-        &s,
-        &loads,
-        &SolverOptions::default(),
-        &indicatif::ProgressBar::hidden(),
-    );
-    let fit_cases: Vec<FitCase> = loads
-        .into_iter()
-        .zip(sols)
-        .map(|(load, r)| FitCase {
-            load,
-            solution: r.expect("fit case converges"),
-        })
-        .collect();
     let prov = Provenance {
         decks: vec!["cantilever".into()],
         spc_set: Some(1),
-        load_cases_solved: fit_cases.len(),
-        load_cases_used: fit_cases.len(),
+        load_cases_solved: 0,
+        load_cases_used: 0,
         max_tip_deflection_m: 0.0,
         reference_length_m: 1.0,
         tip_grid: 21,
         flexrom_version: String::new(),
     };
-    fit(
+    let (rom, summary) = build(
         &s,
         &sys,
         &retained,
-        &fit_cases,
+        &DesignOptions::default(),
+        &SolverOptions::default(),
         prov,
         StiffnessForm::Tensors,
+        &indicatif::ProgressBar::hidden(),
     )
-    .unwrap()
+    .unwrap();
+    assert!(summary.failures.is_empty(), "{:?}", summary.failures);
+    rom
 }
 
 fn tip_load(model: &Model, p: f64) -> LoadCase {

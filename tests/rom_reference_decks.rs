@@ -9,10 +9,9 @@ use flexrom::fe::assembly::assemble;
 use flexrom::fe::modes::lowest_modes;
 use flexrom::fe::structure::{Structure, StructureOptions};
 use flexrom::model::Model;
-use flexrom::rom::design::{DesignOptions, RetainedModesOwned, design, solve_cases};
-use flexrom::rom::fit::{FitCase, RetainedModes, fit};
+use flexrom::rom::design::{DesignOptions, RetainedModesOwned};
+use flexrom::rom::fit::{RetainedModes, build};
 use flexrom::rom::model::{Provenance, StiffnessForm};
-use flexrom::rom::monomials::Monomials;
 use flexrom::rom::validate::{held_out_cases, validate};
 use flexrom::statics::SolverOptions;
 use std::path::PathBuf;
@@ -50,43 +49,33 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm) {
         modes: &modes,
         columns: (0..nmodes).collect(),
     };
-    let need = Monomials::new(nmodes, 2..=4, 3).len();
-    let cases = design(
-        &s,
-        &sys,
-        &retained,
-        &DesignOptions::default(),
-        need + need / 2,
-    );
-    let loads: Vec<_> = cases.iter().map(|c| c.load.clone()).collect();
-    let sols = solve_cases(
-        &s,
-        &loads,
-        &SolverOptions::default(),
-        &indicatif::ProgressBar::hidden(),
-    );
-    let fit_cases: Vec<FitCase> = loads
-        .into_iter()
-        .zip(sols)
-        .filter_map(|(load, r)| r.ok().map(|solution| FitCase { load, solution }))
-        .collect();
-    assert!(
-        fit_cases.len() * 10 >= cases.len() * 9,
-        "{} of {} fit cases failed",
-        cases.len() - fit_cases.len(),
-        cases.len()
-    );
     let prov = Provenance {
         decks: vec![],
         spc_set: Some(spc),
-        load_cases_solved: cases.len(),
-        load_cases_used: fit_cases.len(),
+        load_cases_solved: 0,
+        load_cases_used: 0,
         max_tip_deflection_m: 0.0,
         reference_length_m: 0.0,
         tip_grid: 0,
         flexrom_version: String::new(),
     };
-    let rom = fit(&s, &sys, &retained, &fit_cases, prov, form).unwrap();
+    let (rom, summary) = build(
+        &s,
+        &sys,
+        &retained,
+        &DesignOptions::default(),
+        &SolverOptions::default(),
+        prov,
+        form,
+        &indicatif::ProgressBar::hidden(),
+    )
+    .unwrap();
+    assert!(
+        summary.failures.len() * 10 <= summary.cases_designed,
+        "{} of {} fit cases failed",
+        summary.failures.len(),
+        summary.cases_designed
+    );
     let owned = RetainedModesOwned {
         modes: modes.clone(),
         columns: (0..nmodes).collect(),
@@ -101,7 +90,10 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm) {
     )
     .unwrap();
     let mut bad = Vec::new();
-    println!("{} modes, {} fit cases", nmodes, fit_cases.len());
+    println!(
+        "{} modes, {} fit cases",
+        nmodes, rom.provenance.load_cases_used
+    );
     for r in &reports {
         let e = r
             .error

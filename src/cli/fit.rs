@@ -5,8 +5,8 @@ use super::deck::{choose_spc, load_model};
 use crate::fe::assembly::assemble;
 use crate::fe::modes::lowest_modes;
 use crate::fe::structure::{Structure, StructureOptions};
-use crate::rom::design::{Deflection, DesignOptions, design, reference_length, solve_cases};
-use crate::rom::fit::{FitCase, RetainedModes, fit};
+use crate::rom::design::{Deflection, DesignOptions, reference_length};
+use crate::rom::fit::{RetainedModes, build};
 use crate::rom::model::{Provenance, StiffnessForm};
 use crate::statics::SolverOptions;
 use anyhow::{Context, bail};
@@ -69,21 +69,18 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         max_deflection: args.max_tip_deflection,
         ..Default::default()
     };
-    let need = crate::rom::monomials::Monomials::new(args.modes, 2..=4, 3).len();
-    let cases = design(&s, &sys, &retained, &opts, need + need / 2);
     eprintln!(
-        "{} modes ({:.4} .. {:.4} Hz), {} load cases, free length {:.4} m at grid {}",
+        "{} modes ({:.4} .. {:.4} Hz), free length {:.4} m at grid {}",
         args.modes,
         modes.frequencies_hz()[0],
         modes.frequencies_hz()[args.modes - 1],
-        cases.len(),
         length,
         model.grids[tip.0].id
     );
-    let pb = indicatif::ProgressBar::new(cases.len() as u64);
+    let pb = indicatif::ProgressBar::new(0);
     pb.set_style(
         indicatif::ProgressStyle::with_template(
-            "solving {bar:40} {pos}/{len} {elapsed_precise} eta {eta}",
+            "solving load cases {bar:40} {pos}/{len} {elapsed_precise} eta {eta}",
         )
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
@@ -91,35 +88,12 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         steps: args.steps,
         ..Default::default()
     };
-    let loads: Vec<_> = cases.iter().map(|c| c.load.clone()).collect();
-    let t1 = std::time::Instant::now();
-    let sols = solve_cases(&s, &loads, &solver, &pb);
-    pb.finish_and_clear();
-    let solve_time = t1.elapsed().as_secs_f64();
-    let mut fit_cases = Vec::new();
-    let mut failed = 0;
-    let mut max_tip: f64 = 0.0;
-    for (c, r) in cases.iter().zip(sols) {
-        match r {
-            Ok(sol) => {
-                max_tip = max_tip.max(sol.translations[tip.0].norm());
-                fit_cases.push(FitCase {
-                    load: c.load.clone(),
-                    solution: sol,
-                });
-            }
-            Err(e) => {
-                failed += 1;
-                eprintln!("warning: case '{}' excluded: {e}", c.name);
-            }
-        }
-    }
     let provenance = Provenance {
         decks: args.decks.iter().map(|d| d.display().to_string()).collect(),
         spc_set: spc,
-        load_cases_solved: cases.len(),
-        load_cases_used: fit_cases.len(),
-        max_tip_deflection_m: max_tip,
+        load_cases_solved: 0,
+        load_cases_used: 0,
+        max_tip_deflection_m: 0.0,
         reference_length_m: length,
         tip_grid: model.grids[tip.0].id.0,
         flexrom_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -129,16 +103,17 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     } else {
         StiffnessForm::Tensors
     };
-    let t2 = std::time::Instant::now();
-    let mut rom =
-        fit(&s, &sys, &retained, &fit_cases, provenance, form).context("least-squares fit")?;
-    if failed > 0 {
-        rom.fit.notes.push(format!(
-            "{failed} of {} load cases did not converge and were excluded",
-            cases.len()
-        ));
+    let (rom, summary) = build(&s, &sys, &retained, &opts, &solver, provenance, form, &pb)
+        .context("least-squares fit")?;
+    pb.finish_and_clear();
+    for (name, why) in &summary.failures {
+        eprintln!("warning: case '{name}' left out: {why}");
     }
-    let fit_time = t2.elapsed().as_secs_f64();
+    let (max_tip, solve_time, fit_time) = (
+        summary.max_tip_deflection_m,
+        summary.solve_seconds,
+        summary.fit_seconds,
+    );
     crate::output::write_json(&args.out, &rom)
         .with_context(|| format!("cannot write {}", args.out.display()))?;
     let f = &rom.fit;
@@ -148,8 +123,8 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         rom.m(),
         rom.rows(),
         rom.field_monomials.len(),
-        fit_cases.len(),
-        cases.len()
+        rom.provenance.load_cases_used,
+        summary.cases_designed
     );
     println!(
         "  largest tip deflection of the cases {:.4} m ({:.1} % of {:.3} m)",

@@ -126,15 +126,18 @@ where
                 .configure_mesh()
                 .x_desc(x_label)
                 .y_desc(y_label)
+                .x_label_formatter(&|v| format!("{v:.3}"))
+                .y_label_formatter(&|v| format!("{v:.3}"))
                 .draw()?;
             for (k, s) in series.iter().enumerate() {
                 let c = colors[k % colors.len()];
-                let p: Vec<(f64, f64)> = s
+                let mut p: Vec<(f64, f64)> = s
                     .points
                     .iter()
                     .copied()
                     .filter(|(x, y)| x.is_finite() && y.is_finite() && (!log_y || *y > 0.0))
                     .collect();
+                p.sort_by(|a, b| a.0.total_cmp(&b.0));
                 chart
                     .draw_series(LineSeries::new(p.clone(), c.stroke_width(2)))?
                     .label(s.name)

@@ -453,3 +453,80 @@ fn fit_sequential(
     rom.fit = report;
     Ok(rom)
 }
+
+/// What [`build`] did besides the fit.
+#[derive(Debug, Clone)]
+pub struct BuildSummary {
+    pub cases_designed: usize,
+    /// Cases that did not converge: (name, reason); they are left out of the fit.
+    pub failures: Vec<(String, String)>,
+    /// Largest displacement of the tip grid among the fitted cases (m).
+    pub max_tip_deflection_m: f64,
+    pub solve_seconds: f64,
+    pub fit_seconds: f64,
+}
+
+/// The whole fit: design the load cases, solve them with the corotational solver in parallel
+/// (`progress` ticks per case), leave out the ones that fail, and fit. `provenance` is completed
+/// with the case counts and the largest tip deflection.
+#[allow(clippy::too_many_arguments)]
+pub fn build(
+    s: &Structure,
+    sys: &LinearSystem,
+    retained: &RetainedModes,
+    design: &super::design::DesignOptions,
+    solver: &crate::statics::SolverOptions,
+    mut provenance: Provenance,
+    form: StiffnessForm,
+    progress: &indicatif::ProgressBar,
+) -> Result<(ReducedModel, BuildSummary), FitError> {
+    let m = retained.columns.len();
+    let need = Monomials::new(m, 2..=4, 3).len();
+    let cases = super::design::design(s, sys, retained, design, need + need / 2);
+    progress.set_length(cases.len() as u64);
+    let t = std::time::Instant::now();
+    let loads: Vec<LoadCase> = cases.iter().map(|c| c.load.clone()).collect();
+    let sols = super::design::solve_cases(s, &loads, solver, progress);
+    let solve_seconds = t.elapsed().as_secs_f64();
+    let tip = super::design::reference_length(s).map(|r| r.1);
+    let mut fit_cases = Vec::with_capacity(cases.len());
+    let mut failures = Vec::new();
+    let mut max_tip: f64 = 0.0;
+    for (c, r) in cases.iter().zip(sols) {
+        match r {
+            Ok(solution) => {
+                if let Some(tip) = tip {
+                    max_tip = max_tip.max(solution.translations[tip.0].norm());
+                }
+                fit_cases.push(FitCase {
+                    load: c.load.clone(),
+                    solution,
+                });
+            }
+            Err(e) => failures.push((c.name.clone(), e.to_string())),
+        }
+    }
+    provenance.load_cases_solved = cases.len();
+    provenance.load_cases_used = fit_cases.len();
+    provenance.max_tip_deflection_m = max_tip;
+    let t = std::time::Instant::now();
+    let mut rom = fit(s, sys, retained, &fit_cases, provenance, form)?;
+    if !failures.is_empty() {
+        rom.fit.notes.push(format!(
+            "{} of {} load cases did not converge and were left out",
+            failures.len(),
+            cases.len()
+        ));
+    }
+    let fit_seconds = t.elapsed().as_secs_f64();
+    Ok((
+        rom,
+        BuildSummary {
+            cases_designed: cases.len(),
+            failures,
+            max_tip_deflection_m: max_tip,
+            solve_seconds,
+            fit_seconds,
+        },
+    ))
+}

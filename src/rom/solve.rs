@@ -19,9 +19,9 @@ impl RomSolveOptions {
     /// Defaults with the model's own stiffness form.
     pub fn for_model(rom: &ReducedModel) -> Self {
         RomSolveOptions {
-            steps: 8,
-            max_iterations: 30,
-            tolerance: 1e-11,
+            steps: 1,
+            max_iterations: 40,
+            tolerance: 1e-10,
             max_cutbacks: 10,
             form: rom.stiffness_form,
         }
@@ -54,12 +54,28 @@ fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
-/// Solve `omega^2 q + G(q) = Q(q)` for the dead load `load`.
+/// Solve `omega^2 q + G(q) = Q(q)` for the dead load `load` and reconstruct the field of every
+/// grid and mass point.
 pub fn solve_static(
     rom: &ReducedModel,
     load: &RomLoad,
     opt: &RomSolveOptions,
 ) -> Result<RomSolution, RomSolveError> {
+    let (q, iterations) = solve_modal(rom, load, opt)?;
+    let field = rom.displacement(&q);
+    Ok(RomSolution {
+        q,
+        field,
+        iterations,
+    })
+}
+
+/// The modal part of [`solve_static`]: the coordinates `q` and the Newton iterations used.
+pub fn solve_modal(
+    rom: &ReducedModel,
+    load: &RomLoad,
+    opt: &RomSolveOptions,
+) -> Result<(Vec<f64>, usize), RomSolveError> {
     let m = rom.m();
     let prepared = rom.prepare_load(load);
     let mut q = vec![0.0; m];
@@ -67,16 +83,21 @@ pub fn solve_static(
     let mut dl = 1.0 / opt.steps.max(1) as f64;
     let mut cutbacks = 0;
     let mut total_iter = 0;
-    let qref = {
-        let (q1, _) = rom.generalized_force(&prepared, &q);
-        norm(&q1).max(1e-300)
-    };
+    let (q0, _) = rom.generalized_force(&prepared, &q);
+    let qref = norm(&q0).max(1e-300);
+    // Linear response to the whole load: the predictor of the first increment.
+    let q_linear: Vec<f64> = (0..m).map(|p| q0[p] / rom.modes[p].omega2).collect();
     while lambda < 1.0 {
         let target = (lambda + dl).min(1.0);
-        let mut trial = q.clone();
+        // Predictor: the converged state, or the linear response for the first increment.
+        let mut trial: Vec<f64> = if lambda == 0.0 {
+            q_linear.iter().map(|v| v * target).collect()
+        } else {
+            q.clone()
+        };
         let mut converged = false;
         let mut last_res = f64::INFINITY;
-        for it in 0..opt.max_iterations {
+        for _ in 0..opt.max_iterations {
             let (k, kj) = rom.elastic_force(&trial, opt.form);
             let (qf, qj) = rom.generalized_force(&prepared, &trial);
             let r: Vec<f64> = (0..m).map(|p| k[p] - target * qf[p]).collect();
@@ -102,7 +123,6 @@ pub fn solve_static(
                 converged = true;
                 break;
             }
-            let _ = it;
         }
         if converged {
             q = trial;
@@ -121,10 +141,5 @@ pub fn solve_static(
             dl *= 0.5;
         }
     }
-    let field = rom.displacement(&q);
-    Ok(RomSolution {
-        q,
-        field,
-        iterations: total_iter,
-    })
+    Ok((q, total_iter))
 }

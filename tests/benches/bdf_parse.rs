@@ -147,7 +147,7 @@ fn main() {
         mb / t_cli
     );
 
-    let py = "import sys,time\nfrom pyNastran.bdf.bdf import read_bdf\nt=time.perf_counter()\nm=read_bdf(sys.argv[1], xref=False, debug=None)\nprint(time.perf_counter()-t)\n";
+    let py = "import sys,time\nfrom pyNastran.bdf.bdf import read_bdf\nt=time.perf_counter()\nm=read_bdf(sys.argv[1], xref=False, punch=True, debug=None)\nprint(time.perf_counter()-t)\n";
     let pyn = std::process::Command::new("python3")
         .args(["-c", py])
         .arg(&deck_path)
@@ -203,7 +203,7 @@ fn main() {
     match (pyn_time, ver) {
         (Some(p), Some(v)) => writeln!(
             md,
-            "| pyNastran {v} `read_bdf(xref=False)` | {p:.3} | {:.1} | 1x |",
+            "| pyNastran {v} `read_bdf(xref=False, punch=True)` (bulk data only) | {p:.3} | {:.1} | 1x |",
             mb / p
         )
         .unwrap(),

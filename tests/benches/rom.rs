@@ -9,11 +9,10 @@ use flexrom::fe::assembly::assemble;
 use flexrom::fe::modes::lowest_modes;
 use flexrom::fe::structure::{Structure, StructureOptions};
 use flexrom::model::Model;
-use flexrom::rom::design::{DesignOptions, RetainedModesOwned, design, solve_cases};
-use flexrom::rom::fit::{FitCase, RetainedModes, fit, rom_load};
+use flexrom::rom::design::{DesignOptions, RetainedModesOwned};
+use flexrom::rom::fit::{RetainedModes, build, rom_load};
 use flexrom::rom::model::{Provenance, StiffnessForm};
-use flexrom::rom::monomials::Monomials;
-use flexrom::rom::solve::{RomSolveOptions, solve_static};
+use flexrom::rom::solve::{RomSolveOptions, solve_modal, solve_static};
 use flexrom::rom::validate::held_out_cases;
 use flexrom::statics::SolverOptions;
 use std::fmt::Write as _;
@@ -52,49 +51,34 @@ fn main() {
         modes: &modes,
         columns: (0..nmodes).collect(),
     };
-    let need = Monomials::new(nmodes, 2..=4, 3).len();
-    let t1 = Instant::now();
-    let cases = design(
-        &s,
-        &sys,
-        &retained,
-        &DesignOptions::default(),
-        need + need / 2,
-    );
-    let loads: Vec<_> = cases.iter().map(|c| c.load.clone()).collect();
-    let sols = solve_cases(
-        &s,
-        &loads,
-        &SolverOptions::default(),
-        &indicatif::ProgressBar::hidden(),
-    );
-    let t_solve = t1.elapsed().as_secs_f64();
-    let fit_cases: Vec<FitCase> = loads
-        .into_iter()
-        .zip(sols)
-        .filter_map(|(load, r)| r.ok().map(|solution| FitCase { load, solution }))
-        .collect();
     let prov = Provenance {
         decks: vec![],
         spc_set: Some(1001),
-        load_cases_solved: cases.len(),
-        load_cases_used: fit_cases.len(),
+        load_cases_solved: 0,
+        load_cases_used: 0,
         max_tip_deflection_m: 0.0,
         reference_length_m: 0.0,
         tip_grid: 0,
         flexrom_version: String::new(),
     };
-    let t2 = Instant::now();
-    let rom = fit(
+    let (rom, summary) = build(
         &s,
         &sys,
         &retained,
-        &fit_cases,
+        &DesignOptions::default(),
+        &SolverOptions::default(),
         prov,
         StiffnessForm::Tensors,
+        &indicatif::ProgressBar::hidden(),
     )
     .unwrap();
-    let t_fit = t2.elapsed().as_secs_f64();
+    assert!(
+        summary.failures.len() * 10 <= summary.cases_designed,
+        "{} of {} fit cases failed",
+        summary.failures.len(),
+        summary.cases_designed
+    );
+    let (t_solve, t_fit) = (summary.solve_seconds, summary.fit_seconds);
 
     let owned = RetainedModesOwned {
         modes: modes.clone(),
@@ -102,7 +86,7 @@ fn main() {
     };
     let held = held_out_cases(&s, &sys, &owned, &[0.1, 0.2, 0.3]).unwrap();
     let mut rows = String::new();
-    let mut ratios = Vec::new();
+    let mut ratios: Vec<(f64, f64)> = Vec::new();
     for c in &held {
         let t = Instant::now();
         let full = flexrom::statics::solve(&s, &c.load, &SolverOptions::default());
@@ -115,20 +99,37 @@ fn main() {
             ok &= solve_static(&rom, &load, &RomSolveOptions::for_model(&rom)).is_ok();
         }
         let t_rom = t.elapsed().as_secs_f64() / reps as f64;
+        let t = Instant::now();
+        for _ in 0..reps {
+            ok &= solve_modal(&rom, &load, &RomSolveOptions::for_model(&rom)).is_ok();
+        }
+        let t_modal = t.elapsed().as_secs_f64() / reps as f64;
         if full.is_ok() && ok {
-            ratios.push(t_full / t_rom);
+            ratios.push((t_full / t_rom, t_full / t_modal));
         }
         let _ = writeln!(
             rows,
-            "| {} | {:.2} | {:.1} | {:.0}x |",
+            "| {} | {:.2} | {:.0} | {:.0}x | {:.0} | {:.0}x |",
             c.name,
             1e3 * t_full,
             1e6 * t_rom,
-            t_full / t_rom
+            t_full / t_rom,
+            1e6 * t_modal,
+            t_full / t_modal
         );
     }
-    ratios.sort_by(f64::total_cmp);
-    let median = ratios.get(ratios.len() / 2).copied().unwrap_or(0.0);
+    let mut field_ratio: Vec<f64> = ratios.iter().map(|r| r.0).collect();
+    let mut modal_ratio: Vec<f64> = ratios.iter().map(|r| r.1).collect();
+    field_ratio.sort_by(f64::total_cmp);
+    modal_ratio.sort_by(f64::total_cmp);
+    let median = field_ratio
+        .get(field_ratio.len() / 2)
+        .copied()
+        .unwrap_or(0.0);
+    let median_modal = modal_ratio
+        .get(modal_ratio.len() / 2)
+        .copied()
+        .unwrap_or(0.0);
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     let mut md = String::new();
     let _ = writeln!(
@@ -147,8 +148,7 @@ fn main() {
     let _ = writeln!(
         md,
         "| load cases designed / converged | {} / {} |",
-        cases.len(),
-        fit_cases.len()
+        summary.cases_designed, rom.provenance.load_cases_used
     );
     let _ = writeln!(
         md,
@@ -158,13 +158,18 @@ fn main() {
     let _ = writeln!(md, "| load cases + fit | {:.2} s |\n", t_solve + t_fit);
     let _ = writeln!(
         md,
-        "ROM static solve (modal Newton + the field of every grid and mass point) against the full corotational solve of the same held-out case:\n"
+        "ROM static solve against the full corotational solve of the same held-out case: the modal Newton solve alone, and with the reconstruction of the field of every grid and mass point ({} rows x {} coefficients):\n",
+        rom.rows(),
+        rom.m() + rom.field_monomials.len()
     );
     let _ = writeln!(
         md,
-        "| case | full solve (ms) | ROM solve (us) | speed-up |\n|---|---|---|---|\n{rows}"
+        "| case | full solve (ms) | ROM solve + field (us) | speed-up | ROM modal solve (us) | speed-up |\n|---|---|---|---|---|---|\n{rows}"
     );
-    let _ = writeln!(md, "Median speed-up: {median:.0}x.");
+    let _ = writeln!(
+        md,
+        "Median speed-up: {median:.0}x with the whole field, {median_modal:.0}x for the modal solve."
+    );
     let out = root.join("outputs/benchmarks/rom.md");
     flexrom::output::write_atomic(&out, md.as_bytes()).unwrap();
     println!("{md}");
