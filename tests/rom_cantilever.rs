@@ -69,16 +69,7 @@ fn fit_rom(model: &Model, nmodes: usize) -> ReducedModel {
         modes: &modes,
         columns: (0..nmodes).collect(),
     };
-    let prov = Provenance {
-        decks: vec!["cantilever".into()],
-        spc_set: Some(1),
-        load_cases_solved: 0,
-        load_cases_used: 0,
-        max_tip_deflection_m: 0.0,
-        reference_length_m: 1.0,
-        tip_grid: 21,
-        flexrom_version: String::new(),
-    };
+    let prov = Provenance::new(vec!["cantilever".into()], Some(1), 1.0, 21);
     let (rom, summary) = build(
         &s,
         &sys,

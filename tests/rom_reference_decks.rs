@@ -49,16 +49,7 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm) {
         modes: &modes,
         columns: (0..nmodes).collect(),
     };
-    let prov = Provenance {
-        decks: vec![],
-        spc_set: Some(spc),
-        load_cases_solved: 0,
-        load_cases_used: 0,
-        max_tip_deflection_m: 0.0,
-        reference_length_m: 0.0,
-        tip_grid: 0,
-        flexrom_version: String::new(),
-    };
+    let prov = Provenance::new(vec![], Some(spc), 0.0, 0);
     let (rom, summary) = build(
         &s,
         &sys,

@@ -88,16 +88,12 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         steps: args.steps,
         ..Default::default()
     };
-    let provenance = Provenance {
-        decks: args.decks.iter().map(|d| d.display().to_string()).collect(),
-        spc_set: spc,
-        load_cases_solved: 0,
-        load_cases_used: 0,
-        max_tip_deflection_m: 0.0,
-        reference_length_m: length,
-        tip_grid: model.grids[tip.0].id.0,
-        flexrom_version: env!("CARGO_PKG_VERSION").to_string(),
-    };
+    let provenance = Provenance::new(
+        args.decks.iter().map(|d| d.display().to_string()).collect(),
+        spc,
+        length,
+        model.grids[tip.0].id.0,
+    );
     let form = if args.conservative {
         StiffnessForm::Energy
     } else {

@@ -92,6 +92,28 @@ pub struct Provenance {
     pub flexrom_version: String,
 }
 
+impl Provenance {
+    /// Provenance of a fit of `decks`; the case counts and the largest tip deflection are
+    /// filled in by [`crate::rom::fit::build`].
+    pub fn new(
+        decks: Vec<String>,
+        spc_set: Option<u32>,
+        reference_length_m: f64,
+        tip_grid: u32,
+    ) -> Self {
+        Provenance {
+            decks,
+            spc_set,
+            load_cases_solved: 0,
+            load_cases_used: 0,
+            max_tip_deflection_m: 0.0,
+            reference_length_m,
+            tip_grid,
+            flexrom_version: env!("CARGO_PKG_VERSION").to_string(),
+        }
+    }
+}
+
 /// Fit diagnostics.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct FitReport {

@@ -51,16 +51,7 @@ fn main() {
         modes: &modes,
         columns: (0..nmodes).collect(),
     };
-    let prov = Provenance {
-        decks: vec![],
-        spc_set: Some(1001),
-        load_cases_solved: 0,
-        load_cases_used: 0,
-        max_tip_deflection_m: 0.0,
-        reference_length_m: 0.0,
-        tip_grid: 0,
-        flexrom_version: String::new(),
-    };
+    let prov = Provenance::new(vec![], Some(1001), 0.0, 0);
     let (rom, summary) = build(
         &s,
         &sys,
