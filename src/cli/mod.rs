@@ -39,8 +39,9 @@ pub enum Command {
     /// and mode combinations, tip, uniform and elliptic loads, gravity), or one subcase with
     /// --subcase/--scale; JSON report and an error-vs-deflection plot.
     Validate(validate::ValidateArgs),
-    /// The X-HALE pipeline on the bundled deck, results into outputs/xhale/ (deck summary,
-    /// clamped modes as JSON and VTK, and the later stages as they are added).
+    /// The X-HALE pipeline on the bundled deck, results into outputs/xhale/: deck summary,
+    /// clamped modes (JSON, VTK), the reduced-order model, its validation against held-out
+    /// nonlinear solves, and the steady aerodynamics of the rigid aircraft.
     Run(run::RunArgs),
     /// Vortex-lattice aerodynamics of rigid or prescribed-motion surfaces from a TOML case: steady solves
     /// (CL, induced drag, CM, span efficiency) or unsteady runs (time histories CSV, SVG plot, VTK of the wake).
