@@ -47,26 +47,18 @@ struct Reader {
 
 /// Read one or more files into a single deck.
 pub fn parse_files<P: AsRef<Path>>(paths: &[P]) -> Result<Deck, BdfError> {
-    let mut rd = Reader {
-        deck: Deck::default(),
-        card: CardBuffer::default(),
-        tabs: String::new(),
-        section: Section::Bulk,
-    };
+    let mut rd = Reader::new(Section::Bulk);
     for p in paths {
         let path = p.as_ref();
         let text = read_text(path)?;
         rd.section = initial_section(&text);
         rd.read_text(&text, &Arc::from(path), 0)?;
     }
-    if rd.deck.card_total() == 0 && rd.deck.case_control.effective_subcases().is_empty() {
-        let path = paths
-            .first()
-            .map(|p| p.as_ref().to_path_buf())
-            .unwrap_or_default();
-        return Err(BdfError::Empty { path });
-    }
-    Ok(rd.deck)
+    let first = paths
+        .first()
+        .map(|p| p.as_ref().to_path_buf())
+        .unwrap_or_default();
+    rd.finish(first)
 }
 
 /// Read one file.
@@ -77,20 +69,10 @@ pub fn parse_file(path: impl AsRef<Path>) -> Result<Deck, BdfError> {
 /// Read a deck from text; `name` stands for the file in messages, INCLUDE resolves relative to
 /// the current directory.
 pub fn parse_str(text: &str, name: &str) -> Result<Deck, BdfError> {
-    let mut rd = Reader {
-        deck: Deck::default(),
-        card: CardBuffer::default(),
-        tabs: String::new(),
-        section: initial_section(text),
-    };
+    let mut rd = Reader::new(initial_section(text));
     let path: Arc<Path> = Arc::from(Path::new(name));
     rd.read_text(text, &path, 0)?;
-    if rd.deck.card_total() == 0 && rd.deck.case_control.effective_subcases().is_empty() {
-        return Err(BdfError::Empty {
-            path: path.to_path_buf(),
-        });
-    }
-    Ok(rd.deck)
+    rd.finish(path.to_path_buf())
 }
 
 fn read_text(path: &Path) -> Result<String, BdfError> {
@@ -163,6 +145,23 @@ fn initial_section(text: &str) -> Section {
 }
 
 impl Reader {
+    fn new(section: Section) -> Self {
+        Reader {
+            deck: Deck::default(),
+            card: CardBuffer::default(),
+            tabs: String::new(),
+            section,
+        }
+    }
+
+    /// The deck, or [`BdfError::Empty`] (naming `path`) when it holds no card and no subcase.
+    fn finish(self, path: PathBuf) -> Result<Deck, BdfError> {
+        if self.deck.card_total() == 0 && self.deck.case_control.effective_subcases().is_empty() {
+            return Err(BdfError::Empty { path });
+        }
+        Ok(self.deck)
+    }
+
     fn flush(&mut self, file: &Arc<Path>) -> Result<(), BdfError> {
         if self.card.active {
             self.card.active = false;
@@ -333,12 +332,7 @@ impl Reader {
         let results: Vec<Result<(Deck, bool), BdfError>> = pieces
             .par_iter()
             .map(|(piece, line)| {
-                let mut rd = Reader {
-                    deck: Deck::default(),
-                    card: CardBuffer::default(),
-                    tabs: String::new(),
-                    section: Section::Bulk,
-                };
+                let mut rd = Reader::new(Section::Bulk);
                 // A path of its own per chunk: cloning one shared Arc for every card would make
                 // the threads fight over its reference count.
                 let own: Arc<Path> = Arc::from(&**path);

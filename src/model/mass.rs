@@ -19,14 +19,6 @@ pub struct MassProperties {
     pub beam_mass_kg: f64,
 }
 
-/// Gauss-Legendre points and weights on [0, 1] (3 points: exact for the cubic integrands of
-/// linearly varying mass per length).
-const GAUSS3: [(f64, f64); 3] = [
-    (0.112_701_665_379_258_3, 5.0 / 18.0),
-    (0.5, 8.0 / 18.0),
-    (0.887_298_334_620_741_7, 5.0 / 18.0),
-];
-
 pub(super) fn mass_properties(model: &Model) -> MassProperties {
     // Collect (mass, position, own inertia about its centre) items.
     let mut items: Vec<(f64, Vec3, Mat3)> = Vec::new();
@@ -36,13 +28,15 @@ pub(super) fn mass_properties(model: &Model) -> MassProperties {
         point_mass += m.mass;
     }
     let mut beam_mass = 0.0;
+    let gauss3 = crate::math::quadrature::gauss_legendre_unit(3);
     for b in &model.beams {
         let p = &model.beam_properties[b.property];
         let (xa, xb) = model.beam_ends(b);
         let len = (xb - xa).norm();
         for k in 0..p.stations.len() - 1 {
             let (s0, s1) = (p.stations[k].xb, p.stations[k + 1].xb);
-            for (g, w) in GAUSS3 {
+            // Three Gauss points: exact for the cubic integrands of a linearly varying mass.
+            for &(g, w) in &gauss3 {
                 let s = s0 + g * (s1 - s0);
                 let dm = p.mass_per_length_at(s) * len * (s1 - s0) * w;
                 if dm != 0.0 {

@@ -110,7 +110,7 @@ fn structural_grids(s: &Structure) -> Vec<usize> {
 
 /// Distance of each grid from the nearest constrained grid (`None` when nothing is
 /// constrained).
-fn free_lengths(s: &Structure) -> Option<Vec<f64>> {
+pub(crate) fn free_lengths(s: &Structure) -> Option<Vec<f64>> {
     let grids = &s.model.grids;
     let fixed: Vec<usize> = (0..grids.len())
         .filter(|&g| {

@@ -220,32 +220,6 @@ impl ReducedModel {
             .collect()
     }
 
-    /// Value of rows `r0..r0+3` and their Jacobian (3 x m, row-major) at `q`.
-    pub fn rows3_with_jacobian(&self, r0: usize, q: &[f64]) -> ([f64; 3], Vec<f64>) {
-        let m = self.m();
-        let mono = self.field_monomials.values(q);
-        let mj = self.field_monomials.jacobian(q);
-        let mut val = [0.0; 3];
-        let mut jac = vec![0.0; 3 * m];
-        for k in 0..3 {
-            let r = r0 + k;
-            let pl = self.phi.row(r);
-            let ph = self.phi_higher.row(r);
-            val[k] = pl.iter().zip(q).map(|(a, b)| a * b).sum::<f64>()
-                + ph.iter().zip(&mono).map(|(a, b)| a * b).sum::<f64>();
-            for p in 0..m {
-                let mut d = pl[p];
-                for (a, c) in ph.iter().enumerate() {
-                    if *c != 0.0 {
-                        d += c * mj[a * m + p];
-                    }
-                }
-                jac[k * m + p] = d;
-            }
-        }
-        (val, jac)
-    }
-
     /// Prepare a dead load: forces and gravity become weights on the field rows.
     pub fn prepare_load(&self, load: &RomLoad) -> PreparedLoad {
         let mut w = vec![0.0; self.rows()];

@@ -4,8 +4,8 @@
 //! and gravity. Errors are measured on the translations of every grid.
 
 use super::design::{
-    RetainedModesOwned, load_from_free_vector, modal_load, mode_amplitudes, reference_length,
-    tip_candidates,
+    RetainedModesOwned, free_lengths, load_from_free_vector, modal_load, mode_amplitudes,
+    reference_length, tip_candidates,
 };
 use super::fit::rom_load;
 use super::model::ReducedModel;
@@ -86,21 +86,15 @@ fn distributed(s: &Structure, length: f64, weight: impl Fn(f64) -> f64) -> LoadC
         trib[b.nodes[0].0] += 0.5 * l;
         trib[b.nodes[1].0] += 0.5 * l;
     }
-    let fixed: Vec<usize> = (0..ng)
-        .filter(|&g| {
-            s.dof[g].iter().any(|d| d.is_none())
-                && s.carrier[g] == crate::fe::structure::Carrier::Own
-        })
-        .collect();
+    let Some(free) = free_lengths(s) else {
+        return LoadCase::default();
+    };
     let mut f = vec![0.0; s.n_free];
     for g in 0..ng {
         if trib[g] == 0.0 {
             continue;
         }
-        let d = fixed
-            .iter()
-            .map(|&c| (s.model.grids[g].x - s.model.grids[c].x).norm())
-            .fold(f64::INFINITY, f64::min);
+        let d = free[g];
         let w = weight((d / length).min(1.0)) * trib[g];
         let fz = s.frame[g].transpose() * Vec3::new(0.0, 0.0, w);
         for k in 0..3 {
@@ -163,26 +157,14 @@ pub fn held_out_cases(
             });
         }
     };
-    let mut tipf = vec![0.0; s.n_free];
-    let fz = s.frame[tip.0].transpose() * Vec3::new(0.0, 0.0, 1.0);
-    let (master, _) = s.carried(tip);
-    let _ = master;
-    for k in 0..3 {
-        if let Some(i) = s.dof[tip.0][k] {
-            tipf[i] = fz[k];
-        }
-    }
-    let tip_load = if s.dof[tip.0].iter().any(|d| d.is_some()) {
-        load_from_free_vector(s, &tipf)
-    } else {
-        LoadCase {
-            nodal: vec![crate::model::loads::NodalLoad {
-                node: tip,
-                force: Vec3::new(0.0, 0.0, 1.0),
-                moment: Vec3::zeros(),
-            }],
-            gravity: Vec3::zeros(),
-        }
+    // A unit upward force at the tip grid (carried grids pass it to their master).
+    let tip_load = LoadCase {
+        nodal: vec![crate::model::loads::NodalLoad {
+            node: tip,
+            force: Vec3::new(0.0, 0.0, 1.0),
+            moment: Vec3::zeros(),
+        }],
+        gravity: Vec3::zeros(),
     };
     scaled("tip force", "tip force", tip_load);
     scaled("uniform load", "uniform", distributed(s, length, |_| 1.0));
