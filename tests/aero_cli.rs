@@ -8,12 +8,6 @@ fn examples() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("bdf-examples/aero")
 }
 
-fn shared_present() -> bool {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/xhale/emx07.dat")
-        .exists()
-}
-
 fn flexrom(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_flexrom"))
         .args(args)
@@ -27,13 +21,6 @@ fn every_case_file_parses() {
     for e in std::fs::read_dir(examples()).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "toml") {
-            let needs_shared = std::fs::read_to_string(&p)
-                .unwrap()
-                .contains("shared/xhale");
-            if needs_shared && !shared_present() {
-                eprintln!("NOTICE: {} needs ../shared; skipped", p.display());
-                continue;
-            }
             flexrom::aero::case::AeroCase::from_file(&p)
                 .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             n += 1;

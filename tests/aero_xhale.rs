@@ -1,35 +1,13 @@
 //! X-HALE rigid geometry at 16 m/s, rho = 1.22161 (bdf-examples/aero/xhale_steady.toml): CL vs angle of attack
-//! and the trim-lift check of ../shared/xhale/README.md sec. 5.2 (weight 10.862 kg x g = 106.5 N, so
+//! and the trim-lift check of the X-HALE data notes (sec. 5.2) (weight 10.862 kg x g = 106.5 N, so
 //! CL_trim = 106.5 / (q S) ~ 0.57 at about 0.5 deg body angle with a 3-D slope near 5.5 /rad). The case reads
-//! the EMX-07 camber line and polars from the shared data folder: without it the test prints a notice and
-//! skips, unless FLEXROM_REQUIRE_SHARED=1, which makes it fail.
+//! the EMX-07 camber line and polars from bdf-examples/aero/xhale/.
 
 use flexrom::aero::case::AeroCase;
 use std::path::PathBuf;
 
-fn shared_present() -> bool {
-    let shared = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/xhale/emx07.dat");
-    if shared.exists() {
-        return true;
-    }
-    if std::env::var("FLEXROM_REQUIRE_SHARED").as_deref() == Ok("1") {
-        panic!(
-            "FLEXROM_REQUIRE_SHARED=1 but {} is missing",
-            shared.display()
-        );
-    }
-    eprintln!(
-        "NOTICE: {} not found; X-HALE aero test skipped",
-        shared.display()
-    );
-    false
-}
-
 #[test]
 fn xhale_lift_curve_and_trim_lift() {
-    if !shared_present() {
-        return;
-    }
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("bdf-examples/aero/xhale_steady.toml");
     let case = AeroCase::from_file(&p).unwrap();
     let rows = case.run(false).unwrap().rows;
