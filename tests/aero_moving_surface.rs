@@ -6,7 +6,7 @@
 //!     prescribed-motion cases; the influence matrix is factored once);
 //! (B) in a frame translating with the mean flight: the air is a uniform stream and every step the corners are
 //!     moved and given their velocities, as a deforming structure would give them (the influence matrix is
-//!     re-assembled every step and solved by refinement from an older factorization or re-factored).
+//!     re-assembled every step and solved by GMRES preconditioned with an older factorization, or re-factored).
 //! The total force of (B), rotated into body axes, must equal that of (A). They differ only in where the newest
 //! shed vortex sits in the first step (A: fixed to the body at the trailing edge; B: where the trailing edge was
 //! one step earlier, O(h_dot dt)) and in the rotating frame's first-order wake convection in (A), so the
@@ -101,14 +101,17 @@ fn moving_corners_match_body_frame_motion() {
     }
     let stats = b.stats();
     println!(
-        "worst force difference {worst:.2e} of q S (peak CZ {peak:.4}); moving corners: {} assemblies, {} factorizations, {} refinement iterations in {} steps",
-        stats.assemblies, stats.factorizations, stats.refinements, stats.steps
+        "worst force difference {worst:.2e} of q S (peak CZ {peak:.4}); moving corners: {} assemblies, {} factorizations, {} GMRES iterations in {} steps",
+        stats.assemblies, stats.factorizations, stats.gmres_iterations, stats.steps
     );
     assert!(
         worst < 1e-3 * peak,
         "difference {worst:.3e} vs peak {peak:.3e}"
     );
-    // the deforming path re-assembles every step; the fixed one factors once
+    // the deforming path re-assembles every step but keeps using an old factorization as the GMRES
+    // preconditioner (a 2 deg pitch and 0.05 chord plunge need about three iterations a step); the fixed one
+    // factors once
     assert_eq!(stats.assemblies, steps);
+    assert!(stats.factorizations <= 5, "{} factorizations", stats.factorizations);
     assert_eq!(a.stats().factorizations, 1);
 }

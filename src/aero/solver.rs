@@ -5,8 +5,8 @@
 //!   A Gamma = -n . (v_air(c) - v_surface(c) + v_wake(c))
 //! for the ring circulations, the first wake row tied to the trailing edge (Kutta); (5) loads (see `loads`).
 //! The LU factorization of A is kept while the geometry (surface and first wake row) is unchanged; when it has
-//! moved, A is re-assembled in O(N^2) and the old factorization is used to iterate (iterative refinement),
-//! re-factoring only when that does not converge quickly. dGamma/dt: backward difference on the first two steps,
+//! moved, A is re-assembled in O(N^2) and solved by GMRES preconditioned with the old factorization (`math::gmres`),
+//! re-factoring only when that needs many iterations. dGamma/dt: backward difference on the first two steps,
 //! then second-order backward (BDF2). Frame: the caller's solver frame (see [`AirField`]); SI units.
 // `!(x > 0.0)` is meant: NaN must fail these checks too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -19,6 +19,7 @@ use crate::aero::lattice::{Lattice, SurfaceState};
 use crate::aero::loads::{LoadInputs, PanelLoads, panel_loads};
 use crate::aero::wake::SurfaceWake;
 use crate::math::Vec3;
+use crate::math::gmres::gmres_lu;
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{Col, Mat};
 
@@ -99,9 +100,18 @@ pub struct SolverStats {
     pub factorizations: usize,
     /// Influence-matrix assemblies.
     pub assemblies: usize,
-    /// Iterative-refinement iterations (on a re-assembled matrix with an older factorization).
-    pub refinements: usize,
+    /// GMRES iterations (on a re-assembled matrix, preconditioned with an older factorization).
+    pub gmres_iterations: usize,
 }
+
+/// Relative residual (2-norm) of the circulation solve on a moved geometry.
+const SOLVE_TOL: f64 = 1e-11;
+/// GMRES iterations allowed before giving up on the old factorization and factoring the new matrix.
+const GMRES_MAX_ITER: usize = 40;
+/// Re-factor (with the new matrix, for the steps to come) once GMRES needs more than this many iterations: an
+/// iteration costs one O(n^2) product and one LU solve, a factorization (2/3) n^3, so a factorization pays for
+/// itself within a few steps once the iterations grow past about ten.
+const REFACTOR_ITER: usize = 10;
 
 struct Factor {
     aic: Mat<f64>,
@@ -453,24 +463,15 @@ impl UvlmSolver {
                 .topology
                 .influence_matrix(vertices, colloc, normals, rc);
             self.stats.assemblies += 1;
-            let refined = self.factor.as_ref().and_then(|f| {
-                let bnorm = b.norm_max().max(1e-300);
-                let mut x = f.lu.solve(&b);
-                for it in 1..=6 {
-                    let r = &b - &aic * &x;
-                    if r.norm_max() <= 1e-11 * bnorm {
-                        return Some((x, it));
-                    }
-                    x += f.lu.solve(&r);
-                }
-                None
+            let krylov = self.factor.as_ref().and_then(|f| {
+                gmres_lu(&aic, &f.lu, &b, SOLVE_TOL, GMRES_MAX_ITER).map(|s| (s.x, s.iterations))
             });
-            match refined {
+            match krylov {
                 Some((x, it)) => {
-                    self.stats.refinements += it;
+                    self.stats.gmres_iterations += it;
                     if let Some(f) = &mut self.factor {
                         f.aic = aic;
-                        if it > 3 {
+                        if it > REFACTOR_ITER {
                             f.lu = f.aic.partial_piv_lu();
                             self.stats.factorizations += 1;
                         }

@@ -1,6 +1,7 @@
 //! Small fixed-size math shared by every stage: 3-vectors, 3x3 matrices and rotations
 //! (nalgebra). Big sparse and dense linear algebra uses faer.
 
+pub mod gmres;
 pub mod quadrature;
 pub mod rotation;
 
