@@ -112,6 +112,10 @@ fn moving_corners_match_body_frame_motion() {
     // preconditioner (a 2 deg pitch and 0.05 chord plunge need about three iterations a step); the fixed one
     // factors once
     assert_eq!(stats.assemblies, steps);
-    assert!(stats.factorizations <= 5, "{} factorizations", stats.factorizations);
+    assert!(
+        stats.factorizations <= 5,
+        "{} factorizations",
+        stats.factorizations
+    );
     assert_eq!(a.stats().factorizations, 1);
 }

@@ -103,13 +103,27 @@ impl AeroCase {
 
     /// Run the case. `vtk` enables the snapshots.
     pub fn run(&self, vtk: bool) -> Result<CaseResult, AeroError> {
+        self.run_with_progress(vtk, &indicatif::ProgressBar::hidden())
+    }
+
+    /// Run the case, advancing `progress` by one per time step (unsteady) or per angle of attack (steady); its
+    /// length is set here.
+    pub fn run_with_progress(
+        &self,
+        vtk: bool,
+        progress: &indicatif::ProgressBar,
+    ) -> Result<CaseResult, AeroError> {
         match self.mode {
-            RunMode::Steady => self.run_steady(vtk),
-            RunMode::Unsteady => self.run_unsteady(vtk),
+            RunMode::Steady => self.run_steady(vtk, progress),
+            RunMode::Unsteady => self.run_unsteady(vtk, progress),
         }
     }
 
-    fn run_steady(&self, vtk: bool) -> Result<CaseResult, AeroError> {
+    fn run_steady(
+        &self,
+        vtk: bool,
+        progress: &indicatif::ProgressBar,
+    ) -> Result<CaseResult, AeroError> {
         let alphas = if self.alpha_sweep_rad.is_empty() {
             vec![self.motion.alpha_rad]
         } else {
@@ -119,7 +133,9 @@ impl AeroCase {
         let mut solver = UvlmSolver::new(&state, self.settings(), 0.0)?;
         let mut rows = Vec::new();
         let mut snapshots = Vec::new();
+        progress.set_length(alphas.len() as u64);
         for (k, &alpha) in alphas.iter().enumerate() {
+            progress.inc(1);
             let air = BodyFrameAir {
                 motion: RigidMotion::steady(self.motion.speed_m_s, alpha),
                 gusts: vec![],
@@ -146,7 +162,11 @@ impl AeroCase {
         })
     }
 
-    fn run_unsteady(&self, vtk: bool) -> Result<CaseResult, AeroError> {
+    fn run_unsteady(
+        &self,
+        vtk: bool,
+        progress: &indicatif::ProgressBar,
+    ) -> Result<CaseResult, AeroError> {
         let air = BodyFrameAir {
             motion: self.motion,
             gusts: self.gusts.clone(),
@@ -155,7 +175,9 @@ impl AeroCase {
         let mut solver = UvlmSolver::new(&self.state_at(0.0, dt), self.settings(), 0.0)?;
         let mut rows = Vec::with_capacity(self.steps);
         let mut snapshots = Vec::new();
+        progress.set_length(self.steps as u64);
         for n in 1..=self.steps {
+            progress.inc(1);
             let t = n as f64 * dt;
             let state = self.state_at(t, dt);
             let loads = solver.step(&state, &air, dt)?;

@@ -27,7 +27,18 @@ pub fn run(args: &AeroArgs) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("outputs").join("aero").join(stem));
     let t0 = std::time::Instant::now();
-    let result = case.run(true)?;
+    let pb = indicatif::ProgressBar::new(0);
+    pb.set_style(
+        indicatif::ProgressStyle::with_template(if case.mode == RunMode::Steady {
+            "steady solves {bar:40} {pos}/{len} {elapsed_precise}"
+        } else {
+            "time steps {bar:40} {pos}/{len} {elapsed_precise} eta {eta}"
+        })
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let result = case.run_with_progress(true, &pb);
+    pb.finish_and_clear();
+    let result = result?;
     eprintln!(
         "{}: {} panels, {} rows, {} wake rings at the end, {:.2} s",
         case.title,
