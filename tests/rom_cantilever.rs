@@ -212,3 +212,30 @@ fn fit_is_reproducible_across_thread_counts() {
     };
     assert_eq!(run(1), run(2), "tensors differ between 1 and 2 threads");
 }
+
+/// A model read back from its JSON passes the consistency check; a file whose parts do not fit (a truncated
+/// matrix, a monomial index beyond the modes) is rejected with a message naming the part, never a panic.
+#[test]
+fn rom_file_consistency_is_checked() {
+    let f = fixture();
+    let rom = fit_rom(&f.model, 3);
+    let text = serde_json::to_string(&rom).unwrap();
+    let back: ReducedModel = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, rom);
+    back.check().unwrap();
+    let mut bad = back.clone();
+    bad.phi_higher.data.pop();
+    assert!(bad.check().unwrap_err().contains("phi_higher"));
+    let mut bad = back.clone();
+    bad.modes.pop();
+    assert!(bad.check().unwrap_err().contains("coordinates"));
+    let corrupted = text.replacen("\"terms\":[[0,0]", "\"terms\":[[0,7]", 1);
+    assert_ne!(
+        corrupted, text,
+        "the fixture's first field monomial is q0^2"
+    );
+    let e = serde_json::from_str::<ReducedModel>(&corrupted)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("monomial 0"), "{e}");
+}

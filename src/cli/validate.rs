@@ -62,6 +62,8 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
             crate::rom::model::SCHEMA_VERSION
         );
     }
+    rom.check()
+        .map_err(|e| anyhow::anyhow!("{}: inconsistent ROM file: {e}", rom_path.display()))?;
     let model = load_model(decks)?;
     if model.grids.len() != rom.grids.len()
         || model

@@ -49,6 +49,33 @@ impl Matrix {
     pub fn row(&self, r: usize) -> &[f64] {
         &self.data[r * self.cols..(r + 1) * self.cols]
     }
+    /// `self * x` (length `rows`).
+    pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
+        if self.rows == 0 || self.cols == 0 {
+            return vec![0.0; self.rows];
+        }
+        let a = faer::MatRef::from_row_major_slice(&self.data, self.rows, self.cols);
+        let y = a * faer::ColRef::from_slice(x);
+        y.iter().copied().collect()
+    }
+    /// `self^T * w` (length `cols`). A `w` with few non-zero entries (a few loaded grids) costs only their rows.
+    pub fn tr_mul_vec(&self, w: &[f64]) -> Vec<f64> {
+        let nnz = w.iter().filter(|v| **v != 0.0).count();
+        if self.rows == 0 || self.cols == 0 || nnz * 8 < self.rows {
+            let mut y = vec![0.0; self.cols];
+            for (r, &wr) in w.iter().enumerate() {
+                if wr != 0.0 {
+                    for (yk, a) in y.iter_mut().zip(self.row(r)) {
+                        *yk += wr * a;
+                    }
+                }
+            }
+            return y;
+        }
+        let a = faer::MatRef::from_row_major_slice(&self.data, self.rows, self.cols);
+        let y = a.transpose() * faer::ColRef::from_slice(w);
+        y.iter().copied().collect()
+    }
 }
 
 /// A retained clamped normal mode.
@@ -192,6 +219,82 @@ impl ReducedModel {
         self.modes.len()
     }
 
+    /// Check that the parts of a model read from a file fit together (sizes of every matrix against the modes,
+    /// grids, mass points and monomials, mass-point grids in range, finite numbers), so that evaluating it cannot
+    /// index out of bounds. The message names the first part that does not fit.
+    pub fn check(&self) -> Result<(), String> {
+        let m = self.m();
+        let rows = 6 * self.grids.len() + 3 * self.mass_points.len();
+        let shape = |name: &str, a: &Matrix, r: usize, c: usize| {
+            if a.rows != r || a.cols != c || a.data.len() != r * c {
+                Err(format!(
+                    "{name} is {} x {} with {} numbers, expected {r} x {c}",
+                    a.rows,
+                    a.cols,
+                    a.data.len()
+                ))
+            } else if a.data.iter().any(|v| !v.is_finite()) {
+                Err(format!("{name} holds a non-finite number"))
+            } else {
+                Ok(())
+            }
+        };
+        for (name, mono) in [
+            ("field_monomials", &self.field_monomials),
+            ("stiffness_monomials", &self.stiffness_monomials),
+            ("energy_monomials", &self.energy_monomials),
+        ] {
+            if mono.m != m {
+                return Err(format!(
+                    "{name} are in {} coordinates, the model has {m} modes",
+                    mono.m
+                ));
+            }
+        }
+        shape("phi", &self.phi, rows, m)?;
+        shape(
+            "phi_higher",
+            &self.phi_higher,
+            rows,
+            self.field_monomials.len(),
+        )?;
+        shape(
+            "stiffness",
+            &self.stiffness,
+            m,
+            self.stiffness_monomials.len(),
+        )?;
+        if self.energy.len() != self.energy_monomials.len() {
+            return Err(format!(
+                "energy has {} coefficients for {} monomials",
+                self.energy.len(),
+                self.energy_monomials.len()
+            ));
+        }
+        if let Some(k) = self
+            .mass_points
+            .iter()
+            .position(|p| p.grid >= self.grids.len())
+        {
+            return Err(format!(
+                "mass point {k} refers to grid index {} of {}",
+                self.mass_points[k].grid,
+                self.grids.len()
+            ));
+        }
+        if let Some(p) = self
+            .modes
+            .iter()
+            .position(|md| !(md.omega2.is_finite() && md.omega2 > 0.0))
+        {
+            return Err(format!(
+                "mode {p}: omega^2 = {} is not positive",
+                self.modes[p].omega2
+            ));
+        }
+        Ok(())
+    }
+
     /// Number of field rows.
     pub fn rows(&self) -> usize {
         self.phi.rows
@@ -205,19 +308,11 @@ impl ReducedModel {
     /// The whole displacement field at `q`.
     pub fn displacement(&self, q: &[f64]) -> Vec<f64> {
         let mono = self.field_monomials.values(q);
-        (0..self.rows())
-            .map(|r| {
-                let l: f64 = self.phi.row(r).iter().zip(q).map(|(a, b)| a * b).sum();
-                let h: f64 = self
-                    .phi_higher
-                    .row(r)
-                    .iter()
-                    .zip(&mono)
-                    .map(|(a, b)| a * b)
-                    .sum();
-                l + h
-            })
-            .collect()
+        let mut u = self.phi.mul_vec(q);
+        for (a, b) in u.iter_mut().zip(self.phi_higher.mul_vec(&mono)) {
+            *a += b;
+        }
+        u
     }
 
     /// Prepare a dead load: forces and gravity become weights on the field rows.
@@ -240,24 +335,9 @@ impl ReducedModel {
                 }
             }
         }
-        let m = self.m();
-        let nm = self.field_monomials.len();
-        let mut linear = vec![0.0; m];
-        let mut higher = vec![0.0; nm];
-        for (r, &wr) in w.iter().enumerate() {
-            if wr == 0.0 {
-                continue;
-            }
-            for (p, l) in linear.iter_mut().enumerate() {
-                *l += wr * self.phi.at(r, p);
-            }
-            for (a, h) in higher.iter_mut().enumerate() {
-                *h += wr * self.phi_higher.at(r, a);
-            }
-        }
         PreparedLoad {
-            linear,
-            higher,
+            linear: self.phi.tr_mul_vec(&w),
+            higher: self.phi_higher.tr_mul_vec(&w),
             moments,
         }
     }
@@ -295,11 +375,11 @@ impl ReducedModel {
                 let v = tangent(&psi).transpose() * mo;
                 for k in 0..3 {
                     let r = r0 + k;
-                    for (p, l) in lin.iter_mut().enumerate() {
-                        *l += v[k] * self.phi.at(r, p);
+                    for (l, a) in lin.iter_mut().zip(self.phi.row(r)) {
+                        *l += v[k] * a;
                     }
-                    for (a, h) in high.iter_mut().enumerate() {
-                        *h += v[k] * self.phi_higher.at(r, a);
+                    for (h, a) in high.iter_mut().zip(self.phi_higher.row(r)) {
+                        *h += v[k] * a;
                     }
                 }
             }
@@ -321,16 +401,12 @@ impl ReducedModel {
         match form {
             StiffnessForm::Tensors => {
                 let vals = self.stiffness_monomials.values(q);
-                let mj = self.stiffness_monomials.jacobian(q);
                 for p in 0..m {
                     let g = self.stiffness.row(p);
                     f[p] += g.iter().zip(&vals).map(|(a, b)| a * b).sum::<f64>();
-                    for (a, c) in g.iter().enumerate() {
-                        if *c != 0.0 {
-                            for r in 0..m {
-                                jac[p * m + r] += c * mj[a * m + r];
-                            }
-                        }
+                    let row = self.stiffness_monomials.weighted_gradient(q, g);
+                    for (j, v) in jac[p * m..(p + 1) * m].iter_mut().zip(row) {
+                        *j += v;
                     }
                 }
             }

@@ -8,17 +8,163 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Highest degree a monomial list may hold (the quartic mode components).
+pub const MAX_DEGREE: usize = 4;
+
 /// An ordered list of monomials.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+///
+/// Evaluation runs over flat per-degree index arrays built once from `terms` (at construction and when read
+/// from a file), so a gradient or Hessian costs a few multiplications per monomial and no allocation besides
+/// its result.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(try_from = "MonomialsFile", into = "MonomialsFile")]
 pub struct Monomials {
     /// Number of modal coordinates.
     pub m: usize,
     /// Index tuples (sorted ascending), e.g. `[0, 0, 2]` for `q0^2 q2`.
     pub terms: Vec<Vec<u16>>,
+    flat: ByDegree,
+}
+
+impl PartialEq for Monomials {
+    fn eq(&self, other: &Self) -> bool {
+        self.m == other.m && self.terms == other.terms
+    }
+}
+
+/// The file form: the coordinates count and the index tuples.
+#[derive(Clone, Serialize, Deserialize)]
+struct MonomialsFile {
+    m: usize,
+    terms: Vec<Vec<u16>>,
+}
+
+impl TryFrom<MonomialsFile> for Monomials {
+    type Error = String;
+    fn try_from(f: MonomialsFile) -> Result<Self, String> {
+        Monomials::from_terms(f.m, f.terms)
+    }
+}
+
+impl From<Monomials> for MonomialsFile {
+    fn from(m: Monomials) -> Self {
+        MonomialsFile {
+            m: m.m,
+            terms: m.terms,
+        }
+    }
+}
+
+/// Monomial positions and index tuples grouped by degree.
+#[derive(Debug, Clone, Default)]
+struct ByDegree {
+    d1: Vec<(u32, [u16; 1])>,
+    d2: Vec<(u32, [u16; 2])>,
+    d3: Vec<(u32, [u16; 3])>,
+    d4: Vec<(u32, [u16; 4])>,
+}
+
+impl ByDegree {
+    fn new(terms: &[Vec<u16>]) -> Self {
+        let mut f = ByDegree::default();
+        for (a, t) in terms.iter().enumerate() {
+            let a = a as u32;
+            match t.len() {
+                1 => f.d1.push((a, [t[0]])),
+                2 => f.d2.push((a, [t[0], t[1]])),
+                3 => f.d3.push((a, [t[0], t[1], t[2]])),
+                4 => f.d4.push((a, [t[0], t[1], t[2], t[3]])),
+                _ => {}
+            }
+        }
+        f
+    }
+}
+
+/// `q[t_k]` for each position k of a term.
+#[inline(always)]
+fn gather<const D: usize>(q: &[f64], t: &[u16; D]) -> [f64; D] {
+    std::array::from_fn(|k| q[t[k] as usize])
+}
+
+/// The product of all entries of `v` but position `skip`.
+#[inline(always)]
+fn product_without<const D: usize>(v: &[f64; D], skip: usize) -> f64 {
+    let mut p = 1.0;
+    for (k, x) in v.iter().enumerate() {
+        if k != skip {
+            p *= x;
+        }
+    }
+    p
+}
+
+/// The product of all entries of `v` but positions `x` and `y`.
+#[inline(always)]
+fn product_without2<const D: usize>(v: &[f64; D], x: usize, y: usize) -> f64 {
+    let mut p = 1.0;
+    for (k, e) in v.iter().enumerate() {
+        if k != x && k != y {
+            p *= e;
+        }
+    }
+    p
+}
+
+fn values_d<const D: usize>(list: &[(u32, [u16; D])], q: &[f64], out: &mut [f64]) {
+    for (a, t) in list {
+        out[*a as usize] = gather(q, t).iter().product();
+    }
+}
+
+fn gradient_d<const D: usize>(list: &[(u32, [u16; D])], q: &[f64], w: &[f64], g: &mut [f64]) {
+    for (a, t) in list {
+        let wa = w[*a as usize];
+        if wa == 0.0 {
+            continue;
+        }
+        let v = gather(q, t);
+        for j in 0..D {
+            g[t[j] as usize] += wa * product_without(&v, j);
+        }
+    }
+}
+
+fn hessian_d<const D: usize>(
+    list: &[(u32, [u16; D])],
+    q: &[f64],
+    w: &[f64],
+    m: usize,
+    h: &mut [f64],
+) {
+    for (a, t) in list {
+        let wa = w[*a as usize];
+        if wa == 0.0 {
+            continue;
+        }
+        let v = gather(q, t);
+        for x in 0..D {
+            for y in x + 1..D {
+                let val = wa * product_without2(&v, x, y);
+                let (i, j) = (t[x] as usize, t[y] as usize);
+                h[i * m + j] += val;
+                h[j * m + i] += val;
+            }
+        }
+    }
+}
+
+fn jacobian_d<const D: usize>(list: &[(u32, [u16; D])], q: &[f64], m: usize, jac: &mut [f64]) {
+    for (a, t) in list {
+        let v = gather(q, t);
+        for j in 0..D {
+            jac[*a as usize * m + t[j] as usize] += product_without(&v, j);
+        }
+    }
 }
 
 impl Monomials {
-    /// All monomials of the given degrees with at most `max_distinct` distinct indices, in
+    /// All monomials of the given degrees (1 to [`MAX_DEGREE`]) with at most `max_distinct` distinct indices, in
     /// degree order then lexicographic order.
     pub fn new(m: usize, degrees: std::ops::RangeInclusive<usize>, max_distinct: usize) -> Self {
         fn build(
@@ -31,7 +177,7 @@ impl Monomials {
         ) {
             if cur.len() == d {
                 let distinct = 1 + cur.windows(2).filter(|w| w[0] != w[1]).count();
-                if d == 0 || distinct <= max_distinct {
+                if distinct <= max_distinct {
                     out.push(cur.clone());
                 }
                 return;
@@ -42,6 +188,10 @@ impl Monomials {
                 cur.pop();
             }
         }
+        assert!(
+            *degrees.start() >= 1 && *degrees.end() <= MAX_DEGREE,
+            "monomial degrees 1 to {MAX_DEGREE}"
+        );
         let mut terms = Vec::new();
         for d in degrees {
             build(
@@ -53,7 +203,28 @@ impl Monomials {
                 &mut terms,
             );
         }
-        Monomials { m, terms }
+        let flat = ByDegree::new(&terms);
+        Monomials { m, terms, flat }
+    }
+
+    /// Monomials from their index tuples (as read from a file): every tuple sorted, of degree 1 to
+    /// [`MAX_DEGREE`], with indices below `m`; otherwise a message naming the first bad tuple.
+    pub fn from_terms(m: usize, terms: Vec<Vec<u16>>) -> Result<Self, String> {
+        for (a, t) in terms.iter().enumerate() {
+            if t.is_empty() || t.len() > MAX_DEGREE {
+                return Err(format!(
+                    "monomial {a} has degree {} (1 to {MAX_DEGREE} allowed)",
+                    t.len()
+                ));
+            }
+            if t.iter().any(|&i| i as usize >= m) || t.windows(2).any(|w| w[0] > w[1]) {
+                return Err(format!(
+                    "monomial {a} {t:?}: indices must be sorted and below {m}"
+                ));
+            }
+        }
+        let flat = ByDegree::new(&terms);
+        Ok(Monomials { m, terms, flat })
     }
 
     pub fn len(&self) -> usize {
@@ -66,29 +237,23 @@ impl Monomials {
 
     /// Values of every monomial at `q`.
     pub fn values(&self, q: &[f64]) -> Vec<f64> {
-        self.terms
-            .iter()
-            .map(|t| t.iter().map(|&i| q[i as usize]).product())
-            .collect()
+        let mut out = vec![0.0; self.len()];
+        let f = &self.flat;
+        values_d(&f.d1, q, &mut out);
+        values_d(&f.d2, q, &mut out);
+        values_d(&f.d3, q, &mut out);
+        values_d(&f.d4, q, &mut out);
+        out
     }
 
     /// `sum_a w[a] * d(q^a)/dq_p` for every p.
     pub fn weighted_gradient(&self, q: &[f64], w: &[f64]) -> Vec<f64> {
         let mut g = vec![0.0; self.m];
-        for (t, &wa) in self.terms.iter().zip(w) {
-            if wa == 0.0 {
-                continue;
-            }
-            for j in 0..t.len() {
-                let mut prod = wa;
-                for (k, &i) in t.iter().enumerate() {
-                    if k != j {
-                        prod *= q[i as usize];
-                    }
-                }
-                g[t[j] as usize] += prod;
-            }
-        }
+        let f = &self.flat;
+        gradient_d(&f.d1, q, w, &mut g);
+        gradient_d(&f.d2, q, w, &mut g);
+        gradient_d(&f.d3, q, w, &mut g);
+        gradient_d(&f.d4, q, w, &mut g);
         g
     }
 
@@ -96,25 +261,10 @@ impl Monomials {
     pub fn weighted_hessian(&self, q: &[f64], w: &[f64]) -> Vec<f64> {
         let m = self.m;
         let mut h = vec![0.0; m * m];
-        for (t, &wa) in self.terms.iter().zip(w) {
-            if wa == 0.0 {
-                continue;
-            }
-            for j in 0..t.len() {
-                for l in 0..t.len() {
-                    if l == j {
-                        continue;
-                    }
-                    let mut prod = wa;
-                    for (k, &i) in t.iter().enumerate() {
-                        if k != j && k != l {
-                            prod *= q[i as usize];
-                        }
-                    }
-                    h[t[j] as usize * m + t[l] as usize] += prod;
-                }
-            }
-        }
+        let f = &self.flat;
+        hessian_d(&f.d2, q, w, m, &mut h);
+        hessian_d(&f.d3, q, w, m, &mut h);
+        hessian_d(&f.d4, q, w, m, &mut h);
         h
     }
 
@@ -122,17 +272,11 @@ impl Monomials {
     pub fn jacobian(&self, q: &[f64]) -> Vec<f64> {
         let m = self.m;
         let mut jac = vec![0.0; self.len() * m];
-        for (a, t) in self.terms.iter().enumerate() {
-            for j in 0..t.len() {
-                let mut prod = 1.0;
-                for (k, &i) in t.iter().enumerate() {
-                    if k != j {
-                        prod *= q[i as usize];
-                    }
-                }
-                jac[a * m + t[j] as usize] += prod;
-            }
-        }
+        let f = &self.flat;
+        jacobian_d(&f.d1, q, m, &mut jac);
+        jacobian_d(&f.d2, q, m, &mut jac);
+        jacobian_d(&f.d3, q, m, &mut jac);
+        jacobian_d(&f.d4, q, m, &mut jac);
         jac
     }
 
@@ -169,6 +313,28 @@ mod tests {
             Monomials::new(3, 1..=1, 3).terms,
             vec![vec![0], vec![1], vec![2]]
         );
+    }
+
+    /// The file form round-trips and rebuilds the evaluation arrays; malformed tuples are errors, not panics.
+    #[test]
+    fn file_form_round_trips_and_is_checked() {
+        let mono = Monomials::new(3, 2..=4, 3);
+        let text = serde_json::to_string(&mono).unwrap();
+        let back: Monomials = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, mono);
+        let q = [0.2, -0.4, 0.9];
+        assert_eq!(back.values(&q), mono.values(&q));
+        for bad in [
+            r#"{"m":2,"terms":[[0,2]]}"#,
+            r#"{"m":2,"terms":[[1,0]]}"#,
+            r#"{"m":2,"terms":[[0,0,0,0,0]]}"#,
+            r#"{"m":2,"terms":[[]]}"#,
+        ] {
+            let e = serde_json::from_str::<Monomials>(bad)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("monomial 0"), "{bad}: {e}");
+        }
     }
 
     #[test]

@@ -161,6 +161,16 @@ fn main() {
         md,
         "Median speed-up: {median:.0}x with the whole field, {median_modal:.0}x for the modal solve."
     );
+    let _ = writeln!(
+        md,
+        "\nWhere the ROM time goes: the field is one dense product with the {} x {} mode-component matrix. \
+         The mode-shaped cases (f = M Phi omega^2 c) put a moment on every grid, and moments act through the \
+         rotation of their grid (exact, not linearised), so every Newton iteration evaluates the rotation rows \
+         of all loaded grids and projects back; force-only loads (tip, distributed, gravity, and aerodynamic \
+         forces at the surface points) are prepared once and then cost only the polynomial evaluation.",
+        rom.rows(),
+        rom.phi.cols + rom.phi_higher.cols
+    );
     let out = root.join("outputs/benchmarks/rom.md");
     flexrom::output::write_atomic(&out, md.as_bytes()).unwrap();
     println!("{md}");
