@@ -12,7 +12,9 @@ use std::f64::consts::PI;
 
 #[test]
 fn tip_moment_rolls_up_to_the_full_circle() {
-    // A3: lambda = M L / (2 pi EI) -> (x_tip/L, z_tip/L); tip rotation 2 pi lambda.
+    // A3: lambda = M L / (2 pi EI) -> (x_tip/L, z_tip/L); tip rotation 2 pi lambda. The values are the
+    // reference's printed digits (at lambda = 0.25 they are 2/pi, rounded as printed).
+    #[allow(clippy::approx_constant)]
     let table = [
         (0.05, 0.983632, 0.155792),
         (0.10, 0.935489, 0.303959),

@@ -60,7 +60,10 @@ fn exponent(i: &str) -> IResult<&str, (Option<char>, &str)> {
 
 /// A Nastran real: a mantissa with a decimal point and an optional exponent, or an integer
 /// mantissa with an exponent (`1E3`, and `9+2` = 900 as older pre-processors write it).
-fn real_parts(i: &str) -> IResult<&str, (&str, Option<(Option<char>, &str)>)> {
+/// The parts of a real: mantissa, then the optional exponent as (sign, digits).
+type RealParts<'a> = (&'a str, Option<(Option<char>, &'a str)>);
+
+fn real_parts(i: &str) -> IResult<&str, RealParts<'_>> {
     alt(((mantissa_dot, opt(exponent)), (integer, exponent.map(Some)))).parse(i)
 }
 

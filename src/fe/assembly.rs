@@ -36,18 +36,16 @@ fn scatter(out: &mut Vec<Triplet<usize, usize, f64>>, dofs: &[Option<usize>], m:
     }
 }
 
+/// Stiffness and mass triplets of one chunk of elements.
+type TripletPair = (
+    Vec<Triplet<usize, usize, f64>>,
+    Vec<Triplet<usize, usize, f64>>,
+);
+
 /// Assemble `K` and `M` of the structure.
 pub fn assemble(s: &Structure) -> Result<LinearSystem, StructureError> {
     let mass_kind = s.options.mass;
-    let parts: Vec<
-        Result<
-            (
-                Vec<Triplet<usize, usize, f64>>,
-                Vec<Triplet<usize, usize, f64>>,
-            ),
-            StructureError,
-        >,
-    > = s
+    let parts: Vec<Result<TripletPair, StructureError>> = s
         .beams
         .par_chunks(256)
         .map(|chunk| {

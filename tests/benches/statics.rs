@@ -261,14 +261,12 @@ fn main() {
             r.seconds, r.increments, r.iterations, r.outcome
         );
         rows.push(("flexrom", r));
-        if opensees_available {
-            if let Some(r) = run_opensees(n) {
-                eprintln!(
-                    "OpenSees n = {n:>6}: {:.3} s, {} increments, {} iterations, {}",
-                    r.seconds, r.increments, r.iterations, r.outcome
-                );
-                rows.push(("OpenSees (openseespy)", r));
-            }
+        if let Some(r) = opensees_available.then(|| run_opensees(n)).flatten() {
+            eprintln!(
+                "OpenSees n = {n:>6}: {:.3} s, {} increments, {} iterations, {}",
+                r.seconds, r.increments, r.iterations, r.outcome
+            );
+            rows.push(("OpenSees (openseespy)", r));
         }
     }
     for (name, r) in &rows {
