@@ -92,8 +92,25 @@ fn bad_input_exits_1_and_names_the_key() {
             "spacing_span",
         ),
         ("mode = \"steady\"", "mode = \"unsteady\"", "run.dt_s"),
+        // degenerate geometry and absurd sizes: named, not NaN loads or an out-of-memory abort
+        (
+            "trailing_edge_m = [[1.0, -2.0, 0.0], [1.0, 2.0, 0.0]]",
+            "trailing_edge_m = [[1.0, -2.0, 0.0], [0.0, 2.0, 0.0]]",
+            "surface.wing.trailing_edge_m`: point 1 coincides",
+        ),
+        (
+            "leading_edge_m = [[0.0, -2.0, 0.0], [0.0, 2.0, 0.0]]\ntrailing_edge_m = [[1.0, -2.0, 0.0], [1.0, 2.0, 0.0]]",
+            "leading_edge_m = [[0.0, 2.0, 0.0], [0.0, 2.0, 0.0]]\ntrailing_edge_m = [[1.0, 2.0, 0.0], [1.0, 2.0, 0.0]]",
+            "zero span",
+        ),
+        (
+            "panels_span = 96",
+            "panels_span = 1000000",
+            "surface.wing.panels_span",
+        ),
     ] {
         let p = tmp.join("bad.toml");
+        assert!(good.contains(from), "fixture lacks `{from}`");
         std::fs::write(&p, good.replace(from, to)).unwrap();
         let o = flexrom(&["aero", p.to_str().unwrap(), "--out", tmp.to_str().unwrap()]);
         let err = String::from_utf8_lossy(&o.stderr);

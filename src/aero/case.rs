@@ -11,10 +11,14 @@ use crate::aero::airfoil::CamberLine;
 use crate::aero::case_toml::{Counts, Mode, RawCase, RawProfile};
 use crate::aero::flow::{Gust, GustProfile, RigidMotion, SpanwiseShape};
 use crate::aero::geometry::{Hinge, SurfaceSpec};
+use crate::aero::lattice::{Lattice, SurfaceState};
 use crate::aero::polar::Polar;
 use crate::aero::solver::WakeModel;
 use crate::math::Vec3;
 use std::path::{Path, PathBuf};
+
+/// Most bound panels a case may have: the dense influence matrix and its LU take 16 N^2 bytes (26 GB here).
+const MAX_PANELS: usize = 40_000;
 
 /// A hinge deflection schedule [rad] over time [s]: constant, or linear between samples (held at the ends).
 #[derive(Debug, Clone)]
@@ -210,6 +214,7 @@ impl AeroCase {
         let mut surfaces = Vec::new();
         let mut deflections = Vec::new();
         let mut polars = Vec::new();
+        let mut total_panels = 0usize;
         for s in &raw.surface {
             let key = |f: &str| format!("surface.{}.{f}", s.name);
             let n = s.leading_edge_m.len();
@@ -249,6 +254,40 @@ impl AeroCase {
             }
             if s.panels_chord == 0 {
                 return Err(AeroError::config(key("panels_chord"), "must be positive"));
+            }
+            let panels: usize = panels_span
+                .iter()
+                .sum::<usize>()
+                .saturating_mul(s.panels_chord);
+            total_panels = total_panels.saturating_add(panels);
+            if total_panels > MAX_PANELS {
+                return Err(AeroError::config(
+                    key("panels_span"),
+                    format!(
+                        "{total_panels} panels so far: the dense influence matrix of more than {MAX_PANELS} \
+                         panels would not fit in memory ({:.0} GB at {MAX_PANELS})",
+                        16.0 * (MAX_PANELS as f64).powi(2) / 1e9
+                    ),
+                ));
+            }
+            for k in 0..n {
+                let chord = vec3(s.trailing_edge_m[k]) - vec3(s.leading_edge_m[k]);
+                if !(chord.norm() > 0.0) {
+                    return Err(AeroError::config(
+                        key("trailing_edge_m"),
+                        format!("point {k} coincides with leading-edge point {k} (zero chord)"),
+                    ));
+                }
+                if k + 1 < n {
+                    let le = vec3(s.leading_edge_m[k + 1]) - vec3(s.leading_edge_m[k]);
+                    let te = vec3(s.trailing_edge_m[k + 1]) - vec3(s.trailing_edge_m[k]);
+                    if !(le.norm() > 0.0 && te.norm() > 0.0) {
+                        return Err(AeroError::config(
+                            key("leading_edge_m"),
+                            format!("segment {k} (points {k} and {}) has zero span", k + 1),
+                        ));
+                    }
+                }
             }
             let camber = match &s.camber_file {
                 Some(p) => Some(
@@ -323,6 +362,11 @@ impl AeroCase {
                     "the surface has zero area",
                 ));
             }
+            // the panels themselves (camber and spacing applied) must be proper quadrilaterals
+            Lattice::new(&SurfaceState {
+                surfaces: vec![spec.grid(0.0)],
+            })
+            .map_err(|e| AeroError::config(key("leading_edge_m"), e.to_string()))?;
             surfaces.push(spec);
             deflections.push(sched);
             polars.push(polar);
