@@ -24,6 +24,7 @@ pub mod aero;
 pub mod bdf;
 pub mod cli;
 pub mod fe;
+pub mod flight;
 pub mod math;
 pub mod model;
 pub mod output;

@@ -154,6 +154,26 @@ fn hessian_d<const D: usize>(
     }
 }
 
+fn directional_hessian_d<const D: usize>(
+    list: &[(u32, [u16; D])],
+    q: &[f64],
+    v: &[f64],
+    m: usize,
+    out: &mut [f64],
+) {
+    for (a, t) in list {
+        let x = gather(q, t);
+        for i in 0..D {
+            for j in 0..D {
+                if i != j {
+                    out[*a as usize * m + t[i] as usize] +=
+                        product_without2(&x, i, j) * v[t[j] as usize];
+                }
+            }
+        }
+    }
+}
+
 fn jacobian_d<const D: usize>(list: &[(u32, [u16; D])], q: &[f64], m: usize, jac: &mut [f64]) {
     for (a, t) in list {
         let v = gather(q, t);
@@ -280,6 +300,18 @@ impl Monomials {
         jac
     }
 
+    /// Directional derivative of the Jacobian along `v`: row-major `len x m`,
+    /// `sum_r d2(q^a)/dq_p dq_r v_r` (the rate of the Jacobian when q moves with velocity v).
+    pub fn directional_hessian(&self, q: &[f64], v: &[f64]) -> Vec<f64> {
+        let m = self.m;
+        let mut out = vec![0.0; self.len() * m];
+        let f = &self.flat;
+        directional_hessian_d(&f.d2, q, v, m, &mut out);
+        directional_hessian_d(&f.d3, q, v, m, &mut out);
+        directional_hessian_d(&f.d4, q, v, m, &mut out);
+        out
+    }
+
     /// Degree of monomial `a`.
     pub fn degree(&self, a: usize) -> usize {
         self.terms[a].len()
@@ -368,6 +400,20 @@ mod tests {
             }
             let gj: f64 = (0..mono.len()).map(|a| w[a] * jac[a * 3 + p]).sum();
             assert!((gj - g[p]).abs() < 1e-12 * (1.0 + g[p].abs()));
+        }
+        // directional Hessian: the rate of the Jacobian along v, by a central difference
+        let v = [0.4, 0.1, -0.8];
+        let dh = mono.directional_hessian(&q, &v);
+        let qp: Vec<f64> = q.iter().zip(&v).map(|(a, b)| a + eps * b).collect();
+        let qm: Vec<f64> = q.iter().zip(&v).map(|(a, b)| a - eps * b).collect();
+        let (jp, jm) = (mono.jacobian(&qp), mono.jacobian(&qm));
+        for k in 0..dh.len() {
+            let fd = (jp[k] - jm[k]) / (2.0 * eps);
+            assert!(
+                (fd - dh[k]).abs() < 1e-6 * (1.0 + fd.abs()),
+                "{k}: {fd} vs {}",
+                dh[k]
+            );
         }
     }
 }

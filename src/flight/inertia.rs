@@ -1,0 +1,293 @@
+//! Inertia of the free-flying flexible aircraft: the mass matrix M(q) and the velocity-dependent inertial
+//! forces h(w, q) of the equations of motion `M(q) wdot + h(w, q) = Q`.
+//!
+//! Generalized speeds w = [V, Omega, qdot] (n = 6 + m): the body-frame velocity of the body origin, the body
+//! angular rate (both in `b` components, m/s and rad/s) and the modal rates. The body frame `b` is the model's
+//! basic frame, attached to the clamp of the modes (no mean axes: the clamped modes keep every rigid-elastic
+//! inertial coupling). Mass point k (mass m_k at p_k = x_k + u_k(q), the full nonlinear field of the reduced-order
+//! model) moves with
+//!   v_k = V + Omega x p_k + A_k qdot,   A_k = du_k/dq,
+//! so its partial velocities are Bt_k = [I, -skew(p_k), A_k] (3 x n) and Kane's method gives
+//!   M = sum_k m_k Bt_k^T Bt_k,   h = sum_k m_k Bt_k^T c_k,
+//!   c_k = Omega x V + Omega x (Omega x p_k) + 2 Omega x (A_k qdot) + (dA_k/dt) qdot,
+//! exact for the translational inertia. The rotary inertia J_k of a mass point (CONM2) is kept with its
+//! orientation fixed in `b` and the angular velocity omega_k = Omega + B_k qdot, B_k = dpsi_k/dq (psi_k the rotation
+//! vector of the point's grid): small elastic rotations of the point's own inertia, a kinetic energy
+//! T_r = 1/2 omega_k^T J_k omega_k whose Lagrange equations in quasi-coordinates add
+//!   M += C_k^T J_k C_k,   h += C_k^T J_k (dB_k/dt) qdot + [0, Omega x J_k omega_k, 0],   C_k = [0, I, B_k].
+//! The whole kinetic energy is one quadratic form T = 1/2 w^T M w, so energy and momentum are conserved exactly by
+//! the equations (tests/flight_free_body.rs). Cost per evaluation: one product of the retained field rows
+//! (3 per mass point, 3 more per point with rotary inertia) with the monomial Jacobian and its rate.
+
+use crate::math::{Mat3, Vec3, skew};
+use crate::rom::model::ReducedModel;
+use crate::rom::monomials::Monomials;
+use faer::Mat;
+
+/// One mass point of the inertia model.
+#[derive(Debug, Clone)]
+struct Point {
+    /// Mass [kg].
+    mass: f64,
+    /// Rotary inertia [kg m^2] about the point, `b` axes (zero for the lumped beam masses).
+    inertia: Mat3,
+    /// Undeformed position [m], `b`.
+    x: Vec3,
+    /// First of its three translation rows in the compact field.
+    row_t: usize,
+    /// First of the three rotation-vector rows of its grid, when it has rotary inertia.
+    row_r: Option<usize>,
+}
+
+/// The mass points of a reduced-order model and the rows of its displacement field they need.
+#[derive(Debug, Clone)]
+pub struct InertiaModel {
+    m: usize,
+    points: Vec<Point>,
+    /// Linear mode shapes of the compact rows (rows x m).
+    phi: Mat<f64>,
+    /// Higher-order mode components of the compact rows (rows x monomials).
+    phi_higher: Mat<f64>,
+    monomials: Monomials,
+}
+
+/// The kinematics of every mass point at one (q, qdot).
+#[derive(Debug, Clone)]
+pub struct PointKinematics {
+    /// Deformed positions p_k [m], `b`.
+    pub position: Vec<Vec3>,
+    /// A_k = du_k/dq, 3 x m per point (row-major, `3 * m` numbers).
+    pub jacobian: Vec<Vec<f64>>,
+    /// (dA_k/dt) qdot [m/s^2] per point.
+    pub jacobian_rate_qdot: Vec<Vec3>,
+    /// B_k = dpsi_k/dq (3 x m) and (dB_k/dt) qdot [rad/s^2] for the points with rotary inertia.
+    pub rotation: Vec<Option<(Vec<f64>, Vec3)>>,
+}
+
+/// The mass matrix and inertial forces at one state.
+#[derive(Debug, Clone)]
+pub struct InertiaTerms {
+    /// M(q), n x n.
+    pub mass: Mat<f64>,
+    /// h(w, q), n.
+    pub inertial: Vec<f64>,
+    /// The point kinematics they were computed from (for applied loads at the points).
+    pub points: PointKinematics,
+}
+
+/// `a (3 x m, row-major) * v`.
+fn mat3m_vec(a: &[f64], v: &[f64], m: usize) -> Vec3 {
+    Vec3::from_fn(|r, _| (0..m).map(|j| a[r * m + j] * v[j]).sum())
+}
+
+impl InertiaModel {
+    /// The mass points of `rom` (lumped beam masses and CONM2s) with their field rows.
+    pub fn new(rom: &ReducedModel) -> Self {
+        let m = rom.m();
+        let nh = rom.field_monomials.len();
+        let mut rows: Vec<usize> = Vec::new();
+        let mut points = Vec::with_capacity(rom.mass_points.len());
+        for (k, p) in rom.mass_points.iter().enumerate() {
+            let inertia = Mat3::from_fn(|i, j| p.inertia[i][j]);
+            let row_t = rows.len();
+            rows.extend(rom.mass_point_row(k)..rom.mass_point_row(k) + 3);
+            let row_r = (inertia.abs().max() > 0.0).then(|| {
+                let r = rows.len();
+                rows.extend(6 * p.grid + 3..6 * p.grid + 6);
+                r
+            });
+            points.push(Point {
+                mass: p.mass,
+                inertia,
+                x: Vec3::new(p.x[0], p.x[1], p.x[2]),
+                row_t,
+                row_r,
+            });
+        }
+        let phi = Mat::from_fn(rows.len(), m, |i, j| rom.phi.at(rows[i], j));
+        let phi_higher = Mat::from_fn(rows.len(), nh, |i, j| rom.phi_higher.at(rows[i], j));
+        InertiaModel {
+            m,
+            points,
+            phi,
+            phi_higher,
+            monomials: rom.field_monomials.clone(),
+        }
+    }
+
+    /// Number of retained modes.
+    pub fn modes(&self) -> usize {
+        self.m
+    }
+
+    /// Number of generalized speeds, 6 + m.
+    pub fn dofs(&self) -> usize {
+        6 + self.m
+    }
+
+    /// Total mass [kg].
+    pub fn total_mass(&self) -> f64 {
+        self.points.iter().map(|p| p.mass).sum()
+    }
+
+    /// Masses [kg] of the points, in their order.
+    pub fn masses(&self) -> Vec<f64> {
+        self.points.iter().map(|p| p.mass).collect()
+    }
+
+    /// Positions, Jacobians and Jacobian rates of every mass point at (q, qdot).
+    pub fn kinematics(&self, q: &[f64], qdot: &[f64]) -> PointKinematics {
+        let m = self.m;
+        let nr = self.phi.nrows();
+        let nh = self.monomials.len();
+        let mono = self.monomials.values(q);
+        let jac = self.monomials.jacobian(q);
+        let rate = self.monomials.directional_hessian(q, qdot);
+        // [u | A | dA/dt qdot-contracted] of every compact row in one product
+        let rhs = Mat::from_fn(nh, 1 + 2 * m, |a, c| match c {
+            0 => mono[a],
+            c if c <= m => jac[a * m + c - 1],
+            c => rate[a * m + c - 1 - m],
+        });
+        let mut out = &self.phi_higher * &rhs;
+        for r in 0..nr {
+            for j in 0..m {
+                out[(r, 0)] += self.phi[(r, j)] * q[j];
+                out[(r, 1 + j)] += self.phi[(r, j)];
+            }
+        }
+        let block = |row: usize| -> (Vec3, Vec<f64>, Vec3) {
+            let u = Vec3::from_fn(|i, _| out[(row + i, 0)]);
+            let a: Vec<f64> = (0..3 * m).map(|k| out[(row + k / m, 1 + k % m)]).collect();
+            // (dA/dt) qdot = sum_i G[:, i] qdot_i with G[:, i] = d2u/dq_i dq_j qdot_j
+            let g = Vec3::from_fn(|i, _| (0..m).map(|j| out[(row + i, 1 + m + j)] * qdot[j]).sum());
+            (u, a, g)
+        };
+        let mut position = Vec::with_capacity(self.points.len());
+        let mut jacobian = Vec::with_capacity(self.points.len());
+        let mut jacobian_rate_qdot = Vec::with_capacity(self.points.len());
+        let mut rotation = Vec::with_capacity(self.points.len());
+        for p in &self.points {
+            let (u, a, g) = block(p.row_t);
+            position.push(p.x + u);
+            jacobian.push(a);
+            jacobian_rate_qdot.push(g);
+            rotation.push(p.row_r.map(|r| {
+                let (_, b, gb) = block(r);
+                (b, gb)
+            }));
+        }
+        PointKinematics {
+            position,
+            jacobian,
+            jacobian_rate_qdot,
+            rotation,
+        }
+    }
+
+    /// Partial velocities of point k: Bt_k = [I, -skew(p_k), A_k] as 3 rows of n.
+    fn partials(&self, kin: &PointKinematics, k: usize) -> [Vec<f64>; 3] {
+        let (n, m) = (self.dofs(), self.m);
+        let s = skew(&kin.position[k]);
+        let a = &kin.jacobian[k];
+        std::array::from_fn(|i| {
+            let mut row = vec![0.0; n];
+            row[i] = 1.0;
+            for j in 0..3 {
+                row[3 + j] = -s[(i, j)];
+            }
+            row[6..6 + m].copy_from_slice(&a[i * m..(i + 1) * m]);
+            row
+        })
+    }
+
+    /// Generalized force [N, N m, modal] of forces `f[k]` [N, `b`] applied at the mass points:
+    /// sum_k Bt_k^T f_k.
+    pub fn point_forces(&self, kin: &PointKinematics, f: &[Vec3]) -> Vec<f64> {
+        let n = self.dofs();
+        let mut out = vec![0.0; n];
+        for (k, fk) in f.iter().enumerate() {
+            if fk.norm() == 0.0 {
+                continue;
+            }
+            let bt = self.partials(kin, k);
+            for (i, row) in bt.iter().enumerate() {
+                for (o, b) in out.iter_mut().zip(row) {
+                    *o += b * fk[i];
+                }
+            }
+        }
+        out
+    }
+
+    /// M(q) and h(w, q) at the generalized speeds `w` = [V, Omega, qdot] and coordinates `q`.
+    pub fn terms(&self, w: &[f64], q: &[f64]) -> InertiaTerms {
+        let (n, m) = (self.dofs(), self.m);
+        let v_b = Vec3::new(w[0], w[1], w[2]);
+        let om = Vec3::new(w[3], w[4], w[5]);
+        let qdot = &w[6..];
+        let kin = self.kinematics(q, qdot);
+        let mut mass = Mat::<f64>::zeros(n, n);
+        let mut h = vec![0.0; n];
+        for (k, p) in self.points.iter().enumerate() {
+            let bt = self.partials(&kin, k);
+            let pk = kin.position[k];
+            let pdot = mat3m_vec(&kin.jacobian[k], qdot, m);
+            let c = om.cross(&v_b)
+                + om.cross(&om.cross(&pk))
+                + 2.0 * om.cross(&pdot)
+                + kin.jacobian_rate_qdot[k];
+            for i in 0..3 {
+                let row = &bt[i];
+                for a in 0..n {
+                    if row[a] == 0.0 {
+                        continue;
+                    }
+                    let ra = p.mass * row[a];
+                    h[a] += ra * c[i];
+                    for b in 0..n {
+                        mass[(a, b)] += ra * row[b];
+                    }
+                }
+            }
+            if let Some((bmat, gb)) = &kin.rotation[k] {
+                // C_k = [0, I, B_k]
+                let crow = |i: usize| -> Vec<f64> {
+                    let mut r = vec![0.0; n];
+                    r[3 + i] = 1.0;
+                    r[6..].copy_from_slice(&bmat[i * m..(i + 1) * m]);
+                    r
+                };
+                let cr: [Vec<f64>; 3] = std::array::from_fn(crow);
+                let omega_k = om + mat3m_vec(bmat, qdot, m);
+                let jg = p.inertia * gb;
+                let gyro = om.cross(&(p.inertia * omega_k));
+                for i in 0..3 {
+                    for j in 0..3 {
+                        let jij = p.inertia[(i, j)];
+                        if jij == 0.0 {
+                            continue;
+                        }
+                        for a in 0..n {
+                            if cr[i][a] == 0.0 {
+                                continue;
+                            }
+                            for b in 0..n {
+                                mass[(a, b)] += cr[i][a] * jij * cr[j][b];
+                            }
+                        }
+                    }
+                    for a in 0..n {
+                        h[a] += cr[i][a] * jg[i];
+                    }
+                    h[3 + i] += gyro[i];
+                }
+            }
+        }
+        InertiaTerms {
+            mass,
+            inertial: h,
+            points: kin,
+        }
+    }
+}

@@ -1,0 +1,10 @@
+//! Flight dynamics of the free-flying flexible aircraft (rigid-body and elastic degrees of freedom coupled
+//! inertially, no mean axes): the inertia of the reduced-order model's mass points (`inertia`) and the equations
+//! of motion with their time integration (`motion`). Frames: body `b` = the model's basic frame (the clamp of
+//! the modes is its origin), inertial `g` with z up. SI units.
+
+pub mod inertia;
+pub mod motion;
+
+pub use inertia::InertiaModel;
+pub use motion::{FlightState, FreeFlexibleBody, Invariants, MotionError};

@@ -1,0 +1,238 @@
+//! Equations of motion of the free flexible aircraft and their time integration.
+//!
+//! State: body-origin position P [m] in the inertial frame `g`, attitude rot_g_from_b (unit quaternion),
+//! generalized speeds w = [V, Omega, qdot] (see `inertia`) and modal coordinates q. Rates:
+//!   Pdot = rot_g_from_b V,  quaternion rate 1/2 quat (0, Omega),  qdot,
+//!   M(q) wdot = Q_applied - h(w, q) - [0, 0, K(q)],
+//! with K(q) the reduced-order model's elastic force (omega_p^2 q_p + nonlinear terms). Gravity acts on every
+//! mass point: f_k = m_k rot_g_from_b^T g_vec, g_vec = (0, 0, -9.80665) m/s^2 in `g`. Integration: classical
+//! fourth-order Runge-Kutta with the quaternion renormalized after each step.
+//! Invariants (no aerodynamics, no gravity): energy T + U, linear momentum rot_g_from_b p_V and angular momentum
+//! about the `g` origin P x (rot p_V) + rot p_Omega, with p = M w.
+
+use super::inertia::InertiaModel;
+use crate::math::{UnitQuaternion, Vec3};
+use crate::rom::model::{ReducedModel, StiffnessForm};
+use faer::Col;
+use faer::linalg::solvers::Solve;
+use nalgebra::Quaternion;
+
+/// Standard gravity [m/s^2].
+pub const STANDARD_GRAVITY: f64 = 9.80665;
+
+/// The state of the free flexible aircraft.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlightState {
+    /// Time [s].
+    pub t_s: f64,
+    /// Body-origin position [m], `g`.
+    pub position_g: Vec3,
+    /// Attitude: rotation from `b` to `g`.
+    pub rot_g_from_b: UnitQuaternion<f64>,
+    /// Body-origin velocity [m/s], `b` components.
+    pub velocity_b: Vec3,
+    /// Body angular rate [rad/s], `b` components.
+    pub omega_b: Vec3,
+    /// Modal coordinates q.
+    pub q: Vec<f64>,
+    /// Modal rates qdot [1/s].
+    pub qdot: Vec<f64>,
+}
+
+impl FlightState {
+    /// At rest at the origin, level, undeformed, with `m` modes.
+    pub fn at_rest(m: usize) -> Self {
+        FlightState {
+            t_s: 0.0,
+            position_g: Vec3::zeros(),
+            rot_g_from_b: UnitQuaternion::identity(),
+            velocity_b: Vec3::zeros(),
+            omega_b: Vec3::zeros(),
+            q: vec![0.0; m],
+            qdot: vec![0.0; m],
+        }
+    }
+
+    /// The generalized speeds w = [V, Omega, qdot].
+    pub fn speeds(&self) -> Vec<f64> {
+        let mut w = Vec::with_capacity(6 + self.qdot.len());
+        w.extend(self.velocity_b.iter());
+        w.extend(self.omega_b.iter());
+        w.extend(&self.qdot);
+        w
+    }
+}
+
+/// Rates of a [`FlightState`] (same layout, quaternion rate as a raw quaternion).
+#[derive(Debug, Clone)]
+struct Rates {
+    position: Vec3,
+    quat: Quaternion<f64>,
+    w: Vec<f64>,
+    q: Vec<f64>,
+}
+
+/// Energy and momenta of a state (no aerodynamic state).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Invariants {
+    /// Kinetic energy [J].
+    pub kinetic_j: f64,
+    /// Strain energy [J] (conservative stiffness form only).
+    pub strain_j: f64,
+    /// Linear momentum [kg m/s], `g`.
+    pub momentum_g: Vec3,
+    /// Angular momentum about the `g` origin [kg m^2/s], `g`.
+    pub angular_momentum_g: Vec3,
+}
+
+/// Why an evaluation of the equations failed.
+#[derive(Debug, thiserror::Error)]
+pub enum MotionError {
+    #[error(
+        "mass matrix not positive definite at t = {t_s} s (is the model massless along some DOF?)"
+    )]
+    MassMatrix { t_s: f64 },
+    #[error("non-finite state at t = {t_s} s: the time step is too large for the retained modes")]
+    NonFinite { t_s: f64 },
+}
+
+/// The free flexible aircraft: inertia from the mass points, stiffness from the reduced-order model.
+#[derive(Debug, Clone)]
+pub struct FreeFlexibleBody<'r> {
+    rom: &'r ReducedModel,
+    inertia: InertiaModel,
+    /// Stiffness form used for the elastic force.
+    pub form: StiffnessForm,
+    /// Gravity [m/s^2] in `g` (zero for a body in free space).
+    pub gravity_g: Vec3,
+}
+
+impl<'r> FreeFlexibleBody<'r> {
+    /// The body of `rom`, with the conservative (strain-energy) stiffness form and standard gravity.
+    pub fn new(rom: &'r ReducedModel) -> Self {
+        FreeFlexibleBody {
+            rom,
+            inertia: InertiaModel::new(rom),
+            form: StiffnessForm::Energy,
+            gravity_g: Vec3::new(0.0, 0.0, -STANDARD_GRAVITY),
+        }
+    }
+
+    /// The inertia model.
+    pub fn inertia(&self) -> &InertiaModel {
+        &self.inertia
+    }
+
+    /// Generalized accelerations wdot at `s` with the extra generalized force `q_applied` (n, may be empty).
+    pub fn accelerations(
+        &self,
+        s: &FlightState,
+        q_applied: &[f64],
+    ) -> Result<Vec<f64>, MotionError> {
+        let n = self.inertia.dofs();
+        let w = s.speeds();
+        let terms = self.inertia.terms(&w, &s.q);
+        let mut rhs = vec![0.0; n];
+        if self.gravity_g.norm() > 0.0 {
+            let g_b = s.rot_g_from_b.inverse() * self.gravity_g;
+            let f: Vec<Vec3> = self.inertia.masses().iter().map(|m| g_b * *m).collect();
+            rhs = self.inertia.point_forces(&terms.points, &f);
+        }
+        let (k, _) = self.rom.elastic_force(&s.q, self.form);
+        for a in 0..n {
+            rhs[a] += q_applied.get(a).copied().unwrap_or(0.0) - terms.inertial[a];
+        }
+        for (p, kp) in k.iter().enumerate() {
+            rhs[6 + p] -= kp;
+        }
+        let llt = terms
+            .mass
+            .llt(faer::Side::Lower)
+            .map_err(|_| MotionError::MassMatrix { t_s: s.t_s })?;
+        let x = llt.solve(Col::<f64>::from_fn(n, |i| rhs[i]));
+        let out: Vec<f64> = (0..n).map(|i| x[i]).collect();
+        if out.iter().any(|v| !v.is_finite()) {
+            return Err(MotionError::NonFinite { t_s: s.t_s });
+        }
+        Ok(out)
+    }
+
+    fn rates(&self, s: &FlightState, q_applied: &[f64]) -> Result<Rates, MotionError> {
+        let wdot = self.accelerations(s, q_applied)?;
+        let om = Quaternion::new(0.0, s.omega_b.x, s.omega_b.y, s.omega_b.z);
+        Ok(Rates {
+            position: s.rot_g_from_b * s.velocity_b,
+            quat: s.rot_g_from_b.into_inner() * om * 0.5,
+            w: wdot,
+            q: s.qdot.clone(),
+        })
+    }
+
+    /// One fourth-order Runge-Kutta step of `dt` [s]; `q_applied` is held over the step.
+    pub fn step_rk4(
+        &self,
+        s: &FlightState,
+        dt: f64,
+        q_applied: &[f64],
+    ) -> Result<FlightState, MotionError> {
+        let advance = |base: &FlightState, r: &Rates, h: f64| -> FlightState {
+            let quat = base.rot_g_from_b.into_inner() + r.quat * h;
+            let mut next = base.clone();
+            next.t_s = base.t_s + h;
+            next.position_g += r.position * h;
+            next.rot_g_from_b = UnitQuaternion::from_quaternion(quat);
+            for i in 0..3 {
+                next.velocity_b[i] += r.w[i] * h;
+                next.omega_b[i] += r.w[3 + i] * h;
+            }
+            for (p, (qd, q)) in next.qdot.iter_mut().zip(next.q.iter_mut()).enumerate() {
+                *qd += r.w[6 + p] * h;
+                *q += r.q[p] * h;
+            }
+            next
+        };
+        let k1 = self.rates(s, q_applied)?;
+        let k2 = self.rates(&advance(s, &k1, 0.5 * dt), q_applied)?;
+        let k3 = self.rates(&advance(s, &k2, 0.5 * dt), q_applied)?;
+        let k4 = self.rates(&advance(s, &k3, dt), q_applied)?;
+        let combine =
+            |f: &dyn Fn(&Rates) -> f64| (f(&k1) + 2.0 * f(&k2) + 2.0 * f(&k3) + f(&k4)) / 6.0;
+        let n = s.qdot.len();
+        let mean = Rates {
+            position: (k1.position + 2.0 * k2.position + 2.0 * k3.position + k4.position) / 6.0,
+            quat: (k1.quat + k2.quat * 2.0 + k3.quat * 2.0 + k4.quat) / 6.0,
+            w: (0..6 + n).map(|i| combine(&|r| r.w[i])).collect(),
+            q: (0..n).map(|i| combine(&|r| r.q[i])).collect(),
+        };
+        let next = advance(s, &mean, dt);
+        if !next
+            .position_g
+            .iter()
+            .chain(next.velocity_b.iter())
+            .chain(&next.q)
+            .all(|v| v.is_finite())
+        {
+            return Err(MotionError::NonFinite { t_s: next.t_s });
+        }
+        Ok(next)
+    }
+
+    /// Energy and momenta of `s`.
+    pub fn invariants(&self, s: &FlightState) -> Invariants {
+        let n = self.inertia.dofs();
+        let w = s.speeds();
+        let terms = self.inertia.terms(&w, &s.q);
+        let p: Vec<f64> = (0..n)
+            .map(|a| (0..n).map(|b| terms.mass[(a, b)] * w[b]).sum())
+            .collect();
+        let kinetic = 0.5 * p.iter().zip(&w).map(|(a, b)| a * b).sum::<f64>();
+        let lin = s.rot_g_from_b * Vec3::new(p[0], p[1], p[2]);
+        let ang = s.position_g.cross(&lin) + s.rot_g_from_b * Vec3::new(p[3], p[4], p[5]);
+        Invariants {
+            kinetic_j: kinetic,
+            strain_j: self.rom.strain_energy(&s.q),
+            momentum_g: lin,
+            angular_momentum_g: ang,
+        }
+    }
+}

@@ -1,0 +1,251 @@
+//! The free-flying flexible body (src/flight): inertia of the reduced-order model's mass points coupled with its
+//! rigid-body motion, no mean axes. Fixture: bdf-examples/cantilever.bdf (2 m aluminium strip, flap EI = 350 N m^2)
+//! with a 2 kg "fuselage" CONM2 with inertia at the root (the clamp and body origin) and a 0.3 kg "pod" CONM2 with
+//! inertia, offset 0.05 m below the tip, so the rotary-inertia terms and the rotating offsets take part.
+//! The ROM keeps the four lowest clamped modes (flap 1-3 and in-plane 1).
+//!
+//! Checks:
+//! 1. the rigid block of M(0) carries the model's mass and CG (from the deck's mass properties);
+//! 2. the linearized free-flight vibration (M(0), K = diag(0, omega_p^2)) gives the free-free frequencies of the
+//!    full finite-element model (same deck, no SPC, lumped mass as the ROM's mass points): Rayleigh-Ritz on the
+//!    rigid modes plus clamped modes, so each ROM frequency must lie above the FE one and close to it - a
+//!    wrong rigid-elastic coupling term would miss by far more (the clamped first flap mode is at 40 % of the
+//!    free-free one);
+//! 3. without gravity or aerodynamics, a spinning, translating, large-amplitude vibrating body keeps its energy and
+//!    linear and angular momentum in `g` to integrator accuracy: the drift is below 1e-7 and shrinks like dt^4
+//!    (fourth-order Runge-Kutta) when the step is halved, so it is integration error, not a modelling leak.
+
+use flexrom::fe::assembly::assemble;
+use flexrom::fe::beam::MassKind;
+use flexrom::fe::modes::lowest_modes;
+use flexrom::fe::structure::{Structure, StructureOptions};
+use flexrom::flight::{FlightState, FreeFlexibleBody};
+use flexrom::math::{UnitQuaternion, Vec3};
+use flexrom::model::Model;
+use flexrom::rom::design::DesignOptions;
+use flexrom::rom::fit::{RetainedModes, build};
+use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
+use flexrom::statics::SolverOptions;
+use std::path::PathBuf;
+
+const MODES: usize = 4;
+
+fn model() -> Model {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("bdf-examples/cantilever.bdf");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let masses = "CONM2,900,1,,2.0,0.,0.,0.,,+CF\n+CF,0.02,0.,0.05,0.,0.,0.06\n\
+                  CONM2,901,21,,0.3,0.,0.,-0.05,,+CP\n+CP,0.004,0.,0.002,0.,0.,0.003\nENDDATA";
+    assert!(text.contains("\nENDDATA"), "the deck ends with ENDDATA");
+    let text = text.replacen("\nENDDATA", &format!("\n{masses}"), 1);
+    let deck = flexrom::bdf::parse_str(&text, "cantilever_with_masses.bdf").unwrap();
+    Model::from_deck(&deck).unwrap()
+}
+
+fn rom(model: &Model) -> ReducedModel {
+    let s = Structure::new(
+        model,
+        StructureOptions {
+            spc_set: Some(1),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let sys = assemble(&s).unwrap();
+    let modes = lowest_modes(&sys.stiffness, &sys.mass, MODES).unwrap();
+    let retained = RetainedModes {
+        modes: &modes,
+        columns: (0..MODES).collect(),
+    };
+    let (rom, summary) = build(
+        &s,
+        &sys,
+        &retained,
+        &DesignOptions::default(),
+        &SolverOptions::default(),
+        Provenance::new(vec!["cantilever_with_masses".into()], Some(1), 2.0, 21),
+        StiffnessForm::Energy,
+        &indicatif::ProgressBar::hidden(),
+    )
+    .unwrap();
+    assert!(summary.failures.is_empty(), "{:?}", summary.failures);
+    rom
+}
+
+/// Frequencies [Hz] of K x = lambda M x for symmetric K, M (M positive definite), ascending.
+fn generalized_frequencies(k: &faer::Mat<f64>, m: &faer::Mat<f64>) -> Vec<f64> {
+    let l = m.llt(faer::Side::Lower).unwrap().L().to_owned();
+    let n = k.nrows();
+    // L^-1 by forward substitution on the identity, then A = L^-1 K L^-T
+    let linv = {
+        let mut inv = faer::Mat::<f64>::zeros(n, n);
+        for c in 0..n {
+            for r in 0..n {
+                let mut s = if r == c { 1.0 } else { 0.0 };
+                for j in 0..r {
+                    s -= l[(r, j)] * inv[(j, c)];
+                }
+                inv[(r, c)] = s / l[(r, r)];
+            }
+        }
+        inv
+    };
+    let a = &linv * k * linv.transpose();
+    let a = faer::Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
+    let evd = a.self_adjoint_eigen(faer::Side::Lower).unwrap();
+    let s = evd.S().column_vector();
+    (0..n)
+        .map(|i| s[i].max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
+        .collect()
+}
+
+#[test]
+fn rigid_block_and_free_free_frequencies() {
+    let model = model();
+    let rom = rom(&model);
+    let body = FreeFlexibleBody::new(&rom);
+    let n = body.inertia().dofs();
+    let terms = body.inertia().terms(&vec![0.0; n], &[0.0; MODES]);
+    let mp = model.mass_properties();
+    let mass = terms.mass[(0, 0)];
+    assert!(
+        (mass / mp.total_kg - 1.0).abs() < 1e-12,
+        "mass {mass} vs {}",
+        mp.total_kg
+    );
+    // M_V,Omega = -m skew(cg): entry (1, 3) = m cg_z ... (0, 4) = m cg_z, (0, 5) = -m cg_y, (1, 5) = m cg_x
+    let cg = Vec3::new(terms.mass[(1, 5)], -terms.mass[(0, 5)], terms.mass[(0, 4)]) / mass;
+    for i in 0..3 {
+        assert!(
+            (cg[i] - mp.cg_m[i]).abs() < 1e-12,
+            "cg {cg:?} vs {:?}",
+            mp.cg_m
+        );
+    }
+
+    // linearized free flight against the full FE model's free-free modes (lumped mass, like the mass points)
+    let mut kr = faer::Mat::<f64>::zeros(n, n);
+    for p in 0..MODES {
+        kr[(6 + p, 6 + p)] = rom.modes[p].omega2;
+    }
+    let f_rom = generalized_frequencies(&kr, &terms.mass);
+    let s = Structure::new(
+        &model,
+        StructureOptions {
+            spc_set: None,
+            mass: MassKind::Lumped,
+        },
+    )
+    .unwrap();
+    let sys = assemble(&s).unwrap();
+    let fe = lowest_modes(&sys.stiffness, &sys.mass, 9).unwrap();
+    let f_fe = fe.frequencies_hz();
+    println!(
+        "clamped modes [Hz]: {:?}",
+        rom.modes.iter().map(|m| m.frequency_hz).collect::<Vec<_>>()
+    );
+    println!("ROM free flight [Hz]: {:?}", &f_rom);
+    println!("FE free-free [Hz]:    {:?}", &f_fe);
+    for i in 0..6 {
+        assert!(
+            f_rom[i] < 1e-6 && f_fe[i] < 1e-3,
+            "rigid mode {i}: {} / {}",
+            f_rom[i],
+            f_fe[i]
+        );
+    }
+    // first flap and first in-plane free-free modes: Ritz upper bounds within 1 %
+    for i in 6..8 {
+        let e = f_rom[i] / f_fe[i] - 1.0;
+        println!(
+            "elastic mode {}: ROM {:.4} Hz, FE {:.4} Hz ({:+.3} %)",
+            i - 5,
+            f_rom[i],
+            f_fe[i],
+            100.0 * e
+        );
+        assert!(e > -1e-6 && e < 0.01, "mode {}: {:+.3} %", i - 5, 100.0 * e);
+    }
+}
+
+fn drift(body: &FreeFlexibleBody, s0: &FlightState, dt: f64, t_end: f64) -> (f64, f64, f64) {
+    let i0 = body.invariants(s0);
+    let e0 = i0.kinetic_j + i0.strain_j;
+    let mut s = s0.clone();
+    let steps = (t_end / dt).round() as usize;
+    let (mut de, mut dl, mut dh) = (0.0_f64, 0.0_f64, 0.0_f64);
+    for _ in 0..steps {
+        s = body.step_rk4(&s, dt, &[]).unwrap();
+        let i = body.invariants(&s);
+        de = de.max(((i.kinetic_j + i.strain_j) - e0).abs() / e0);
+        dl = dl.max((i.momentum_g - i0.momentum_g).norm() / i0.momentum_g.norm());
+        dh = dh.max(
+            (i.angular_momentum_g - i0.angular_momentum_g).norm() / i0.angular_momentum_g.norm(),
+        );
+    }
+    let last = body.invariants(&s);
+    println!(
+        "dt = {dt}: q = {:?}, strain energy share {:.2}; drifts: energy {de:.2e}, momentum {dl:.2e}, angular momentum {dh:.2e}",
+        s.q.iter().map(|v| format!("{v:.3}")).collect::<Vec<_>>(),
+        last.strain_j / (last.kinetic_j + last.strain_j)
+    );
+    (de, dl, dh)
+}
+
+#[test]
+fn free_body_conserves_energy_and_momenta() {
+    let model = model();
+    let rom = rom(&model);
+    let mut body = FreeFlexibleBody::new(&rom);
+    body.gravity_g = Vec3::zeros();
+    let mut s0 = FlightState::at_rest(MODES);
+    s0.position_g = Vec3::new(3.0, -1.0, 2.0);
+    s0.rot_g_from_b = UnitQuaternion::from_euler_angles(0.3, -0.2, 0.5);
+    s0.velocity_b = Vec3::new(4.0, -1.0, 0.5);
+    s0.omega_b = Vec3::new(0.8, -1.2, 1.5);
+    // a large first flap amplitude (about 15 % of the length at the tip) and some motion in the others
+    s0.q = vec![0.25, 0.02, -0.01, 0.005];
+    s0.qdot = vec![0.0, 0.3, 0.5, -0.2];
+    let (e1, l1, h1) = drift(&body, &s0, 2e-4, 0.3);
+    let (e2, l2, h2) = drift(&body, &s0, 1e-4, 0.3);
+    for (name, a, b) in [
+        ("energy", e1, e2),
+        ("momentum", l1, l2),
+        ("angular momentum", h1, h2),
+    ] {
+        assert!(b < 1e-7, "{name} drift {b:.2e}");
+        // fourth order: halving dt divides the drift by about 16 (at least 8 here, or it is at rounding level)
+        assert!(
+            a / b > 8.0 || b < 1e-12,
+            "{name}: drift {a:.2e} -> {b:.2e} when halving dt"
+        );
+    }
+}
+
+/// Uniform gravity on a free body deforms nothing: every point falls with g. From rest at a tilted attitude the
+/// body origin must follow P0 + g t^2 / 2 while q, qdot and Omega stay at rounding level.
+#[test]
+fn free_fall_in_uniform_gravity() {
+    let model = model();
+    let rom = rom(&model);
+    let body = FreeFlexibleBody::new(&rom);
+    let mut s = FlightState::at_rest(MODES);
+    s.rot_g_from_b = UnitQuaternion::from_euler_angles(0.4, 0.3, -0.7);
+    let p0 = s.position_g;
+    let dt = 1e-3;
+    for _ in 0..200 {
+        s = body.step_rk4(&s, dt, &[]).unwrap();
+    }
+    let t = s.t_s;
+    let expected = p0 + 0.5 * body.gravity_g * t * t;
+    let err = (s.position_g - expected).norm();
+    let qmax =
+        s.q.iter()
+            .chain(&s.qdot)
+            .fold(0.0_f64, |a, v| a.max(v.abs()));
+    println!(
+        "t = {t:.3} s: position error {err:.2e} m, |q|,|qdot| <= {qmax:.2e}, |Omega| = {:.2e}",
+        s.omega_b.norm()
+    );
+    assert!(err < 1e-10, "position error {err:.2e} m");
+    assert!(qmax < 1e-10 && s.omega_b.norm() < 1e-10);
+}
