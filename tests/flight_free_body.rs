@@ -71,33 +71,6 @@ fn rom(model: &Model) -> ReducedModel {
     rom
 }
 
-/// Frequencies [Hz] of K x = lambda M x for symmetric K, M (M positive definite), ascending.
-fn generalized_frequencies(k: &faer::Mat<f64>, m: &faer::Mat<f64>) -> Vec<f64> {
-    let l = m.llt(faer::Side::Lower).unwrap().L().to_owned();
-    let n = k.nrows();
-    // L^-1 by forward substitution on the identity, then A = L^-1 K L^-T
-    let linv = {
-        let mut inv = faer::Mat::<f64>::zeros(n, n);
-        for c in 0..n {
-            for r in 0..n {
-                let mut s = if r == c { 1.0 } else { 0.0 };
-                for j in 0..r {
-                    s -= l[(r, j)] * inv[(j, c)];
-                }
-                inv[(r, c)] = s / l[(r, r)];
-            }
-        }
-        inv
-    };
-    let a = &linv * k * linv.transpose();
-    let a = faer::Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
-    let evd = a.self_adjoint_eigen(faer::Side::Lower).unwrap();
-    let s = evd.S().column_vector();
-    (0..n)
-        .map(|i| s[i].max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
-        .collect()
-}
-
 #[test]
 fn rigid_block_and_free_free_frequencies() {
     let model = model();
@@ -123,11 +96,7 @@ fn rigid_block_and_free_free_frequencies() {
     }
 
     // linearized free flight against the full FE model's free-free modes (lumped mass, like the mass points)
-    let mut kr = faer::Mat::<f64>::zeros(n, n);
-    for p in 0..MODES {
-        kr[(6 + p, 6 + p)] = rom.modes[p].omega2;
-    }
-    let f_rom = generalized_frequencies(&kr, &terms.mass);
+    let f_rom = body.free_vibration_frequencies_hz().unwrap();
     let s = Structure::new(
         &model,
         StructureOptions {

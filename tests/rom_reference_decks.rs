@@ -3,7 +3,8 @@
 //! and elliptic loads, gravity) solved with the corotational solver and the ROM. Required:
 //! tip-displacement error below 1 % at 10 % of the free length and below 3 % at 30 %.
 //! The deflection bands: cases up to 15 % of the free length use the 1 % bound, larger ones
-//! the 3 % bound.
+//! the 3 % bound. The fitted ROM's mass points, flying free, must also reproduce the first two free-free
+//! frequencies of the full model within 1 % (from above: Rayleigh-Ritz).
 
 use flexrom::fe::assembly::assemble;
 use flexrom::fe::modes::lowest_modes;
@@ -108,6 +109,39 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm) {
         }
     }
     assert!(bad.is_empty(), "cases over the bound: {bad:?}");
+
+    // the same ROM flying free: its linearized rigid + elastic vibration must give the free-free frequencies of
+    // the full finite-element model (no SPC, lumped mass like the ROM's mass points); Rayleigh-Ritz upper bounds
+    let body = flexrom::flight::FreeFlexibleBody::new(&rom);
+    let f_rom = body.free_vibration_frequencies_hz().unwrap();
+    let free = Structure::new(
+        &model,
+        StructureOptions {
+            spc_set: None,
+            mass: flexrom::fe::beam::MassKind::Lumped,
+        },
+    )
+    .unwrap();
+    let fsys = assemble(&free).unwrap();
+    let f_fe = lowest_modes(&fsys.stiffness, &fsys.mass, 8)
+        .unwrap()
+        .frequencies_hz();
+    for i in 6..8 {
+        let e = f_rom[i] / f_fe[i] - 1.0;
+        println!(
+            "free-flight elastic mode {}: ROM {:.5} Hz, FE free-free {:.5} Hz ({:+.4} %)",
+            i - 5,
+            f_rom[i],
+            f_fe[i],
+            100.0 * e
+        );
+        assert!(
+            e > -1e-5 && e < 0.01,
+            "free-flight mode {}: {:+.4} %",
+            i - 5,
+            100.0 * e
+        );
+    }
 }
 
 #[test]

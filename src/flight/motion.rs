@@ -217,6 +217,48 @@ impl<'r> FreeFlexibleBody<'r> {
         Ok(next)
     }
 
+    /// Frequencies [Hz] of the small free vibrations about the undeformed state at rest (ascending: six rigid-body
+    /// zeros, then the free-flight elastic modes), from M(0) and K = diag(0, omega_p^2): the Rayleigh-Ritz
+    /// estimate of the free-free frequencies on the rigid-body plus retained clamped modes.
+    pub fn free_vibration_frequencies_hz(&self) -> Result<Vec<f64>, MotionError> {
+        let (n, m) = (self.inertia.dofs(), self.inertia.modes());
+        let mass = self.inertia.terms(&vec![0.0; n], &vec![0.0; m]).mass;
+        let llt = mass
+            .llt(faer::Side::Lower)
+            .map_err(|_| MotionError::MassMatrix { t_s: 0.0 })?;
+        let l = llt.L();
+        // A = L^-1 K L^-T with K diagonal: column j of L^-1 scaled by sqrt(k_j)
+        let mut linv = faer::Mat::<f64>::zeros(n, n);
+        for c in 0..n {
+            for r in c..n {
+                let mut s = if r == c { 1.0 } else { 0.0 };
+                for j in c..r {
+                    s -= l[(r, j)] * linv[(j, c)];
+                }
+                linv[(r, c)] = s / l[(r, r)];
+            }
+        }
+        let k: Vec<f64> = (0..n)
+            .map(|j| {
+                if j < 6 {
+                    0.0
+                } else {
+                    self.rom.modes[j - 6].omega2
+                }
+            })
+            .collect();
+        let a = faer::Mat::<f64>::from_fn(n, n, |i, j| {
+            (0..n).map(|c| linv[(i, c)] * k[c] * linv[(j, c)]).sum()
+        });
+        let evd = a
+            .self_adjoint_eigen(faer::Side::Lower)
+            .map_err(|_| MotionError::MassMatrix { t_s: 0.0 })?;
+        let s = evd.S().column_vector();
+        Ok((0..n)
+            .map(|i| s[i].max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
+            .collect())
+    }
+
     /// Energy and momenta of `s`.
     pub fn invariants(&self, s: &FlightState) -> Invariants {
         let n = self.inertia.dofs();
