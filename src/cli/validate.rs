@@ -42,6 +42,49 @@ struct Report {
     rom: String,
     modes: usize,
     cases: Vec<CaseReport>,
+    free_flight: FreeFlight,
+}
+
+/// The ROM's mass model in free flight: the linearized free vibration of its mass points with its modes
+/// (six rigid-body zeros first) against the free-free modes of the full model (no SPC, lumped mass).
+#[derive(Serialize)]
+struct FreeFlight {
+    rom_hz: Vec<f64>,
+    full_model_hz: Vec<f64>,
+    /// Why a part could not be computed.
+    notes: Vec<String>,
+}
+
+fn free_flight(model: &crate::model::Model, rom: &ReducedModel) -> FreeFlight {
+    let mut notes = Vec::new();
+    let rom_hz = crate::flight::FreeFlexibleBody::new(rom)
+        .free_vibration_frequencies_hz()
+        .unwrap_or_else(|e| {
+            notes.push(format!("ROM: {e}"));
+            Vec::new()
+        });
+    let full = Structure::new(
+        model,
+        StructureOptions {
+            spc_set: None,
+            mass: crate::fe::beam::MassKind::Lumped,
+        },
+    )
+    .map_err(anyhow::Error::from)
+    .and_then(|s| Ok(assemble(&s)?))
+    .and_then(|sys| Ok(lowest_modes(&sys.stiffness, &sys.mass, 6 + rom.m())?));
+    let full_model_hz = match full {
+        Ok(m) => m.frequencies_hz(),
+        Err(e) => {
+            notes.push(format!("full model free-free modes: {e}"));
+            Vec::new()
+        }
+    };
+    FreeFlight {
+        rom_hz,
+        full_model_hz,
+        notes,
+    }
 }
 
 /// Run `flexrom validate`.
@@ -124,6 +167,7 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
         rom: rom_path.display().to_string(),
         modes: rom.m(),
         cases: reports,
+        free_flight: free_flight(&model, &rom),
     };
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir)?;
@@ -185,6 +229,24 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
             (None, Some(f)) => println!("{:<45} failed: {f}", c.name),
             _ => {}
         }
+    }
+    let ff = &report.free_flight;
+    println!(
+        "\nfree flight (mass points with the retained modes) vs free-free modes of the full model:"
+    );
+    println!(
+        "{:>6} {:>14} {:>14} {:>10}",
+        "mode", "ROM Hz", "full model Hz", "diff %"
+    );
+    for (i, (a, b)) in ff.rom_hz.iter().zip(&ff.full_model_hz).enumerate().skip(6) {
+        println!(
+            "{:>6} {a:>14.5} {b:>14.5} {:>10.3}",
+            i - 5,
+            100.0 * (a / b - 1.0)
+        );
+    }
+    for n in &ff.notes {
+        println!("  {n}");
     }
     Ok(())
 }

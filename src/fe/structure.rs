@@ -93,6 +93,19 @@ impl Default for StructureOptions {
     }
 }
 
+/// One end's share of a beam's distributed mass (see [`Structure::beam_end_masses`]).
+#[derive(Debug, Clone, Copy)]
+pub struct BeamEndMass {
+    /// Carrying node.
+    pub node: NodeIndex,
+    /// Offset [m] of the beam end from the carrying node's grid, basic.
+    pub offset: Vec3,
+    /// Mass [kg].
+    pub mass: f64,
+    /// Rotary inertia [kg m^2] about the end point, basic axes.
+    pub inertia: Mat3,
+}
+
 /// The finite-element structure: DOF map, placed beams and masses.
 #[derive(Debug, Clone)]
 pub struct Structure<'m> {
@@ -365,22 +378,40 @@ impl<'m> Structure<'m> {
         }
     }
 
-    /// Total mass per beam end of the distributed beam mass, as lumped forces for gravity:
-    /// `(carrying node, offset of the beam end, mass)` for both ends of every beam.
-    pub fn beam_end_masses(&self) -> Vec<(NodeIndex, Vec3, f64)> {
+    /// The distributed beam mass lumped to the beam ends (as [`MassKind::Lumped`] does): for both ends of every
+    /// beam, its carrying node, the end's offset, the mass and the polar (torsional) inertia about the element
+    /// axis, `ip e e^T` with `ip = integral of rho (I1 + I2) N_end dx` (bending rotary inertia neglected, as in
+    /// the beam mass matrices).
+    pub fn beam_end_masses(&self) -> Vec<BeamEndMass> {
         let mut out = Vec::with_capacity(2 * self.beams.len());
         for b in &self.beams {
             let p = &b.element.props;
             let len = b.element.length();
+            let (xa, xb) = b.element.ends();
+            let axis = (xb - xa) / len;
+            let axial = axis * axis.transpose();
             let q = crate::math::quadrature::gauss_legendre_unit(3);
-            let (mut ma, mut mb) = (0.0, 0.0);
+            let (mut ma, mut mb, mut ia, mut ib) = (0.0, 0.0, 0.0, 0.0);
             for (s, w) in q {
                 let m = p.mass_per_length_at(s) * len * w;
+                let ip = p.polar_inertia_per_length_at(s) * len * w;
                 ma += m * (1.0 - s);
                 mb += m * s;
+                ia += ip * (1.0 - s);
+                ib += ip * s;
             }
-            out.push((b.nodes[0], b.element.wa, ma));
-            out.push((b.nodes[1], b.element.wb, mb));
+            out.push(BeamEndMass {
+                node: b.nodes[0],
+                offset: b.element.wa,
+                mass: ma,
+                inertia: axial * ia,
+            });
+            out.push(BeamEndMass {
+                node: b.nodes[1],
+                offset: b.element.wb,
+                mass: mb,
+                inertia: axial * ib,
+            });
         }
         out
     }
@@ -399,9 +430,9 @@ impl<'m> Structure<'m> {
                 let f = lc.gravity * pm.mass;
                 out.push((pm.node, f, pm.offset.cross(&f)));
             }
-            for (node, off, m) in self.beam_end_masses() {
-                let f = lc.gravity * m;
-                out.push((node, f, off.cross(&f)));
+            for e in self.beam_end_masses() {
+                let f = lc.gravity * e.mass;
+                out.push((e.node, f, e.offset.cross(&f)));
             }
         }
         out

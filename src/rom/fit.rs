@@ -73,14 +73,14 @@ pub fn mass_points(s: &Structure) -> Vec<MassPoint> {
             inertia: arr(&pm.inertia),
         });
     }
-    for (node, off, m) in s.beam_end_masses() {
-        if m > 0.0 {
-            let x = s.model.grids[node.0].x + off;
+    for e in s.beam_end_masses() {
+        if e.mass > 0.0 {
+            let x = s.model.grids[e.node.0].x + e.offset;
             out.push(MassPoint {
-                grid: node.0,
+                grid: e.node.0,
                 x: [x.x, x.y, x.z],
-                mass: m,
-                inertia: [[0.0; 3]; 3],
+                mass: e.mass,
+                inertia: arr(&e.inertia),
             });
         }
     }

@@ -78,9 +78,9 @@ impl PreparedLoads {
                 mass[pm.node.0] += pm.mass;
                 first[pm.node.0] += pm.offset * pm.mass;
             }
-            for (node, off, m) in s.beam_end_masses() {
-                mass[node.0] += m;
-                first[node.0] += off * m;
+            for e in s.beam_end_masses() {
+                mass[e.node.0] += e.mass;
+                first[e.node.0] += e.offset * e.mass;
             }
             for g in 0..n {
                 if mass[g] > 0.0 {

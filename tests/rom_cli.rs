@@ -1,0 +1,56 @@
+//! `flexrom fit` then `flexrom validate --json` end to end on bdf-examples/cantilever.bdf (4 modes): the ROM file
+//! is written, the held-out cases come back with errors, and the free-flight check of the ROM's mass model is
+//! in the report (its first elastic free-flight frequency within 1 % of the full model's free-free one, from
+//! above). A damaged ROM file exits with status 1 and says what is wrong.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn flexrom(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_flexrom"))
+        .args(args)
+        .output()
+        .expect("run flexrom")
+}
+
+#[test]
+fn fit_then_validate_json() {
+    let deck = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("bdf-examples/cantilever.bdf");
+    let tmp = std::env::temp_dir().join(format!("flexrom-rom-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let rom = tmp.join("rom.json");
+    let (d, r) = (deck.to_str().unwrap(), rom.to_str().unwrap());
+    let o = flexrom(&["fit", d, "--modes", "4", "--out", r]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = flexrom(&["validate", d, r, "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_slice(&o.stdout).expect("one JSON document on stdout");
+    assert_eq!(v["modes"], 4);
+    let cases = v["cases"].as_array().unwrap();
+    assert!(cases.len() >= 5, "{} held-out cases", cases.len());
+    let ff = &v["free_flight"];
+    let rom_hz: Vec<f64> = serde_json::from_value(ff["rom_hz"].clone()).unwrap();
+    let fe_hz: Vec<f64> = serde_json::from_value(ff["full_model_hz"].clone()).unwrap();
+    assert_eq!(rom_hz.len(), 10);
+    assert_eq!(fe_hz.len(), 10);
+    let e = rom_hz[6] / fe_hz[6] - 1.0;
+    assert!(
+        (-1e-6..0.01).contains(&e),
+        "first free-flight mode {} vs {} Hz",
+        rom_hz[6],
+        fe_hz[6]
+    );
+
+    // a damaged file: a matrix cut short
+    let mut bad: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&rom).unwrap()).unwrap();
+    bad["phi"]["data"].as_array_mut().unwrap().pop();
+    let bad_path = tmp.join("bad.json");
+    std::fs::write(&bad_path, bad.to_string()).unwrap();
+    let o = flexrom(&["validate", d, bad_path.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("bad.json") && err.contains("phi"), "{err}");
+    std::fs::remove_dir_all(&tmp).ok();
+}
