@@ -19,9 +19,9 @@
 //! the equations (tests/flight_free_body.rs). Cost per evaluation: one product of the retained field rows
 //! (3 per mass point, 3 more per point with rotary inertia) with the monomial Jacobian and its rate.
 
+use super::field_rows::FieldRows;
 use crate::math::{Mat3, Vec3, skew};
 use crate::rom::model::ReducedModel;
-use crate::rom::monomials::Monomials;
 use faer::Mat;
 
 /// One mass point of the inertia model.
@@ -44,11 +44,8 @@ struct Point {
 pub struct InertiaModel {
     m: usize,
     points: Vec<Point>,
-    /// Linear mode shapes of the compact rows (rows x m).
-    phi: Mat<f64>,
-    /// Higher-order mode components of the compact rows (rows x monomials).
-    phi_higher: Mat<f64>,
-    monomials: Monomials,
+    /// The field rows the points need: three translation rows each, three rotation rows more with inertia.
+    rows: FieldRows,
 }
 
 /// The kinematics of every mass point at one (q, qdot).
@@ -84,7 +81,6 @@ impl InertiaModel {
     /// The mass points of `rom` (lumped beam masses and CONM2s) with their field rows.
     pub fn new(rom: &ReducedModel) -> Self {
         let m = rom.m();
-        let nh = rom.field_monomials.len();
         let mut rows: Vec<usize> = Vec::new();
         let mut points = Vec::with_capacity(rom.mass_points.len());
         for (k, p) in rom.mass_points.iter().enumerate() {
@@ -104,14 +100,10 @@ impl InertiaModel {
                 row_r,
             });
         }
-        let phi = Mat::from_fn(rows.len(), m, |i, j| rom.phi.at(rows[i], j));
-        let phi_higher = Mat::from_fn(rows.len(), nh, |i, j| rom.phi_higher.at(rows[i], j));
         InertiaModel {
             m,
             points,
-            phi,
-            phi_higher,
-            monomials: rom.field_monomials.clone(),
+            rows: FieldRows::new(rom, &rows),
         }
     }
 
@@ -138,29 +130,13 @@ impl InertiaModel {
     /// Positions, Jacobians and Jacobian rates of every mass point at (q, qdot).
     pub fn kinematics(&self, q: &[f64], qdot: &[f64]) -> PointKinematics {
         let m = self.m;
-        let nr = self.phi.nrows();
-        let nh = self.monomials.len();
-        let mono = self.monomials.values(q);
-        let jac = self.monomials.jacobian(q);
-        let rate = self.monomials.directional_hessian(q, qdot);
-        // [u | A | dA/dt qdot-contracted] of every compact row in one product
-        let rhs = Mat::from_fn(nh, 1 + 2 * m, |a, c| match c {
-            0 => mono[a],
-            c if c <= m => jac[a * m + c - 1],
-            c => rate[a * m + c - 1 - m],
-        });
-        let mut out = &self.phi_higher * &rhs;
-        for r in 0..nr {
-            for j in 0..m {
-                out[(r, 0)] += self.phi[(r, j)] * q[j];
-                out[(r, 1 + j)] += self.phi[(r, j)];
-            }
-        }
+        let f = self.rows.evaluate(q, qdot);
         let block = |row: usize| -> (Vec3, Vec<f64>, Vec3) {
-            let u = Vec3::from_fn(|i, _| out[(row + i, 0)]);
-            let a: Vec<f64> = (0..3 * m).map(|k| out[(row + k / m, 1 + k % m)]).collect();
-            // (dA/dt) qdot = sum_i G[:, i] qdot_i with G[:, i] = d2u/dq_i dq_j qdot_j
-            let g = Vec3::from_fn(|i, _| (0..m).map(|j| out[(row + i, 1 + m + j)] * qdot[j]).sum());
+            let u = Vec3::from_fn(|i, _| f.value[row + i]);
+            let a: Vec<f64> = (0..3 * m)
+                .map(|k| f.jacobian[(row + k / m, k % m)])
+                .collect();
+            let g = Vec3::from_fn(|i, _| f.jacobian_rate[row + i]);
             (u, a, g)
         };
         let mut position = Vec::with_capacity(self.points.len());

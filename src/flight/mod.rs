@@ -3,6 +3,7 @@
 //! of motion with their time integration (`motion`). Frames: body `b` = the model's basic frame (the clamp of
 //! the modes is its origin), inertial `g` with z up. SI units.
 
+pub mod field_rows;
 pub mod inertia;
 pub mod motion;
 
