@@ -218,3 +218,85 @@ fn free_fall_in_uniform_gravity() {
     assert!(err < 1e-10, "position error {err:.2e} m");
     assert!(qmax < 1e-10 && s.omega_b.norm() < 1e-10);
 }
+
+/// Coupling points on rigid bars (leading- and trailing-edge points beside every grid, 0.1 m off the beam axis):
+/// their Jacobian is the derivative of their position (central differences, 1e-6), a point on a grid carries the
+/// ROM's own generalized force of a nodal force there, and the generalized force of point forces is
+/// [sum f, sum x x f, (dx/dq)^T f] with the modal part doing the virtual work of the forces.
+#[test]
+fn coupling_points_follow_the_structure_and_conserve_work() {
+    use flexrom::flight::CouplingPoints;
+    use flexrom::rom::model::RomLoad;
+    let model = model();
+    let rom = rom(&model);
+    let mut pts = Vec::new();
+    for g in &rom.grids {
+        pts.push(Vec3::new(g.x[0], -0.1, 0.02));
+        pts.push(Vec3::new(g.x[0], 0.1, -0.01));
+    }
+    let tip = rom.grids.iter().position(|g| g.id == 21).unwrap();
+    pts.push(Vec3::new(
+        rom.grids[tip].x[0],
+        rom.grids[tip].x[1],
+        rom.grids[tip].x[2],
+    ));
+    let (cp, grids) = CouplingPoints::attach_to_nearest(&rom, &pts, &[]);
+    assert_eq!(grids.last(), Some(&tip));
+    let q = vec![0.2, -0.03, 0.02, 0.01];
+    let qdot = vec![0.5, 0.1, -0.2, 0.3];
+    let s = cp.state(&q, &qdot);
+    let h = 1e-6;
+    let mut worst = 0.0_f64;
+    for p in 0..MODES {
+        let (mut qp, mut qm) = (q.clone(), q.clone());
+        qp[p] += h;
+        qm[p] -= h;
+        let (sp, sm) = (cp.state(&qp, &qdot), cp.state(&qm, &qdot));
+        for k in 0..cp.len() {
+            let fd = (sp.position[k] - sm.position[k]) / (2.0 * h);
+            for i in 0..3 {
+                worst = worst.max((fd[i] - s.jacobian[k][i * MODES + p]).abs());
+            }
+        }
+    }
+    println!("Jacobian vs central differences: {worst:.2e} m");
+    assert!(worst < 1e-6, "{worst:.2e}");
+    // elastic velocity = J qdot, by a difference along qdot
+    let e = 1e-6;
+    let qe: Vec<f64> = q.iter().zip(&qdot).map(|(a, b)| a + e * b).collect();
+    let se = cp.state(&qe, &qdot);
+    for k in 0..cp.len() {
+        let fd = (se.position[k] - s.position[k]) / e;
+        assert!((fd - s.elastic_velocity[k]).norm() < 1e-5, "point {k}");
+    }
+    // forces: rigid-body parts and the ROM's own projection of a nodal force at the tip grid
+    let f: Vec<Vec3> = (0..cp.len())
+        .map(|k| {
+            if k + 1 == cp.len() {
+                Vec3::new(1.0, -2.0, 30.0)
+            } else {
+                Vec3::zeros()
+            }
+        })
+        .collect();
+    let gf = cp.generalized_force(&s, &f);
+    let tip_force = f[cp.len() - 1];
+    let x_tip = s.position[cp.len() - 1];
+    for i in 0..3 {
+        assert!((gf[i] - tip_force[i]).abs() < 1e-12);
+        assert!((gf[3 + i] - x_tip.cross(&tip_force)[i]).abs() < 1e-12);
+    }
+    let load = RomLoad {
+        nodal: vec![(tip, tip_force, Vec3::zeros())],
+        gravity: Vec3::zeros(),
+    };
+    let (qf, _) = rom.generalized_force(&rom.prepare_load(&load), &q);
+    for p in 0..MODES {
+        assert!(
+            (gf[6 + p] - qf[p]).abs() < 1e-9 * (1.0 + qf[p].abs()),
+            "mode {p}: {} vs {}",
+            gf[6 + p],
+            qf[p]
+        );
+    }
+}

@@ -3,9 +3,11 @@
 //! of motion with their time integration (`motion`). Frames: body `b` = the model's basic frame (the clamp of
 //! the modes is its origin), inertial `g` with z up. SI units.
 
+pub mod coupling;
 pub mod field_rows;
 pub mod inertia;
 pub mod motion;
 
+pub use coupling::CouplingPoints;
 pub use inertia::InertiaModel;
 pub use motion::{FlightState, FreeFlexibleBody, Invariants, MotionError};
