@@ -13,21 +13,43 @@
 use crate::math::Vec3;
 use rayon::prelude::*;
 
-const FOUR_PI_INV: f64 = 1.0 / (4.0 * std::f64::consts::PI);
+pub(crate) const FOUR_PI_INV: f64 = 1.0 / (4.0 * std::f64::consts::PI);
 /// Squared length [m^2] below which a distance counts as zero (keeps 0/0 out of the kernel).
 const TINY2: f64 = 1e-24;
 
 /// Velocity [m/s] induced at `p` by the segment `a -> b` of circulation `gamma` with core radius `rc` [m].
 pub fn segment_velocity(p: &Vec3, a: &Vec3, b: &Vec3, gamma: f64, rc: f64) -> Vec3 {
-    let r0 = b - a;
-    let r1 = p - a;
-    let r2 = p - b;
-    let c = r1.cross(&r2);
-    let n1 = (r1.norm_squared() + TINY2).sqrt();
-    let n2 = (r2.norm_squared() + TINY2).sqrt();
-    let denom = n1 * n2 * (c.norm_squared() + rc * rc * r0.norm_squared()) + 1e-300;
-    let k = gamma * FOUR_PI_INV * (r0.dot(&r1) * n2 - r0.dot(&r2) * n1) / denom;
-    c * k
+    let (r0, r1, r2) = ((b - a).into(), (p - a).into(), (p - b).into());
+    let core = rc * rc * (b - a).norm_squared();
+    let (c, k) = segment_term(r0, r1, r2, distance(r1), distance(r2), core);
+    Vec3::from(c) * (gamma * FOUR_PI_INV * k)
+}
+
+/// |r| [m], kept away from zero (`TINY2`) so that a point on a segment end gives 0 and not 0/0.
+#[inline(always)]
+pub(crate) fn distance(r: [f64; 3]) -> f64 {
+    (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + TINY2).sqrt()
+}
+
+/// The Biot-Savart term of one segment at one point, shared by every kernel: from r0 = b - a, r1 = p - a,
+/// r2 = p - b [m], n1 = `distance(r1)`, n2 = `distance(r2)` and `core` = rc^2 |r0|^2 [m^4], returns (r1 x r2, k)
+/// with v = gamma / (4 pi) k (r1 x r2) [m/s]; k [1/m^2] = r0 . (r1/n1 - r2/n2) / (|r1 x r2|^2 + core).
+#[inline(always)]
+pub(crate) fn segment_term(
+    r0: [f64; 3],
+    r1: [f64; 3],
+    r2: [f64; 3],
+    n1: f64,
+    n2: f64,
+    core: f64,
+) -> ([f64; 3], f64) {
+    let cx = r1[1] * r2[2] - r1[2] * r2[1];
+    let cy = r1[2] * r2[0] - r1[0] * r2[2];
+    let cz = r1[0] * r2[1] - r1[1] * r2[0];
+    let d1 = r0[0] * r1[0] + r0[1] * r1[1] + r0[2] * r1[2];
+    let d2 = r0[0] * r2[0] + r0[1] * r2[1] + r0[2] * r2[2];
+    let denom = n1 * n2 * (cx * cx + cy * cy + cz * cz + core) + 1e-300;
+    ([cx, cy, cz], (d1 * n2 - d2 * n1) / denom)
 }
 
 /// Velocity [m/s] induced at `p` by a closed polygon of vertices `v` (in order) with circulation `gamma`.
@@ -221,20 +243,14 @@ fn block_kernel_generic(
         let core = rc2 * (r0x * r0x + r0y * r0y + r0z * r0z);
         let g = s.g[k] * FOUR_PI_INV;
         for i in 0..n {
-            let (r1x, r1y, r1z) = (px[i] - ax, py[i] - ay, pz[i] - az);
-            let (r2x, r2y, r2z) = (px[i] - bx, py[i] - by, pz[i] - bz);
-            let cx = r1y * r2z - r1z * r2y;
-            let cy = r1z * r2x - r1x * r2z;
-            let cz = r1x * r2y - r1y * r2x;
-            let n1 = (r1x * r1x + r1y * r1y + r1z * r1z + TINY2).sqrt();
-            let n2 = (r2x * r2x + r2y * r2y + r2z * r2z + TINY2).sqrt();
-            let d1 = r0x * r1x + r0y * r1y + r0z * r1z;
-            let d2 = r0x * r2x + r0y * r2y + r0z * r2z;
-            let denom = n1 * n2 * (cx * cx + cy * cy + cz * cz + core) + 1e-300;
-            let k = g * (d1 * n2 - d2 * n1) / denom;
-            vx[i] += k * cx;
-            vy[i] += k * cy;
-            vz[i] += k * cz;
+            let r1 = [px[i] - ax, py[i] - ay, pz[i] - az];
+            let r2 = [px[i] - bx, py[i] - by, pz[i] - bz];
+            let ([cx, cy, cz], k) =
+                segment_term([r0x, r0y, r0z], r1, r2, distance(r1), distance(r2), core);
+            let gk = g * k;
+            vx[i] += gk * cx;
+            vy[i] += gk * cy;
+            vz[i] += gk * cz;
         }
     }
 }
@@ -274,19 +290,12 @@ fn unit_normalwash_generic(p: &Vec3, nrm: &Vec3, s: &Segments, rc2: f64, out: &m
         nrm.z * FOUR_PI_INV,
     );
     for k in 0..m {
-        let (r0x, r0y, r0z) = (bx[k] - ax[k], by[k] - ay[k], bz[k] - az[k]);
-        let (r1x, r1y, r1z) = (px - ax[k], py - ay[k], pz - az[k]);
-        let (r2x, r2y, r2z) = (px - bx[k], py - by[k], pz - bz[k]);
-        let cx = r1y * r2z - r1z * r2y;
-        let cy = r1z * r2x - r1x * r2z;
-        let cz = r1x * r2y - r1y * r2x;
-        let n1 = (r1x * r1x + r1y * r1y + r1z * r1z + TINY2).sqrt();
-        let n2 = (r2x * r2x + r2y * r2y + r2z * r2z + TINY2).sqrt();
-        let d1 = r0x * r1x + r0y * r1y + r0z * r1z;
-        let d2 = r0x * r2x + r0y * r2y + r0z * r2z;
-        let core = rc2 * (r0x * r0x + r0y * r0y + r0z * r0z);
-        let denom = n1 * n2 * (cx * cx + cy * cy + cz * cz + core) + 1e-300;
-        out[k] = (d1 * n2 - d2 * n1) / denom * (nx * cx + ny * cy + nz * cz);
+        let r0 = [bx[k] - ax[k], by[k] - ay[k], bz[k] - az[k]];
+        let r1 = [px - ax[k], py - ay[k], pz - az[k]];
+        let r2 = [px - bx[k], py - by[k], pz - bz[k]];
+        let core = rc2 * (r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2]);
+        let ([cx, cy, cz], f) = segment_term(r0, r1, r2, distance(r1), distance(r2), core);
+        out[k] = f * (nx * cx + ny * cy + nz * cz);
     }
 }
 
