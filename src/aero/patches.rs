@@ -1,0 +1,340 @@
+//! Pieces ("patches") of structured vortex-ring lattices, summed exactly with the vertex distances shared.
+//!
+//! A structured ring lattice ([`RingLattice`]: the bound rings of a surface, or a wake) has point rows of
+//! `n_span + 1` points and ring (k, j) circulating (k, j) -> (k, j+1) -> (k+1, j+1) -> (k+1, j); a segment shared
+//! by two rings carries the difference of their circulations. A patch is a rectangle of at most
+//! [`MAX_SIDE`] x [`MAX_SIDE`] rings stored as its vertices and its segments (vertex index pairs, net circulation
+//! inside the patch). Summed at a point p, the distance |p - v| to each vertex is computed once and shared by the
+//! up to four segments meeting there (one square root per vertex instead of two per segment); the per-segment term
+//! is the one of `biot_savart` (same formula and core radius). Patches of one lattice sum to the whole lattice
+//! (a segment on a patch border appears in both patches with each side's circulation). Positions in m,
+//! circulations in m^2/s, velocities in m/s, the frame of the inputs.
+
+use crate::aero::biot_savart::{FOUR_PI_INV, distance, segment_term};
+use crate::math::Vec3;
+
+/// Rings per patch side at most.
+pub const MAX_SIDE: usize = 4;
+/// Vertices per patch at most.
+const MAX_VERTS: usize = (MAX_SIDE + 1) * (MAX_SIDE + 1);
+/// Target points per call of [`Patches::add_velocities`] at most.
+pub const MAX_POINTS: usize = 64;
+
+/// A structured ring lattice (borrowed): `points` row-major `rows x (n_span + 1)` [m], ring circulations `gamma`
+/// row-major `(rows - 1) x n_span` [m^2/s]; rings before `first_row` count as absent.
+#[derive(Debug, Clone, Copy)]
+pub struct RingLattice<'a> {
+    /// Lattice points [m].
+    pub points: &'a [Vec3],
+    /// Rings per row.
+    pub n_span: usize,
+    /// Ring circulations [m^2/s].
+    pub gamma: &'a [f64],
+    /// First ring row present.
+    pub first_row: usize,
+}
+
+impl RingLattice<'_> {
+    /// Number of ring rows (present or not).
+    pub fn ring_rows(&self) -> usize {
+        self.gamma.len() / self.n_span.max(1)
+    }
+    /// Point (k, j).
+    pub fn point(&self, k: usize, j: usize) -> Vec3 {
+        self.points[k * (self.n_span + 1) + j]
+    }
+    /// Circulation of ring (k, j) [m^2/s], 0 before `first_row`.
+    pub fn gamma(&self, k: usize, j: usize) -> f64 {
+        if k >= self.first_row {
+            self.gamma[k * self.n_span + j]
+        } else {
+            0.0
+        }
+    }
+    /// Corner points of ring (k, j) in circulation order.
+    pub fn ring(&self, k: usize, j: usize) -> [Vec3; 4] {
+        [
+            self.point(k, j),
+            self.point(k, j + 1),
+            self.point(k + 1, j + 1),
+            self.point(k + 1, j),
+        ]
+    }
+}
+
+/// Many patches: vertices and segments as structure-of-arrays, patch `p` owning vertices
+/// `vstart[p]..vstart[p + 1]` and segments `sstart[p]..sstart[p + 1]` (endpoints as patch-local vertex indices).
+#[derive(Debug, Clone)]
+pub struct Patches {
+    vx: Vec<f64>,
+    vy: Vec<f64>,
+    vz: Vec<f64>,
+    seg_a: Vec<u8>,
+    seg_b: Vec<u8>,
+    seg_g: Vec<f64>,
+    vstart: Vec<usize>,
+    sstart: Vec<usize>,
+}
+
+impl Default for Patches {
+    fn default() -> Self {
+        Self {
+            vx: Vec::new(),
+            vy: Vec::new(),
+            vz: Vec::new(),
+            seg_a: Vec::new(),
+            seg_b: Vec::new(),
+            seg_g: Vec::new(),
+            vstart: vec![0],
+            sstart: vec![0],
+        }
+    }
+}
+
+impl Patches {
+    /// No patches.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Number of patches.
+    pub fn len(&self) -> usize {
+        self.vstart.len() - 1
+    }
+    /// True without patches.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Number of segments (with non-zero net circulation) of patch `p`.
+    pub fn segment_count(&self, p: usize) -> usize {
+        self.sstart[p + 1] - self.sstart[p]
+    }
+    /// Vertices [m] of patch `p`.
+    pub fn vertices(&self, p: usize) -> impl Iterator<Item = Vec3> + '_ {
+        (self.vstart[p]..self.vstart[p + 1]).map(|v| Vec3::new(self.vx[v], self.vy[v], self.vz[v]))
+    }
+
+    /// Append the patch of rings `rows` x `cols` of `lat` (at most [`MAX_SIDE`] each way) and return its index.
+    /// Segments with zero net circulation are left out.
+    pub fn push(
+        &mut self,
+        lat: &RingLattice<'_>,
+        rows: std::ops::Range<usize>,
+        cols: std::ops::Range<usize>,
+    ) -> usize {
+        assert!(
+            rows.len() <= MAX_SIDE && cols.len() <= MAX_SIDE,
+            "patch too large"
+        );
+        let w = cols.len() + 1;
+        for k in rows.start..=rows.end {
+            for j in cols.start..=cols.end {
+                let p = lat.point(k, j);
+                self.vx.push(p.x);
+                self.vy.push(p.y);
+                self.vz.push(p.z);
+            }
+        }
+        // circulation of ring (k, j) seen from inside the patch: zero outside it
+        let g = |k: usize, j: usize| {
+            if rows.contains(&k) && cols.contains(&j) {
+                lat.gamma(k, j)
+            } else {
+                0.0
+            }
+        };
+        let local = |k: usize, j: usize| ((k - rows.start) * w + j - cols.start) as u8;
+        let mut add = |a: u8, b: u8, net: f64| {
+            if net != 0.0 {
+                self.seg_a.push(a);
+                self.seg_b.push(b);
+                self.seg_g.push(net);
+            }
+        };
+        for k in rows.start..=rows.end {
+            for j in cols.clone() {
+                let before = if k > 0 { g(k - 1, j) } else { 0.0 };
+                add(local(k, j), local(k, j + 1), g(k, j) - before);
+            }
+        }
+        for k in rows.clone() {
+            for j in cols.start..=cols.end {
+                let left = if j > 0 { g(k, j - 1) } else { 0.0 };
+                add(local(k, j), local(k + 1, j), left - g(k, j));
+            }
+        }
+        self.vstart.push(self.vx.len());
+        self.sstart.push(self.seg_g.len());
+        self.len() - 1
+    }
+
+    /// Add to `(vx, vy, vz)[i]` the velocity [m/s] that the patches `ids` induce at point
+    /// `(px, py, pz)[i]` (at most [`MAX_POINTS`] points), core radius squared `rc2` [m^2].
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_velocities(
+        &self,
+        ids: &[u32],
+        px: &[f64],
+        py: &[f64],
+        pz: &[f64],
+        rc2: f64,
+        vx: &mut [f64],
+        vy: &mut [f64],
+        vz: &mut [f64],
+    ) {
+        assert!(px.len() <= MAX_POINTS, "too many points");
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+            {
+                // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+                unsafe { self.add_velocities_avx2(ids, px, py, pz, rc2, vx, vy, vz) };
+                return;
+            }
+        }
+        self.add_velocities_generic(ids, px, py, pz, rc2, vx, vy, vz);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn add_velocities_avx2(
+        &self,
+        ids: &[u32],
+        px: &[f64],
+        py: &[f64],
+        pz: &[f64],
+        rc2: f64,
+        vx: &mut [f64],
+        vy: &mut [f64],
+        vz: &mut [f64],
+    ) {
+        self.add_velocities_generic(ids, px, py, pz, rc2, vx, vy, vz);
+    }
+
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn add_velocities_generic(
+        &self,
+        ids: &[u32],
+        px: &[f64],
+        py: &[f64],
+        pz: &[f64],
+        rc2: f64,
+        vx: &mut [f64],
+        vy: &mut [f64],
+        vz: &mut [f64],
+    ) {
+        let n = px.len();
+        let (py, pz, vx, vy, vz) = (&py[..n], &pz[..n], &mut vx[..n], &mut vy[..n], &mut vz[..n]);
+        // dist[v * MAX_POINTS + i] = |p_i - vertex v| of the current patch
+        let mut dist = [0.0; MAX_VERTS * MAX_POINTS];
+        for &p in ids {
+            let p = p as usize;
+            let v0 = self.vstart[p];
+            for (l, v) in (v0..self.vstart[p + 1]).enumerate() {
+                let (ax, ay, az) = (self.vx[v], self.vy[v], self.vz[v]);
+                let d = &mut dist[l * MAX_POINTS..][..n];
+                for i in 0..n {
+                    d[i] = distance([px[i] - ax, py[i] - ay, pz[i] - az]);
+                }
+            }
+            for s in self.sstart[p]..self.sstart[p + 1] {
+                let (ia, ib) = (self.seg_a[s] as usize, self.seg_b[s] as usize);
+                let (ax, ay, az) = (self.vx[v0 + ia], self.vy[v0 + ia], self.vz[v0 + ia]);
+                let (bx, by, bz) = (self.vx[v0 + ib], self.vy[v0 + ib], self.vz[v0 + ib]);
+                let r0 = [bx - ax, by - ay, bz - az];
+                let core = rc2 * (r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2]);
+                let g = self.seg_g[s] * FOUR_PI_INV;
+                let n1 = &dist[ia * MAX_POINTS..][..n];
+                let n2 = &dist[ib * MAX_POINTS..][..n];
+                for i in 0..n {
+                    let r1 = [px[i] - ax, py[i] - ay, pz[i] - az];
+                    let r2 = [px[i] - bx, py[i] - by, pz[i] - bz];
+                    let ([cx, cy, cz], k) = segment_term(r0, r1, r2, n1[i], n2[i], core);
+                    let gk = g * k;
+                    vx[i] += gk * cx;
+                    vy[i] += gk * cy;
+                    vz[i] += gk * cz;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aero::biot_savart::ring_velocity;
+    use approx::assert_relative_eq;
+
+    /// A 7 x 6 ring lattice (skewed, non-planar, first row absent) cut into patches of at most 4 x 4 rings:
+    /// the patches' sum equals the direct sum of every ring at points on, near and away from the lattice
+    /// (to rounding: 1e-13 of the largest velocity).
+    #[test]
+    fn patches_equal_sum_of_rings() {
+        const RC: f64 = 1e-3;
+        let (rows, ns) = (7, 6);
+        let points: Vec<Vec3> = (0..=rows)
+            .flat_map(|k| {
+                (0..=ns).map(move |j| {
+                    let (k, j) = (k as f64, j as f64);
+                    Vec3::new(
+                        0.3 * k + 0.05 * j,
+                        0.4 * j,
+                        0.02 * k * j + 0.1 * (0.5 * k).sin(),
+                    )
+                })
+            })
+            .collect();
+        let gamma: Vec<f64> = (0..rows * ns)
+            .map(|u| 1.0 + (0.7 * u as f64).cos())
+            .collect();
+        let lat = RingLattice {
+            points: &points,
+            n_span: ns,
+            gamma: &gamma,
+            first_row: 1,
+        };
+        let mut patches = Patches::new();
+        for k0 in (0..rows).step_by(MAX_SIDE) {
+            for j0 in (0..ns).step_by(MAX_SIDE) {
+                patches.push(
+                    &lat,
+                    k0..(k0 + MAX_SIDE).min(rows),
+                    j0..(j0 + MAX_SIDE).min(ns),
+                );
+            }
+        }
+        let targets: Vec<Vec3> = (0..40)
+            .map(|i| {
+                let t = i as f64;
+                Vec3::new(0.07 * t, 0.06 * t, 0.3 * (0.4 * t).sin())
+            })
+            .collect();
+        let (px, py, pz): (Vec<f64>, Vec<f64>, Vec<f64>) = (
+            targets.iter().map(|p| p.x).collect(),
+            targets.iter().map(|p| p.y).collect(),
+            targets.iter().map(|p| p.z).collect(),
+        );
+        let (mut vx, mut vy, mut vz) = (vec![0.0; 40], vec![0.0; 40], vec![0.0; 40]);
+        let ids: Vec<u32> = (0..patches.len() as u32).collect();
+        patches.add_velocities(&ids, &px, &py, &pz, RC * RC, &mut vx, &mut vy, &mut vz);
+        let want: Vec<Vec3> = targets
+            .iter()
+            .map(|p| {
+                let mut v = Vec3::zeros();
+                for k in 1..rows {
+                    for j in 0..ns {
+                        v += ring_velocity(p, &lat.ring(k, j), lat.gamma(k, j), RC);
+                    }
+                }
+                v
+            })
+            .collect();
+        let vmax = want.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        for (i, w) in want.iter().enumerate() {
+            assert_relative_eq!(Vec3::new(vx[i], vy[i], vz[i]), *w, epsilon = 1e-13 * vmax);
+        }
+    }
+}
