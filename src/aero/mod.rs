@@ -20,6 +20,7 @@ pub mod geometry;
 pub mod influence;
 pub mod lattice;
 pub mod loads;
+pub mod multipole;
 pub mod patches;
 pub mod polar;
 pub mod report;
