@@ -100,7 +100,7 @@ pub struct AeroCase {
     pub shed_fraction: f64,
     /// Free-wake core radius [m].
     pub wake_core_radius_m: f64,
-    /// Far-field opening angle of the wake blocks (0: exact sums).
+    /// Far-field opening angle of the ring blocks (see `far_field`; 0: exact sums).
     pub far_field_theta: f64,
     /// Length [m] of the steady wake.
     pub steady_wake_length_m: f64,

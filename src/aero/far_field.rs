@@ -1,187 +1,350 @@
-//! Far-field acceleration of the wake's induced velocity: wake rings grouped in blocks, each block seen from far
-//! away as one point doublet.
+//! Hierarchical (Barnes-Hut) far-field summation of the velocity induced by structured vortex-ring lattices (the
+//! wake, and the bound rings seen from the loads' segment midpoints and from a free wake).
 //!
-//! A vortex ring of circulation Gamma and (right-hand, vertex-order) vector area A is, far away, a doublet of
-//! moment m = Gamma A: v(r) = (3 (m . r) r / |r|^2 - m) / (4 pi |r|^3) (Katz & Plotkin 2001, sec. 3.5 and 10.4).
-//! A block of B x B rings is replaced by one doublet with the summed moment at the |Gamma A|-weighted centroid when
-//! the target points are farther than radius / theta from it (a target block of points and a source block are
-//! compared by their bounding spheres); otherwise its rings are summed exactly as segments. The error of a far
-//! block is of order theta^2 of that block's (already small) contribution. theta = 0 disables the approximation.
+//! Each lattice is cut into a quadtree of ring rectangles: leaves of at most 4 x 4 rings (a [`Patches`] entry,
+//! summed exactly segment by segment), each inner node halving its rectangle along the directions in which it is
+//! long (so nodes stay about square on the lattice). Every node holds the second-order doublet expansion of its
+//! rings about their |Gamma A|-weighted centre (`multipole`) and a radius R bounding its ring vertices about that
+//! centre. Target points are split into compact groups of at most 64; a group (centre c_t, radius r_t) walks every
+//! tree from the roots and takes a node as its expansion when |centre - c_t| - r_t > R / theta, else opens it; the
+//! leaves it reaches are summed exactly. The error of an accepted node is of order theta^3 of its own
+//! contribution; theta = 0 sums everything exactly. Cost per group: the exact near field (leaves within about
+//! R_leaf / theta) plus O(log N) expansions per distant region, instead of O(N) segments.
 
-use crate::aero::biot_savart::{Segments, add_induced_velocities};
-use crate::aero::wake::{SurfaceWake, push_ring_lattice};
+use crate::aero::multipole::{Expansion, RECORD, add_far_velocities, ring_doublets};
+use crate::aero::patches::{MAX_POINTS, MAX_SIDE, Patches, RingLattice};
+use crate::aero::wake::SurfaceWake;
 use crate::math::Vec3;
 use rayon::prelude::*;
 
-/// Rings per block side.
-const B: usize = 4;
-/// Points per target block.
-const TBLOCK: usize = 64;
-
-/// One block of wake rings.
+/// One quadtree node: a rectangle of rings of one lattice.
 #[derive(Debug, Clone)]
-struct Block {
-    segs: Segments,
-    centre: Vec3,
-    moment: Vec3,
+struct Node {
+    /// The node's expansion (see `multipole`), centre first.
+    far: [f64; RECORD],
+    /// Radius [m] about the expansion centre bounding every ring vertex.
+    radius: f64,
+    /// Children (first `n_children` used), or none for a leaf.
+    children: [u32; 4],
+    n_children: u8,
+    /// Patch index of a leaf.
+    patch: u32,
+    /// No segment with circulation below this node: skipped.
+    empty: bool,
+}
+
+/// A node under construction: its expansion, |Gamma A| sum (centre weight) and bounding radius.
+struct Built {
+    index: u32,
+    expansion: Expansion,
+    weight: f64,
     radius: f64,
 }
 
-/// The wake (ring rows from `first_row` on) of every surface, grouped in blocks.
+/// Ring lattices as quadtrees of blocks (see the module docs).
 #[derive(Debug, Clone, Default)]
-pub struct WakeBlocks {
-    blocks: Vec<Block>,
+pub struct RingTree {
+    patches: Patches,
+    nodes: Vec<Node>,
+    roots: Vec<u32>,
 }
 
-impl WakeBlocks {
-    /// Group the rings of rows `first_row..` of every wake.
-    pub fn new(wakes: &[SurfaceWake], first_row: usize) -> Self {
-        let mut blocks = Vec::new();
-        for w in wakes {
-            let (rows, ns) = (w.ring_rows(), w.n_span);
-            let cols = ns + 1;
-            let mut k0 = first_row;
-            while k0 < rows {
-                let k1 = (k0 + B).min(rows);
-                let mut j0 = 0;
-                while j0 < ns {
-                    let j1 = (j0 + B).min(ns);
-                    let (nr, nsb) = (k1 - k0, j1 - j0);
-                    let mut pts = Vec::with_capacity((nr + 1) * (nsb + 1));
-                    for k in k0..=k1 {
-                        pts.extend_from_slice(&w.points[k * cols + j0..k * cols + j1 + 1]);
-                    }
-                    let mut gam = Vec::with_capacity(nr * nsb);
-                    let (mut m, mut wsum, mut c) = (Vec3::zeros(), 0.0, Vec3::zeros());
-                    for k in k0..k1 {
-                        for j in j0..j1 {
-                            let g = w.gamma[k * ns + j];
-                            gam.push(g);
-                            let [a, b, cc, d] = w.ring(k, j);
-                            let area = 0.5 * (cc - a).cross(&(d - b));
-                            m += g * area;
-                            let wt = (g * area.norm()).abs();
-                            wsum += wt;
-                            c += wt * 0.25 * (a + b + cc + d);
-                        }
-                    }
-                    let centre = if wsum > 0.0 {
-                        c / wsum
-                    } else {
-                        pts.iter().sum::<Vec3>() / pts.len() as f64
-                    };
-                    let radius = pts.iter().map(|p| (p - centre).norm()).fold(0.0, f64::max);
-                    let mut segs = Segments::new();
-                    push_ring_lattice(&pts, nsb, &gam, 0, &mut segs);
-                    blocks.push(Block {
-                        segs,
-                        centre,
-                        moment: m,
-                        radius,
-                    });
-                    j0 = j1;
-                }
-                k0 = k1;
+impl RingTree {
+    /// The tree of `lattices` (rings from each one's `first_row` on).
+    pub fn new(lattices: &[RingLattice<'_>]) -> Self {
+        let mut t = Self::default();
+        for lat in lattices {
+            let (k0, k1) = (lat.first_row, lat.ring_rows());
+            if k0 < k1 && lat.n_span > 0 {
+                let root = t.build(lat, k0..k1, 0..lat.n_span);
+                t.roots.push(root.index);
             }
         }
-        Self { blocks }
+        t
     }
 
-    /// All blocks' exact segments in one set (for exact evaluation or for the free-wake source list).
-    pub fn exact_segments(&self) -> Vec<&Segments> {
-        self.blocks.iter().map(|b| &b.segs).collect()
-    }
-
-    /// Add to `out[i]` the velocity [m/s] induced at `points[i]`; far blocks as doublets when `theta > 0`.
-    pub fn add_velocities(&self, points: &[Vec3], rc: f64, theta: f64, out: &mut [Vec3]) {
-        if self.blocks.is_empty() || points.is_empty() {
-            return;
-        }
-        if theta <= 0.0 {
-            add_induced_velocities(points, &self.exact_segments(), rc, out);
-            return;
-        }
-        let groups = compact_groups(points);
-        let results: Vec<Vec<Vec3>> = groups
-            .par_iter()
-            .map(|idx| {
-                let pts: Vec<Vec3> = idx.iter().map(|&i| points[i]).collect();
-                let mut res = vec![Vec3::zeros(); pts.len()];
-                self.group_velocities(&pts, rc, theta, &mut res);
-                res
+    /// The tree of ring rows `first_row..` of every wake.
+    pub fn of_wakes(wakes: &[SurfaceWake], first_row: usize) -> Self {
+        let lattices: Vec<RingLattice<'_>> = wakes
+            .iter()
+            .map(|w| RingLattice {
+                points: &w.points,
+                n_span: w.n_span,
+                gamma: &w.gamma,
+                first_row,
             })
             .collect();
-        for (idx, res) in groups.iter().zip(results) {
-            for (&i, v) in idx.iter().zip(res) {
-                out[i] += v;
-            }
-        }
+        Self::new(&lattices)
     }
 
-    fn group_velocities(&self, pts: &[Vec3], rc: f64, theta: f64, res: &mut [Vec3]) {
-        let ct = pts.iter().sum::<Vec3>() / pts.len() as f64;
-        let rt = pts.iter().map(|p| (p - ct).norm()).fold(0.0, f64::max);
-        let mut near: Vec<&Segments> = Vec::new();
-        let mut far: Vec<(Vec3, Vec3)> = Vec::new();
-        for b in &self.blocks {
-            if (b.centre - ct).norm() - rt > b.radius / theta {
-                far.push((b.centre, b.moment));
+    /// True without rings.
+    pub fn is_empty(&self) -> bool {
+        self.roots.is_empty()
+    }
+
+    fn build(
+        &mut self,
+        lat: &RingLattice<'_>,
+        rows: std::ops::Range<usize>,
+        cols: std::ops::Range<usize>,
+    ) -> Built {
+        if rows.len() <= MAX_SIDE && cols.len() <= MAX_SIDE {
+            return self.leaf(lat, rows, cols);
+        }
+        // halve along each direction that is long (by size on the lattice, at least half the other one)
+        let extent = |a: Vec3, b: Vec3| (b - a).norm();
+        let along_rows = extent(
+            lat.point(rows.start, cols.start),
+            lat.point(rows.end, cols.start),
+        )
+        .max(extent(
+            lat.point(rows.start, cols.end),
+            lat.point(rows.end, cols.end),
+        ));
+        let along_cols = extent(
+            lat.point(rows.start, cols.start),
+            lat.point(rows.start, cols.end),
+        )
+        .max(extent(
+            lat.point(rows.end, cols.start),
+            lat.point(rows.end, cols.end),
+        ));
+        let mut split_r = rows.len() > MAX_SIDE && along_rows >= 0.5 * along_cols;
+        let mut split_c = cols.len() > MAX_SIDE && along_cols >= 0.5 * along_rows;
+        if !split_r && !split_c {
+            split_r = rows.len() > MAX_SIDE;
+            split_c = !split_r;
+        }
+        let halves = |r: &std::ops::Range<usize>, split: bool| {
+            if split {
+                let mid = r.start + r.len().div_ceil(2 * MAX_SIDE) * MAX_SIDE;
+                vec![r.start..mid, mid..r.end]
             } else {
-                near.push(&b.segs);
+                vec![r.clone()]
+            }
+        };
+        let mut kids = Vec::with_capacity(4);
+        for r in halves(&rows, split_r) {
+            for c in halves(&cols, split_c) {
+                kids.push(self.build(lat, r.clone(), c));
             }
         }
-        add_serial(pts, &near, rc, res);
-        let k = 1.0 / (4.0 * std::f64::consts::PI);
-        for (p, r) in pts.iter().zip(res.iter_mut()) {
-            let (mut vx, mut vy, mut vz) = (0.0, 0.0, 0.0);
-            for (c, m) in &far {
-                let (dx, dy, dz) = (p.x - c.x, p.y - c.y, p.z - c.z);
-                let d2 = dx * dx + dy * dy + dz * dz;
-                let inv = 1.0 / (d2 * d2.sqrt());
-                let s = 3.0 * (m.x * dx + m.y * dy + m.z * dz) / d2;
-                vx += (s * dx - m.x) * inv;
-                vy += (s * dy - m.y) * inv;
-                vz += (s * dz - m.z) * inv;
-            }
-            *r += Vec3::new(vx, vy, vz) * k;
+        let weight: f64 = kids.iter().map(|k| k.weight).sum();
+        let centre = if weight > 0.0 {
+            kids.iter()
+                .map(|k| k.weight * k.expansion.centre)
+                .sum::<Vec3>()
+                / weight
+        } else {
+            kids.iter().map(|k| k.expansion.centre).sum::<Vec3>() / kids.len() as f64
+        };
+        let mut expansion = Expansion::zero(centre);
+        let mut children = [0u32; 4];
+        for (slot, k) in children.iter_mut().zip(&kids) {
+            expansion.add_shifted(&k.expansion);
+            *slot = k.index;
+        }
+        let radius = kids
+            .iter()
+            .map(|k| (k.expansion.centre - centre).norm() + k.radius)
+            .fold(0.0, f64::max);
+        let empty = kids.iter().all(|k| self.nodes[k.index as usize].empty);
+        self.nodes.push(Node {
+            far: expansion.record(),
+            radius,
+            children,
+            n_children: kids.len() as u8,
+            patch: 0,
+            empty,
+        });
+        Built {
+            index: (self.nodes.len() - 1) as u32,
+            expansion,
+            weight,
+            radius,
+        }
+    }
+
+    fn leaf(
+        &mut self,
+        lat: &RingLattice<'_>,
+        rows: std::ops::Range<usize>,
+        cols: std::ops::Range<usize>,
+    ) -> Built {
+        let sheets: Vec<_> = rows
+            .clone()
+            .flat_map(|k| cols.clone().map(move |j| (k, j)))
+            .flat_map(|(k, j)| ring_doublets(&lat.ring(k, j), lat.gamma(k, j)))
+            .collect();
+        let weight: f64 = sheets.iter().map(|(m, _, _)| m.norm()).sum();
+        let centre = if weight > 0.0 {
+            sheets.iter().map(|(m, x, _)| m.norm() * x).sum::<Vec3>() / weight
+        } else {
+            sheets.iter().map(|(_, x, _)| x).sum::<Vec3>() / sheets.len() as f64
+        };
+        let mut expansion = Expansion::zero(centre);
+        for (m, x, j) in &sheets {
+            expansion.add_doublet(m, x, j);
+        }
+        let patch = self.patches.push(lat, rows, cols);
+        let radius = self
+            .patches
+            .vertices(patch)
+            .map(|v| (v - centre).norm())
+            .fold(0.0, f64::max);
+        self.nodes.push(Node {
+            far: expansion.record(),
+            radius,
+            children: [0; 4],
+            n_children: 0,
+            patch: patch as u32,
+            empty: self.patches.segment_count(patch) == 0,
+        });
+        Built {
+            index: (self.nodes.len() - 1) as u32,
+            expansion,
+            weight,
+            radius,
         }
     }
 }
 
-/// Exact sum on one group of points, on the calling thread (the groups are already spread over threads).
-fn add_serial(pts: &[Vec3], sets: &[&Segments], rc: f64, res: &mut [Vec3]) {
-    crate::aero::biot_savart::add_induced_velocities_serial(pts, sets, rc, res);
+/// Add to `out[i]` the velocity [m/s] that the rings of all `trees` induce at `points[i]` [m], core radius `rc`
+/// [m] on the exactly summed segments, far nodes as doublets for `theta > 0` (see the module docs). Parallel over
+/// groups of points (rayon).
+pub fn add_velocities(trees: &[&RingTree], points: &[Vec3], rc: f64, theta: f64, out: &mut [Vec3]) {
+    assert_eq!(points.len(), out.len(), "one output per point");
+    if points.is_empty() || trees.iter().all(|t| t.is_empty()) {
+        return;
+    }
+    let (order, bounds) = compact_groups(points);
+    let mut res = vec![Vec3::zeros(); points.len()];
+    let mut parts = Vec::with_capacity(bounds.len());
+    let mut rest = res.as_mut_slice();
+    for w in bounds.windows(2) {
+        let (head, tail) = rest.split_at_mut(w[1] - w[0]);
+        parts.push((&order[w[0]..w[1]], head));
+        rest = tail;
+    }
+    parts
+        .into_par_iter()
+        .for_each_init(Scratch::default, |s, (idx, r)| {
+            s.group(trees, points, idx, rc * rc, theta, r)
+        });
+    for (&i, v) in order.iter().zip(&res) {
+        out[i] += v;
+    }
 }
 
-/// Split point indices into spatially compact groups of at most `TBLOCK` (recursive halving along the widest axis).
-fn compact_groups(points: &[Vec3]) -> Vec<Vec<usize>> {
-    let mut out = Vec::new();
-    let mut stack = vec![(0..points.len()).collect::<Vec<usize>>()];
-    while let Some(mut idx) = stack.pop() {
-        if idx.len() <= TBLOCK {
-            out.push(idx);
+/// Per-thread work space of one target group.
+#[derive(Default)]
+struct Scratch {
+    stack: Vec<(u32, u32)>,
+    near: Vec<Vec<u32>>,
+    far: Vec<[f64; RECORD]>,
+}
+
+impl Scratch {
+    /// Velocities at the points `points[idx]` (one group) into `res`.
+    fn group(
+        &mut self,
+        trees: &[&RingTree],
+        points: &[Vec3],
+        idx: &[usize],
+        rc2: f64,
+        theta: f64,
+        res: &mut [Vec3],
+    ) {
+        let n = idx.len();
+        let (mut px, mut py, mut pz) = ([0.0; MAX_POINTS], [0.0; MAX_POINTS], [0.0; MAX_POINTS]);
+        for (l, &i) in idx.iter().enumerate() {
+            (px[l], py[l], pz[l]) = (points[i].x, points[i].y, points[i].z);
+        }
+        let ct = idx.iter().map(|&i| points[i]).sum::<Vec3>() / n as f64;
+        let rt = idx
+            .iter()
+            .map(|&i| (points[i] - ct).norm())
+            .fold(0.0, f64::max);
+        // walk: near leaves per tree, far nodes of all trees
+        self.far.clear();
+        self.near.resize(trees.len(), Vec::new());
+        self.stack.clear();
+        for (t, tree) in trees.iter().enumerate() {
+            self.near[t].clear();
+            self.stack.extend(tree.roots.iter().map(|&r| (t as u32, r)));
+        }
+        while let Some((t, i)) = self.stack.pop() {
+            let nd = &trees[t as usize].nodes[i as usize];
+            if nd.empty {
+                continue;
+            }
+            let centre = Vec3::new(nd.far[0], nd.far[1], nd.far[2]);
+            if theta > 0.0 && (centre - ct).norm() - rt > nd.radius / theta {
+                self.far.push(nd.far);
+            } else if nd.n_children == 0 {
+                self.near[t as usize].push(nd.patch);
+            } else {
+                let kids = &nd.children[..nd.n_children as usize];
+                self.stack.extend(kids.iter().map(|&c| (t, c)));
+            }
+        }
+        let (mut vx, mut vy, mut vz) = ([0.0; MAX_POINTS], [0.0; MAX_POINTS], [0.0; MAX_POINTS]);
+        let (px, py, pz) = (&px[..n], &py[..n], &pz[..n]);
+        for (tree, near) in trees.iter().zip(&self.near) {
+            let v = (&mut vx[..n], &mut vy[..n], &mut vz[..n]);
+            tree.patches
+                .add_velocities(near, px, py, pz, rc2, v.0, v.1, v.2);
+        }
+        add_far_velocities(
+            &self.far,
+            px,
+            py,
+            pz,
+            &mut vx[..n],
+            &mut vy[..n],
+            &mut vz[..n],
+        );
+        for (l, r) in res.iter_mut().enumerate() {
+            *r = Vec3::new(vx[l], vy[l], vz[l]);
+        }
+    }
+}
+
+/// Split the points into spatially compact groups of at most `MAX_POINTS` (recursive halving along the widest
+/// axis): returns a permutation of the point indices and the group boundaries in it.
+fn compact_groups(points: &[Vec3]) -> (Vec<usize>, Vec<usize>) {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    let mut bounds = vec![0];
+    let mut stack = vec![(0, points.len())];
+    while let Some((a, b)) = stack.pop() {
+        if b - a <= MAX_POINTS {
+            bounds.push(b);
             continue;
         }
+        let idx = &mut order[a..b];
         let (mut lo, mut hi) = (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY));
-        for &i in &idx {
+        for &i in idx.iter() {
             lo = lo.inf(&points[i]);
             hi = hi.sup(&points[i]);
         }
         let axis = (hi - lo).imax();
-        idx.sort_by(|&a, &b| points[a][axis].total_cmp(&points[b][axis]));
-        let right = idx.split_off(idx.len() / 2);
-        stack.push(idx);
-        stack.push(right);
+        let mid = idx.len() / 2;
+        idx.select_nth_unstable_by(mid, |&p, &q| points[p][axis].total_cmp(&points[q][axis]));
+        // right half first on the stack, so the left one is finished first and `bounds` grows in order
+        stack.push((a + mid, b));
+        stack.push((a, a + mid));
     }
-    out
+    (order, bounds)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aero::biot_savart::ring_velocity;
 
-    /// A long wake sheet (80 rows x 40 columns, varying circulation): the far-field sum stays within 0.3 % of the
-    /// exact sum (relative to the largest velocity) at points on and near the wing ahead of it, for theta = 0.25.
+    /// A long wake sheet (80 rows x 40 columns, varying circulation): the far-field sum stays within 0.03 % of the
+    /// exact sum (relative to the largest velocity) at points on and near the wing ahead of it, for theta = 0.25
+    /// (measured 6e-5; the one-level plain-doublet blocks this replaced gave 1.3e-3).
     #[test]
     fn far_field_matches_exact() {
         let ns = 40;
@@ -201,7 +364,7 @@ mod tests {
                 .collect();
             w.set_first_row(&g);
         }
-        let blocks = WakeBlocks::new(std::slice::from_ref(&w), 1);
+        let tree = RingTree::of_wakes(std::slice::from_ref(&w), 1);
         let points: Vec<Vec3> = (0..300)
             .map(|i| {
                 Vec3::new(
@@ -213,8 +376,8 @@ mod tests {
             .collect();
         let mut exact = vec![Vec3::zeros(); points.len()];
         let mut approx = vec![Vec3::zeros(); points.len()];
-        blocks.add_velocities(&points, 1e-9, 0.0, &mut exact);
-        blocks.add_velocities(&points, 1e-9, 0.25, &mut approx);
+        add_velocities(&[&tree], &points, 1e-9, 0.0, &mut exact);
+        add_velocities(&[&tree], &points, 1e-9, 0.25, &mut approx);
         let vmax = exact.iter().map(|v| v.norm()).fold(0.0, f64::max);
         let err = exact
             .iter()
@@ -222,6 +385,104 @@ mod tests {
             .map(|(a, b)| (a - b).norm())
             .fold(0.0, f64::max);
         println!("far-field relative error {:.2e}", err / vmax);
-        assert!(err / vmax < 3e-3, "relative error {}", err / vmax);
+        assert!(err / vmax < 3e-4, "relative error {}", err / vmax);
+    }
+
+    /// A wavy, skewed lattice of 13 x 22 rings (sizes not multiples of the leaf side) and a wake-like lattice with
+    /// its first row absent: with theta = 0 the tree sums every ring exactly once (equal to the direct ring sum to
+    /// rounding, 1e-12 of the largest velocity); with theta = 0.25 the velocities at the first lattice's own
+    /// segment midpoints (the loads' targets, in the sheet) stay within 1e-3 of the largest one (measured 5e-6).
+    #[test]
+    fn tree_sums_every_ring_once() {
+        let grid = |rows: usize, ns: usize, x0: f64| -> Vec<Vec3> {
+            (0..=rows)
+                .flat_map(|k| {
+                    (0..=ns).map(move |j| {
+                        let (k, j) = (k as f64, j as f64);
+                        Vec3::new(
+                            x0 + 0.1 * k + 0.01 * j,
+                            0.1 * j,
+                            0.02 * (0.7 * k).sin() * (0.3 * j).cos(),
+                        )
+                    })
+                })
+                .collect()
+        };
+        let (p1, p2) = (grid(13, 22, 0.0), grid(9, 22, 1.35));
+        let g1: Vec<f64> = (0..13 * 22)
+            .map(|u| 1.0 + 0.5 * (0.37 * u as f64).sin())
+            .collect();
+        let g2: Vec<f64> = (0..9 * 22)
+            .map(|u| 0.8 - 0.3 * (0.21 * u as f64).cos())
+            .collect();
+        let lats = [
+            RingLattice {
+                points: &p1,
+                n_span: 22,
+                gamma: &g1,
+                first_row: 0,
+            },
+            RingLattice {
+                points: &p2,
+                n_span: 22,
+                gamma: &g2,
+                first_row: 1,
+            },
+        ];
+        let tree = RingTree::new(&lats);
+        let l = &lats[0];
+        let mut mids = Vec::new();
+        for k in 0..=13 {
+            for j in 0..22 {
+                mids.push(0.5 * (l.point(k, j) + l.point(k, j + 1)));
+            }
+        }
+        for k in 0..13 {
+            for j in 0..=22 {
+                mids.push(0.5 * (l.point(k, j) + l.point(k + 1, j)));
+            }
+        }
+        let off: Vec<Vec3> = (0..50)
+            .map(|i| {
+                Vec3::new(
+                    0.05 * i as f64,
+                    1.1 - 0.03 * i as f64,
+                    0.2 - 0.01 * i as f64,
+                )
+            })
+            .collect();
+        let rc = 1e-6;
+        let mut exact = vec![Vec3::zeros(); off.len()];
+        add_velocities(&[&tree], &off, rc, 0.0, &mut exact);
+        let direct: Vec<Vec3> = off
+            .iter()
+            .map(|p| {
+                let mut v = Vec3::zeros();
+                for lat in &lats {
+                    for k in lat.first_row..lat.ring_rows() {
+                        for j in 0..lat.n_span {
+                            v += ring_velocity(p, &lat.ring(k, j), lat.gamma(k, j), rc);
+                        }
+                    }
+                }
+                v
+            })
+            .collect();
+        let vmax = direct.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        for (a, b) in exact.iter().zip(&direct) {
+            assert!((a - b).norm() <= 1e-12 * vmax, "{a:?} vs {b:?}");
+        }
+        let mut exact = vec![Vec3::zeros(); mids.len()];
+        let mut approx = vec![Vec3::zeros(); mids.len()];
+        add_velocities(&[&tree], &mids, rc, 0.0, &mut exact);
+        add_velocities(&[&tree], &mids, rc, 0.25, &mut approx);
+        let vmax = exact.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        let err = exact
+            .iter()
+            .zip(&approx)
+            .map(|(a, b)| (a - b).norm())
+            .fold(0.0, f64::max);
+        println!("in-sheet far-field relative error {:.2e}", err / vmax);
+        assert!(err / vmax < 1e-3, "relative error {}", err / vmax);
     }
 }

@@ -11,7 +11,9 @@
 //! ~2 N unique segments (half the work of summing 4 segments per ring). Cost O(N^2) per assembly.
 
 use crate::aero::biot_savart::{Segments, unit_normalwash};
+use crate::aero::far_field::RingTree;
 use crate::aero::lattice::Lattice;
+use crate::aero::patches::RingLattice;
 use crate::math::Vec3;
 use faer::Mat;
 use rayon::prelude::*;
@@ -129,13 +131,32 @@ impl BoundTopology {
             .collect()
     }
 
-    /// All segments with net circulation `seg_gamma` (zero ones skipped).
-    pub fn segments(&self, vertices: &[Vec3], seg_gamma: &[f64]) -> Segments {
-        let mut s = Segments::new();
-        for (k, [a, b]) in self.seg_vertices.iter().enumerate() {
-            s.push(&vertices[*a], &vertices[*b], seg_gamma[k]);
-        }
-        s
+    /// The bound rings with circulations `gamma` (per surface its ring rows plus the tied first wake ring row,
+    /// vertices from `vertices`, the extended array) as a far-field tree.
+    pub fn ring_tree(&self, lat: &Lattice, vertices: &[Vec3], gamma: &[f64]) -> RingTree {
+        let ring_gamma: Vec<Vec<f64>> = lat
+            .surfaces
+            .iter()
+            .zip(&lat.offsets)
+            .map(|(s, &off)| {
+                let own = &gamma[off..off + s.len()];
+                let te = &own[(s.n_chord - 1) * s.n_span..];
+                own.iter().chain(te).copied().collect()
+            })
+            .collect();
+        let lattices: Vec<RingLattice<'_>> = lat
+            .surfaces
+            .iter()
+            .zip(&self.vertex_offsets)
+            .zip(&ring_gamma)
+            .map(|((s, &voff), g)| RingLattice {
+                points: &vertices[voff..voff + (s.n_chord + 2) * (s.n_span + 1)],
+                n_span: s.n_span,
+                gamma: g,
+                first_row: 0,
+            })
+            .collect();
+        RingTree::new(&lattices)
     }
 
     /// The influence matrix A (n x n) for collocation points `colloc`, normals `normals`; core radius `rc` [m].
@@ -226,5 +247,39 @@ mod tests {
                 assert_relative_eq!(a[(i, u)], vel.dot(&s.normals[i]), epsilon = 1e-12);
             }
         }
+    }
+
+    /// The bound-ring tree summed exactly equals the direct sum of every ring plus the tied wake ring.
+    #[test]
+    fn ring_tree_holds_bound_and_tied_rings() {
+        let lat = Lattice::new(&state()).unwrap();
+        let topo = BoundTopology::new(&lat);
+        let s = &lat.surfaces[0];
+        let wake1: Vec<Vec3> = s
+            .trailing_vertices()
+            .iter()
+            .map(|p| p + Vec3::new(0.2, 0.0, 0.01))
+            .collect();
+        let v = topo.extended_vertices(&lat, &[&wake1]);
+        let gamma: Vec<f64> = (0..lat.len()).map(|u| 1.0 + 0.3 * u as f64).collect();
+        let tree = topo.ring_tree(&lat, &v, &gamma);
+        let p = Vec3::new(0.4, 0.5, 0.2);
+        let mut got = [Vec3::zeros()];
+        crate::aero::far_field::add_velocities(&[&tree], &[p], 0.0, 0.0, &mut got);
+        let w = s.n_span + 1;
+        let mut want = Vec3::zeros();
+        for r in 0..=s.n_chord {
+            for j in 0..s.n_span {
+                let ring = [
+                    v[r * w + j],
+                    v[r * w + j + 1],
+                    v[(r + 1) * w + j + 1],
+                    v[(r + 1) * w + j],
+                ];
+                let g = gamma[r.min(s.n_chord - 1) * s.n_span + j];
+                want += ring_velocity(&p, &ring, g, 0.0);
+            }
+        }
+        assert_relative_eq!(got[0], want, epsilon = 1e-12);
     }
 }

@@ -3,15 +3,15 @@
 //! For bound segment k with net circulation Gamma_k, vector l_k = b - a and midpoint m_k (Simpson, Palacios &
 //! Murua 2013, "Induced-drag calculations in the unsteady vortex lattice method", AIAA J. 51(7)):
 //!   F_k = rho Gamma_k (V_k x l_k),   V_k = v_air(m_k) - v_surface(m_k) + v_induced(m_k),
-//! with v_induced from all bound segments and the whole wake (a segment does not induce on its own midpoint).
+//! with v_induced from all bound segments and the whole wake (a segment does not induce on its own midpoint), summed
+//! by `far_field` (distant blocks of bound or wake rings as doublets, the near field exact).
 //! A quarter-chord (spanwise) segment loads the panel whose leading ring segment it is; a chordwise segment is
 //! shared half and half by its two panels. The unsteady term adds rho dGamma_u/dt A_u n_u per ring u (ring vector
 //! area). Evaluated with local velocities this gives the induced drag without a Trefftz-plane analysis.
 //! Units: N, N m, m; the frame of the solver.
 
 use crate::aero::AirField;
-use crate::aero::biot_savart::{Segments, add_induced_velocities};
-use crate::aero::far_field::WakeBlocks;
+use crate::aero::far_field::{RingTree, add_velocities};
 use crate::aero::influence::{BoundTopology, ForceShare};
 use crate::aero::lattice::Lattice;
 use crate::math::Vec3;
@@ -56,8 +56,10 @@ pub(crate) struct LoadInputs<'a> {
     pub topology: &'a BoundTopology,
     pub vertices: &'a [Vec3],
     pub seg_gamma: &'a [f64],
-    pub bound_segments: &'a Segments,
-    pub wake: &'a WakeBlocks,
+    /// The bound rings (with the tied wake row) and the rest of the wake.
+    pub bound: &'a RingTree,
+    pub wake: &'a RingTree,
+    /// Far-field opening angle for both (0: exact).
     pub theta: f64,
     pub gamma: &'a [f64],
     pub dgamma_dt: &'a [f64],
@@ -94,8 +96,7 @@ pub(crate) fn panel_loads(lat: &Lattice, inp: &LoadInputs<'_>, air: &dyn AirFiel
             air.velocity(m, inp.t) - 0.5 * (vvel[a] + vvel[b])
         })
         .collect();
-    add_induced_velocities(&mids, &[inp.bound_segments], inp.rc, &mut vel);
-    inp.wake.add_velocities(&mids, inp.rc, inp.theta, &mut vel);
+    add_velocities(&[inp.bound, inp.wake], &mids, inp.rc, inp.theta, &mut vel);
 
     let mut centroid = Vec::with_capacity(n);
     let mut force_unsteady = Vec::with_capacity(n);

@@ -12,8 +12,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::aero::AeroError;
-use crate::aero::biot_savart::{Segments, add_induced_velocities};
-use crate::aero::far_field::WakeBlocks;
+use crate::aero::far_field::{RingTree, add_velocities};
 use crate::aero::influence::BoundTopology;
 use crate::aero::lattice::{Lattice, SurfaceState};
 use crate::aero::loads::{LoadInputs, PanelLoads, panel_loads};
@@ -71,8 +70,9 @@ pub struct SolverSettings {
     /// (2001, sec. 13.8), and it brings the 2-D indicial and harmonic responses within 1-2 % of Wagner and
     /// Theodorsen (tests/aero_unsteady.rs); 0.25 or 1 shed it further aft and lead those responses by 5-17 %.
     pub shed_fraction: f64,
-    /// Far-field opening angle theta of the wake blocks (see `far_field`): a block of wake rings acts as one
-    /// doublet on points farther than its radius / theta. 0 sums every wake segment exactly.
+    /// Far-field opening angle theta (see `far_field`): a block of wake rings, or of bound rings seen from the
+    /// loads' segment midpoints and from a free wake, acts as one doublet on points farther than its radius /
+    /// theta. 0 sums every segment exactly. The influence matrix is always exact.
     pub far_field_theta: f64,
 }
 
@@ -118,7 +118,10 @@ pub struct UvlmSolver {
     gamma: Vec<f64>,
     gamma_hist: [Vec<f64>; 2],
     factor: Option<Factor>,
-    bound_segments: Segments,
+    /// The bound rings (with the tied wake row) of the last solution, for the free-wake convection.
+    bound_tree: RingTree,
+    /// Ring rows 1.. of `wakes` as the last step left them (the Kutta row 0 is in `bound_tree`).
+    wake_tree: RingTree,
     time: f64,
     stats: SolverStats,
 }
@@ -158,7 +161,8 @@ impl UvlmSolver {
             gamma: vec![0.0; n],
             gamma_hist: [vec![0.0; n], vec![0.0; n]],
             factor: None,
-            bound_segments: Segments::new(),
+            bound_tree: RingTree::default(),
+            wake_tree: RingTree::default(),
             time: t0,
             stats: SolverStats::default(),
         })
@@ -238,8 +242,8 @@ impl UvlmSolver {
             .collect();
         let mut vel: Vec<Vec3> = all_points.iter().map(|p| air.velocity(p, t_old)).collect();
         if self.settings.wake == WakeModel::Free && self.stats.steps > 0 {
-            add_induced_velocities(&all_points, &[&self.bound_segments], rc_w, &mut vel);
-            WakeBlocks::new(&self.wakes, 1).add_velocities(&all_points, rc_w, theta, &mut vel);
+            let sources = [&self.bound_tree, &self.wake_tree];
+            add_velocities(&sources, &all_points, rc_w, theta, &mut vel);
         }
         let mut at = 0;
         let f = self.settings.shed_fraction;
@@ -263,7 +267,7 @@ impl UvlmSolver {
             .collect();
         let vertices = self.topology.extended_vertices(&self.lattice, &row1);
         // (4) right-hand side and solve
-        let wake_known = WakeBlocks::new(&self.wakes, 1);
+        self.wake_tree = RingTree::of_wakes(&self.wakes, 1);
         let colloc = self.lattice.collocation();
         let normals = self.lattice.normals();
         let rc_b = self.settings.bound_core_radius_m;
@@ -275,7 +279,7 @@ impl UvlmSolver {
                 at += 1;
             }
         }
-        wake_known.add_velocities(&colloc, rc_b, theta, &mut vc);
+        add_velocities(&[&self.wake_tree], &colloc, rc_b, theta, &mut vc);
         let rhs: Vec<f64> = vc.iter().zip(&normals).map(|(v, n)| -v.dot(n)).collect();
         let gamma = self.solve(&vertices, &colloc, &normals, &rhs, t)?;
         // Kutta: the first wake row carries the trailing-edge circulation
@@ -300,15 +304,15 @@ impl UvlmSolver {
             })
             .collect();
         let seg_gamma = self.topology.segment_gamma(&gamma);
-        self.bound_segments = self.topology.segments(&vertices, &seg_gamma);
+        self.bound_tree = self.topology.ring_tree(&self.lattice, &vertices, &gamma);
         let loads = panel_loads(
             &self.lattice,
             &LoadInputs {
                 topology: &self.topology,
                 vertices: &vertices,
                 seg_gamma: &seg_gamma,
-                bound_segments: &self.bound_segments,
-                wake: &wake_known,
+                bound: &self.bound_tree,
+                wake: &self.wake_tree,
                 theta,
                 gamma: &gamma,
                 dgamma_dt: &dgdt,
@@ -387,7 +391,7 @@ impl UvlmSolver {
             w.set_first_row(&gamma[te..te + s.n_span]);
         }
         let seg_gamma = self.topology.segment_gamma(&gamma);
-        self.bound_segments = self.topology.segments(&vertices, &seg_gamma);
+        self.bound_tree = self.topology.ring_tree(&self.lattice, &vertices, &gamma);
         let zero = vec![0.0; gamma.len()];
         let loads = panel_loads(
             &self.lattice,
@@ -395,8 +399,8 @@ impl UvlmSolver {
                 topology: &self.topology,
                 vertices: &vertices,
                 seg_gamma: &seg_gamma,
-                bound_segments: &self.bound_segments,
-                wake: &WakeBlocks::default(),
+                bound: &self.bound_tree,
+                wake: &RingTree::default(),
                 theta: 0.0,
                 gamma: &gamma,
                 dgamma_dt: &zero,
@@ -413,6 +417,7 @@ impl UvlmSolver {
             .iter()
             .map(|s| SurfaceWake::new(s.trailing_vertices()))
             .collect();
+        self.wake_tree = RingTree::default();
         self.gamma_hist = [gamma.clone(), gamma.clone()];
         self.gamma = gamma;
         Ok(loads)

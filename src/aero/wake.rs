@@ -7,7 +7,6 @@
 //! keep the circulation they were shed with (Kelvin). Points move as fluid particles (Katz & Plotkin 2001,
 //! sec. 13.8): with the undisturbed air velocity (prescribed wake) or with the local velocity (free wake).
 
-use crate::aero::biot_savart::Segments;
 use crate::math::Vec3;
 
 /// The shed vortex rings of one surface.
@@ -71,10 +70,6 @@ impl SurfaceWake {
     pub fn set_first_row(&mut self, gamma_te: &[f64]) {
         self.gamma[..self.n_span].copy_from_slice(gamma_te);
     }
-    /// Append to `segs` the unique segments, with net circulation, of ring rows `first_row..`.
-    pub fn push_segments(&self, first_row: usize, segs: &mut Segments) {
-        push_ring_lattice(&self.points, self.n_span, &self.gamma, first_row, segs);
-    }
     /// Corner points of ring `(k, j)` in circulation order.
     pub fn ring(&self, k: usize, j: usize) -> [Vec3; 4] {
         let w = self.n_span + 1;
@@ -85,77 +80,5 @@ impl SurfaceWake {
             p[(k + 1) * w + j + 1],
             p[(k + 1) * w + j],
         ]
-    }
-}
-
-/// Push the unique segments of a structured ring lattice: points `rows x (n_span + 1)`, ring circulations
-/// `(rows - 1) x n_span`, rings before `first_row` treated as zero. Ring (k, j) circulates
-/// (k, j) -> (k, j+1) -> (k+1, j+1) -> (k+1, j) -> (k, j); a segment shared by two rings carries the difference.
-pub fn push_ring_lattice(
-    points: &[Vec3],
-    n_span: usize,
-    gamma: &[f64],
-    first_row: usize,
-    segs: &mut Segments,
-) {
-    let w = n_span + 1;
-    let rings = gamma.len() / n_span.max(1);
-    if rings <= first_row {
-        return;
-    }
-    let g = |k: usize, j: usize| {
-        if k >= first_row && k < rings {
-            gamma[k * n_span + j]
-        } else {
-            0.0
-        }
-    };
-    for r in first_row..=rings {
-        for j in 0..n_span {
-            let net = g(r, j) - if r > 0 { g(r - 1, j) } else { 0.0 };
-            segs.push(&points[r * w + j], &points[r * w + j + 1], net);
-        }
-    }
-    for r in first_row..rings {
-        for j in 0..=n_span {
-            let left = if j > 0 { g(r, j - 1) } else { 0.0 };
-            let right = if j < n_span { g(r, j) } else { 0.0 };
-            segs.push(&points[r * w + j], &points[(r + 1) * w + j], left - right);
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::aero::biot_savart::{add_induced_velocities, ring_velocity};
-    use approx::assert_relative_eq;
-
-    #[test]
-    fn lattice_segments_equal_sum_of_rings() {
-        let te: Vec<Vec3> = (0..4)
-            .map(|j| Vec3::new(0.0, j as f64 * 0.5, 0.0))
-            .collect();
-        let mut w = SurfaceWake::new(&te);
-        for step in 0..5 {
-            let v = vec![Vec3::new(0.3, 0.0, 0.02 * step as f64); w.points.len()];
-            w.convect(&v, 1.0);
-            w.shed(&te, 4);
-            let g: Vec<f64> = (0..3).map(|j| 1.0 + j as f64 + step as f64).collect();
-            w.set_first_row(&g);
-        }
-        assert_eq!(w.ring_rows(), 4, "truncated to 4 rows");
-        let p = Vec3::new(0.4, 0.6, 0.3);
-        let mut segs = Segments::new();
-        w.push_segments(1, &mut segs);
-        let mut out = vec![Vec3::zeros()];
-        add_induced_velocities(&[p], &[&segs], 0.0, &mut out);
-        let mut want = Vec3::zeros();
-        for k in 1..w.ring_rows() {
-            for j in 0..3 {
-                want += ring_velocity(&p, &w.ring(k, j), w.gamma[k * 3 + j], 0.0);
-            }
-        }
-        assert_relative_eq!(out[0], want, epsilon = 1e-13);
     }
 }
