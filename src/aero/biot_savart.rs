@@ -19,9 +19,10 @@ const TINY2: f64 = 1e-24;
 
 /// Velocity [m/s] induced at `p` by the segment `a -> b` of circulation `gamma` with core radius `rc` [m].
 pub fn segment_velocity(p: &Vec3, a: &Vec3, b: &Vec3, gamma: f64, rc: f64) -> Vec3 {
-    let (r0, r1, r2) = ((b - a).into(), (p - a).into(), (p - b).into());
-    let core = rc * rc * (b - a).norm_squared();
-    let (c, k) = segment_term(r0, r1, r2, distance(r1), distance(r2), core);
+    let (r0, r0sq) = ((b - a).into(), (b - a).norm_squared());
+    let r1 = (p - a).into();
+    let (n1, n2) = (distance(r1), distance((p - b).into()));
+    let (c, k) = segment_term(r0, r0sq, r1, n1, n2, rc * rc * r0sq);
     Vec3::from(c) * (gamma * FOUR_PI_INV * k)
 }
 
@@ -31,23 +32,24 @@ pub(crate) fn distance(r: [f64; 3]) -> f64 {
     (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + TINY2).sqrt()
 }
 
-/// The Biot-Savart term of one segment at one point, shared by every kernel: from r0 = b - a, r1 = p - a,
-/// r2 = p - b [m], n1 = `distance(r1)`, n2 = `distance(r2)` and `core` = rc^2 |r0|^2 [m^4], returns (r1 x r2, k)
-/// with v = gamma / (4 pi) k (r1 x r2) [m/s]; k [1/m^2] = r0 . (r1/n1 - r2/n2) / (|r1 x r2|^2 + core).
+/// The Biot-Savart term of one segment at one point, shared by every kernel: from r0 = b - a, its square length
+/// `r0sq` [m^2], r1 = p - a [m], n1 = `distance(r1)`, n2 = `distance(p - b)` and `core` = rc^2 |r0|^2 [m^4],
+/// returns (c, k) with c = r1 x r2 = r0 x r1 and v = gamma / (4 pi) k c [m/s];
+/// k [1/m^2] = r0 . (r1/n1 - r2/n2) / (|c|^2 + core), using r0 . r2 = r0 . r1 - |r0|^2.
 #[inline(always)]
 pub(crate) fn segment_term(
     r0: [f64; 3],
+    r0sq: f64,
     r1: [f64; 3],
-    r2: [f64; 3],
     n1: f64,
     n2: f64,
     core: f64,
 ) -> ([f64; 3], f64) {
-    let cx = r1[1] * r2[2] - r1[2] * r2[1];
-    let cy = r1[2] * r2[0] - r1[0] * r2[2];
-    let cz = r1[0] * r2[1] - r1[1] * r2[0];
+    let cx = r0[1] * r1[2] - r0[2] * r1[1];
+    let cy = r0[2] * r1[0] - r0[0] * r1[2];
+    let cz = r0[0] * r1[1] - r0[1] * r1[0];
     let d1 = r0[0] * r1[0] + r0[1] * r1[1] + r0[2] * r1[2];
-    let d2 = r0[0] * r2[0] + r0[1] * r2[1] + r0[2] * r2[2];
+    let d2 = d1 - r0sq;
     let denom = n1 * n2 * (cx * cx + cy * cy + cz * cz + core) + 1e-300;
     ([cx, cy, cz], (d1 * n2 - d2 * n1) / denom)
 }
@@ -240,13 +242,13 @@ fn block_kernel_generic(
         let (ax, ay, az) = (s.ax[k], s.ay[k], s.az[k]);
         let (bx, by, bz) = (s.bx[k], s.by[k], s.bz[k]);
         let (r0x, r0y, r0z) = (bx - ax, by - ay, bz - az);
-        let core = rc2 * (r0x * r0x + r0y * r0y + r0z * r0z);
+        let r0sq = r0x * r0x + r0y * r0y + r0z * r0z;
+        let core = rc2 * r0sq;
         let g = s.g[k] * FOUR_PI_INV;
         for i in 0..n {
             let r1 = [px[i] - ax, py[i] - ay, pz[i] - az];
-            let r2 = [px[i] - bx, py[i] - by, pz[i] - bz];
-            let ([cx, cy, cz], k) =
-                segment_term([r0x, r0y, r0z], r1, r2, distance(r1), distance(r2), core);
+            let n2 = distance([px[i] - bx, py[i] - by, pz[i] - bz]);
+            let ([cx, cy, cz], k) = segment_term([r0x, r0y, r0z], r0sq, r1, distance(r1), n2, core);
             let gk = g * k;
             vx[i] += gk * cx;
             vy[i] += gk * cy;
@@ -291,10 +293,10 @@ fn unit_normalwash_generic(p: &Vec3, nrm: &Vec3, s: &Segments, rc2: f64, out: &m
     );
     for k in 0..m {
         let r0 = [bx[k] - ax[k], by[k] - ay[k], bz[k] - az[k]];
+        let r0sq = r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2];
         let r1 = [px - ax[k], py - ay[k], pz - az[k]];
-        let r2 = [px - bx[k], py - by[k], pz - bz[k]];
-        let core = rc2 * (r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2]);
-        let ([cx, cy, cz], f) = segment_term(r0, r1, r2, distance(r1), distance(r2), core);
+        let n2 = distance([px - bx[k], py - by[k], pz - bz[k]]);
+        let ([cx, cy, cz], f) = segment_term(r0, r0sq, r1, distance(r1), n2, rc2 * r0sq);
         out[k] = f * (nx * cx + ny * cy + nz * cz);
     }
 }

@@ -244,14 +244,14 @@ impl Patches {
                 let (ax, ay, az) = (self.vx[v0 + ia], self.vy[v0 + ia], self.vz[v0 + ia]);
                 let (bx, by, bz) = (self.vx[v0 + ib], self.vy[v0 + ib], self.vz[v0 + ib]);
                 let r0 = [bx - ax, by - ay, bz - az];
-                let core = rc2 * (r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2]);
+                let r0sq = r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2];
+                let core = rc2 * r0sq;
                 let g = self.seg_g[s] * FOUR_PI_INV;
                 let n1 = &dist[ia * MAX_POINTS..][..n];
                 let n2 = &dist[ib * MAX_POINTS..][..n];
                 for i in 0..n {
                     let r1 = [px[i] - ax, py[i] - ay, pz[i] - az];
-                    let r2 = [px[i] - bx, py[i] - by, pz[i] - bz];
-                    let ([cx, cy, cz], k) = segment_term(r0, r1, r2, n1[i], n2[i], core);
+                    let ([cx, cy, cz], k) = segment_term(r0, r0sq, r1, n1[i], n2[i], core);
                     let gk = g * k;
                     vx[i] += gk * cx;
                     vy[i] += gk * cy;
