@@ -21,15 +21,27 @@ const TINY2: f64 = 1e-24;
 pub fn segment_velocity(p: &Vec3, a: &Vec3, b: &Vec3, gamma: f64, rc: f64) -> Vec3 {
     let (r0, r0sq) = ((b - a).into(), (b - a).norm_squared());
     let r1 = (p - a).into();
-    let (n1, n2) = (distance(r1), distance((p - b).into()));
-    let (c, k) = segment_term(r0, r0sq, r1, n1, n2, rc * rc * r0sq);
+    let (n1, n2) = (distance::<false>(r1), distance::<false>((p - b).into()));
+    let (c, k) = segment_term::<false>(r0, r0sq, r1, n1, n2, rc * rc * r0sq);
     Vec3::from(c) * (gamma * FOUR_PI_INV * k)
+}
+
+/// a * b + c; one fused multiply-add when `FMA` (callers set it inside functions compiled with the FMA target
+/// feature, where it is one instruction; elsewhere `mul_add` may be a slow library call).
+#[inline(always)]
+pub(crate) fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FMA { a.mul_add(b, c) } else { a * b + c }
 }
 
 /// |r| [m], kept away from zero (`TINY2`) so that a point on a segment end gives 0 and not 0/0.
 #[inline(always)]
-pub(crate) fn distance(r: [f64; 3]) -> f64 {
-    (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + TINY2).sqrt()
+pub(crate) fn distance<const FMA: bool>(r: [f64; 3]) -> f64 {
+    madd::<FMA>(
+        r[0],
+        r[0],
+        madd::<FMA>(r[1], r[1], madd::<FMA>(r[2], r[2], TINY2)),
+    )
+    .sqrt()
 }
 
 /// The Biot-Savart term of one segment at one point, shared by every kernel: from r0 = b - a, its square length
@@ -37,7 +49,7 @@ pub(crate) fn distance(r: [f64; 3]) -> f64 {
 /// returns (c, k) with c = r1 x r2 = r0 x r1 and v = gamma / (4 pi) k c [m/s];
 /// k [1/m^2] = r0 . (r1/n1 - r2/n2) / (|c|^2 + core), using r0 . r2 = r0 . r1 - |r0|^2.
 #[inline(always)]
-pub(crate) fn segment_term(
+pub(crate) fn segment_term<const FMA: bool>(
     r0: [f64; 3],
     r0sq: f64,
     r1: [f64; 3],
@@ -45,13 +57,15 @@ pub(crate) fn segment_term(
     n2: f64,
     core: f64,
 ) -> ([f64; 3], f64) {
-    let cx = r0[1] * r1[2] - r0[2] * r1[1];
-    let cy = r0[2] * r1[0] - r0[0] * r1[2];
-    let cz = r0[0] * r1[1] - r0[1] * r1[0];
-    let d1 = r0[0] * r1[0] + r0[1] * r1[1] + r0[2] * r1[2];
+    let m = madd::<FMA>;
+    let cx = m(r0[1], r1[2], -r0[2] * r1[1]);
+    let cy = m(r0[2], r1[0], -r0[0] * r1[2]);
+    let cz = m(r0[0], r1[1], -r0[1] * r1[0]);
+    let d1 = m(r0[0], r1[0], m(r0[1], r1[1], r0[2] * r1[2]));
     let d2 = d1 - r0sq;
-    let denom = n1 * n2 * (cx * cx + cy * cy + cz * cz + core) + 1e-300;
-    ([cx, cy, cz], (d1 * n2 - d2 * n1) / denom)
+    let c2 = m(cx, cx, m(cy, cy, m(cz, cz, core)));
+    let denom = m(n1 * n2, c2, 1e-300);
+    ([cx, cy, cz], m(d1, n2, -d2 * n1) / denom)
 }
 
 /// Velocity [m/s] induced at `p` by a closed polygon of vertices `v` (in order) with circulation `gamma`.
@@ -205,7 +219,7 @@ fn block_kernel(
             return;
         }
     }
-    block_kernel_generic(px, py, pz, s, rc2, vx, vy, vz);
+    block_kernel_generic::<false>(px, py, pz, s, rc2, vx, vy, vz);
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -221,12 +235,12 @@ unsafe fn block_kernel_avx2(
     vy: &mut [f64],
     vz: &mut [f64],
 ) {
-    block_kernel_generic(px, py, pz, s, rc2, vx, vy, vz);
+    block_kernel_generic::<true>(px, py, pz, s, rc2, vx, vy, vz);
 }
 
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn block_kernel_generic(
+fn block_kernel_generic<const FMA: bool>(
     px: &[f64],
     py: &[f64],
     pz: &[f64],
@@ -247,12 +261,13 @@ fn block_kernel_generic(
         let g = s.g[k] * FOUR_PI_INV;
         for i in 0..n {
             let r1 = [px[i] - ax, py[i] - ay, pz[i] - az];
-            let n2 = distance([px[i] - bx, py[i] - by, pz[i] - bz]);
-            let ([cx, cy, cz], k) = segment_term([r0x, r0y, r0z], r0sq, r1, distance(r1), n2, core);
+            let n2 = distance::<FMA>([px[i] - bx, py[i] - by, pz[i] - bz]);
+            let ([cx, cy, cz], k) =
+                segment_term::<FMA>([r0x, r0y, r0z], r0sq, r1, distance::<FMA>(r1), n2, core);
             let gk = g * k;
-            vx[i] += gk * cx;
-            vy[i] += gk * cy;
-            vz[i] += gk * cz;
+            vx[i] = madd::<FMA>(gk, cx, vx[i]);
+            vy[i] = madd::<FMA>(gk, cy, vy[i]);
+            vz[i] = madd::<FMA>(gk, cz, vz[i]);
         }
     }
 }
@@ -270,17 +285,23 @@ pub fn unit_normalwash(p: &Vec3, n: &Vec3, segs: &Segments, rc: f64, out: &mut [
             return;
         }
     }
-    unit_normalwash_generic(p, n, segs, rc * rc, out);
+    unit_normalwash_generic::<false>(p, n, segs, rc * rc, out);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn unit_normalwash_avx2(p: &Vec3, n: &Vec3, segs: &Segments, rc2: f64, out: &mut [f64]) {
-    unit_normalwash_generic(p, n, segs, rc2, out);
+    unit_normalwash_generic::<true>(p, n, segs, rc2, out);
 }
 
 #[inline(always)]
-fn unit_normalwash_generic(p: &Vec3, nrm: &Vec3, s: &Segments, rc2: f64, out: &mut [f64]) {
+fn unit_normalwash_generic<const FMA: bool>(
+    p: &Vec3,
+    nrm: &Vec3,
+    s: &Segments,
+    rc2: f64,
+    out: &mut [f64],
+) {
     let m = s.len();
     let (ax, ay, az) = (&s.ax[..m], &s.ay[..m], &s.az[..m]);
     let (bx, by, bz) = (&s.bx[..m], &s.by[..m], &s.bz[..m]);
@@ -295,8 +316,9 @@ fn unit_normalwash_generic(p: &Vec3, nrm: &Vec3, s: &Segments, rc2: f64, out: &m
         let r0 = [bx[k] - ax[k], by[k] - ay[k], bz[k] - az[k]];
         let r0sq = r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2];
         let r1 = [px - ax[k], py - ay[k], pz - az[k]];
-        let n2 = distance([px - bx[k], py - by[k], pz - bz[k]]);
-        let ([cx, cy, cz], f) = segment_term(r0, r0sq, r1, distance(r1), n2, rc2 * r0sq);
+        let n2 = distance::<FMA>([px - bx[k], py - by[k], pz - bz[k]]);
+        let ([cx, cy, cz], f) =
+            segment_term::<FMA>(r0, r0sq, r1, distance::<FMA>(r1), n2, rc2 * r0sq);
         out[k] = f * (nx * cx + ny * cy + nz * cz);
     }
 }

@@ -5,7 +5,7 @@
 //! summed exactly segment by segment), each inner node halving its rectangle along the directions in which it is
 //! long (so nodes stay about square on the lattice). Every node holds the second-order doublet expansion of its
 //! rings about their |Gamma A|-weighted centre (`multipole`) and a radius R bounding its ring vertices about that
-//! centre. Target points are split into compact groups of at most 64; a group (centre c_t, radius r_t) walks every
+//! centre. Target points are split into compact groups of at most 32; a group (centre c_t, radius r_t) walks every
 //! tree from the roots and takes a node as its expansion when |centre - c_t| - r_t > R / theta, else opens it; the
 //! leaves it reaches are summed exactly. The error of an accepted node is of order theta^3 of its own
 //! contribution; theta = 0 sums everything exactly. Cost per group: the exact near field (leaves within about
@@ -344,7 +344,7 @@ mod tests {
 
     /// A long wake sheet (80 rows x 40 columns, varying circulation): the far-field sum stays within 0.03 % of the
     /// exact sum (relative to the largest velocity) at points on and near the wing ahead of it, for theta = 0.25
-    /// (measured 6e-5; the one-level plain-doublet blocks this replaced gave 1.3e-3).
+    /// (measured 5e-5; the one-level plain-doublet blocks this replaced gave 1.3e-3).
     #[test]
     fn far_field_matches_exact() {
         let ns = 40;
@@ -391,7 +391,7 @@ mod tests {
     /// A wavy, skewed lattice of 13 x 22 rings (sizes not multiples of the leaf side) and a wake-like lattice with
     /// its first row absent: with theta = 0 the tree sums every ring exactly once (equal to the direct ring sum to
     /// rounding, 1e-12 of the largest velocity); with theta = 0.25 the velocities at the first lattice's own
-    /// segment midpoints (the loads' targets, in the sheet) stay within 1e-3 of the largest one (measured 5e-6).
+    /// segment midpoints (the loads' targets, in the sheet) stay within 1e-3 of the largest one (measured 7e-6).
     #[test]
     fn tree_sums_every_ring_once() {
         let grid = |rows: usize, ns: usize, x0: f64| -> Vec<Vec3> {

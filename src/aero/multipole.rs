@@ -13,7 +13,7 @@
 //! (R / |r|) when the centre is not the moment centroid). Moments of a parent are those of its children shifted to
 //! the parent centre (exact). Positions in m, moments in m^2 * m^2/s (circulation times area), velocities in m/s.
 
-use crate::aero::biot_savart::FOUR_PI_INV;
+use crate::aero::biot_savart::{FOUR_PI_INV, madd};
 use crate::math::{Mat3, Vec3};
 
 /// Moments of a cluster of doublets about `centre`.
@@ -135,7 +135,7 @@ pub fn add_far_velocities(
             return;
         }
     }
-    add_far_velocities_generic(records, px, py, pz, vx, vy, vz);
+    add_far_velocities_generic::<false>(records, px, py, pz, vx, vy, vz);
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -149,7 +149,7 @@ unsafe fn add_far_velocities_avx2(
     vy: &mut [f64],
     vz: &mut [f64],
 ) {
-    add_far_velocities_generic(records, px, py, pz, vx, vy, vz);
+    add_far_velocities_generic::<true>(records, px, py, pz, vx, vy, vz);
 }
 
 /// The three orders of the module formula with r = p - c:
@@ -158,7 +158,7 @@ unsafe fn add_far_velocities_avx2(
 ///   T_abd d_abdc psi = 105 tau r / r^9 - 15 (((2u + w) . r) r + y + 2 z) / r^7 + 3 (2u + w) / r^5,
 /// with y_c = r . T_c r, z = sum_a r_a T_a r, tau = r . y.
 #[inline(always)]
-fn add_far_velocities_generic(
+fn add_far_velocities_generic<const FMA: bool>(
     records: &[[f64; RECORD]],
     px: &[f64],
     py: &[f64],
@@ -169,74 +169,74 @@ fn add_far_velocities_generic(
 ) {
     let n = px.len();
     let (py, pz, vx, vy, vz) = (&py[..n], &pz[..n], &mut vx[..n], &mut vy[..n], &mut vz[..n]);
+    let m = madd::<FMA>;
+    // a . (x, y, z)
+    let dot = |a: f64, b: f64, c: f64, x: f64, y: f64, z: f64| m(a, x, m(b, y, c * z));
     for c in records {
         let sym = |o: usize, x: f64, y: f64, z: f64| {
             [
-                c[o] * x + c[o + 3] * y + c[o + 4] * z,
-                c[o + 3] * x + c[o + 1] * y + c[o + 5] * z,
-                c[o + 4] * x + c[o + 5] * y + c[o + 2] * z,
+                dot(c[o], c[o + 3], c[o + 4], x, y, z),
+                dot(c[o + 3], c[o + 1], c[o + 5], x, y, z),
+                dot(c[o + 4], c[o + 5], c[o + 2], x, y, z),
             ]
         };
         for i in 0..n {
             let (x, y, z) = (px[i] - c[0], py[i] - c[1], pz[i] - c[2]);
-            let r2 = x * x + y * y + z * z;
+            let r2 = dot(x, y, z, x, y, z);
             let ir = 1.0 / r2.sqrt();
             let ir2 = ir * ir;
             let ir5 = ir2 * ir2 * ir;
             let ir7 = ir5 * ir2;
             // order 0
-            let mr = c[3] * x + c[4] * y + c[5] * z;
-            let mut ox = 3.0 * mr * x - r2 * c[3];
-            let mut oy = 3.0 * mr * y - r2 * c[4];
-            let mut oz = 3.0 * mr * z - r2 * c[5];
+            let mr3 = 3.0 * dot(c[3], c[4], c[5], x, y, z);
+            let mut ox = m(mr3, x, -r2 * c[3]);
+            let mut oy = m(mr3, y, -r2 * c[4]);
+            let mut oz = m(mr3, z, -r2 * c[5]);
             // order 1
             let qr = [
-                c[6] * x + c[7] * y + c[8] * z,
-                c[9] * x + c[10] * y + c[11] * z,
-                c[12] * x + c[13] * y + c[14] * z,
+                dot(c[6], c[7], c[8], x, y, z),
+                dot(c[9], c[10], c[11], x, y, z),
+                dot(c[12], c[13], c[14], x, y, z),
             ];
             let qtr = [
-                c[6] * x + c[9] * y + c[12] * z,
-                c[7] * x + c[10] * y + c[13] * z,
-                c[8] * x + c[11] * y + c[14] * z,
+                dot(c[6], c[9], c[12], x, y, z),
+                dot(c[7], c[10], c[13], x, y, z),
+                dot(c[8], c[11], c[14], x, y, z),
             ];
-            let rqr = x * qr[0] + y * qr[1] + z * qr[2];
-            ox -= 3.0 * (c[15] * x + qr[0] + qtr[0]);
-            oy -= 3.0 * (c[15] * y + qr[1] + qtr[1]);
-            oz -= 3.0 * (c[15] * z + qr[2] + qtr[2]);
-            let mut o7 = 15.0 * rqr;
+            let rqr = dot(qr[0], qr[1], qr[2], x, y, z);
+            ox -= 3.0 * m(c[15], x, qr[0] + qtr[0]);
+            oy -= 3.0 * m(c[15], y, qr[1] + qtr[1]);
+            oz -= 3.0 * m(c[15], z, qr[2] + qtr[2]);
             // order 2 (halved)
             let t0 = sym(16, x, y, z);
             let t1 = sym(22, x, y, z);
             let t2 = sym(28, x, y, z);
             let yv = [
-                x * t0[0] + y * t0[1] + z * t0[2],
-                x * t1[0] + y * t1[1] + z * t1[2],
-                x * t2[0] + y * t2[1] + z * t2[2],
+                dot(t0[0], t0[1], t0[2], x, y, z),
+                dot(t1[0], t1[1], t1[2], x, y, z),
+                dot(t2[0], t2[1], t2[2], x, y, z),
             ];
             let zv = [
-                x * t0[0] + y * t1[0] + z * t2[0],
-                x * t0[1] + y * t1[1] + z * t2[1],
-                x * t0[2] + y * t1[2] + z * t2[2],
+                dot(t0[0], t1[0], t2[0], x, y, z),
+                dot(t0[1], t1[1], t2[1], x, y, z),
+                dot(t0[2], t1[2], t2[2], x, y, z),
             ];
-            let tau = x * yv[0] + y * yv[1] + z * yv[2];
-            let uwr = c[34] * x + c[35] * y + c[36] * z;
-            ox += 1.5 * c[34];
-            oy += 1.5 * c[35];
-            oz += 1.5 * c[36];
-            o7 -= 7.5 * uwr;
-            let (mut sx, mut sy, mut sz) = (
-                -7.5 * (yv[0] + 2.0 * zv[0]),
-                -7.5 * (yv[1] + 2.0 * zv[1]),
-                -7.5 * (yv[2] + 2.0 * zv[2]),
+            let tau = dot(yv[0], yv[1], yv[2], x, y, z);
+            ox = m(1.5, c[34], ox);
+            oy = m(1.5, c[35], oy);
+            oz = m(1.5, c[36], oz);
+            // coefficient of r / r^7: 15 r . Q r - 7.5 (2u + w) . r + 52.5 tau / r^2
+            let o7 = m(
+                52.5 * tau,
+                ir2,
+                m(15.0, rqr, -7.5 * dot(c[34], c[35], c[36], x, y, z)),
             );
-            let o9 = 52.5 * tau;
-            sx += (o7 + o9 * ir2) * x;
-            sy += (o7 + o9 * ir2) * y;
-            sz += (o7 + o9 * ir2) * z;
-            vx[i] += ox * ir5 + sx * ir7;
-            vy[i] += oy * ir5 + sy * ir7;
-            vz[i] += oz * ir5 + sz * ir7;
+            let sx = m(o7, x, -7.5 * m(2.0, zv[0], yv[0]));
+            let sy = m(o7, y, -7.5 * m(2.0, zv[1], yv[1]));
+            let sz = m(o7, z, -7.5 * m(2.0, zv[2], yv[2]));
+            vx[i] += m(ox, ir5, sx * ir7);
+            vy[i] += m(oy, ir5, sy * ir7);
+            vz[i] += m(oz, ir5, sz * ir7);
         }
     }
 }

@@ -10,7 +10,7 @@
 //! (a segment on a patch border appears in both patches with each side's circulation). Positions in m,
 //! circulations in m^2/s, velocities in m/s, the frame of the inputs.
 
-use crate::aero::biot_savart::{FOUR_PI_INV, distance, segment_term};
+use crate::aero::biot_savart::{FOUR_PI_INV, distance, madd, segment_term};
 use crate::math::Vec3;
 
 /// Rings per patch side at most.
@@ -18,7 +18,7 @@ pub const MAX_SIDE: usize = 4;
 /// Vertices per patch at most.
 const MAX_VERTS: usize = (MAX_SIDE + 1) * (MAX_SIDE + 1);
 /// Target points per call of [`Patches::add_velocities`] at most.
-pub const MAX_POINTS: usize = 64;
+pub const MAX_POINTS: usize = 32;
 
 /// A structured ring lattice (borrowed): `points` row-major `rows x (n_span + 1)` [m], ring circulations `gamma`
 /// row-major `(rows - 1) x n_span` [m^2/s]; rings before `first_row` count as absent.
@@ -192,7 +192,7 @@ impl Patches {
                 return;
             }
         }
-        self.add_velocities_generic(ids, px, py, pz, rc2, vx, vy, vz);
+        self.add_velocities_generic::<false>(ids, px, py, pz, rc2, vx, vy, vz);
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -209,12 +209,12 @@ impl Patches {
         vy: &mut [f64],
         vz: &mut [f64],
     ) {
-        self.add_velocities_generic(ids, px, py, pz, rc2, vx, vy, vz);
+        self.add_velocities_generic::<true>(ids, px, py, pz, rc2, vx, vy, vz);
     }
 
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn add_velocities_generic(
+    fn add_velocities_generic<const FMA: bool>(
         &self,
         ids: &[u32],
         px: &[f64],
@@ -236,7 +236,7 @@ impl Patches {
                 let (ax, ay, az) = (self.vx[v], self.vy[v], self.vz[v]);
                 let d = &mut dist[l * MAX_POINTS..][..n];
                 for i in 0..n {
-                    d[i] = distance([px[i] - ax, py[i] - ay, pz[i] - az]);
+                    d[i] = distance::<FMA>([px[i] - ax, py[i] - ay, pz[i] - az]);
                 }
             }
             for s in self.sstart[p]..self.sstart[p + 1] {
@@ -251,11 +251,11 @@ impl Patches {
                 let n2 = &dist[ib * MAX_POINTS..][..n];
                 for i in 0..n {
                     let r1 = [px[i] - ax, py[i] - ay, pz[i] - az];
-                    let ([cx, cy, cz], k) = segment_term(r0, r0sq, r1, n1[i], n2[i], core);
+                    let ([cx, cy, cz], k) = segment_term::<FMA>(r0, r0sq, r1, n1[i], n2[i], core);
                     let gk = g * k;
-                    vx[i] += gk * cx;
-                    vy[i] += gk * cy;
-                    vz[i] += gk * cz;
+                    vx[i] = madd::<FMA>(gk, cx, vx[i]);
+                    vy[i] = madd::<FMA>(gk, cy, vy[i]);
+                    vz[i] = madd::<FMA>(gk, cz, vz[i]);
                 }
             }
         }
@@ -306,10 +306,10 @@ mod tests {
                 );
             }
         }
-        let targets: Vec<Vec3> = (0..40)
+        let targets: Vec<Vec3> = (0..MAX_POINTS)
             .map(|i| {
                 let t = i as f64;
-                Vec3::new(0.07 * t, 0.06 * t, 0.3 * (0.4 * t).sin())
+                Vec3::new(0.09 * t, 0.08 * t, 0.3 * (0.4 * t).sin())
             })
             .collect();
         let (px, py, pz): (Vec<f64>, Vec<f64>, Vec<f64>) = (
@@ -317,7 +317,11 @@ mod tests {
             targets.iter().map(|p| p.y).collect(),
             targets.iter().map(|p| p.z).collect(),
         );
-        let (mut vx, mut vy, mut vz) = (vec![0.0; 40], vec![0.0; 40], vec![0.0; 40]);
+        let (mut vx, mut vy, mut vz) = (
+            vec![0.0; MAX_POINTS],
+            vec![0.0; MAX_POINTS],
+            vec![0.0; MAX_POINTS],
+        );
         let ids: Vec<u32> = (0..patches.len() as u32).collect();
         patches.add_velocities(&ids, &px, &py, &pz, RC * RC, &mut vx, &mut vy, &mut vz);
         let want: Vec<Vec3> = targets
