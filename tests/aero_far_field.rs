@@ -1,9 +1,10 @@
-//! The far-field wake approximation (blocks of 4 x 4 wake rings as point doublets beyond radius / theta,
-//! theta = 0.25 by default) against the exact sum on a wing with a long wake: an impulsively started AR 10 wing,
-//! 6 x 40 panels, 60 steps (wake 60 rows, 2400 rings). Tolerances: 0.1 % in CL and 0.5 % in the induced drag,
-//! an order of magnitude below the discretisation error of such grids (1 % and more, see aero_steady); the drag is a
-//! small difference of large segment forces, so it amplifies the ~1e-3 relative velocity error of the far blocks
-//! (far_field unit test). Measured: CL -0.049 %, CDi +0.16 % (theta = 0.2 would give -0.028 % and +0.11 %).
+//! The far-field approximation (quadtrees of wake and bound ring blocks, second-order multipole expansions beyond
+//! radius / theta, theta = 0.25 by default; see src/aero/far_field.rs) against the exact sum on a wing with a long
+//! wake: an impulsively started AR 10 wing, 6 x 40 panels, 60 steps (wake 60 rows, 2400 rings). Tolerances: 0.01 %
+//! in CL and 0.05 % in the induced drag, two orders of magnitude below the discretisation error of such grids (1 %
+//! and more, see aero_steady); the drag is a small difference of large segment forces, so it amplifies the ~5e-5
+//! relative velocity error of the far field (far_field unit tests). Measured: CL -0.002 %, CDi +0.010 % (the
+//! one-level plain-doublet wake blocks used before gave -0.049 % and +0.16 %, against tolerances of 0.1 % and 0.5 %).
 
 use flexrom::aero::geometry::{Spacing, SurfaceSpec};
 use flexrom::aero::{SolverSettings, SurfaceState, UniformFlow, UvlmSolver};
@@ -39,6 +40,6 @@ fn far_field_changes_loads_negligibly() {
     let (cl0, cd0) = run(0.0);
     let (cl1, cd1) = run(0.25);
     println!("exact CL {cl0:.6} CDi {cd0:.7}; far field CL {cl1:.6} CDi {cd1:.7}");
-    assert!((cl1 / cl0 - 1.0).abs() < 1e-3, "CL {cl1} vs {cl0}");
-    assert!((cd1 / cd0 - 1.0).abs() < 5e-3, "CDi {cd1} vs {cd0}");
+    assert!((cl1 / cl0 - 1.0).abs() < 1e-4, "CL {cl1} vs {cl0}");
+    assert!((cd1 / cd0 - 1.0).abs() < 5e-4, "CDi {cd1} vs {cd0}");
 }
