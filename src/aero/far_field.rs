@@ -236,6 +236,9 @@ pub fn add_velocities(trees: &[&RingTree], points: &[Vec3], rc: f64, theta: f64,
     }
 }
 
+/// Points per SIMD vector (AVX2, f64) and more: group sizes are rounded up to a multiple of it.
+const PAD: usize = 8;
+
 /// Per-thread work space of one target group.
 #[derive(Default)]
 struct Scratch {
@@ -256,9 +259,12 @@ impl Scratch {
         res: &mut [Vec3],
     ) {
         let n = idx.len();
+        // padded to whole SIMD vectors with copies of the last point (results discarded): no scalar tail loops
+        let n_pad = n.next_multiple_of(PAD).min(MAX_POINTS);
         let (mut px, mut py, mut pz) = ([0.0; MAX_POINTS], [0.0; MAX_POINTS], [0.0; MAX_POINTS]);
-        for (l, &i) in idx.iter().enumerate() {
-            (px[l], py[l], pz[l]) = (points[i].x, points[i].y, points[i].z);
+        for l in 0..n_pad {
+            let p = points[idx[l.min(n - 1)]];
+            (px[l], py[l], pz[l]) = (p.x, p.y, p.z);
         }
         let ct = idx.iter().map(|&i| points[i]).sum::<Vec3>() / n as f64;
         let rt = idx
@@ -289,9 +295,9 @@ impl Scratch {
             }
         }
         let (mut vx, mut vy, mut vz) = ([0.0; MAX_POINTS], [0.0; MAX_POINTS], [0.0; MAX_POINTS]);
-        let (px, py, pz) = (&px[..n], &py[..n], &pz[..n]);
+        let (px, py, pz) = (&px[..n_pad], &py[..n_pad], &pz[..n_pad]);
         for (tree, near) in trees.iter().zip(&self.near) {
-            let v = (&mut vx[..n], &mut vy[..n], &mut vz[..n]);
+            let v = (&mut vx[..n_pad], &mut vy[..n_pad], &mut vz[..n_pad]);
             tree.patches
                 .add_velocities(near, px, py, pz, rc2, v.0, v.1, v.2);
         }
@@ -300,9 +306,9 @@ impl Scratch {
             px,
             py,
             pz,
-            &mut vx[..n],
-            &mut vy[..n],
-            &mut vz[..n],
+            &mut vx[..n_pad],
+            &mut vy[..n_pad],
+            &mut vz[..n_pad],
         );
         for (l, r) in res.iter_mut().enumerate() {
             *r = Vec3::new(vx[l], vy[l], vz[l]);
