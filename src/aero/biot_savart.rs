@@ -13,21 +13,59 @@
 use crate::math::Vec3;
 use rayon::prelude::*;
 
-const FOUR_PI_INV: f64 = 1.0 / (4.0 * std::f64::consts::PI);
+pub(crate) const FOUR_PI_INV: f64 = 1.0 / (4.0 * std::f64::consts::PI);
 /// Squared length [m^2] below which a distance counts as zero (keeps 0/0 out of the kernel).
 const TINY2: f64 = 1e-24;
 
 /// Velocity [m/s] induced at `p` by the segment `a -> b` of circulation `gamma` with core radius `rc` [m].
 pub fn segment_velocity(p: &Vec3, a: &Vec3, b: &Vec3, gamma: f64, rc: f64) -> Vec3 {
-    let r0 = b - a;
-    let r1 = p - a;
-    let r2 = p - b;
-    let c = r1.cross(&r2);
-    let n1 = (r1.norm_squared() + TINY2).sqrt();
-    let n2 = (r2.norm_squared() + TINY2).sqrt();
-    let denom = n1 * n2 * (c.norm_squared() + rc * rc * r0.norm_squared()) + 1e-300;
-    let k = gamma * FOUR_PI_INV * (r0.dot(&r1) * n2 - r0.dot(&r2) * n1) / denom;
-    c * k
+    let (r0, r0sq) = ((b - a).into(), (b - a).norm_squared());
+    let r1 = (p - a).into();
+    let (n1, n2) = (distance::<false>(r1), distance::<false>((p - b).into()));
+    let (c, k) = segment_term::<false>(r0, r0sq, r1, n1, n2, rc * rc * r0sq);
+    Vec3::from(c) * (gamma * FOUR_PI_INV * k)
+}
+
+/// a * b + c; one fused multiply-add when `FMA` (callers set it inside functions compiled with the FMA target
+/// feature, where it is one instruction; elsewhere `mul_add` may be a slow library call).
+#[inline(always)]
+pub(crate) fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FMA { a.mul_add(b, c) } else { a * b + c }
+}
+
+/// |r| [m], kept away from zero (`TINY2`) so that a point on a segment end gives 0 and not 0/0.
+#[inline(always)]
+pub(crate) fn distance<const FMA: bool>(r: [f64; 3]) -> f64 {
+    madd::<FMA>(
+        r[0],
+        r[0],
+        madd::<FMA>(r[1], r[1], madd::<FMA>(r[2], r[2], TINY2)),
+    )
+    .sqrt()
+}
+
+/// The Biot-Savart term of one segment at one point, shared by every kernel: from r0 = b - a, its square length
+/// `r0sq` [m^2], r1 = p - a [m], n1 = `distance(r1)`, n2 = `distance(p - b)` and `core` = rc^2 |r0|^2 [m^4],
+/// returns (c, k) with c = r1 x r2 = r0 x r1 and v = gamma / (4 pi) k c [m/s];
+/// k [1/m^2] = r0 . (r1/n1 - r2/n2) / (|c|^2 + core), using r0 . r2 = r0 . r1 - |r0|^2.
+#[inline(always)]
+pub(crate) fn segment_term<const FMA: bool>(
+    r0: [f64; 3],
+    r0sq: f64,
+    r1: [f64; 3],
+    n1: f64,
+    n2: f64,
+    core: f64,
+) -> ([f64; 3], f64) {
+    let m = madd::<FMA>;
+    let cx = m(r0[1], r1[2], -r0[2] * r1[1]);
+    let cy = m(r0[2], r1[0], -r0[0] * r1[2]);
+    let cz = m(r0[0], r1[1], -r0[1] * r1[0]);
+    let d1 = m(r0[0], r1[0], m(r0[1], r1[1], r0[2] * r1[2]));
+    let d2 = d1 - r0sq;
+    let c2 = m(cx, cx, m(cy, cy, m(cz, cz, core)));
+    let denom = m(n1 * n2, c2, 1e-300);
+    ([cx, cy, cz], m(d1, n2, -d2 * n1) / denom)
 }
 
 /// Velocity [m/s] induced at `p` by a closed polygon of vertices `v` (in order) with circulation `gamma`.
@@ -181,7 +219,7 @@ fn block_kernel(
             return;
         }
     }
-    block_kernel_generic(px, py, pz, s, rc2, vx, vy, vz);
+    block_kernel_generic::<false>(px, py, pz, s, rc2, vx, vy, vz);
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -197,12 +235,12 @@ unsafe fn block_kernel_avx2(
     vy: &mut [f64],
     vz: &mut [f64],
 ) {
-    block_kernel_generic(px, py, pz, s, rc2, vx, vy, vz);
+    block_kernel_generic::<true>(px, py, pz, s, rc2, vx, vy, vz);
 }
 
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn block_kernel_generic(
+fn block_kernel_generic<const FMA: bool>(
     px: &[f64],
     py: &[f64],
     pz: &[f64],
@@ -218,23 +256,18 @@ fn block_kernel_generic(
         let (ax, ay, az) = (s.ax[k], s.ay[k], s.az[k]);
         let (bx, by, bz) = (s.bx[k], s.by[k], s.bz[k]);
         let (r0x, r0y, r0z) = (bx - ax, by - ay, bz - az);
-        let core = rc2 * (r0x * r0x + r0y * r0y + r0z * r0z);
+        let r0sq = r0x * r0x + r0y * r0y + r0z * r0z;
+        let core = rc2 * r0sq;
         let g = s.g[k] * FOUR_PI_INV;
         for i in 0..n {
-            let (r1x, r1y, r1z) = (px[i] - ax, py[i] - ay, pz[i] - az);
-            let (r2x, r2y, r2z) = (px[i] - bx, py[i] - by, pz[i] - bz);
-            let cx = r1y * r2z - r1z * r2y;
-            let cy = r1z * r2x - r1x * r2z;
-            let cz = r1x * r2y - r1y * r2x;
-            let n1 = (r1x * r1x + r1y * r1y + r1z * r1z + TINY2).sqrt();
-            let n2 = (r2x * r2x + r2y * r2y + r2z * r2z + TINY2).sqrt();
-            let d1 = r0x * r1x + r0y * r1y + r0z * r1z;
-            let d2 = r0x * r2x + r0y * r2y + r0z * r2z;
-            let denom = n1 * n2 * (cx * cx + cy * cy + cz * cz + core) + 1e-300;
-            let k = g * (d1 * n2 - d2 * n1) / denom;
-            vx[i] += k * cx;
-            vy[i] += k * cy;
-            vz[i] += k * cz;
+            let r1 = [px[i] - ax, py[i] - ay, pz[i] - az];
+            let n2 = distance::<FMA>([px[i] - bx, py[i] - by, pz[i] - bz]);
+            let ([cx, cy, cz], k) =
+                segment_term::<FMA>([r0x, r0y, r0z], r0sq, r1, distance::<FMA>(r1), n2, core);
+            let gk = g * k;
+            vx[i] = madd::<FMA>(gk, cx, vx[i]);
+            vy[i] = madd::<FMA>(gk, cy, vy[i]);
+            vz[i] = madd::<FMA>(gk, cz, vz[i]);
         }
     }
 }
@@ -252,17 +285,23 @@ pub fn unit_normalwash(p: &Vec3, n: &Vec3, segs: &Segments, rc: f64, out: &mut [
             return;
         }
     }
-    unit_normalwash_generic(p, n, segs, rc * rc, out);
+    unit_normalwash_generic::<false>(p, n, segs, rc * rc, out);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn unit_normalwash_avx2(p: &Vec3, n: &Vec3, segs: &Segments, rc2: f64, out: &mut [f64]) {
-    unit_normalwash_generic(p, n, segs, rc2, out);
+    unit_normalwash_generic::<true>(p, n, segs, rc2, out);
 }
 
 #[inline(always)]
-fn unit_normalwash_generic(p: &Vec3, nrm: &Vec3, s: &Segments, rc2: f64, out: &mut [f64]) {
+fn unit_normalwash_generic<const FMA: bool>(
+    p: &Vec3,
+    nrm: &Vec3,
+    s: &Segments,
+    rc2: f64,
+    out: &mut [f64],
+) {
     let m = s.len();
     let (ax, ay, az) = (&s.ax[..m], &s.ay[..m], &s.az[..m]);
     let (bx, by, bz) = (&s.bx[..m], &s.by[..m], &s.bz[..m]);
@@ -274,19 +313,13 @@ fn unit_normalwash_generic(p: &Vec3, nrm: &Vec3, s: &Segments, rc2: f64, out: &m
         nrm.z * FOUR_PI_INV,
     );
     for k in 0..m {
-        let (r0x, r0y, r0z) = (bx[k] - ax[k], by[k] - ay[k], bz[k] - az[k]);
-        let (r1x, r1y, r1z) = (px - ax[k], py - ay[k], pz - az[k]);
-        let (r2x, r2y, r2z) = (px - bx[k], py - by[k], pz - bz[k]);
-        let cx = r1y * r2z - r1z * r2y;
-        let cy = r1z * r2x - r1x * r2z;
-        let cz = r1x * r2y - r1y * r2x;
-        let n1 = (r1x * r1x + r1y * r1y + r1z * r1z + TINY2).sqrt();
-        let n2 = (r2x * r2x + r2y * r2y + r2z * r2z + TINY2).sqrt();
-        let d1 = r0x * r1x + r0y * r1y + r0z * r1z;
-        let d2 = r0x * r2x + r0y * r2y + r0z * r2z;
-        let core = rc2 * (r0x * r0x + r0y * r0y + r0z * r0z);
-        let denom = n1 * n2 * (cx * cx + cy * cy + cz * cz + core) + 1e-300;
-        out[k] = (d1 * n2 - d2 * n1) / denom * (nx * cx + ny * cy + nz * cz);
+        let r0 = [bx[k] - ax[k], by[k] - ay[k], bz[k] - az[k]];
+        let r0sq = r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2];
+        let r1 = [px - ax[k], py - ay[k], pz - az[k]];
+        let n2 = distance::<FMA>([px - bx[k], py - by[k], pz - bz[k]]);
+        let ([cx, cy, cz], f) =
+            segment_term::<FMA>(r0, r0sq, r1, distance::<FMA>(r1), n2, rc2 * r0sq);
+        out[k] = f * (nx * cx + ny * cy + nz * cz);
     }
 }
 

@@ -20,6 +20,8 @@ pub mod geometry;
 pub mod influence;
 pub mod lattice;
 pub mod loads;
+pub mod multipole;
+pub mod patches;
 pub mod polar;
 pub mod report;
 pub mod run;
