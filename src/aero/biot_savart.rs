@@ -156,19 +156,6 @@ pub fn add_induced_velocities(points: &[Vec3], sets: &[&Segments], rc: f64, out:
         .for_each(|(pts, res)| add_block(pts, sets, rc2, res));
 }
 
-/// Like [`add_induced_velocities`] on the calling thread only (for callers that parallelise themselves).
-pub fn add_induced_velocities_serial(
-    points: &[Vec3],
-    sets: &[&Segments],
-    rc: f64,
-    out: &mut [Vec3],
-) {
-    assert_eq!(points.len(), out.len(), "one output per point");
-    for (pts, res) in points.chunks(BLOCK).zip(out.chunks_mut(BLOCK)) {
-        add_block(pts, sets, rc * rc, res);
-    }
-}
-
 fn add_block(pts: &[Vec3], sets: &[&Segments], rc2: f64, res: &mut [Vec3]) {
     let n = pts.len();
     let mut px = [0.0; BLOCK];
