@@ -22,11 +22,10 @@ use flexrom::fe::structure::{Structure, StructureOptions};
 use flexrom::flight::{FlightState, FreeFlexibleBody};
 use flexrom::math::{UnitQuaternion, Vec3};
 use flexrom::model::Model;
-use flexrom::rom::design::DesignOptions;
-use flexrom::rom::fit::{RetainedModes, build};
 use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
-use flexrom::statics::SolverOptions;
 use std::path::PathBuf;
+
+mod rom_common;
 
 const MODES: usize = 4;
 
@@ -42,31 +41,9 @@ fn model() -> Model {
 }
 
 fn rom(model: &Model) -> ReducedModel {
-    let s = Structure::new(
-        model,
-        StructureOptions {
-            spc_set: Some(1),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let sys = assemble(&s).unwrap();
-    let modes = lowest_modes(&sys.stiffness, &sys.mass, MODES).unwrap();
-    let retained = RetainedModes {
-        modes: &modes,
-        columns: (0..MODES).collect(),
-    };
-    let (rom, summary) = build(
-        &s,
-        &sys,
-        &retained,
-        &DesignOptions::default(),
-        &SolverOptions::default(),
-        Provenance::new(vec!["cantilever_with_masses".into()], Some(1), 2.0, 21),
-        StiffnessForm::Energy,
-        &indicatif::ProgressBar::hidden(),
-    )
-    .unwrap();
+    let c = rom_common::clamped(model, 1, MODES);
+    let prov = Provenance::new(vec!["cantilever_with_masses".into()], Some(1), 2.0, 21);
+    let (rom, summary) = rom_common::fit(&c, prov, StiffnessForm::Energy);
     assert!(summary.failures.is_empty(), "{:?}", summary.failures);
     rom
 }

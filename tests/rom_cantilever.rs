@@ -8,17 +8,16 @@
 //! lowest modes are the first four flap bending modes and the beam is, to 1e-5, the
 //! inextensible elastica. 20 elements.
 
-use flexrom::fe::assembly::assemble;
-use flexrom::fe::modes::lowest_modes;
 use flexrom::fe::structure::{Structure, StructureOptions};
 use flexrom::math::Vec3;
 use flexrom::model::loads::{LoadCase, NodalLoad};
 use flexrom::model::{GridId, Model};
-use flexrom::rom::design::DesignOptions;
-use flexrom::rom::fit::{RetainedModes, build, rom_load};
+use flexrom::rom::fit::rom_load;
 use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
 use flexrom::rom::solve::{RomSolveOptions, solve_static};
 use flexrom::statics::SolverOptions;
+
+mod rom_common;
 
 fn cantilever_deck() -> String {
     let n = 20;
@@ -55,32 +54,9 @@ fn fixture() -> Fixture {
 }
 
 fn fit_rom(model: &Model, nmodes: usize) -> ReducedModel {
-    let s = Structure::new(
-        model,
-        StructureOptions {
-            spc_set: Some(1),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let sys = assemble(&s).unwrap();
-    let modes = lowest_modes(&sys.stiffness, &sys.mass, nmodes).unwrap();
-    let retained = RetainedModes {
-        modes: &modes,
-        columns: (0..nmodes).collect(),
-    };
+    let c = rom_common::clamped(model, 1, nmodes);
     let prov = Provenance::new(vec!["cantilever".into()], Some(1), 1.0, 21);
-    let (rom, summary) = build(
-        &s,
-        &sys,
-        &retained,
-        &DesignOptions::default(),
-        &SolverOptions::default(),
-        prov,
-        StiffnessForm::Tensors,
-        &indicatif::ProgressBar::hidden(),
-    )
-    .unwrap();
+    let (rom, summary) = rom_common::fit(&c, prov, StiffnessForm::Tensors);
     assert!(summary.failures.is_empty(), "{:?}", summary.failures);
     rom
 }

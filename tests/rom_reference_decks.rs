@@ -10,12 +10,13 @@ use flexrom::fe::assembly::assemble;
 use flexrom::fe::modes::lowest_modes;
 use flexrom::fe::structure::{Structure, StructureOptions};
 use flexrom::model::Model;
-use flexrom::rom::design::{DesignOptions, RetainedModesOwned};
-use flexrom::rom::fit::{RetainedModes, build};
+use flexrom::rom::design::RetainedModesOwned;
 use flexrom::rom::model::{Provenance, StiffnessForm};
 use flexrom::rom::validate::{held_out_cases, validate};
 use flexrom::statics::SolverOptions;
 use std::path::PathBuf;
+
+mod rom_common;
 
 fn shared(parts: &[&str]) -> Option<Vec<PathBuf>> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -36,32 +37,9 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm) {
     let deck = flexrom::bdf::parse_files(files).unwrap();
     let model = Model::from_deck(&deck).unwrap();
     let spc = *model.loads.spc_sets.keys().next().unwrap();
-    let s = Structure::new(
-        &model,
-        StructureOptions {
-            spc_set: Some(spc),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let sys = assemble(&s).unwrap();
-    let modes = lowest_modes(&sys.stiffness, &sys.mass, nmodes).unwrap();
-    let retained = RetainedModes {
-        modes: &modes,
-        columns: (0..nmodes).collect(),
-    };
-    let prov = Provenance::new(vec![], Some(spc), 0.0, 0);
-    let (rom, summary) = build(
-        &s,
-        &sys,
-        &retained,
-        &DesignOptions::default(),
-        &SolverOptions::default(),
-        prov,
-        form,
-        &indicatif::ProgressBar::hidden(),
-    )
-    .unwrap();
+    let c = rom_common::clamped(&model, spc, nmodes);
+    let (s, sys, modes) = (&c.s, &c.sys, &c.modes);
+    let (rom, summary) = rom_common::fit(&c, Provenance::new(vec![], Some(spc), 0.0, 0), form);
     assert!(
         summary.failures.len() * 10 <= summary.cases_designed,
         "{} of {} fit cases failed",
@@ -72,9 +50,9 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm) {
         modes: modes.clone(),
         columns: (0..nmodes).collect(),
     };
-    let held = held_out_cases(&s, &sys, &owned, &[0.1, 0.2, 0.3]).unwrap();
+    let held = held_out_cases(s, sys, &owned, &[0.1, 0.2, 0.3]).unwrap();
     let reports = validate(
-        &s,
+        s,
         &rom,
         &held,
         &SolverOptions::default(),

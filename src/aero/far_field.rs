@@ -346,6 +346,21 @@ fn compact_groups(points: &[Vec3]) -> (Vec<usize>, Vec<usize>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Largest |far field (theta = 0.25) - exact sum| at `points`, relative to the largest exact velocity.
+    fn relative_error(tree: &RingTree, points: &[Vec3], rc: f64) -> f64 {
+        let mut exact = vec![Vec3::zeros(); points.len()];
+        let mut approx = vec![Vec3::zeros(); points.len()];
+        add_velocities(&[tree], points, rc, 0.0, &mut exact);
+        add_velocities(&[tree], points, rc, 0.25, &mut approx);
+        let vmax = exact.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        let err = exact
+            .iter()
+            .zip(&approx)
+            .map(|(a, b)| (a - b).norm())
+            .fold(0.0, f64::max);
+        err / vmax
+    }
     use crate::aero::biot_savart::ring_velocity;
 
     /// A long wake sheet (80 rows x 40 columns, varying circulation): the far-field sum stays within 0.03 % of the
@@ -380,18 +395,9 @@ mod tests {
                 )
             })
             .collect();
-        let mut exact = vec![Vec3::zeros(); points.len()];
-        let mut approx = vec![Vec3::zeros(); points.len()];
-        add_velocities(&[&tree], &points, 1e-9, 0.0, &mut exact);
-        add_velocities(&[&tree], &points, 1e-9, 0.25, &mut approx);
-        let vmax = exact.iter().map(|v| v.norm()).fold(0.0, f64::max);
-        let err = exact
-            .iter()
-            .zip(&approx)
-            .map(|(a, b)| (a - b).norm())
-            .fold(0.0, f64::max);
-        println!("far-field relative error {:.2e}", err / vmax);
-        assert!(err / vmax < 3e-4, "relative error {}", err / vmax);
+        let e = relative_error(&tree, &points, 1e-9);
+        println!("far-field relative error {e:.2e}");
+        assert!(e < 3e-4, "relative error {e}");
     }
 
     /// A wavy, skewed lattice of 13 x 22 rings (sizes not multiples of the leaf side) and a wake-like lattice with
@@ -478,17 +484,8 @@ mod tests {
         for (a, b) in exact.iter().zip(&direct) {
             assert!((a - b).norm() <= 1e-12 * vmax, "{a:?} vs {b:?}");
         }
-        let mut exact = vec![Vec3::zeros(); mids.len()];
-        let mut approx = vec![Vec3::zeros(); mids.len()];
-        add_velocities(&[&tree], &mids, rc, 0.0, &mut exact);
-        add_velocities(&[&tree], &mids, rc, 0.25, &mut approx);
-        let vmax = exact.iter().map(|v| v.norm()).fold(0.0, f64::max);
-        let err = exact
-            .iter()
-            .zip(&approx)
-            .map(|(a, b)| (a - b).norm())
-            .fold(0.0, f64::max);
-        println!("in-sheet far-field relative error {:.2e}", err / vmax);
-        assert!(err / vmax < 1e-3, "relative error {}", err / vmax);
+        let e = relative_error(&tree, &mids, rc);
+        println!("in-sheet far-field relative error {e:.2e}");
+        assert!(e < 1e-3, "relative error {e}");
     }
 }

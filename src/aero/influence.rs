@@ -198,6 +198,19 @@ mod tests {
     use crate::aero::lattice::{SurfaceGrid, SurfaceState};
     use approx::assert_relative_eq;
 
+    /// The lattice of [`state`], its topology and its extended vertices with a tied wake row 0.2 m aft.
+    fn with_tied_row() -> (Lattice, BoundTopology, Vec<Vec3>) {
+        let lat = Lattice::new(&state()).unwrap();
+        let topo = BoundTopology::new(&lat);
+        let wake1: Vec<Vec3> = lat.surfaces[0]
+            .trailing_vertices()
+            .iter()
+            .map(|p| p + Vec3::new(0.2, 0.0, 0.01))
+            .collect();
+        let v = topo.extended_vertices(&lat, &[&wake1]);
+        (lat, topo, v)
+    }
+
     fn state() -> SurfaceState {
         let (nc, ns) = (3, 4);
         let mut c = Vec::new();
@@ -218,15 +231,8 @@ mod tests {
     /// Each matrix entry equals the direct sum of the ring (plus, on the TE row, the tied wake ring).
     #[test]
     fn influence_matrix_equals_ring_sums() {
-        let lat = Lattice::new(&state()).unwrap();
-        let topo = BoundTopology::new(&lat);
+        let (lat, topo, v) = with_tied_row();
         let s = &lat.surfaces[0];
-        let wake1: Vec<Vec3> = s
-            .trailing_vertices()
-            .iter()
-            .map(|p| p + Vec3::new(0.2, 0.0, 0.01))
-            .collect();
-        let v = topo.extended_vertices(&lat, &[&wake1]);
         let a = topo.influence_matrix(&v, &s.collocation, &s.normals, 0.0);
         let w = s.n_span + 1;
         for i in 0..lat.len() {
@@ -252,15 +258,8 @@ mod tests {
     /// The bound-ring tree summed exactly equals the direct sum of every ring plus the tied wake ring.
     #[test]
     fn ring_tree_holds_bound_and_tied_rings() {
-        let lat = Lattice::new(&state()).unwrap();
-        let topo = BoundTopology::new(&lat);
+        let (lat, topo, v) = with_tied_row();
         let s = &lat.surfaces[0];
-        let wake1: Vec<Vec3> = s
-            .trailing_vertices()
-            .iter()
-            .map(|p| p + Vec3::new(0.2, 0.0, 0.01))
-            .collect();
-        let v = topo.extended_vertices(&lat, &[&wake1]);
         let gamma: Vec<f64> = (0..lat.len()).map(|u| 1.0 + 0.3 * u as f64).collect();
         let tree = topo.ring_tree(&lat, &v, &gamma);
         let p = Vec3::new(0.4, 0.5, 0.2);

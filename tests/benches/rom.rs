@@ -5,12 +5,9 @@
 //! Run: `cargo bench --bench rom` (writes `outputs/benchmarks/rom.md`); `FLEXROM_BENCH_MODES`
 //! sets N (default 10).
 
-use flexrom::fe::assembly::assemble;
-use flexrom::fe::modes::lowest_modes;
-use flexrom::fe::structure::{Structure, StructureOptions};
 use flexrom::model::Model;
-use flexrom::rom::design::{DesignOptions, RetainedModesOwned};
-use flexrom::rom::fit::{RetainedModes, build, rom_load};
+use flexrom::rom::design::RetainedModesOwned;
+use flexrom::rom::fit::rom_load;
 use flexrom::rom::model::{Provenance, StiffnessForm};
 use flexrom::rom::solve::{RomSolveOptions, solve_modal, solve_static};
 use flexrom::rom::validate::held_out_cases;
@@ -18,6 +15,9 @@ use flexrom::statics::SolverOptions;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
+
+#[path = "../rom_common/mod.rs"]
+mod rom_common;
 
 fn main() {
     let nmodes: usize = std::env::var("FLEXROM_BENCH_MODES")
@@ -36,33 +36,11 @@ fn main() {
     let t0 = Instant::now();
     let deck = flexrom::bdf::parse_files(&files).unwrap();
     let model = Model::from_deck(&deck).unwrap();
-    let s = Structure::new(
-        &model,
-        StructureOptions {
-            spc_set: Some(1001),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let sys = assemble(&s).unwrap();
-    let modes = lowest_modes(&sys.stiffness, &sys.mass, nmodes).unwrap();
+    let clamped = rom_common::clamped(&model, 1001, nmodes);
+    let (s, sys, modes) = (&clamped.s, &clamped.sys, &clamped.modes);
     let t_modes = t0.elapsed().as_secs_f64();
-    let retained = RetainedModes {
-        modes: &modes,
-        columns: (0..nmodes).collect(),
-    };
     let prov = Provenance::new(vec![], Some(1001), 0.0, 0);
-    let (rom, summary) = build(
-        &s,
-        &sys,
-        &retained,
-        &DesignOptions::default(),
-        &SolverOptions::default(),
-        prov,
-        StiffnessForm::Tensors,
-        &indicatif::ProgressBar::hidden(),
-    )
-    .unwrap();
+    let (rom, summary) = rom_common::fit(&clamped, prov, StiffnessForm::Tensors);
     assert!(
         summary.failures.len() * 10 <= summary.cases_designed,
         "{} of {} fit cases failed",
@@ -75,12 +53,12 @@ fn main() {
         modes: modes.clone(),
         columns: (0..nmodes).collect(),
     };
-    let held = held_out_cases(&s, &sys, &owned, &[0.1, 0.2, 0.3]).unwrap();
+    let held = held_out_cases(s, sys, &owned, &[0.1, 0.2, 0.3]).unwrap();
     let mut rows = String::new();
     let mut ratios: Vec<(f64, f64)> = Vec::new();
     for c in &held {
         let t = Instant::now();
-        let full = flexrom::statics::solve(&s, &c.load, &SolverOptions::default());
+        let full = flexrom::statics::solve(s, &c.load, &SolverOptions::default());
         let t_full = t.elapsed().as_secs_f64();
         let load = rom_load(&c.load);
         let reps = 200;

@@ -1,0 +1,56 @@
+//! Shared by the ROM and flight tests and the ROM benchmark: the clamped structure of a model with its lowest
+//! modes, and a ROM fitted on them with the default load-case design and solver settings.
+#![allow(dead_code)]
+
+use flexrom::fe::assembly::{LinearSystem, assemble};
+use flexrom::fe::modes::{Modes, lowest_modes};
+use flexrom::fe::structure::{Structure, StructureOptions};
+use flexrom::model::Model;
+use flexrom::rom::design::DesignOptions;
+use flexrom::rom::fit::{BuildSummary, RetainedModes, build};
+use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
+use flexrom::statics::SolverOptions;
+
+/// A model clamped by constraint set `spc`, assembled, with its lowest `nmodes` modes.
+pub struct Clamped<'m> {
+    pub s: Structure<'m>,
+    pub sys: LinearSystem,
+    pub modes: Modes,
+}
+
+pub fn clamped(model: &Model, spc: u32, nmodes: usize) -> Clamped<'_> {
+    let s = Structure::new(
+        model,
+        StructureOptions {
+            spc_set: Some(spc),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let sys = assemble(&s).unwrap();
+    let modes = lowest_modes(&sys.stiffness, &sys.mass, nmodes).unwrap();
+    Clamped { s, sys, modes }
+}
+
+/// The ROM of all the modes of `c`.
+pub fn fit(
+    c: &Clamped,
+    provenance: Provenance,
+    form: StiffnessForm,
+) -> (ReducedModel, BuildSummary) {
+    let retained = RetainedModes {
+        modes: &c.modes,
+        columns: (0..c.modes.eigenvalues.len()).collect(),
+    };
+    build(
+        &c.s,
+        &c.sys,
+        &retained,
+        &DesignOptions::default(),
+        &SolverOptions::default(),
+        provenance,
+        form,
+        &indicatif::ProgressBar::hidden(),
+    )
+    .unwrap()
+}
