@@ -37,7 +37,8 @@ pub enum Command {
     Fit(fit::FitArgs),
     /// Validate a ROM against full nonlinear solutions it was not fitted on (other amplitudes
     /// and mode combinations, tip, uniform and elliptic loads, gravity), or one subcase with
-    /// --subcase/--scale; JSON report and an error-vs-deflection plot.
+    /// --subcase/--scale; also the free-flight vibration of the ROM's mass model against the full
+    /// model's free-free modes; JSON report and an error-vs-deflection plot.
     Validate(validate::ValidateArgs),
     /// The X-HALE pipeline on the bundled deck, results into outputs/xhale/: deck summary,
     /// clamped modes (JSON, VTK), the reduced-order model, its validation against held-out
