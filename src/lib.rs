@@ -20,6 +20,9 @@
 //! assert!((mp.cg_m[0] - 1.0).abs() < 1e-12);
 //! ```
 
+// Units are written in brackets in the doc comments ("velocity [m/s]"), which rustdoc would read as links.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 pub mod aero;
 pub mod bdf;
 pub mod cli;

@@ -4,7 +4,7 @@
 //! bulk data (up to `ENDDATA`; text after it is ignored), or bulk data alone. `INCLUDE 'file'`
 //! (quoted or not, the quoted name possibly spread over lines) reads a file relative to the
 //! including one, in the section where it appears. Several files given together form one deck
-//! (e.g. a model and a separate constraint file). Field formats are handled in [`lines`],
+//! (e.g. a model and a separate constraint file). Field formats are handled in `lines`,
 //! field values in [`field`], typed fields in [`reader`], cards in [`cards`].
 
 pub mod cards;

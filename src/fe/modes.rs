@@ -1,6 +1,6 @@
 //! Normal modes: the lowest N solutions of `K phi = omega^2 M phi` over the free DOFs,
 //! mass-normalized (`phi^T M phi = I`), by shift-invert Lanczos (thick-restart Lanczos with full
-//! reorthogonalization, [`lanczos_largest`], on `C = L^-1 P M P^T L^-T` with
+//! reorthogonalization, `lanczos_largest`, on `C = L^-1 P M P^T L^-T` with
 //! `K - sigma M = P^T L L^T P`, a simplicial sparse Cholesky; a dense eigensolution of `C` when the
 //! model is too small for a Krylov basis). The largest eigenvalues `mu` of `C` are
 //! `1 / (lambda - sigma)`. Clamped models use
