@@ -114,21 +114,21 @@ fn rigid_block_and_free_free_frequencies() {
 }
 
 fn drift(body: &FreeFlexibleBody, s0: &FlightState, dt: f64, t_end: f64) -> (f64, f64, f64) {
-    let i0 = body.invariants(s0);
+    let i0 = body.invariants(s0).unwrap();
     let e0 = i0.kinetic_j + i0.strain_j;
     let mut s = s0.clone();
     let steps = (t_end / dt).round() as usize;
     let (mut de, mut dl, mut dh) = (0.0_f64, 0.0_f64, 0.0_f64);
     for _ in 0..steps {
         s = body.step_rk4(&s, dt, &[]).unwrap();
-        let i = body.invariants(&s);
+        let i = body.invariants(&s).unwrap();
         de = de.max(((i.kinetic_j + i.strain_j) - e0).abs() / e0);
         dl = dl.max((i.momentum_g - i0.momentum_g).norm() / i0.momentum_g.norm());
         dh = dh.max(
             (i.angular_momentum_g - i0.angular_momentum_g).norm() / i0.angular_momentum_g.norm(),
         );
     }
-    let last = body.invariants(&s);
+    let last = body.invariants(&s).unwrap();
     println!(
         "dt = {dt}: q = {:?}, strain energy share {:.2}; drifts: energy {de:.2e}, momentum {dl:.2e}, angular momentum {dh:.2e}",
         s.q.iter().map(|v| format!("{v:.3}")).collect::<Vec<_>>(),
@@ -175,6 +175,11 @@ fn free_fall_in_uniform_gravity() {
     let rom = rom(&model);
     let body = FreeFlexibleBody::new(&rom);
     let mut s = FlightState::at_rest(MODES);
+    // a state of another model's size is an error, not a panic
+    assert!(
+        body.step_rk4(&FlightState::at_rest(MODES + 1), 1e-3, &[])
+            .is_err()
+    );
     s.rot_g_from_b = UnitQuaternion::from_euler_angles(0.4, 0.3, -0.7);
     let p0 = s.position_g;
     let dt = 1e-3;
@@ -217,7 +222,10 @@ fn coupling_points_follow_the_structure_and_conserve_work() {
         rom.grids[tip].x[1],
         rom.grids[tip].x[2],
     ));
-    let (cp, grids) = CouplingPoints::attach_to_nearest(&rom, &pts, &[]);
+    let (cp, grids) = CouplingPoints::attach_to_nearest(&rom, &pts, &[]).unwrap();
+    // bad attachments are errors, not panics
+    assert!(CouplingPoints::attach(&rom, &pts[..1], &[rom.grids.len()]).is_err());
+    assert!(CouplingPoints::attach(&rom, &pts[..2], &[0]).is_err());
     assert_eq!(grids.last(), Some(&tip));
     let q = vec![0.2, -0.03, 0.02, 0.01];
     let qdot = vec![0.5, 0.1, -0.2, 0.3];

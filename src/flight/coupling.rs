@@ -13,6 +13,17 @@ use crate::math::rotation::{exp_so3, tangent};
 use crate::math::{Vec3, skew};
 use crate::rom::model::ReducedModel;
 
+/// Why points could not be attached.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CouplingError {
+    #[error("no grid to attach to: the model has none or the candidate list is empty")]
+    NoGrid,
+    #[error("grid index {index} is beyond the model's {grids} grids")]
+    GridIndex { index: usize, grids: usize },
+    #[error("{points} points but {grids} grid indices")]
+    Count { points: usize, grids: usize },
+}
+
 /// Points attached to grids of a reduced-order model.
 #[derive(Debug, Clone)]
 pub struct CouplingPoints {
@@ -34,6 +45,16 @@ pub struct CoupledState {
     pub elastic_velocity: Vec<Vec3>,
 }
 
+fn check_indices(rom: &ReducedModel, grid: &[usize]) -> Result<(), CouplingError> {
+    match grid.iter().find(|&&g| g >= rom.grids.len()) {
+        Some(&index) => Err(CouplingError::GridIndex {
+            index,
+            grids: rom.grids.len(),
+        }),
+        None => Ok(()),
+    }
+}
+
 impl CouplingPoints {
     /// Attach each of `points` [m, `b`, undeformed] to the nearest of the `candidates` grids (indices into
     /// `rom.grids`; all grids when empty). Returns the points and, per point, the chosen grid index.
@@ -41,7 +62,7 @@ impl CouplingPoints {
         rom: &ReducedModel,
         points: &[Vec3],
         candidates: &[usize],
-    ) -> (Self, Vec<usize>) {
+    ) -> Result<(Self, Vec<usize>), CouplingError> {
         let all: Vec<usize>;
         let cand = if candidates.is_empty() {
             all = (0..rom.grids.len()).collect();
@@ -49,33 +70,45 @@ impl CouplingPoints {
         } else {
             candidates
         };
-        let gx = |g: usize| Vec3::new(rom.grids[g].x[0], rom.grids[g].x[1], rom.grids[g].x[2]);
-        let chosen: Vec<usize> = points
-            .iter()
-            .map(|p| {
-                *cand
-                    .iter()
-                    .min_by(|&&a, &&b| (gx(a) - p).norm().total_cmp(&(gx(b) - p).norm()))
-                    .expect("at least one candidate grid")
-            })
-            .collect();
-        (Self::attach(rom, points, &chosen), chosen)
+        check_indices(rom, cand)?;
+        let gx = |g: usize| Vec3::from(rom.grids[g].x);
+        let mut chosen = Vec::with_capacity(points.len());
+        for p in points {
+            let g = cand
+                .iter()
+                .copied()
+                .min_by(|&a, &b| (gx(a) - p).norm().total_cmp(&(gx(b) - p).norm()))
+                .ok_or(CouplingError::NoGrid)?;
+            chosen.push(g);
+        }
+        Ok((Self::attach(rom, points, &chosen)?, chosen))
     }
 
     /// Attach point k of `points` [m, `b`, undeformed] to grid `grid[k]` (an index into `rom.grids`).
-    pub fn attach(rom: &ReducedModel, points: &[Vec3], grid: &[usize]) -> Self {
+    pub fn attach(
+        rom: &ReducedModel,
+        points: &[Vec3],
+        grid: &[usize],
+    ) -> Result<Self, CouplingError> {
+        if points.len() != grid.len() {
+            return Err(CouplingError::Count {
+                points: points.len(),
+                grids: grid.len(),
+            });
+        }
+        check_indices(rom, grid)?;
         let mut rows = Vec::with_capacity(6 * points.len());
         let mut carrier = Vec::with_capacity(points.len());
         for (p, &g) in points.iter().zip(grid) {
-            let xg = Vec3::new(rom.grids[g].x[0], rom.grids[g].x[1], rom.grids[g].x[2]);
+            let xg = Vec3::from(rom.grids[g].x);
             carrier.push((xg, p - xg));
             rows.extend(6 * g..6 * g + 6);
         }
-        CouplingPoints {
+        Ok(CouplingPoints {
             m: rom.m(),
             carrier,
             rows: FieldRows::new(rom, &rows),
-        }
+        })
     }
 
     /// Number of points.

@@ -10,6 +10,6 @@ pub mod field_rows;
 pub mod inertia;
 pub mod motion;
 
-pub use coupling::CouplingPoints;
+pub use coupling::{CouplingError, CouplingPoints};
 pub use inertia::InertiaModel;
 pub use motion::{FlightState, FreeFlexibleBody, Invariants, MotionError};

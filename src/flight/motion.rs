@@ -94,6 +94,16 @@ pub enum MotionError {
     MassMatrix { t_s: f64 },
     #[error("non-finite state at t = {t_s} s: the time step is too large for the retained modes")]
     NonFinite { t_s: f64 },
+    #[error(
+        "the state has {q} coordinates, {qdot} rates and {applied} applied forces; the model needs {modes} modes and {dofs} forces (or none)"
+    )]
+    Size {
+        q: usize,
+        qdot: usize,
+        applied: usize,
+        modes: usize,
+        dofs: usize,
+    },
 }
 
 /// The free flexible aircraft: inertia from the mass points, stiffness from the reduced-order model.
@@ -123,6 +133,21 @@ impl<'r> FreeFlexibleBody<'r> {
         &self.inertia
     }
 
+    /// The state must have one coordinate and rate per mode, and `q_applied` none or one entry per DOF.
+    fn check_sizes(&self, s: &FlightState, q_applied: &[f64]) -> Result<(), MotionError> {
+        let (n, m) = (self.inertia.dofs(), self.inertia.modes());
+        if s.q.len() != m || s.qdot.len() != m || !(q_applied.is_empty() || q_applied.len() == n) {
+            return Err(MotionError::Size {
+                q: s.q.len(),
+                qdot: s.qdot.len(),
+                applied: q_applied.len(),
+                modes: m,
+                dofs: n,
+            });
+        }
+        Ok(())
+    }
+
     /// Generalized accelerations wdot at `s` with the extra generalized force `q_applied` (n, may be empty).
     pub fn accelerations(
         &self,
@@ -130,6 +155,7 @@ impl<'r> FreeFlexibleBody<'r> {
         q_applied: &[f64],
     ) -> Result<Vec<f64>, MotionError> {
         let n = self.inertia.dofs();
+        self.check_sizes(s, q_applied)?;
         let w = s.speeds();
         let terms = self.inertia.terms(&w, &s.q);
         let mut rhs = vec![0.0; n];
@@ -260,7 +286,8 @@ impl<'r> FreeFlexibleBody<'r> {
     }
 
     /// Energy and momenta of `s`.
-    pub fn invariants(&self, s: &FlightState) -> Invariants {
+    pub fn invariants(&self, s: &FlightState) -> Result<Invariants, MotionError> {
+        self.check_sizes(s, &[])?;
         let n = self.inertia.dofs();
         let w = s.speeds();
         let terms = self.inertia.terms(&w, &s.q);
@@ -270,11 +297,11 @@ impl<'r> FreeFlexibleBody<'r> {
         let kinetic = 0.5 * p.iter().zip(&w).map(|(a, b)| a * b).sum::<f64>();
         let lin = s.rot_g_from_b * Vec3::new(p[0], p[1], p[2]);
         let ang = s.position_g.cross(&lin) + s.rot_g_from_b * Vec3::new(p[3], p[4], p[5]);
-        Invariants {
+        Ok(Invariants {
             kinetic_j: kinetic,
             strain_j: self.rom.strain_energy(&s.q),
             momentum_g: lin,
             angular_momentum_g: ang,
-        }
+        })
     }
 }
