@@ -292,16 +292,7 @@ impl UvlmSolver {
         add_velocities(&[&self.wake_tree], &colloc, rc_b, theta, &mut vc);
         let rhs: Vec<f64> = vc.iter().zip(&normals).map(|(v, n)| -v.dot(n)).collect();
         let gamma = self.solve(&vertices, &colloc, &normals, &rhs, t)?;
-        // Kutta: the first wake row carries the trailing-edge circulation
-        for ((w, s), off) in self
-            .wakes
-            .iter_mut()
-            .zip(&self.lattice.surfaces)
-            .zip(&self.lattice.offsets)
-        {
-            let te = off + (s.n_chord - 1) * s.n_span;
-            w.set_first_row(&gamma[te..te + s.n_span]);
-        }
+        self.apply_kutta(&gamma);
         // (5) loads
         let k = self.stats.steps + 1;
         let dgdt: Vec<f64> = (0..gamma.len())
@@ -391,15 +382,7 @@ impl UvlmSolver {
             .map(|(c, n)| -air.velocity(c, t).dot(n))
             .collect();
         let gamma = self.solve(&vertices, &colloc, &normals, &rhs, t)?;
-        for ((w, s), off) in self
-            .wakes
-            .iter_mut()
-            .zip(&self.lattice.surfaces)
-            .zip(&self.lattice.offsets)
-        {
-            let te = off + (s.n_chord - 1) * s.n_span;
-            w.set_first_row(&gamma[te..te + s.n_span]);
-        }
+        self.apply_kutta(&gamma);
         let seg_gamma = self.topology.segment_gamma(&gamma);
         self.bound_tree = self.topology.ring_tree(&self.lattice, &vertices, &gamma);
         let zero = vec![0.0; gamma.len()];
@@ -431,6 +414,19 @@ impl UvlmSolver {
         self.gamma_hist = [gamma.clone(), gamma.clone()];
         self.gamma = gamma;
         Ok(loads)
+    }
+
+    /// Kutta condition: the first wake row of each surface carries its trailing-edge ring circulations.
+    fn apply_kutta(&mut self, gamma: &[f64]) {
+        for ((w, s), off) in self
+            .wakes
+            .iter_mut()
+            .zip(&self.lattice.surfaces)
+            .zip(&self.lattice.offsets)
+        {
+            let te = off + (s.n_chord - 1) * s.n_span;
+            w.set_first_row(&gamma[te..te + s.n_span]);
+        }
     }
 
     /// Solve A gamma = rhs for the geometry `vertices`/`colloc`/`normals`, reusing or refreshing the factorization.

@@ -1,5 +1,6 @@
 //! Reading decks into a model and choosing the constraint set: shared by the subcommands.
 
+use crate::bdf::Subcase;
 use crate::model::Model;
 use anyhow::{Context, bail};
 use std::path::PathBuf;
@@ -8,6 +9,16 @@ use std::path::PathBuf;
 pub fn load_model(decks: &[PathBuf]) -> anyhow::Result<Model> {
     let deck = crate::bdf::parse_files(decks)?;
     Model::from_deck(&deck).context("the deck is inconsistent")
+}
+
+/// Case-control subcase `id` of the deck, or an error naming the subcases it has.
+pub fn find_subcase(model: &Model, id: u32) -> anyhow::Result<&Subcase> {
+    model.subcases.iter().find(|s| s.id == id).with_context(|| {
+        format!(
+            "--subcase {id}: no such subcase (the deck has {:?})",
+            model.subcases.iter().map(|s| s.id).collect::<Vec<_>>()
+        )
+    })
 }
 
 /// The constraint set to use: `--spc`, else the subcase's SPC, else the only SPC set of the
@@ -27,17 +38,7 @@ pub fn choose_spc(
         return Ok(Some(s));
     }
     if let Some(id) = subcase {
-        let sc = model
-            .subcases
-            .iter()
-            .find(|s| s.id == id)
-            .with_context(|| {
-                format!(
-                    "--subcase {id}: no such subcase (the deck has {:?})",
-                    model.subcases.iter().map(|s| s.id).collect::<Vec<_>>()
-                )
-            })?;
-        return Ok(sc.spc);
+        return Ok(find_subcase(model, id)?.spc);
     }
     if let Some(sc) = model.subcases.first()
         && sc.spc.is_some()

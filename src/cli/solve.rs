@@ -69,16 +69,7 @@ pub fn run(args: &SolveArgs) -> anyhow::Result<()> {
     }
     let model = load_model(&args.decks)?;
     let subcase = match args.subcase {
-        Some(id) => model
-            .subcases
-            .iter()
-            .find(|s| s.id == id)
-            .with_context(|| {
-                format!(
-                    "--subcase {id}: no such subcase (the deck has {:?})",
-                    model.subcases.iter().map(|s| s.id).collect::<Vec<_>>()
-                )
-            })?,
+        Some(id) => super::deck::find_subcase(&model, id)?,
         None => {
             let first = model.subcases.first().context(
                 "the deck has no subcase: flexrom solve needs a subcase with a LOAD set",

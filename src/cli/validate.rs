@@ -135,11 +135,7 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
     let sys = assemble(&s)?;
     let cases: Vec<ValidationCase> = match args.subcase {
         Some(id) => {
-            let sc = model
-                .subcases
-                .iter()
-                .find(|c| c.id == id)
-                .with_context(|| format!("--subcase {id}: no such subcase"))?;
+            let sc = super::deck::find_subcase(&model, id)?;
             let l = sc
                 .load
                 .with_context(|| format!("subcase {id} selects no LOAD set"))?;
