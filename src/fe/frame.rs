@@ -126,7 +126,7 @@ pub fn global_matrices(elem: &BeamElement, mass: MassKind) -> Result<(Mat12, Mat
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::fe::Vec12;
     use crate::fe::section::{BeamSection, Material};
@@ -134,13 +134,19 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn element() -> BeamElement {
+        element_with_nsm(0.2)
+    }
+
+    /// A skew, offset, tapered element with I12 and shear flexibility (also the corotational tests' element),
+    /// with non-structural mass `nsm` [kg/m].
+    pub(crate) fn element_with_nsm(nsm: f64) -> BeamElement {
         let sec = BeamSection {
             a: 2.0e-4,
             i1: 3.0e-8,
             i2: 1.0e-8,
             i12: 6.0e-9,
             j: 1.2e-8,
-            nsm: 0.2,
+            nsm,
         };
         let mut props = BeamProperties::uniform(
             sec,

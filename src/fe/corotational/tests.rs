@@ -4,41 +4,12 @@
 use super::*;
 use crate::fe::beam::{MassKind, local_stiffness};
 use crate::fe::frame::global_matrices;
-use crate::fe::section::{BeamProperties, BeamSection, Material};
 use crate::math::rotation::quat_from_rotvec;
 use approx::assert_relative_eq;
 use std::f64::consts::PI;
 
 fn element() -> BeamElement {
-    let sec = BeamSection {
-        a: 2.0e-4,
-        i1: 3.0e-8,
-        i2: 1.0e-8,
-        i12: 6.0e-9,
-        j: 1.2e-8,
-        nsm: 0.0,
-    };
-    let mut props = BeamProperties::uniform(
-        sec,
-        Material {
-            e: 7.0e10,
-            g: 2.6e10,
-            rho: 2700.0,
-        },
-    );
-    props.end_b.i1 *= 1.06;
-    props.end_b.a *= 0.95;
-    props.k1 = Some(0.8);
-    props.k2 = Some(0.7);
-    BeamElement {
-        xa: Vec3::new(0.2, -0.4, 1.0),
-        xb: Vec3::new(1.1, 0.3, 1.4),
-        v: Vec3::new(0.1, 0.2, 1.0),
-        wa: Vec3::new(0.0, 0.05, -0.02),
-        wb: Vec3::new(0.03, 0.0, 0.04),
-        props,
-        pins: crate::fe::pins::PinFlags::NONE,
-    }
+    crate::fe::frame::tests::element_with_nsm(0.0)
 }
 
 fn state(u: [f64; 3], psi: [f64; 3]) -> NodalState {
