@@ -263,14 +263,7 @@ where
         }
         LineKind::Continuation => {
             if !card.active {
-                return Err(BdfError::Syntax {
-                    loc: Location {
-                        file: file.clone(),
-                        line: lineno,
-                    },
-                    msg: format!("continuation line '{}' does not follow a card", line.trim()),
-                }
-                .into());
+                return Err(orphan_continuation(file, lineno, line).into());
             }
         }
     }
@@ -290,6 +283,17 @@ where
     Ok(())
 }
 
+/// A continuation line with no card before it.
+fn orphan_continuation(file: &Arc<Path>, lineno: u32, line: &str) -> BdfError {
+    BdfError::Syntax {
+        loc: Location {
+            file: file.clone(),
+            line: lineno,
+        },
+        msg: format!("continuation line '{}' does not follow a card", line.trim()),
+    }
+}
+
 fn add_free_field<E>(
     line: &str,
     lineno: u32,
@@ -305,14 +309,7 @@ where
     let large = first.trim_end().ends_with('*') || first.trim_start().starts_with('*');
     if is_marker(first) {
         if !card.active {
-            return Err(BdfError::Syntax {
-                loc: Location {
-                    file: file.clone(),
-                    line: lineno,
-                },
-                msg: format!("continuation line '{}' does not follow a card", line.trim()),
-            }
-            .into());
+            return Err(orphan_continuation(file, lineno, line).into());
         }
     } else {
         if card.active {
