@@ -24,6 +24,8 @@
 #![allow(rustdoc::broken_intra_doc_links)]
 
 pub mod aero;
+pub mod aeroelastic;
+pub mod app;
 pub mod bdf;
 pub mod cli;
 pub mod fe;
@@ -31,5 +33,6 @@ pub mod flight;
 pub mod math;
 pub mod model;
 pub mod output;
+pub mod progress;
 pub mod rom;
 pub mod statics;
