@@ -8,6 +8,11 @@
 //! A quarter-chord (spanwise) segment loads the panel whose leading ring segment it is; a chordwise segment is
 //! shared half and half by its two panels. The unsteady term adds rho dGamma_u/dt A_u n_u per ring u (ring vector
 //! area). Evaluated with local velocities this gives the induced drag without a Trefftz-plane analysis.
+//! The same forces are also given at the panel corners ([`PanelLoads::corner_force`]): a segment force half at
+//! each end vertex (same resultant and moment about its midpoint), an unsteady ring force a quarter at each ring
+//! vertex, and each ring vertex, an affine combination of two corners of its chordwise line (a quarter panel
+//! aft), passes its force to them with the same weights. The corner forces therefore have the resultant and the
+//! moment of the panel loads about any point, and a structure that moves the corners receives their exact work.
 //! Units: N, N m, m; the frame of the solver.
 
 use crate::aero::AirField;
@@ -33,6 +38,9 @@ pub struct PanelLoads {
     pub dgamma_dt: Vec<f64>,
     /// The unsteady part rho dGamma/dt A n of each panel force [N] (already included in `force`).
     pub force_unsteady: Vec<Vec3>,
+    /// The same loads as forces at the panel corners [N] (see the module docs), global corner order: surface by
+    /// surface, each `(n_chord + 1) x (n_span + 1)` row-major as in [`crate::aero::SurfaceGrid`].
+    pub corner_force: Vec<Vec3>,
 }
 
 impl PanelLoads {
@@ -116,10 +124,17 @@ pub(crate) fn panel_loads(lat: &Lattice, inp: &LoadInputs<'_>, air: &dyn AirFiel
             }
         }
     }
+    let mut vertex_force = vec![Vec3::zeros(); inp.vertices.len()];
     let mut u = 0;
-    for s in &lat.surfaces {
-        for area in &s.ring_areas {
-            force_unsteady.push(inp.rho * inp.dgamma_dt[u] * area);
+    for (s, surf) in lat.surfaces.iter().enumerate() {
+        let (w, voff) = (surf.n_span + 1, topo.vertex_offsets[s]);
+        for (r, area) in surf.ring_areas.iter().enumerate() {
+            let f = inp.rho * inp.dgamma_dt[u] * area;
+            force_unsteady.push(f);
+            let (i, j) = (r / surf.n_span, r % surf.n_span);
+            for v in [i * w + j, i * w + j + 1, (i + 1) * w + j, (i + 1) * w + j + 1] {
+                vertex_force[voff + v] += 0.25 * f;
+            }
             u += 1;
         }
     }
@@ -131,6 +146,8 @@ pub(crate) fn panel_loads(lat: &Lattice, inp: &LoadInputs<'_>, air: &dyn AirFiel
         let [a, b] = topo.seg_vertices[k];
         let l = inp.vertices[b] - inp.vertices[a];
         let f = inp.rho * inp.seg_gamma[k] * v.cross(&l);
+        vertex_force[a] += 0.5 * f;
+        vertex_force[b] += 0.5 * f;
         let mut add = |p: usize, f: Vec3| {
             force[p] += f;
             moment[p] += (m - centroid[p]).cross(&f);
@@ -151,6 +168,39 @@ pub(crate) fn panel_loads(lat: &Lattice, inp: &LoadInputs<'_>, air: &dyn AirFiel
         centroid,
         gamma: inp.gamma.to_vec(),
         dgamma_dt: inp.dgamma_dt.to_vec(),
+        corner_force: corner_forces(lat, topo, &vertex_force),
         force_unsteady,
     }
+}
+
+/// Forces at the ring vertices (extended vertex array of `topo`) passed to the panel corners: ring vertex (i, j)
+/// sits at c(i, j) + (c(i + 1, j) - c(i, j)) / 4 for i < n_chord and at c(n, j) + (c(n, j) - c(n - 1, j)) / 4 on
+/// the last row, so its force goes to those corners with weights (3/4, 1/4) and (5/4, -1/4).
+fn corner_forces(lat: &Lattice, topo: &BoundTopology, vertex_force: &[Vec3]) -> Vec<Vec3> {
+    let total: usize = lat
+        .surfaces
+        .iter()
+        .map(|s| (s.n_chord + 1) * (s.n_span + 1))
+        .sum();
+    let mut out = vec![Vec3::zeros(); total];
+    let mut at = 0;
+    for (s, surf) in lat.surfaces.iter().enumerate() {
+        let (nc, w) = (surf.n_chord, surf.n_span + 1);
+        let voff = topo.vertex_offsets[s];
+        for i in 0..=nc {
+            for j in 0..w {
+                let f = vertex_force[voff + i * w + j];
+                let c = at + i * w + j;
+                if i < nc {
+                    out[c] += 0.75 * f;
+                    out[c + w] += 0.25 * f;
+                } else {
+                    out[c] += 1.25 * f;
+                    out[c - w] -= 0.25 * f;
+                }
+            }
+        }
+        at += (nc + 1) * w;
+    }
+    out
 }

@@ -26,6 +26,7 @@ pub mod polar;
 pub mod report;
 pub mod run;
 pub mod solver;
+pub mod viscous;
 pub mod vtk;
 pub mod wake;
 

@@ -10,6 +10,7 @@ use crate::aero::case::{AeroCase, RunMode};
 use crate::aero::flow::{BodyFrameAir, RigidMotion};
 use crate::aero::lattice::{Lattice, SurfaceGrid, SurfaceState};
 use crate::aero::solver::{AirField, SolverSettings, UvlmSolver};
+use crate::aero::viscous::{ViscousAir, strip_drag, totals};
 use crate::aero::{AeroError, PanelLoads};
 use crate::math::Vec3;
 
@@ -239,40 +240,11 @@ impl AeroCase {
         air: &dyn AirField,
         t: f64,
     ) -> (Vec3, Vec3) {
-        let mut f_tot = Vec3::zeros();
-        let mut m_tot = Vec3::zeros();
-        for (k, surf) in lat.surfaces.iter().enumerate() {
-            let Some(polar) = &self.polars[k] else {
-                continue;
-            };
-            let (nc, ns) = (surf.n_chord, surf.n_span);
-            let w = ns + 1;
-            let off = lat.offsets[k];
-            for j in 0..ns {
-                let le = 0.5 * (surf.corners[j] + surf.corners[j + 1]);
-                let te = 0.5 * (surf.corners[nc * w + j] + surf.corners[nc * w + j + 1]);
-                let chord = (te - le).norm();
-                let span = surf.corners[j + 1] - surf.corners[j];
-                let sh = span.normalize();
-                let area: f64 = (0..nc).map(|i| surf.panel_areas[i * ns + j]).sum();
-                let x_qc = le + 0.25 * (te - le);
-                let v = air.velocity(&x_qc, t) - surf.collocation_velocities[j];
-                let vp = v - sh * v.dot(&sh);
-                let speed = vp.norm();
-                if speed <= 0.0 {
-                    continue;
-                }
-                let qs = 0.5 * self.density_kg_m3 * speed * speed;
-                let lift_dir = vp.cross(&sh).normalize();
-                let f_strip: Vec3 = (0..nc).map(|i| loads.force[off + i * ns + j]).sum();
-                let cl = f_strip.dot(&lift_dir) / (qs * area);
-                let re = self.density_kg_m3 * speed * chord / self.viscosity_pa_s;
-                let cd = polar.at(polar.alpha_for_cl(cl, re), re).cd;
-                let fd = vp * (qs * area * cd / speed);
-                f_tot += fd;
-                m_tot += (x_qc - self.reference.point_m).cross(&fd);
-            }
-        }
-        (f_tot, m_tot)
+        let props = ViscousAir {
+            density_kg_m3: self.density_kg_m3,
+            viscosity_pa_s: self.viscosity_pa_s,
+        };
+        let drag = strip_drag(lat, loads, &self.polars, props, air, t);
+        totals(&drag, &self.reference.point_m)
     }
 }

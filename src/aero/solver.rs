@@ -75,6 +75,11 @@ pub struct SolverSettings {
     /// loads' segment midpoints and from a free wake, acts as one doublet on points farther than its radius /
     /// theta. 0 sums every segment exactly. The influence matrix is always exact.
     pub far_field_theta: f64,
+    /// Relative residual (2-norm) to which the circulations are solved on a moved geometry (GMRES preconditioned
+    /// with an older factorization). The circulation error is up to the condition number of the influence matrix
+    /// (1e3-1e4) times this: 1e-11 serves time marching; Newton's finite differences on steady solutions need
+    /// about 1e-13.
+    pub solve_tolerance: f64,
 }
 
 impl Default for SolverSettings {
@@ -87,6 +92,7 @@ impl Default for SolverSettings {
             wake_core_radius_m: 1e-3,
             shed_fraction: 0.0,
             far_field_theta: 0.25,
+            solve_tolerance: 1e-11,
         }
     }
 }
@@ -104,8 +110,6 @@ pub struct SolverStats {
     pub gmres_iterations: usize,
 }
 
-/// Relative residual (2-norm) of the circulation solve on a moved geometry.
-const SOLVE_TOL: f64 = 1e-11;
 /// GMRES iterations allowed before giving up on the old factorization and factoring the new matrix.
 const GMRES_MAX_ITER: usize = 40;
 /// Re-factor (with the new matrix, for the steps to come) once GMRES needs more than this many iterations: an
@@ -113,10 +117,34 @@ const GMRES_MAX_ITER: usize = 40;
 /// itself within a few steps once the iterations grow past about ten.
 const REFACTOR_ITER: usize = 10;
 
+/// The factorization in use and the last assembled matrix, each with the geometry it belongs to (they differ
+/// after a GMRES solve that kept the older factorization as its preconditioner).
 struct Factor {
     aic: Mat<f64>,
+    aic_key: Vec<Vec3>,
     lu: PartialPivLu<f64>,
-    key: Vec<Vec3>,
+    lu_key: Vec<Vec3>,
+}
+
+fn same_geometry(a: &[Vec3], b: &[Vec3]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| (x - y).amax() <= 1e-13 * (1.0 + x.amax()))
+}
+
+/// The time-dependent state of a [`UvlmSolver`] (wake, circulations and their history, time), to go back to:
+/// a coupled time step tries a step, and tries it again with corrected surface motion until the loads converge.
+#[derive(Clone)]
+pub struct SolverCheckpoint {
+    lattice: Lattice,
+    wakes: Vec<SurfaceWake>,
+    gamma: Vec<f64>,
+    gamma_hist: [Vec<f64>; 2],
+    bound_tree: RingTree,
+    wake_tree: RingTree,
+    time: f64,
+    steps: usize,
 }
 
 /// The unsteady vortex-lattice solver: owns the wake and the circulation history.
@@ -201,6 +229,32 @@ impl UvlmSolver {
     /// Settings in use.
     pub fn settings(&self) -> &SolverSettings {
         &self.settings
+    }
+
+    /// The time-dependent state, to return to with [`UvlmSolver::restore`].
+    pub fn checkpoint(&self) -> SolverCheckpoint {
+        SolverCheckpoint {
+            lattice: self.lattice.clone(),
+            wakes: self.wakes.clone(),
+            gamma: self.gamma.clone(),
+            gamma_hist: self.gamma_hist.clone(),
+            bound_tree: self.bound_tree.clone(),
+            wake_tree: self.wake_tree.clone(),
+            time: self.time,
+            steps: self.stats.steps,
+        }
+    }
+
+    /// Go back to a checkpoint of this solver (the factorization cache and the work counters are kept).
+    pub fn restore(&mut self, c: &SolverCheckpoint) {
+        self.lattice = c.lattice.clone();
+        self.wakes = c.wakes.clone();
+        self.gamma = c.gamma.clone();
+        self.gamma_hist = c.gamma_hist.clone();
+        self.bound_tree = c.bound_tree.clone();
+        self.wake_tree = c.wake_tree.clone();
+        self.time = c.time;
+        self.stats.steps = c.steps;
     }
 
     fn check_layout(&self, state: &SurfaceState) -> Result<(), AeroError> {
@@ -343,6 +397,76 @@ impl UvlmSolver {
         air: &dyn AirField,
         wake_length_m: f64,
     ) -> Result<PanelLoads, AeroError> {
+        let t = self.time;
+        let far = |p: &Vec3| {
+            let v = air.velocity(p, t);
+            p + v * (wake_length_m / v.norm().max(1e-300))
+        };
+        let loads = self.steady(state, air, &far)?;
+        // continue time stepping from here with a fresh wake at the trailing edge carrying this circulation
+        self.wakes = self
+            .lattice
+            .surfaces
+            .iter()
+            .map(|s| SurfaceWake::new(s.trailing_vertices()))
+            .collect();
+        self.wake_tree = RingTree::default();
+        Ok(loads)
+    }
+
+    /// Steady solution as the state of the time-marching solver after a long steady flight with time step `dt`
+    /// [s]: the wake is `max_wake_rows` ring rows shed every `dt` and carried by the air (the newest row of zero
+    /// length on the trailing-edge ring's rear segment, as `step` leaves it), every row carrying the
+    /// trailing-edge circulation. Solved as one steady system (equal rings in a row are one long ring), so a
+    /// later `step` in the same flow continues without a starting transient.
+    pub fn solve_steady_start(
+        &mut self,
+        state: &SurfaceState,
+        air: &dyn AirField,
+        dt: f64,
+    ) -> Result<PanelLoads, AeroError> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(AeroError::State(format!(
+                "time step must be positive, got {dt}"
+            )));
+        }
+        let t = self.time;
+        let rows = self.settings.max_wake_rows.max(2);
+        let span = (rows - 1) as f64 * dt;
+        let far = |p: &Vec3| p + air.velocity(p, t) * span;
+        let loads = self.steady(state, air, &far)?;
+        self.wakes = self
+            .lattice
+            .surfaces
+            .iter()
+            .zip(&self.lattice.offsets)
+            .map(|(s, off)| {
+                let te = s.trailing_vertices();
+                let mut points = te.to_vec();
+                for k in 0..rows {
+                    points.extend(te.iter().map(|p| p + air.velocity(p, t) * (k as f64 * dt)));
+                }
+                let te_gamma = &self.gamma[off + (s.n_chord - 1) * s.n_span..off + s.n_chord * s.n_span];
+                let gamma = (0..rows).flat_map(|_| te_gamma.iter().copied()).collect();
+                SurfaceWake {
+                    n_span: s.n_span,
+                    points,
+                    gamma,
+                }
+            })
+            .collect();
+        self.wake_tree = RingTree::of_wakes(&self.wakes, 1);
+        Ok(loads)
+    }
+
+    /// The steady solve of `state` with one wake ring row per surface from the trailing-edge ring vertices to
+    /// `far(vertex)`; leaves the circulation history at the solution.
+    fn steady(
+        &mut self,
+        state: &SurfaceState,
+        air: &dyn AirField,
+        far: &dyn Fn(&Vec3) -> Vec3,
+    ) -> Result<PanelLoads, AeroError> {
         self.check_layout(state)?;
         let t = self.time;
         let mut still = state.clone();
@@ -356,13 +480,7 @@ impl UvlmSolver {
             .iter()
             .map(|s| {
                 let te = s.trailing_vertices();
-                let far: Vec<Vec3> = te
-                    .iter()
-                    .map(|p| {
-                        let v = air.velocity(p, t);
-                        p + v * (wake_length_m / v.norm().max(1e-300))
-                    })
-                    .collect();
+                let far: Vec<Vec3> = te.iter().map(far).collect();
                 let mut w = SurfaceWake::new(&far);
                 w.shed(te, 1);
                 w
@@ -403,14 +521,6 @@ impl UvlmSolver {
             },
             air,
         );
-        // continue time stepping from here with a fresh wake at the trailing edge carrying this circulation
-        self.wakes = self
-            .lattice
-            .surfaces
-            .iter()
-            .map(|s| SurfaceWake::new(s.trailing_vertices()))
-            .collect();
-        self.wake_tree = RingTree::default();
         self.gamma_hist = [gamma.clone(), gamma.clone()];
         self.gamma = gamma;
         Ok(loads)
@@ -446,46 +556,66 @@ impl UvlmSolver {
             .chain(normals)
             .copied()
             .collect();
-        let same = self.factor.as_ref().is_some_and(|f| {
-            f.key.len() == key.len()
-                && f.key
-                    .iter()
-                    .zip(&key)
-                    .all(|(a, b)| (a - b).amax() <= 1e-13 * (1.0 + a.amax()))
-        });
         let rc = self.settings.bound_core_radius_m;
-        let x = if same {
+        let factored = self
+            .factor
+            .as_ref()
+            .is_some_and(|f| same_geometry(&f.lu_key, &key));
+        let x = if factored {
             self.factor
                 .as_ref()
                 .map(|f| f.lu.solve(&b))
                 .unwrap_or_else(|| Col::zeros(n))
         } else {
-            let aic = self
-                .topology
-                .influence_matrix(vertices, colloc, normals, rc);
-            self.stats.assemblies += 1;
-            let krylov = self.factor.as_ref().and_then(|f| {
-                gmres_lu(&aic, &f.lu, &b, SOLVE_TOL, GMRES_MAX_ITER).map(|s| (s.x, s.iterations))
-            });
-            match krylov {
-                Some((x, it)) => {
-                    self.stats.gmres_iterations += it;
-                    if let Some(f) = &mut self.factor {
-                        f.aic = aic;
-                        if it > REFACTOR_ITER {
-                            f.lu = f.aic.partial_piv_lu();
-                            self.stats.factorizations += 1;
-                        }
-                        f.key = key;
-                    }
-                    x
-                }
-                None => {
+            let assembled = self
+                .factor
+                .as_ref()
+                .is_some_and(|f| same_geometry(&f.aic_key, &key));
+            if !assembled {
+                let aic = self
+                    .topology
+                    .influence_matrix(vertices, colloc, normals, rc);
+                self.stats.assemblies += 1;
+                if let Some(f) = &mut self.factor {
+                    f.aic = aic;
+                    f.aic_key = key.clone();
+                } else {
                     let lu = aic.partial_piv_lu();
                     self.stats.factorizations += 1;
-                    let x = lu.solve(&b);
-                    self.factor = Some(Factor { aic, lu, key });
-                    x
+                    self.factor = Some(Factor {
+                        aic,
+                        aic_key: key.clone(),
+                        lu,
+                        lu_key: key.clone(),
+                    });
+                }
+            }
+            let f = self
+                .factor
+                .as_mut()
+                .ok_or_else(|| AeroError::Solve {
+                    t_s: t,
+                    message: "no influence matrix".into(),
+                })?;
+            if same_geometry(&f.lu_key, &key) {
+                f.lu.solve(&b)
+            } else {
+                match gmres_lu(&f.aic, &f.lu, &b, self.settings.solve_tolerance, GMRES_MAX_ITER) {
+                    Some(sol) => {
+                        self.stats.gmres_iterations += sol.iterations;
+                        if sol.iterations > REFACTOR_ITER {
+                            f.lu = f.aic.partial_piv_lu();
+                            f.lu_key = key;
+                            self.stats.factorizations += 1;
+                        }
+                        sol.x
+                    }
+                    None => {
+                        f.lu = f.aic.partial_piv_lu();
+                        f.lu_key = key;
+                        self.stats.factorizations += 1;
+                        f.lu.solve(&b)
+                    }
                 }
             }
         };

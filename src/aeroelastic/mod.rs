@@ -1,3 +1,24 @@
 //! The aeroelastic model: the reduced-order model's flexible aircraft (`flight`) and the vortex lattice (`aero`)
-//! joined through rigid bars, with thrust, structural damping, the static aeroelastic solve of a clamped wing,
-//! the trim of the free aircraft and the coupled time loop.
+//! joined through rigid bars, with thrust, structural damping, the static aeroelastic solve of a clamped wing
+//! (`steady`), the trim of the free aircraft (`steady`) and the coupled time loop (`time_loop`).
+//!
+//! Inputs are plain typed values (a ROM, surface specs with their carrying grids, motors, air); progress goes
+//! through [`crate::progress::Progress`]; case files, reports and output files belong to the application layer.
+//! Frames: body `b` (the model's basic frame, origin at the clamp of the modes; for X-HALE x aft, y right, z up)
+//! and inertial `g` (z up, gravity -z), as in `flight`. SI units, radians.
+
+pub mod air;
+pub mod controls;
+pub mod error;
+pub mod model;
+pub mod newton;
+pub mod steady;
+pub mod surfaces;
+pub mod thrust;
+pub mod time_loop;
+
+pub use air::{AircraftAir, BodyMotion};
+pub use error::AeroelasticError;
+pub use model::{AeroLoads, Aircraft};
+pub use surfaces::{AeroSurfaces, Carrier, CarriedSurface, LatticeState};
+pub use thrust::{Motor, Motors};

@@ -8,6 +8,7 @@ mod inspect;
 mod modes;
 mod run;
 mod solve;
+mod trim;
 mod validate;
 
 use clap::{Parser, Subcommand};
@@ -53,6 +54,10 @@ pub enum Command {
     /// translation and rotation vector (basic frame); `--json` for all of it with the convergence
     /// history, `--vtk DIR` for the deformed shape. Exit status 1 when Newton does not converge.
     Solve(solve::SolveArgs),
+    /// Steady aeroelastic solution of a case: the trim of the free aircraft in level flight (angle of attack,
+    /// elevator, thrust, elastic state; optionally over a speed sweep), or the static aeroelastic equilibrium of a
+    /// clamped wing and its time response; JSON report, VTK of the deformed lattice and structure, CSV and plots.
+    Trim(trim::TrimArgs),
 }
 
 /// Parse the process arguments and run the chosen subcommand.
@@ -66,5 +71,6 @@ pub fn run() -> anyhow::Result<()> {
         Command::Validate(args) => validate::run(&args),
         Command::Aero(args) => aero::run(&args),
         Command::Solve(args) => solve::run(&args),
+        Command::Trim(args) => trim::run(&args),
     }
 }

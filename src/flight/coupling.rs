@@ -6,11 +6,13 @@
 //! T the tangent operator of `math::rotation`), so a force f at the point does the virtual work of the generalized
 //! force [f, x x f, (dx/dq)^T f] on w = [V, Omega, qdot], and the point's velocity relative to the air at rest in
 //! `g`, in `b` components, is V + Omega x x + (dx/dq) qdot. Loads and motion go through the same Jacobian:
-//! the transfer is work-conserving.
+//! the transfer is work-conserving. Points sharing a grid share one evaluation of its six field rows. A point
+//! may also move on its bar (an all-moving surface turning about a hinge carried by the grid): then r = x0(t) - x_g
+//! with x0 its undeformed position and the velocity gains R_g dx0/dt.
 
 use super::field_rows::FieldRows;
 use crate::math::rotation::{exp_so3, tangent};
-use crate::math::{Vec3, skew};
+use crate::math::{Mat3, Vec3, skew};
 use crate::rom::model::ReducedModel;
 
 /// Why points could not be attached.
@@ -28,9 +30,11 @@ pub enum CouplingError {
 #[derive(Debug, Clone)]
 pub struct CouplingPoints {
     m: usize,
-    /// Carrying grid position x_g [m] and arm r [m] of each point, `b`.
-    carrier: Vec<(Vec3, Vec3)>,
-    /// Per point: its grid's translation rows then rotation rows (6 rows).
+    /// Per point: the index of its grid among `grids` and the undeformed arm r [m], `b`.
+    points: Vec<(usize, Vec3)>,
+    /// The distinct carrying grids: index into the ROM's grids and undeformed position x_g [m], `b`.
+    grids: Vec<(usize, Vec3)>,
+    /// Per distinct grid: its translation rows then rotation rows (6 rows), evaluated once for all its points.
     rows: FieldRows,
 }
 
@@ -41,8 +45,11 @@ pub struct CoupledState {
     pub position: Vec<Vec3>,
     /// dx/dq per point, 3 x m row-major.
     pub jacobian: Vec<Vec<f64>>,
-    /// Velocities of the points relative to the body frame, (dx/dq) qdot [m/s], `b`.
+    /// Velocities of the points relative to the body frame [m/s], `b`: (dx/dq) qdot, plus R_g rdot for a moving
+    /// arm.
     pub elastic_velocity: Vec<Vec3>,
+    /// Rotation R_g(q) of each point's grid (maps the undeformed to the deformed directions), `b`.
+    pub rotation: Vec<Mat3>,
 }
 
 fn check_indices(rom: &ReducedModel, grid: &[usize]) -> Result<(), CouplingError> {
@@ -55,6 +62,33 @@ fn check_indices(rom: &ReducedModel, grid: &[usize]) -> Result<(), CouplingError
     }
 }
 
+/// For each of `points` [m, `b`], the nearest of the `candidates` grids (indices into `rom.grids`; all grids when
+/// empty).
+pub fn nearest_grids(
+    rom: &ReducedModel,
+    points: &[Vec3],
+    candidates: &[usize],
+) -> Result<Vec<usize>, CouplingError> {
+    let all: Vec<usize>;
+    let cand = if candidates.is_empty() {
+        all = (0..rom.grids.len()).collect();
+        &all
+    } else {
+        candidates
+    };
+    check_indices(rom, cand)?;
+    let gx = |g: usize| Vec3::from(rom.grids[g].x);
+    points
+        .iter()
+        .map(|p| {
+            cand.iter()
+                .copied()
+                .min_by(|&a, &b| (gx(a) - p).norm().total_cmp(&(gx(b) - p).norm()))
+                .ok_or(CouplingError::NoGrid)
+        })
+        .collect()
+}
+
 impl CouplingPoints {
     /// Attach each of `points` [m, `b`, undeformed] to the nearest of the `candidates` grids (indices into
     /// `rom.grids`; all grids when empty). Returns the points and, per point, the chosen grid index.
@@ -63,24 +97,7 @@ impl CouplingPoints {
         points: &[Vec3],
         candidates: &[usize],
     ) -> Result<(Self, Vec<usize>), CouplingError> {
-        let all: Vec<usize>;
-        let cand = if candidates.is_empty() {
-            all = (0..rom.grids.len()).collect();
-            &all
-        } else {
-            candidates
-        };
-        check_indices(rom, cand)?;
-        let gx = |g: usize| Vec3::from(rom.grids[g].x);
-        let mut chosen = Vec::with_capacity(points.len());
-        for p in points {
-            let g = cand
-                .iter()
-                .copied()
-                .min_by(|&a, &b| (gx(a) - p).norm().total_cmp(&(gx(b) - p).norm()))
-                .ok_or(CouplingError::NoGrid)?;
-            chosen.push(g);
-        }
+        let chosen = nearest_grids(rom, points, candidates)?;
         Ok((Self::attach(rom, points, &chosen)?, chosen))
     }
 
@@ -97,61 +114,112 @@ impl CouplingPoints {
             });
         }
         check_indices(rom, grid)?;
-        let mut rows = Vec::with_capacity(6 * points.len());
-        let mut carrier = Vec::with_capacity(points.len());
+        let mut slot = vec![usize::MAX; rom.grids.len()];
+        let mut grids = Vec::new();
+        let mut out = Vec::with_capacity(points.len());
         for (p, &g) in points.iter().zip(grid) {
-            let xg = Vec3::from(rom.grids[g].x);
-            carrier.push((xg, p - xg));
-            rows.extend(6 * g..6 * g + 6);
+            if slot[g] == usize::MAX {
+                slot[g] = grids.len();
+                grids.push((g, Vec3::from(rom.grids[g].x)));
+            }
+            out.push((slot[g], p - grids[slot[g]].1));
         }
+        let rows: Vec<usize> = grids.iter().flat_map(|&(g, _)| 6 * g..6 * g + 6).collect();
         Ok(CouplingPoints {
             m: rom.m(),
-            carrier,
+            points: out,
+            grids,
             rows: FieldRows::new(rom, &rows),
         })
     }
 
     /// Number of points.
     pub fn len(&self) -> usize {
-        self.carrier.len()
+        self.points.len()
     }
 
     /// True when there are no points.
     pub fn is_empty(&self) -> bool {
-        self.carrier.is_empty()
+        self.points.is_empty()
     }
 
-    /// Positions, Jacobians and elastic velocities at (q, qdot).
+    /// Undeformed positions [m] of the points, `b`.
+    pub fn undeformed(&self) -> Vec<Vec3> {
+        self.points
+            .iter()
+            .map(|(g, r)| self.grids[*g].1 + r)
+            .collect()
+    }
+
+    /// Index into the ROM's grids of the grid that carries point `k`.
+    pub fn grid_of(&self, k: usize) -> usize {
+        self.grids[self.points[k].0].0
+    }
+
+    /// Positions, Jacobians and elastic velocities at (q, qdot), the points on their undeformed arms.
     pub fn state(&self, q: &[f64], qdot: &[f64]) -> CoupledState {
+        self.evaluate(q, qdot, None)
+    }
+
+    /// As [`CouplingPoints::state`], with the points' undeformed positions `x0` [m] moving at `x0_rate` [m/s]
+    /// (`b`; e.g. an all-moving surface turning about its hinge on the carrying bar): arm r = x0 - x_g.
+    pub fn state_moving(
+        &self,
+        q: &[f64],
+        qdot: &[f64],
+        x0: &[Vec3],
+        x0_rate: &[Vec3],
+    ) -> CoupledState {
+        self.evaluate(q, qdot, Some((x0, x0_rate)))
+    }
+
+    fn evaluate(&self, q: &[f64], qdot: &[f64], moving: Option<(&[Vec3], &[Vec3])>) -> CoupledState {
         let m = self.m;
         let f = self.rows.evaluate(q, qdot);
-        let mut position = Vec::with_capacity(self.len());
-        let mut jacobian = Vec::with_capacity(self.len());
-        let mut elastic_velocity = Vec::with_capacity(self.len());
-        for (k, (xg, r)) in self.carrier.iter().enumerate() {
-            let row = 6 * k;
-            let u = Vec3::from_fn(|i, _| f.value[row + i]);
-            let psi = Vec3::from_fn(|i, _| f.value[row + 3 + i]);
-            let rr = exp_so3(&psi) * r;
-            let lever = -skew(&rr) * tangent(&psi);
+        // per grid: translation u, rotation R, tangent T, the rotation rows' Jacobian
+        let per_grid: Vec<(Vec3, Mat3, Mat3)> = (0..self.grids.len())
+            .map(|g| {
+                let row = 6 * g;
+                let u = Vec3::from_fn(|i, _| f.value[row + i]);
+                let psi = Vec3::from_fn(|i, _| f.value[row + 3 + i]);
+                (u, exp_so3(&psi), tangent(&psi))
+            })
+            .collect();
+        let n = self.len();
+        let mut position = Vec::with_capacity(n);
+        let mut jacobian = Vec::with_capacity(n);
+        let mut elastic_velocity = Vec::with_capacity(n);
+        let mut rotation = Vec::with_capacity(n);
+        for (k, &(g, r0)) in self.points.iter().enumerate() {
+            let (xg, (u, rot, tan)) = (self.grids[g].1, &per_grid[g]);
+            let (r, rdot) = match moving {
+                Some((x0, rate)) => (x0[k] - xg, rate[k]),
+                None => (r0, Vec3::zeros()),
+            };
+            let rr = rot * r;
+            let lever = -skew(&rr) * tan;
+            let row = 6 * g;
             let mut jac = vec![0.0; 3 * m];
             for i in 0..3 {
                 for p in 0..m {
-                    let rot: f64 = (0..3)
+                    let spin: f64 = (0..3)
                         .map(|j| lever[(i, j)] * f.jacobian[(row + 3 + j, p)])
                         .sum();
-                    jac[i * m + p] = f.jacobian[(row + i, p)] + rot;
+                    jac[i * m + p] = f.jacobian[(row + i, p)] + spin;
                 }
             }
-            let v = Vec3::from_fn(|i, _| (0..m).map(|p| jac[i * m + p] * qdot[p]).sum());
+            let v = Vec3::from_fn(|i, _| (0..m).map(|p| jac[i * m + p] * qdot[p]).sum())
+                + rot * rdot;
             position.push(xg + u + rr);
             jacobian.push(jac);
             elastic_velocity.push(v);
+            rotation.push(*rot);
         }
         CoupledState {
             position,
             jacobian,
             elastic_velocity,
+            rotation,
         }
     }
 

@@ -53,6 +53,18 @@ impl FlightState {
         }
     }
 
+    /// Euler angles (roll phi, pitch theta, yaw psi) [rad], 3-2-1 sequence, in the aeronautical convention: of the
+    /// body axes (forward, right, down) = (-x, y, -z) of `b` relative to (-x, y, -z) of `g`, so that theta > 0 is
+    /// nose up, phi > 0 right wing down and psi > 0 nose to the right.
+    pub fn euler_angles(&self) -> (f64, f64, f64) {
+        let r = self.rot_g_from_b.to_rotation_matrix().into_inner();
+        // T R T with T = diag(-1, 1, -1)
+        let t = crate::math::Mat3::from_diagonal(&Vec3::new(-1.0, 1.0, -1.0));
+        let a = t * r * t;
+        let theta = (-a[(2, 0)]).clamp(-1.0, 1.0).asin();
+        (a[(2, 1)].atan2(a[(2, 2)]), theta, a[(1, 0)].atan2(a[(0, 0)]))
+    }
+
     /// The generalized speeds w = [V, Omega, qdot].
     pub fn speeds(&self) -> Vec<f64> {
         let mut w = Vec::with_capacity(6 + self.qdot.len());
@@ -115,6 +127,9 @@ pub struct FreeFlexibleBody<'r> {
     pub form: StiffnessForm,
     /// Gravity [m/s^2] in `g` (zero for a body in free space).
     pub gravity_g: Vec3,
+    /// Hold the body frame fixed in `g` (a wing clamped in a wind tunnel): only the elastic equations are
+    /// integrated; V and Omega must be zero and stay zero.
+    pub clamped: bool,
 }
 
 impl<'r> FreeFlexibleBody<'r> {
@@ -125,6 +140,7 @@ impl<'r> FreeFlexibleBody<'r> {
             inertia: InertiaModel::new(rom),
             form: StiffnessForm::Energy,
             gravity_g: Vec3::new(0.0, 0.0, -STANDARD_GRAVITY),
+            clamped: false,
         }
     }
 
@@ -148,12 +164,14 @@ impl<'r> FreeFlexibleBody<'r> {
         Ok(())
     }
 
-    /// Generalized accelerations wdot at `s` with the extra generalized force `q_applied` (n, may be empty).
-    pub fn accelerations(
+    /// The unbalanced generalized force at `s` [N, N m, modal]: `q_applied` (n entries, or none) plus gravity on
+    /// every mass point, minus the inertial forces h(w, q) and the elastic force [0, 0, K(q)]; with the mass matrix
+    /// M(q) that the accelerations need. Zero in a steady state (trim).
+    pub fn unbalanced_force(
         &self,
         s: &FlightState,
         q_applied: &[f64],
-    ) -> Result<Vec<f64>, MotionError> {
+    ) -> Result<(Vec<f64>, faer::Mat<f64>), MotionError> {
         let n = self.inertia.dofs();
         self.check_sizes(s, q_applied)?;
         let w = s.speeds();
@@ -171,12 +189,27 @@ impl<'r> FreeFlexibleBody<'r> {
         for (p, kp) in k.iter().enumerate() {
             rhs[6 + p] -= kp;
         }
-        let llt = terms
-            .mass
+        Ok((rhs, terms.mass))
+    }
+
+    /// Generalized accelerations wdot at `s` with the extra generalized force `q_applied` (n, may be empty).
+    pub fn accelerations(
+        &self,
+        s: &FlightState,
+        q_applied: &[f64],
+    ) -> Result<Vec<f64>, MotionError> {
+        let n = self.inertia.dofs();
+        let (rhs, mass) = self.unbalanced_force(s, q_applied)?;
+        // clamped: the elastic block alone, the rigid accelerations zero
+        let first = if self.clamped { 6 } else { 0 };
+        let block = mass.as_ref().submatrix(first, first, n - first, n - first);
+        let llt = block
             .llt(faer::Side::Lower)
             .map_err(|_| MotionError::MassMatrix { t_s: s.t_s })?;
-        let x = llt.solve(Col::<f64>::from_fn(n, |i| rhs[i]));
-        let out: Vec<f64> = (0..n).map(|i| x[i]).collect();
+        let x = llt.solve(Col::<f64>::from_fn(n - first, |i| rhs[first + i]));
+        let out: Vec<f64> = (0..n)
+            .map(|i| if i < first { 0.0 } else { x[i - first] })
+            .collect();
         if out.iter().any(|v| !v.is_finite()) {
             return Err(MotionError::NonFinite { t_s: s.t_s });
         }
@@ -201,6 +234,18 @@ impl<'r> FreeFlexibleBody<'r> {
         dt: f64,
         q_applied: &[f64],
     ) -> Result<FlightState, MotionError> {
+        self.step_rk4_with(s, dt, &mut |_| q_applied.to_vec())
+    }
+
+    /// One fourth-order Runge-Kutta step of `dt` [s] with the applied generalized force `applied(stage)` evaluated
+    /// at every stage state (its `t_s` is the stage time): loads that depend on the state (damping, follower
+    /// thrust, forces at points on the moving structure) or on time.
+    pub fn step_rk4_with(
+        &self,
+        s: &FlightState,
+        dt: f64,
+        applied: &mut dyn FnMut(&FlightState) -> Vec<f64>,
+    ) -> Result<FlightState, MotionError> {
         let advance = |base: &FlightState, r: &Rates, h: f64| -> FlightState {
             let quat = base.rot_g_from_b.into_inner() + r.quat * h;
             let mut next = base.clone();
@@ -217,10 +262,14 @@ impl<'r> FreeFlexibleBody<'r> {
             }
             next
         };
-        let k1 = self.rates(s, q_applied)?;
-        let k2 = self.rates(&advance(s, &k1, 0.5 * dt), q_applied)?;
-        let k3 = self.rates(&advance(s, &k2, 0.5 * dt), q_applied)?;
-        let k4 = self.rates(&advance(s, &k3, dt), q_applied)?;
+        let mut rates = |st: &FlightState| {
+            let f = applied(st);
+            self.rates(st, &f)
+        };
+        let k1 = rates(s)?;
+        let k2 = rates(&advance(s, &k1, 0.5 * dt))?;
+        let k3 = rates(&advance(s, &k2, 0.5 * dt))?;
+        let k4 = rates(&advance(s, &k3, dt))?;
         let combine =
             |f: &dyn Fn(&Rates) -> f64| (f(&k1) + 2.0 * f(&k2) + 2.0 * f(&k3) + f(&k4)) / 6.0;
         let n = s.qdot.len();

@@ -1,0 +1,775 @@
+//! The aeroelastic case file (TOML) of `flexrom trim` and `flexrom fly`: which ROM, which vortex-lattice
+//! surfaces (an `aero` case file), which surfaces ride on which grids, motors, damping, the flight condition, the
+//! trim variables, the time run, control inputs and gusts. Format and examples: `bdf-examples/flight/README.md`.
+//!
+//! Parsing is strict (unknown keys are errors naming the key and line); values are checked with errors naming the
+//! file and the dotted key. Degrees only in `_deg` keys; relative paths are relative to the case file.
+// `!(x > 0.0)` is meant: NaN must fail these checks too.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use crate::aero::case::AeroCase;
+use crate::aero::flow::{Gust, GustProfile, SpanwiseShape};
+use crate::aero::viscous::ViscousAir;
+use crate::aero::{AeroError, WakeModel};
+use crate::aeroelastic::controls::{ControlInput, Schedule};
+use crate::aeroelastic::{AeroSurfaces, AeroelasticError, Aircraft, Carrier, CarriedSurface, Motor, Motors};
+use crate::flight::FreeFlexibleBody;
+use crate::math::Vec3;
+use crate::rom::model::{ReducedModel, StiffnessForm};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// Why a case could not be read or built.
+#[derive(Debug, thiserror::Error)]
+pub enum CaseError {
+    /// A file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// Malformed TOML, an unknown or mistyped key.
+    #[error("{path}: {message}")]
+    Toml {
+        /// The case file.
+        path: PathBuf,
+        /// The parser's message (names the key and line).
+        message: String,
+    },
+    /// A value out of range or inconsistent.
+    #[error("{path}: key `{key}`: {message}")]
+    Config {
+        /// The case file.
+        path: PathBuf,
+        /// Dotted key.
+        key: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The ROM file is unreadable or inconsistent.
+    #[error("{path}: {message}")]
+    Rom {
+        /// The ROM file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The aero case named by the case failed.
+    #[error("{path}: aero case: {source}")]
+    Aero {
+        /// The aeroelastic case file.
+        path: PathBuf,
+        /// The aero error (names its own file and key).
+        source: AeroError,
+    },
+    /// The model could not be built.
+    #[error("{path}: {source}")]
+    Model {
+        /// The case file.
+        path: PathBuf,
+        /// Why.
+        source: AeroelasticError,
+    },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCase {
+    title: Option<String>,
+    rom: PathBuf,
+    aero: PathBuf,
+    #[serde(default)]
+    symmetry_plane: bool,
+    #[serde(default)]
+    stiffness_form: Option<RawForm>,
+    flight: RawFlight,
+    #[serde(default)]
+    ride: Vec<RawRide>,
+    #[serde(default)]
+    motor: Vec<RawMotor>,
+    #[serde(default)]
+    damping: RawDamping,
+    trim: Option<RawTrim>,
+    time: Option<RawTime>,
+    #[serde(default)]
+    control: Vec<RawControl>,
+    #[serde(default)]
+    gust: Vec<RawGust>,
+    #[serde(default)]
+    tips: Vec<u32>,
+}
+
+#[derive(Debug, Deserialize, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+enum RawForm {
+    Energy,
+    Tensors,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFlight {
+    speed_m_s: f64,
+    density_kg_m3: f64,
+    #[serde(default = "default_mu")]
+    viscosity_pa_s: f64,
+    #[serde(default = "yes")]
+    gravity: bool,
+    #[serde(default)]
+    clamped: bool,
+    #[serde(default)]
+    alpha_deg: f64,
+}
+fn default_mu() -> f64 {
+    1.81e-5
+}
+fn yes() -> bool {
+    true
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRide {
+    surfaces: Vec<String>,
+    #[serde(default)]
+    grids: Vec<u32>,
+    #[serde(default)]
+    grid_range: Option<[u32; 2]>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMotor {
+    name: String,
+    grid: u32,
+    point_m: Option<[f64; 3]>,
+    #[serde(default = "forward")]
+    direction: [f64; 3],
+    #[serde(default = "one")]
+    share: f64,
+}
+fn forward() -> [f64; 3] {
+    [-1.0, 0.0, 0.0]
+}
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawDamping {
+    ratio: Option<f64>,
+    #[serde(default)]
+    ratios: Vec<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTrim {
+    elevator: Vec<String>,
+    #[serde(default)]
+    alpha_guess_deg: f64,
+    #[serde(default)]
+    elevator_guess_deg: f64,
+    #[serde(default)]
+    thrust_guess_n: f64,
+    #[serde(default = "trim_tol")]
+    tolerance: f64,
+    #[serde(default = "trim_iter")]
+    max_iterations: usize,
+    #[serde(default)]
+    sweep_speeds_m_s: Vec<f64>,
+}
+fn trim_tol() -> f64 {
+    1e-6
+}
+fn trim_iter() -> usize {
+    20
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTime {
+    duration_s: f64,
+    dt_s: Option<f64>,
+    #[serde(default = "wake_rows")]
+    wake_rows: usize,
+    #[serde(default = "sub_iter")]
+    max_subiterations: usize,
+    #[serde(default = "sub_tol")]
+    tolerance: f64,
+    #[serde(default)]
+    initial_q: Vec<f64>,
+    #[serde(default)]
+    initial_qdot: Vec<f64>,
+    #[serde(default = "every")]
+    output_every: usize,
+    #[serde(default)]
+    vtk_every: usize,
+    #[serde(default = "range")]
+    range_factor: f64,
+}
+fn wake_rows() -> usize {
+    200
+}
+fn sub_iter() -> usize {
+    20
+}
+fn sub_tol() -> f64 {
+    1e-6
+}
+fn every() -> usize {
+    1
+}
+fn range() -> f64 {
+    3.0
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawControl {
+    name: String,
+    surfaces: Vec<String>,
+    #[serde(default)]
+    gains: Vec<f64>,
+    schedule: RawSchedule,
+    #[serde(default)]
+    amplitude_deg: f64,
+    #[serde(default)]
+    frequency_hz: f64,
+    #[serde(default)]
+    start_s: f64,
+    #[serde(default = "one")]
+    periods: f64,
+    #[serde(default)]
+    duration_s: f64,
+    #[serde(default)]
+    t_s: Vec<f64>,
+    #[serde(default)]
+    deflection_deg: Vec<f64>,
+}
+
+#[derive(Debug, Deserialize, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+enum RawSchedule {
+    Sinusoid,
+    Ramp,
+    Step,
+    Table,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGust {
+    profile: RawProfile,
+    amplitude_m_s: f64,
+    #[serde(default)]
+    length_m: f64,
+    #[serde(default)]
+    front_x_m: f64,
+    #[serde(default = "up")]
+    direction: [f64; 3],
+    spanwise: Option<SpanwiseShape>,
+    #[serde(default = "one")]
+    semi_span_m: f64,
+    #[serde(default = "one")]
+    sign: f64,
+}
+fn up() -> [f64; 3] {
+    [0.0, 0.0, 1.0]
+}
+
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq)]
+#[serde(rename_all = "snake_case")]
+enum RawProfile {
+    SharpEdged,
+    OneMinusCosine,
+    Darpa,
+}
+
+/// The trim part of a case.
+#[derive(Debug, Clone)]
+pub struct TrimCase {
+    /// Elevator surfaces (indices).
+    pub elevator: Vec<usize>,
+    /// Guesses: alpha [rad], elevator [rad], thrust [N].
+    pub guess: [f64; 3],
+    /// Newton tolerance (largest scaled residual).
+    pub tolerance: f64,
+    /// Newton iterations allowed.
+    pub max_iterations: usize,
+    /// Speeds [m/s] of a trim sweep (none: the case speed only).
+    pub sweep_speeds_m_s: Vec<f64>,
+}
+
+/// The time-run part of a case.
+#[derive(Debug, Clone)]
+pub struct TimeCase {
+    /// Duration [s].
+    pub duration_s: f64,
+    /// Time step [s] (default: the mean chordwise panel length of the first surface / U).
+    pub dt_s: f64,
+    /// Sub-iterations allowed per step.
+    pub max_subiterations: usize,
+    /// Relative tolerance of the loads per step.
+    pub tolerance: f64,
+    /// Initial perturbation of q and qdot.
+    pub initial_q: Vec<f64>,
+    /// Initial perturbation of qdot [1/s].
+    pub initial_qdot: Vec<f64>,
+    /// Write a history row every this many steps.
+    pub output_every: usize,
+    /// Write a VTK snapshot every this many steps (0: none).
+    pub vtk_every: usize,
+    /// Stop when a modal coordinate passes this multiple of the ROM's fitted range.
+    pub range_factor: f64,
+    /// True when `dt_s` was given (else it follows the speed).
+    pub dt_given: bool,
+}
+
+/// A validated aeroelastic case.
+#[derive(Debug, Clone)]
+pub struct AeroelasticCase {
+    /// The case file.
+    pub path: PathBuf,
+    /// Title.
+    pub title: String,
+    /// The ROM file.
+    pub rom_path: PathBuf,
+    /// The aero case (surfaces, polars, reference geometry).
+    pub aero: AeroCase,
+    /// Mirror image in y = 0.
+    pub symmetry_plane: bool,
+    /// Stiffness form of the elastic forces.
+    pub form: StiffnessForm,
+    /// Flight speed U [m/s].
+    pub speed_m_s: f64,
+    /// Air.
+    pub air: ViscousAir,
+    /// Gravity on.
+    pub gravity: bool,
+    /// Clamped wing (wind tunnel) instead of free flight.
+    pub clamped: bool,
+    /// Tunnel angle of attack [rad] (clamped).
+    pub alpha_rad: f64,
+    /// (surface names, grid ids) of the riding surfaces.
+    pub rides: Vec<(Vec<String>, Vec<u32>)>,
+    /// Motors: (name, grid id, point, direction, share).
+    pub motors: Vec<(String, u32, Option<Vec3>, Vec3, f64)>,
+    /// Damping: one ratio for all modes, or one per mode.
+    pub damping: (f64, Vec<f64>),
+    /// Trim.
+    pub trim: Option<TrimCase>,
+    /// Time run.
+    pub time: Option<TimeCase>,
+    /// Control inputs.
+    pub controls: Vec<ControlInput>,
+    /// Gusts.
+    pub gusts: Vec<Gust>,
+    /// Tip grid ids for reports (empty: the riding grids at the smallest and largest y).
+    pub tips: Vec<u32>,
+    /// Wake rows kept in time runs.
+    pub wake_rows: usize,
+}
+
+fn vec3(a: [f64; 3]) -> Vec3 {
+    Vec3::new(a[0], a[1], a[2])
+}
+
+impl AeroelasticCase {
+    /// Read and validate a case file; `rom` overrides its `rom` key.
+    pub fn from_file(path: &Path, rom: Option<&Path>) -> Result<Self, CaseError> {
+        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let raw: RawCase = toml::from_str(&text).map_err(|e| CaseError::Toml {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let cfg = |key: &str, message: String| CaseError::Config {
+            path: path.to_path_buf(),
+            key: key.to_string(),
+            message,
+        };
+        let positive = |key: &str, v: f64| {
+            if v > 0.0 && v.is_finite() {
+                Ok(v)
+            } else {
+                Err(cfg(key, format!("must be positive and finite, got {v}")))
+            }
+        };
+        let aero = AeroCase::from_file(&dir.join(&raw.aero)).map_err(|source| CaseError::Aero {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let names: Vec<String> = aero.surfaces.iter().map(|s| s.name.clone()).collect();
+        let index = |key: &str, n: &str| {
+            names
+                .iter()
+                .position(|s| s == n)
+                .ok_or_else(|| cfg(key, format!("no surface `{n}` in the aero case (it has {names:?})")))
+        };
+        let f = &raw.flight;
+        let speed = positive("flight.speed_m_s", f.speed_m_s)?;
+        let air = ViscousAir {
+            density_kg_m3: positive("flight.density_kg_m3", f.density_kg_m3)?,
+            viscosity_pa_s: positive("flight.viscosity_pa_s", f.viscosity_pa_s)?,
+        };
+        let mut rides = Vec::new();
+        for (k, r) in raw.ride.iter().enumerate() {
+            let key = format!("ride[{k}]");
+            for s in &r.surfaces {
+                index(&format!("{key}.surfaces"), s)?;
+            }
+            let mut ids = r.grids.clone();
+            if let Some([a, b]) = r.grid_range {
+                if b < a {
+                    return Err(cfg(&format!("{key}.grid_range"), "the range runs backwards".into()));
+                }
+                ids.extend(a..=b);
+            }
+            if ids.is_empty() {
+                return Err(cfg(&format!("{key}.grids"), "give grids or grid_range".into()));
+            }
+            rides.push((r.surfaces.clone(), ids));
+        }
+        let motors = raw
+            .motor
+            .iter()
+            .enumerate()
+            .map(|(k, m)| {
+                let d = vec3(m.direction);
+                if !(d.norm() > 0.0) {
+                    return Err(cfg(&format!("motor[{k}].direction"), "must be a non-zero vector".into()));
+                }
+                if !(m.share >= 0.0 && m.share.is_finite()) {
+                    return Err(cfg(&format!("motor[{k}].share"), "must be non-negative".into()));
+                }
+                Ok((m.name.clone(), m.grid, m.point_m.map(vec3), d, m.share))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let damping = (raw.damping.ratio.unwrap_or(0.01), raw.damping.ratios.clone());
+        if !(damping.0 >= 0.0) || damping.1.iter().any(|z| !(*z >= 0.0)) {
+            return Err(cfg("damping.ratio", "damping ratios must be non-negative".into()));
+        }
+        let trim = match &raw.trim {
+            None => None,
+            Some(t) => {
+                if t.elevator.is_empty() {
+                    return Err(cfg("trim.elevator", "name at least one all-moving surface".into()));
+                }
+                let elevator = t
+                    .elevator
+                    .iter()
+                    .map(|n| index("trim.elevator", n))
+                    .collect::<Result<Vec<_>, _>>()?;
+                for (&k, n) in elevator.iter().zip(&t.elevator) {
+                    if aero.surfaces[k].hinge.is_none() {
+                        return Err(cfg("trim.elevator", format!("surface `{n}` has no [surface.hinge]")));
+                    }
+                }
+                for (i, v) in t.sweep_speeds_m_s.iter().enumerate() {
+                    positive(&format!("trim.sweep_speeds_m_s[{i}]"), *v)?;
+                }
+                Some(TrimCase {
+                    elevator,
+                    guess: [
+                        t.alpha_guess_deg.to_radians(),
+                        t.elevator_guess_deg.to_radians(),
+                        t.thrust_guess_n,
+                    ],
+                    tolerance: positive("trim.tolerance", t.tolerance)?,
+                    max_iterations: t.max_iterations.max(1),
+                    sweep_speeds_m_s: t.sweep_speeds_m_s.clone(),
+                })
+            }
+        };
+        let chord_panel = {
+            let s = &aero.surfaces[0];
+            let c: f64 = s
+                .leading_edge
+                .iter()
+                .zip(&s.trailing_edge)
+                .map(|(a, b)| (b - a).norm())
+                .sum::<f64>()
+                / s.leading_edge.len() as f64;
+            c / s.panels_chord as f64
+        };
+        let time = match &raw.time {
+            None => None,
+            Some(t) => Some(TimeCase {
+                duration_s: positive("time.duration_s", t.duration_s)?,
+                dt_s: match t.dt_s {
+                    Some(d) => positive("time.dt_s", d)?,
+                    None => chord_panel / speed,
+                },
+                max_subiterations: t.max_subiterations.max(1),
+                tolerance: positive("time.tolerance", t.tolerance)?,
+                initial_q: t.initial_q.clone(),
+                initial_qdot: t.initial_qdot.clone(),
+                output_every: t.output_every.max(1),
+                vtk_every: t.vtk_every,
+                range_factor: positive("time.range_factor", t.range_factor)?,
+                dt_given: t.dt_s.is_some(),
+            }),
+        };
+        let wake_rows = raw.time.as_ref().map_or(200, |t| t.wake_rows);
+        if wake_rows < 2 {
+            return Err(cfg("time.wake_rows", "at least 2".into()));
+        }
+        let mut controls = Vec::new();
+        for (k, c) in raw.control.iter().enumerate() {
+            let key = |f: &str| format!("control[{k}].{f}");
+            if !(c.gains.is_empty() || c.gains.len() == c.surfaces.len()) {
+                return Err(cfg(&key("gains"), "one gain per surface (or none: all 1)".into()));
+            }
+            let mut surfaces = Vec::new();
+            for (i, n) in c.surfaces.iter().enumerate() {
+                let s = index(&key("surfaces"), n)?;
+                if aero.surfaces[s].hinge.is_none() {
+                    return Err(cfg(&key("surfaces"), format!("surface `{n}` has no [surface.hinge]")));
+                }
+                surfaces.push((s, c.gains.get(i).copied().unwrap_or(1.0)));
+            }
+            let a = c.amplitude_deg.to_radians();
+            let schedule = match c.schedule {
+                RawSchedule::Sinusoid => Schedule::Sinusoid {
+                    amplitude_rad: a,
+                    frequency_hz: positive(&key("frequency_hz"), c.frequency_hz)?,
+                    start_s: c.start_s,
+                    periods: positive(&key("periods"), c.periods)?,
+                },
+                RawSchedule::Ramp => Schedule::Ramp {
+                    amplitude_rad: a,
+                    start_s: c.start_s,
+                    duration_s: positive(&key("duration_s"), c.duration_s)?,
+                },
+                RawSchedule::Step => Schedule::Step {
+                    amplitude_rad: a,
+                    start_s: c.start_s,
+                },
+                RawSchedule::Table => {
+                    if c.t_s.is_empty() || c.t_s.len() != c.deflection_deg.len() {
+                        return Err(cfg(&key("deflection_deg"), "one value per t_s entry".into()));
+                    }
+                    if c.t_s.windows(2).any(|w| !(w[1] > w[0])) {
+                        return Err(cfg(&key("t_s"), "times must increase".into()));
+                    }
+                    Schedule::Table {
+                        t_s: c.t_s.clone(),
+                        rad: c.deflection_deg.iter().map(|d| d.to_radians()).collect(),
+                    }
+                }
+            };
+            controls.push(ControlInput {
+                name: c.name.clone(),
+                surfaces,
+                schedule,
+            });
+        }
+        let mut gusts = Vec::new();
+        for (k, g) in raw.gust.iter().enumerate() {
+            let key = |f: &str| format!("gust[{k}].{f}");
+            let (profile, default_shape) = match g.profile {
+                RawProfile::SharpEdged => (GustProfile::SharpEdged, SpanwiseShape::Uniform),
+                RawProfile::OneMinusCosine => (GustProfile::OneMinusCosine, SpanwiseShape::Uniform),
+                RawProfile::Darpa => (GustProfile::OneMinusCosine, SpanwiseShape::CosPiYOverB),
+            };
+            if profile == GustProfile::OneMinusCosine {
+                positive(&key("length_m"), g.length_m)?;
+            }
+            if g.sign != 1.0 && g.sign != -1.0 {
+                return Err(cfg(&key("sign"), "must be 1 or -1".into()));
+            }
+            let d = vec3(g.direction);
+            if !(d.norm() > 0.0) {
+                return Err(cfg(&key("direction"), "must be a non-zero vector".into()));
+            }
+            gusts.push(Gust {
+                profile,
+                amplitude_m_s: g.sign * g.amplitude_m_s,
+                length_m: g.length_m,
+                front_x_m: g.front_x_m,
+                direction: d.normalize(),
+                spanwise: g.spanwise.unwrap_or(default_shape),
+                semi_span_m: positive(&key("semi_span_m"), g.semi_span_m)?,
+            });
+        }
+        let rom_path = match rom {
+            Some(p) => p.to_path_buf(),
+            None => dir.join(&raw.rom),
+        };
+        Ok(Self {
+            path: path.to_path_buf(),
+            title: raw.title.clone().unwrap_or_else(|| {
+                path.file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            }),
+            rom_path,
+            symmetry_plane: raw.symmetry_plane,
+            form: match raw.stiffness_form {
+                Some(RawForm::Tensors) => StiffnessForm::Tensors,
+                _ => StiffnessForm::Energy,
+            },
+            speed_m_s: speed,
+            air,
+            gravity: f.gravity,
+            clamped: f.clamped,
+            alpha_rad: f.alpha_deg.to_radians(),
+            rides,
+            motors,
+            damping,
+            trim,
+            time,
+            controls,
+            gusts,
+            tips: raw.tips.clone(),
+            wake_rows,
+            aero,
+        })
+    }
+
+    /// Read the case's ROM file (checked for consistency).
+    pub fn read_rom(&self) -> Result<ReducedModel, CaseError> {
+        read_rom(&self.rom_path)
+    }
+
+    /// Build the aeroelastic model on `rom`.
+    pub fn aircraft<'r>(&self, rom: &'r ReducedModel) -> Result<Aircraft<'r>, CaseError> {
+        let err = |source| CaseError::Model {
+            path: self.path.clone(),
+            source,
+        };
+        let grid_index = |id: u32| {
+            rom.grids.iter().position(|g| g.id == id).ok_or_else(|| {
+                err(AeroelasticError::Input(format!("grid {id} is not in the ROM {}", self.rom_path.display())))
+            })
+        };
+        let mut carriers = vec![Carrier::Body; self.aero.surfaces.len()];
+        for (names, ids) in &self.rides {
+            let grids: Vec<usize> = ids
+                .iter()
+                .filter_map(|&id| rom.grids.iter().position(|g| g.id == id))
+                .collect();
+            if grids.is_empty() {
+                return Err(err(AeroelasticError::Input(format!(
+                    "none of the grids {ids:?} for {names:?} is in the ROM"
+                ))));
+            }
+            for n in names {
+                if let Some(k) = self.aero.surfaces.iter().position(|s| &s.name == n) {
+                    carriers[k] = Carrier::Grids(grids.clone());
+                }
+            }
+        }
+        let surfaces = self
+            .aero
+            .surfaces
+            .iter()
+            .zip(carriers)
+            .map(|(spec, carrier)| CarriedSurface {
+                spec: spec.clone(),
+                carrier,
+            })
+            .collect();
+        let surfaces = AeroSurfaces::new(rom, surfaces, self.symmetry_plane).map_err(err)?;
+        let motors = self
+            .motors
+            .iter()
+            .map(|(name, id, point, dir, _)| {
+                let g = grid_index(*id)?;
+                Ok(Motor {
+                    name: name.clone(),
+                    grid: g,
+                    point_m: point.unwrap_or_else(|| Vec3::from(rom.grids[g].x)),
+                    direction: *dir,
+                })
+            })
+            .collect::<Result<Vec<_>, CaseError>>()?;
+        let motors = Motors::new(rom, motors).map_err(err)?;
+        let m = rom.m();
+        let damping_ratio = if self.damping.1.is_empty() {
+            vec![self.damping.0; m]
+        } else if self.damping.1.len() == m {
+            self.damping.1.clone()
+        } else {
+            return Err(CaseError::Config {
+                path: self.path.clone(),
+                key: "damping.ratios".into(),
+                message: format!("{} ratios for the ROM's {m} modes", self.damping.1.len()),
+            });
+        };
+        let mut body = FreeFlexibleBody::new(rom);
+        body.form = self.form;
+        body.clamped = self.clamped;
+        if !self.gravity {
+            body.gravity_g = Vec3::zeros();
+        }
+        let lattice = crate::aero::SolverSettings {
+            density_kg_m3: self.air.density_kg_m3,
+            wake: WakeModel::Prescribed,
+            max_wake_rows: self.wake_rows,
+            solve_tolerance: 1e-13,
+            ..Default::default()
+        };
+        let ac = Aircraft {
+            rom,
+            body,
+            surfaces,
+            polars: self.aero.polars.clone(),
+            motors,
+            damping_ratio,
+            air: self.air,
+            lattice,
+        };
+        ac.check().map_err(err)?;
+        Ok(ac)
+    }
+
+    /// Fly at `speed` [m/s] instead (a default time step follows: U dt stays the panel length).
+    pub fn set_speed(&mut self, speed: f64) {
+        if let Some(t) = &mut self.time
+            && !t.dt_given
+        {
+            t.dt_s *= self.speed_m_s / speed;
+        }
+        self.speed_m_s = speed;
+    }
+
+    /// Thrust shares per motor.
+    pub fn thrust_shares(&self) -> Vec<f64> {
+        self.motors.iter().map(|m| m.4).collect()
+    }
+}
+
+/// Read a ROM file and check its consistency.
+pub fn read_rom(path: &Path) -> Result<ReducedModel, CaseError> {
+    let text = std::fs::read_to_string(path).map_err(|source| CaseError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let rom: ReducedModel = serde_json::from_str(&text).map_err(|e| CaseError::Rom {
+        path: path.to_path_buf(),
+        message: format!("not a flexrom ROM file: {e}"),
+    })?;
+    if rom.schema_version != crate::rom::model::SCHEMA_VERSION {
+        return Err(CaseError::Rom {
+            path: path.to_path_buf(),
+            message: format!(
+                "ROM schema version {} (this flexrom reads {})",
+                rom.schema_version,
+                crate::rom::model::SCHEMA_VERSION
+            ),
+        });
+    }
+    rom.check().map_err(|e| CaseError::Rom {
+        path: path.to_path_buf(),
+        message: format!("inconsistent ROM file: {e}"),
+    })?;
+    Ok(rom)
+}

@@ -1,0 +1,583 @@
+//! Drivers of the aeroelastic runs of a case (trim, speed sweep, clamped static solve, time runs) and their
+//! reports: what `flexrom trim` and `flexrom fly` print and write.
+//!
+//! Coefficients: q = rho U^2 / 2 and the aero case's reference area S; wind axes from the body-frame air velocity
+//! at the body origin, v = -(V + 0) (free flight) or the tunnel stream (clamped): drag along v / |v|, lift along
+//! v x y normalized (up for air coming from the front along +x). Tips: the case's `tips` grids, else the riding
+//! grids with the smallest and largest y; tip deflection = the z displacement in the body frame, also as a
+//! percentage of the half span b / 2 (aero reference span); tip twist = the y component of the tip grid's
+//! rotation vector [deg] (nose up positive for a wing along +y).
+
+use crate::aero::run::Snapshot;
+use crate::aero::vtk::snapshot_vtk;
+use crate::aeroelastic::steady::{
+    ClampedSetup, ClampedSolution, SteadyPoint, TrimSetup, TrimSolution, clamped_static, new_solver,
+    trim,
+};
+use crate::aeroelastic::newton::NewtonOptions;
+use crate::aeroelastic::time_loop::{CoupledOptions, Simulation};
+use crate::aeroelastic::{AeroelasticError, Aircraft};
+use crate::app::aeroelastic_case::AeroelasticCase;
+use crate::flight::field_rows::FieldRows;
+use crate::math::Vec3;
+use crate::progress::Progress;
+use crate::rom::model::ReducedModel;
+use serde::Serialize;
+use std::fmt::Write as _;
+
+/// One wing tip in a report.
+#[derive(Debug, Clone, Serialize)]
+pub struct TipReport {
+    /// Grid id.
+    pub grid: u32,
+    /// "left" or "right".
+    pub side: String,
+    /// Displacement [m], body frame.
+    pub displacement_m: [f64; 3],
+    /// Vertical deflection [m] (z, body frame).
+    pub deflection_m: f64,
+    /// Deflection in % of the half span.
+    pub deflection_percent_half_span: f64,
+    /// Twist [deg] (y component of the rotation vector).
+    pub twist_deg: f64,
+}
+
+/// Aerodynamic coefficients of a state.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Coefficients {
+    /// Lift coefficient.
+    pub cl: f64,
+    /// Induced (inviscid) drag coefficient.
+    pub cd_induced: f64,
+    /// Viscous drag coefficient.
+    pub cd_viscous: f64,
+    /// Total drag coefficient.
+    pub cd: f64,
+    /// Lift over drag.
+    pub l_over_d: f64,
+}
+
+/// The trim report (JSON `trim.json`).
+#[derive(Debug, Clone, Serialize)]
+pub struct TrimReport {
+    /// Case title.
+    pub title: String,
+    /// Speed [m/s].
+    pub speed_m_s: f64,
+    /// Density [kg/m^3].
+    pub density_kg_m3: f64,
+    /// Mass [kg] of the ROM's mass points.
+    pub mass_kg: f64,
+    /// Angle of attack = pitch angle [deg].
+    pub alpha_deg: f64,
+    /// Elevator deflection [deg].
+    pub elevator_deg: f64,
+    /// Thrust per motor [N] (name, value).
+    pub thrust_n: Vec<(String, f64)>,
+    /// Tips.
+    pub tips: Vec<TipReport>,
+    /// Coefficients.
+    pub coefficients: Coefficients,
+    /// Lateral residuals the trim does not balance: Fy [N], Mx, Mz [N m].
+    pub lateral_residuals: [f64; 3],
+    /// Newton iterations.
+    pub iterations: usize,
+    /// Steady lattice evaluations.
+    pub evaluations: usize,
+    /// Largest scaled residual per iteration.
+    pub residual_history: Vec<f64>,
+    /// Wall time [s].
+    pub wall_time_s: f64,
+}
+
+/// The clamped static report (JSON `static.json`).
+#[derive(Debug, Clone, Serialize)]
+pub struct StaticReport {
+    /// Case title.
+    pub title: String,
+    /// Stream speed [m/s].
+    pub speed_m_s: f64,
+    /// Angle of attack [deg].
+    pub alpha_deg: f64,
+    /// Tips.
+    pub tips: Vec<TipReport>,
+    /// Coefficients (half model with a symmetry plane).
+    pub coefficients: Coefficients,
+    /// Root force [N], body frame (what the clamp supplies).
+    pub root_force_n: [f64; 3],
+    /// Root moment about the body origin [N m], body frame.
+    pub root_moment_nm: [f64; 3],
+    /// Modal coordinates.
+    pub q: Vec<f64>,
+    /// Newton iterations.
+    pub iterations: usize,
+    /// Wall time [s].
+    pub wall_time_s: f64,
+}
+
+/// The tip grids of a case (ROM grid indices): `tips`, else the riding grids with the smallest and largest y.
+pub fn tip_grids(case: &AeroelasticCase, rom: &ReducedModel) -> Vec<usize> {
+    let by_id = |id: u32| rom.grids.iter().position(|g| g.id == id);
+    if !case.tips.is_empty() {
+        return case.tips.iter().filter_map(|&id| by_id(id)).collect();
+    }
+    let ride: Vec<usize> = case
+        .rides
+        .iter()
+        .flat_map(|(_, ids)| ids.iter().filter_map(|&id| by_id(id)))
+        .collect();
+    let y = |g: usize| rom.grids[g].x[1];
+    let lo = ride.iter().copied().min_by(|&a, &b| y(a).total_cmp(&y(b)));
+    let hi = ride.iter().copied().max_by(|&a, &b| y(a).total_cmp(&y(b)));
+    match (lo, hi) {
+        (Some(a), Some(b)) if a != b => vec![a, b],
+        (Some(a), _) => vec![a],
+        _ => vec![],
+    }
+}
+
+/// The field rows of the tip grids (6 per tip), for histories.
+pub fn tip_rows(rom: &ReducedModel, tips: &[usize]) -> FieldRows {
+    let rows: Vec<usize> = tips.iter().flat_map(|&g| 6 * g..6 * g + 6).collect();
+    FieldRows::new(rom, &rows)
+}
+
+/// Tip reports at q.
+pub fn tips_at(rom: &ReducedModel, tips: &[usize], rows: &FieldRows, q: &[f64], half_span: f64) -> Vec<TipReport> {
+    let v = rows.evaluate(q, &vec![0.0; q.len()]).value;
+    tips.iter()
+        .enumerate()
+        .map(|(k, &g)| {
+            let u = [v[6 * k], v[6 * k + 1], v[6 * k + 2]];
+            TipReport {
+                grid: rom.grids[g].id,
+                side: if rom.grids[g].x[1] < 0.0 { "left" } else { "right" }.into(),
+                displacement_m: u,
+                deflection_m: u[2],
+                deflection_percent_half_span: 100.0 * u[2] / half_span,
+                twist_deg: v[6 * k + 4].to_degrees(),
+            }
+        })
+        .collect()
+}
+
+/// Coefficients of aerodynamic force `inviscid` + `viscous` [N] in the body-frame air velocity `air_b`.
+pub fn coefficients(case: &AeroelasticCase, air_b: Vec3, inviscid: Vec3, viscous: Vec3) -> Coefficients {
+    let u = air_b.norm();
+    let q = 0.5 * case.air.density_kg_m3 * u * u * case.aero.reference.area_m2;
+    let d = air_b / u;
+    let l = d.cross(&Vec3::y()).normalize();
+    let f = inviscid + viscous;
+    let (cl, cdi, cdv) = (f.dot(&l) / q, inviscid.dot(&d) / q, viscous.dot(&d) / q);
+    Coefficients {
+        cl,
+        cd_induced: cdi,
+        cd_viscous: cdv,
+        cd: cdi + cdv,
+        l_over_d: cl / (cdi + cdv),
+    }
+}
+
+/// The body-frame air velocity at the origin of a steady point.
+fn air_at_origin(case: &AeroelasticCase, p: &SteadyPoint) -> Vec3 {
+    if case.clamped {
+        Vec3::new(case.alpha_rad.cos(), 0.0, case.alpha_rad.sin()) * case.speed_m_s
+    } else {
+        -p.state.velocity_b
+    }
+}
+
+/// Newton options of a case.
+fn newton(case: &AeroelasticCase) -> NewtonOptions {
+    case.trim.as_ref().map_or(NewtonOptions::default(), |t| NewtonOptions {
+        tolerance: t.tolerance,
+        max_iterations: t.max_iterations,
+    })
+}
+
+/// The time step the steady wake is laid for.
+fn dt(case: &AeroelasticCase, speed: f64) -> f64 {
+    case.time.as_ref().map_or_else(
+        || {
+            let s = &case.aero.surfaces[0];
+            let c = (s.trailing_edge[0] - s.leading_edge[0]).norm();
+            c / s.panels_chord as f64 / speed
+        },
+        |t| t.dt_s * case.speed_m_s / speed,
+    )
+}
+
+/// Trim the aircraft of `case` at `speed` [m/s] from `guess` (alpha, elevator, thrust).
+pub fn trim_at(
+    case: &AeroelasticCase,
+    ac: &Aircraft<'_>,
+    speed: f64,
+    guess: [f64; 3],
+    progress: &dyn Progress,
+) -> Result<(TrimSolution, crate::aero::UvlmSolver), AeroelasticError> {
+    let t = case
+        .trim
+        .as_ref()
+        .ok_or_else(|| AeroelasticError::Input("the case has no [trim] table".into()))?;
+    let mut solver = new_solver(ac, 0.0)?;
+    let setup = TrimSetup {
+        speed_m_s: speed,
+        elevator: t.elevator.clone(),
+        deflection: vec![],
+        thrust_share: case.thrust_shares(),
+        guess,
+        dt_s: dt(case, speed),
+        newton: newton(case),
+    };
+    let sol = trim(ac, &mut solver, &setup, progress)?;
+    Ok((sol, solver))
+}
+
+/// The report of a trim solution.
+pub fn trim_report(case: &AeroelasticCase, ac: &Aircraft<'_>, sol: &TrimSolution, speed: f64) -> TrimReport {
+    let rom = ac.rom;
+    let tips = tip_grids(case, rom);
+    let rows = tip_rows(rom, &tips);
+    let p = &sol.point;
+    TrimReport {
+        title: case.title.clone(),
+        speed_m_s: speed,
+        density_kg_m3: case.air.density_kg_m3,
+        mass_kg: ac.body.inertia().total_mass(),
+        alpha_deg: sol.alpha_rad.to_degrees(),
+        elevator_deg: sol.elevator_rad.to_degrees(),
+        thrust_n: ac
+            .motors
+            .motors()
+            .iter()
+            .zip(&p.thrust_n)
+            .map(|(m, t)| (m.name.clone(), *t))
+            .collect(),
+        tips: tips_at(rom, &tips, &rows, &p.state.q, 0.5 * case.aero.reference.span_m),
+        coefficients: coefficients(
+            case,
+            air_at_origin(case, p),
+            p.loads.force_inviscid_b,
+            p.loads.force_viscous_b,
+        ),
+        lateral_residuals: sol.lateral,
+        iterations: sol.newton.iterations,
+        evaluations: sol.newton.evaluations,
+        residual_history: sol.newton.history.clone(),
+        wall_time_s: sol.seconds,
+    }
+}
+
+/// The clamped static solve of `case`.
+pub fn clamped(
+    case: &AeroelasticCase,
+    ac: &Aircraft<'_>,
+    progress: &dyn Progress,
+) -> Result<(ClampedSolution, crate::aero::UvlmSolver), AeroelasticError> {
+    let mut solver = new_solver(ac, 0.0)?;
+    let setup = ClampedSetup {
+        speed_m_s: case.speed_m_s,
+        alpha_rad: case.alpha_rad,
+        deflection: vec![],
+        dt_s: dt(case, case.speed_m_s),
+        newton: newton(case),
+    };
+    let sol = clamped_static(ac, &mut solver, &setup, progress)?;
+    Ok((sol, solver))
+}
+
+/// The report of a clamped static solution.
+pub fn static_report(case: &AeroelasticCase, ac: &Aircraft<'_>, sol: &ClampedSolution) -> StaticReport {
+    let rom = ac.rom;
+    let tips = tip_grids(case, rom);
+    let rows = tip_rows(rom, &tips);
+    let p = &sol.point;
+    StaticReport {
+        title: case.title.clone(),
+        speed_m_s: case.speed_m_s,
+        alpha_deg: case.alpha_rad.to_degrees(),
+        tips: tips_at(rom, &tips, &rows, &p.state.q, 0.5 * case.aero.reference.span_m),
+        coefficients: coefficients(
+            case,
+            air_at_origin(case, p),
+            p.loads.force_inviscid_b,
+            p.loads.force_viscous_b,
+        ),
+        root_force_n: sol.root_force_b.into(),
+        root_moment_nm: sol.root_moment_b.into(),
+        q: p.state.q.clone(),
+        iterations: sol.newton.iterations,
+        wall_time_s: sol.seconds,
+    }
+}
+
+/// One row of a time history.
+#[derive(Debug, Clone, Serialize)]
+pub struct HistoryRow {
+    /// Time [s].
+    pub t_s: f64,
+    /// Body-origin position [m], inertial.
+    pub position_m: [f64; 3],
+    /// Euler angles phi, theta, psi [deg].
+    pub euler_deg: [f64; 3],
+    /// Body velocity [m/s], body frame.
+    pub velocity_m_s: [f64; 3],
+    /// Body rates [deg/s], body frame.
+    pub rates_deg_s: [f64; 3],
+    /// Angle of attack and sideslip [deg] at the body origin.
+    pub alpha_beta_deg: [f64; 2],
+    /// Tip z displacements [m] (tip order of the case).
+    pub tip_m: Vec<f64>,
+    /// The same in % of the half span.
+    pub tip_percent: Vec<f64>,
+    /// Tip twists [deg].
+    pub tip_twist_deg: Vec<f64>,
+    /// Modal coordinates.
+    pub q: Vec<f64>,
+    /// Lift and drag coefficients.
+    pub cl_cd: [f64; 2],
+    /// Deflection of every control input [deg] (schedule value).
+    pub controls_deg: Vec<f64>,
+    /// Gust velocity [m/s] at the nose (z in `g`).
+    pub gust_nose_m_s: f64,
+    /// Sub-iterations of the step.
+    pub subiterations: usize,
+}
+
+/// A time run's record.
+#[derive(Debug, Clone, Default)]
+pub struct TimeRecord {
+    /// History rows.
+    pub rows: Vec<HistoryRow>,
+    /// VTK snapshots: (step, text).
+    pub vtk: Vec<(usize, String)>,
+    /// Why the run stopped early, if it did.
+    pub stopped: Option<String>,
+    /// Wall time [s].
+    pub wall_time_s: f64,
+    /// Time by part [s]: lattice, structure, coupling.
+    pub timing_s: [f64; 3],
+    /// Steps taken.
+    pub steps: usize,
+    /// Work done by aerodynamic loads, thrust and damping [J].
+    pub work_j: [f64; 3],
+}
+
+fn row_of(
+    case: &AeroelasticCase,
+    sim: &Simulation<'_, '_>,
+    tips: &[usize],
+    rows: &FieldRows,
+    rom: &ReducedModel,
+    subiterations: usize,
+    nose_b: Vec3,
+) -> HistoryRow {
+    let s = sim.state();
+    let (phi, theta, psi) = s.euler_angles();
+    let wind_b = s.rot_g_from_b.inverse()
+        * if case.clamped {
+            Vec3::new(case.alpha_rad.cos(), 0.0, case.alpha_rad.sin()) * case.speed_m_s
+        } else {
+            Vec3::zeros()
+        };
+    let air = wind_b - s.velocity_b;
+    let alpha = air.z.atan2(air.x);
+    let beta = (air.y / air.norm()).clamp(-1.0, 1.0).asin();
+    let t = tips_at(rom, tips, rows, &s.q, 0.5 * case.aero.reference.span_m);
+    let c = coefficients(case, air, sim.loads().force_inviscid_b, sim.loads().force_viscous_b);
+    let a = sim.air();
+    let nose_g = s.position_g + s.rot_g_from_b * nose_b;
+    HistoryRow {
+        t_s: s.t_s,
+        position_m: s.position_g.into(),
+        euler_deg: [phi.to_degrees(), theta.to_degrees(), psi.to_degrees()],
+        velocity_m_s: s.velocity_b.into(),
+        rates_deg_s: [
+            s.omega_b.x.to_degrees(),
+            s.omega_b.y.to_degrees(),
+            s.omega_b.z.to_degrees(),
+        ],
+        alpha_beta_deg: [alpha.to_degrees(), beta.to_degrees()],
+        tip_m: t.iter().map(|x| x.deflection_m).collect(),
+        tip_percent: t.iter().map(|x| x.deflection_percent_half_span).collect(),
+        tip_twist_deg: t.iter().map(|x| x.twist_deg).collect(),
+        q: s.q.clone(),
+        cl_cd: [c.cl, c.cd],
+        controls_deg: case
+            .controls
+            .iter()
+            .map(|ci| ci.schedule.at(s.t_s).0.to_degrees())
+            .collect(),
+        gust_nose_m_s: a.gust_g(&nose_g, s.t_s).z,
+        subiterations,
+    }
+}
+
+/// The VTK snapshot text of the simulation's lattice and wake.
+fn vtk_of(sim: &Simulation<'_, '_>, title: &str) -> String {
+    let snap = Snapshot {
+        step: sim.steps(),
+        surfaces: sim.lattice().surfaces.surfaces.clone(),
+        gamma: sim.loads().panel.gamma.clone(),
+        wakes: sim.solver().wakes().to_vec(),
+    };
+    snapshot_vtk(&snap, title)
+}
+
+/// Integrate the case's time run from a steady point (the solver left at it). A divergence stops the run: the
+/// record keeps the history so far and says why in `stopped`.
+pub fn time_run(
+    case: &AeroelasticCase,
+    ac: &Aircraft<'_>,
+    solver: crate::aero::UvlmSolver,
+    point: SteadyPoint,
+    progress: &dyn Progress,
+) -> Result<TimeRecord, AeroelasticError> {
+    let t0 = std::time::Instant::now();
+    let tc = case
+        .time
+        .as_ref()
+        .ok_or_else(|| AeroelasticError::Input("the case has no [time] table".into()))?;
+    let rom = ac.rom;
+    let tips = tip_grids(case, rom);
+    let rows = tip_rows(rom, &tips);
+    let wind = if case.clamped {
+        Vec3::new(case.alpha_rad.cos(), 0.0, case.alpha_rad.sin()) * case.speed_m_s
+    } else {
+        Vec3::zeros()
+    };
+    let nose_b = case
+        .aero
+        .surfaces
+        .iter()
+        .flat_map(|s| s.leading_edge.iter().copied())
+        .min_by(|a, b| a.x.total_cmp(&b.x))
+        .unwrap_or_else(Vec3::zeros);
+    let mut opts = CoupledOptions::with_dt(tc.dt_s);
+    opts.max_subiterations = tc.max_subiterations;
+    opts.relative_tolerance = tc.tolerance;
+    opts.range_factor = tc.range_factor;
+    let mut sim = Simulation::from_steady(
+        ac,
+        solver,
+        point,
+        case.controls.clone(),
+        case.gusts.clone(),
+        wind,
+        opts,
+    )?;
+    sim.perturb(&tc.initial_q, &tc.initial_qdot);
+    let steps = (tc.duration_s / tc.dt_s).round() as usize;
+    progress.set_length(steps as u64);
+    let mut rec = TimeRecord::default();
+    rec.rows.push(row_of(case, &sim, &tips, &rows, rom, 0, nose_b));
+    if tc.vtk_every > 0 {
+        rec.vtk.push((0, vtk_of(&sim, &case.title)));
+    }
+    for n in 1..=steps {
+        match sim.step() {
+            Ok(info) => {
+                if n % tc.output_every == 0 || n == steps {
+                    rec.rows
+                        .push(row_of(case, &sim, &tips, &rows, rom, info.subiterations, nose_b));
+                }
+                if tc.vtk_every > 0 && n % tc.vtk_every == 0 {
+                    rec.vtk.push((n, vtk_of(&sim, &case.title)));
+                }
+            }
+            Err(e @ AeroelasticError::Diverged { .. }) => {
+                rec.stopped = Some(e.to_string());
+                break;
+            }
+            Err(e) => return Err(e),
+        }
+        progress.inc(1);
+    }
+    let tm = sim.timing();
+    let w = sim.work();
+    rec.timing_s = [tm.lattice_s, tm.structure_s, tm.coupling_s];
+    rec.work_j = [w.aero_j, w.thrust_j, w.damping_j];
+    rec.steps = sim.steps();
+    rec.wall_time_s = t0.elapsed().as_secs_f64();
+    Ok(rec)
+}
+
+/// CSV text of a history (header with units).
+pub fn history_csv(case: &AeroelasticCase, rows: &[HistoryRow]) -> String {
+    let mut s = String::from(
+        "t_s,x_m,y_m,z_m,phi_deg,theta_deg,psi_deg,u_m_s,v_m_s,w_m_s,p_deg_s,q_deg_s,r_deg_s,alpha_deg,beta_deg",
+    );
+    let n_tips = rows.first().map_or(0, |r| r.tip_m.len());
+    let sides = |k: usize| match (n_tips, k) {
+        (2, 0) => "left".to_string(),
+        (2, 1) => "right".to_string(),
+        _ => format!("tip{}", k + 1),
+    };
+    for k in 0..n_tips {
+        let _ = write!(s, ",{0}_tip_z_m,{0}_tip_pct_half_span,{0}_tip_twist_deg", sides(k));
+    }
+    let m = rows.first().map_or(0, |r| r.q.len());
+    for p in 0..m {
+        let _ = write!(s, ",q{}", p + 1);
+    }
+    s.push_str(",CL,CD");
+    for c in &case.controls {
+        let _ = write!(s, ",{}_deg", c.name.replace([',', ' '], "_"));
+    }
+    s.push_str(",gust_nose_m_s,subiterations\n");
+    for r in rows {
+        let _ = write!(s, "{:.6}", r.t_s);
+        for v in r
+            .position_m
+            .iter()
+            .chain(&r.euler_deg)
+            .chain(&r.velocity_m_s)
+            .chain(&r.rates_deg_s)
+            .chain(&r.alpha_beta_deg)
+        {
+            let _ = write!(s, ",{v:.9e}");
+        }
+        for k in 0..r.tip_m.len() {
+            let _ = write!(s, ",{:.9e},{:.9e},{:.9e}", r.tip_m[k], r.tip_percent[k], r.tip_twist_deg[k]);
+        }
+        for v in r.q.iter().chain(&r.cl_cd).chain(&r.controls_deg) {
+            let _ = write!(s, ",{v:.9e}");
+        }
+        let _ = writeln!(s, ",{:.9e},{}", r.gust_nose_m_s, r.subiterations);
+    }
+    s
+}
+
+/// VTK text of a steady point: the lattice (with its circulations) and the deformed structure grids as points.
+pub fn steady_vtk(title: &str, rom: &ReducedModel, p: &SteadyPoint) -> (String, String) {
+    let snap = Snapshot {
+        step: 0,
+        surfaces: p.lattice.surfaces.surfaces.clone(),
+        gamma: p.loads.panel.gamma.clone(),
+        wakes: vec![],
+    };
+    (snapshot_vtk(&snap, title), structure_vtk(title, rom, &p.state.q))
+}
+
+/// VTK text of the ROM's grids displaced by u(q) (points with the displacement and the grid id).
+pub fn structure_vtk(title: &str, rom: &ReducedModel, q: &[f64]) -> String {
+    let u = rom.displacement(q);
+    let n = rom.grids.len();
+    let mut s = format!("# vtk DataFile Version 3.0\n{}\nASCII\nDATASET POLYDATA\nPOINTS {n} double\n", title.replace('\n', " "));
+    for (i, g) in rom.grids.iter().enumerate() {
+        let _ = writeln!(s, "{:.9e} {:.9e} {:.9e}", g.x[0] + u[6 * i], g.x[1] + u[6 * i + 1], g.x[2] + u[6 * i + 2]);
+    }
+    let _ = writeln!(s, "VERTICES {n} {}", 2 * n);
+    for i in 0..n {
+        let _ = writeln!(s, "1 {i}");
+    }
+    let _ = writeln!(s, "POINT_DATA {n}\nVECTORS displacement double");
+    for i in 0..n {
+        let _ = writeln!(s, "{:.9e} {:.9e} {:.9e}", u[6 * i], u[6 * i + 1], u[6 * i + 2]);
+    }
+    let _ = writeln!(s, "SCALARS grid_id int 1\nLOOKUP_TABLE default");
+    for g in &rom.grids {
+        let _ = writeln!(s, "{}", g.id);
+    }
+    s
+}

@@ -1,0 +1,225 @@
+//! `flexrom trim CASE.toml [--rom FILE] [--out DIR] [--json]`: the steady aeroelastic solution of a case. A free
+//! aircraft is trimmed in level flight (and over the case's speed sweep); a clamped wing gets its static
+//! aeroelastic equilibrium and, with a `[time]` table, its time response from a perturbation.
+
+use crate::app::aeroelastic_case::AeroelasticCase;
+use crate::app::aeroelastic_run::{
+    TrimReport, clamped, history_csv, static_report, steady_vtk, time_run, trim_at, trim_report,
+};
+use crate::app::progress::bar;
+use crate::output::plot::{Series, plot_series};
+use crate::output::{write_atomic, write_json};
+use anyhow::Context;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `flexrom trim`.
+#[derive(Debug, clap::Args)]
+pub struct TrimArgs {
+    /// The aeroelastic case (TOML; format in bdf-examples/flight/README.md).
+    pub case: PathBuf,
+    /// The ROM file (overrides the case's `rom` key).
+    #[arg(long)]
+    pub rom: Option<PathBuf>,
+    /// Output folder (default: outputs/flight/<case name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Flight (or tunnel) speed [m/s] instead of the case's.
+    #[arg(long)]
+    pub speed: Option<f64>,
+    /// Print the report as JSON on stdout (and nothing else there).
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn out_dir(case: &Path, out: &Option<PathBuf>) -> PathBuf {
+    out.clone().unwrap_or_else(|| {
+        PathBuf::from("outputs").join("flight").join(
+            case.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "case".into()),
+        )
+    })
+}
+
+fn print_trim(r: &TrimReport) {
+    println!("trim of {} at {:.2} m/s, rho {:.5} kg/m^3, mass {:.4} kg", r.title, r.speed_m_s, r.density_kg_m3, r.mass_kg);
+    println!("  alpha (pitch)   {:>9.4} deg", r.alpha_deg);
+    println!("  elevator        {:>9.4} deg", r.elevator_deg);
+    let total: f64 = r.thrust_n.iter().map(|t| t.1).sum();
+    println!("  thrust          {:>9.4} N in all, per motor: {}", total, r.thrust_n.iter().map(|(n, t)| format!("{n} {t:.4}")).collect::<Vec<_>>().join(", "));
+    for t in &r.tips {
+        println!(
+            "  {} tip (grid {}) deflection {:.4} m = {:.2} % of the half span, displacement ({:.4}, {:.4}, {:.4}) m, twist {:.3} deg",
+            t.side, t.grid, t.deflection_m, t.deflection_percent_half_span, t.displacement_m[0], t.displacement_m[1], t.displacement_m[2], t.twist_deg
+        );
+    }
+    let c = &r.coefficients;
+    println!("  CL {:.5}  CD {:.5} (induced {:.5}, viscous {:.5})  L/D {:.2}", c.cl, c.cd, c.cd_induced, c.cd_viscous, c.l_over_d);
+    println!(
+        "  lateral residuals (not trimmed): Fy {:.3e} N, Mx {:.3e} N m, Mz {:.3e} N m",
+        r.lateral_residuals[0], r.lateral_residuals[1], r.lateral_residuals[2]
+    );
+    println!("  {} Newton iterations, {} lattice solves, {:.2} s", r.iterations, r.evaluations, r.wall_time_s);
+}
+
+/// Run `flexrom trim`.
+pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
+    let mut case = AeroelasticCase::from_file(&args.case, args.rom.as_deref())?;
+    if let Some(u) = args.speed {
+        if !(u > 0.0 && u.is_finite()) {
+            anyhow::bail!("--speed {u}: must be a positive speed in m/s");
+        }
+        case.set_speed(u);
+    }
+    let rom = case.read_rom()?;
+    let ac = case.aircraft(&rom)?;
+    let out = out_dir(&args.case, &args.out);
+    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    if case.clamped {
+        let pb = bar("static aeroelastic Newton {bar:30} {pos}/{len} {elapsed_precise}");
+        let (sol, solver) = clamped(&case, &ac, &pb)?;
+        pb.finish_and_clear();
+        let rep = static_report(&case, &ac, &sol);
+        write_json(&out.join("static.json"), &rep)?;
+        let (lat, st) = steady_vtk(&case.title, &rom, &sol.point);
+        write_atomic(&out.join("static_lattice.vtk"), lat.as_bytes())?;
+        write_atomic(&out.join("static_structure.vtk"), st.as_bytes())?;
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&rep)?);
+        } else {
+            println!("static aeroelastic solution of {} at {:.3} m/s, alpha {:.3} deg", rep.title, rep.speed_m_s, rep.alpha_deg);
+            for t in &rep.tips {
+                println!("  {} tip (grid {}): deflection {:.5} m ({:.2} % of the half span), twist {:.4} deg", t.side, t.grid, t.deflection_m, t.deflection_percent_half_span, t.twist_deg);
+            }
+            let c = &rep.coefficients;
+            println!("  CL {:.5}  CD_induced {:.6}  CD_viscous {:.6}", c.cl, c.cd_induced, c.cd_viscous);
+            println!("  root force ({:.4}, {:.4}, {:.4}) N, root moment ({:.4}, {:.4}, {:.4}) N m", rep.root_force_n[0], rep.root_force_n[1], rep.root_force_n[2], rep.root_moment_nm[0], rep.root_moment_nm[1], rep.root_moment_nm[2]);
+            println!("  {} Newton iterations, {:.2} s", rep.iterations, rep.wall_time_s);
+        }
+        if case.time.is_some() {
+            let pb = bar("time steps {bar:40} {pos}/{len} {elapsed_precise} eta {eta}");
+            let rec = time_run(&case, &ac, solver, sol.point, &pb)?;
+            pb.finish_and_clear();
+            write_history(&case, &out, &rec)?;
+            if let Some(why) = &rec.stopped {
+                anyhow::bail!("{why} (history so far in {})", out.join("history.csv").display());
+            }
+        }
+        return Ok(());
+    }
+    let t = case.trim.as_ref().context("the case has no [trim] table (and is not clamped)")?;
+    let pb = bar("trim Newton {bar:30} {pos}/{len} {elapsed_precise}");
+    let (sol, _) = trim_at(&case, &ac, case.speed_m_s, t.guess, &pb)?;
+    pb.finish_and_clear();
+    let rep = trim_report(&case, &ac, &sol, case.speed_m_s);
+    write_json(&out.join("trim.json"), &rep)?;
+    let (lat, st) = steady_vtk(&case.title, &rom, &sol.point);
+    write_atomic(&out.join("trim_lattice.vtk"), lat.as_bytes())?;
+    write_atomic(&out.join("trim_structure.vtk"), st.as_bytes())?;
+    if !args.json {
+        print_trim(&rep);
+    }
+    let mut sweep = Vec::new();
+    if !t.sweep_speeds_m_s.is_empty() {
+        let pb = bar("trim sweep {bar:30} {pos}/{len} {elapsed_precise}");
+        pb.set_length(t.sweep_speeds_m_s.len() as u64);
+        let mut guess = [sol.alpha_rad, sol.elevator_rad, sol.thrust_n];
+        for &u in &t.sweep_speeds_m_s {
+            let (s, _) = trim_at(&case, &ac, u, guess, &crate::progress::Silent)
+                .with_context(|| format!("trim at {u} m/s"))?;
+            guess = [s.alpha_rad, s.elevator_rad, s.thrust_n];
+            sweep.push(trim_report(&case, &ac, &s, u));
+            pb.inc(1);
+        }
+        pb.finish_and_clear();
+        write_sweep(&out, &sweep)?;
+        if !args.json {
+            println!("\ntrim sweep ({} speeds):", sweep.len());
+            println!("{:>8} {:>10} {:>12} {:>12} {:>12} {:>12} {:>8} {:>8} {:>8}", "U_m_s", "alpha_deg", "elevator_deg", "thrust_N", "tip_left_m", "tip_right_m", "CL", "L/D", "time_s");
+            for r in &sweep {
+                let tip = |k: usize| r.tips.get(k).map_or(f64::NAN, |t| t.deflection_m);
+                println!(
+                    "{:>8.2} {:>10.4} {:>12.4} {:>12.4} {:>12.4} {:>12.4} {:>8.4} {:>8.2} {:>8.2}",
+                    r.speed_m_s, r.alpha_deg, r.elevator_deg, r.thrust_n.iter().map(|t| t.1).sum::<f64>(), tip(0), tip(1), r.coefficients.cl, r.coefficients.l_over_d, r.wall_time_s
+                );
+            }
+        }
+    }
+    if args.json {
+        let doc = serde_json::json!({ "trim": rep, "sweep": sweep });
+        println!("{}", serde_json::to_string_pretty(&doc)?);
+    }
+    Ok(())
+}
+
+/// `trim_sweep.csv` and plots of alpha, elevator, thrust and tip deflection against speed.
+fn write_sweep(out: &Path, sweep: &[TrimReport]) -> anyhow::Result<()> {
+    let mut csv = String::from("speed_m_s,alpha_deg,elevator_deg,thrust_total_n,tip_left_z_m,tip_right_z_m,tip_left_pct,tip_right_pct,cl,cd,l_over_d,iterations,wall_time_s\n");
+    for r in sweep {
+        let tip = |k: usize| r.tips.get(k).map_or((f64::NAN, f64::NAN), |t| (t.deflection_m, t.deflection_percent_half_span));
+        csv.push_str(&format!(
+            "{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.6},{:.6},{:.4},{},{:.3}\n",
+            r.speed_m_s, r.alpha_deg, r.elevator_deg, r.thrust_n.iter().map(|t| t.1).sum::<f64>(), tip(0).0, tip(1).0, tip(0).1, tip(1).1,
+            r.coefficients.cl, r.coefficients.cd, r.coefficients.l_over_d, r.iterations, r.wall_time_s
+        ));
+    }
+    write_atomic(&out.join("trim_sweep.csv"), csv.as_bytes())?;
+    let col = |f: &dyn Fn(&TrimReport) -> f64| -> Vec<(f64, f64)> { sweep.iter().map(|r| (r.speed_m_s, f(r))).collect() };
+    let plots: [(&str, &str, Vec<(f64, f64)>); 4] = [
+        ("alpha", "alpha [deg]", col(&|r| r.alpha_deg)),
+        ("elevator", "elevator [deg]", col(&|r| r.elevator_deg)),
+        ("thrust", "total thrust [N]", col(&|r| r.thrust_n.iter().map(|t| t.1).sum())),
+        ("tip", "tip deflection [m]", col(&|r| r.tips.iter().map(|t| t.deflection_m).fold(f64::NEG_INFINITY, f64::max))),
+    ];
+    for (name, label, pts) in &plots {
+        for ext in ["svg", "png"] {
+            plot_series(
+                &out.join(format!("trim_sweep_{name}.{ext}")),
+                &format!("trim: {label} against speed"),
+                "speed [m/s]",
+                label,
+                &[Series { name, points: pts }],
+                false,
+            )
+            .map_err(|e| anyhow::anyhow!("plot {name}: {e}"))?;
+        }
+    }
+    Ok(())
+}
+
+/// `history.csv`, tip and pitch plots and the VTK series of a time run.
+pub fn write_history(
+    case: &AeroelasticCase,
+    out: &Path,
+    rec: &crate::app::aeroelastic_run::TimeRecord,
+) -> anyhow::Result<()> {
+    write_atomic(&out.join("history.csv"), history_csv(case, &rec.rows).as_bytes())?;
+    let n_tips = rec.rows.first().map_or(0, |r| r.tip_m.len());
+    let tips: Vec<Vec<(f64, f64)>> = (0..n_tips)
+        .map(|k| rec.rows.iter().map(|r| (r.t_s, r.tip_m[k])).collect())
+        .collect();
+    let names: Vec<String> = (0..n_tips).map(|k| if n_tips == 2 { ["left tip", "right tip"][k].to_string() } else { format!("tip {}", k + 1) }).collect();
+    let series: Vec<Series> = tips.iter().zip(&names).map(|(p, n)| Series { name: n, points: p }).collect();
+    if !series.is_empty() {
+        for ext in ["svg", "png"] {
+            plot_series(&out.join(format!("tip_deflection.{ext}")), &format!("{}: tip deflection", case.title), "t [s]", "tip z [m]", &series, false)
+                .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+        }
+    }
+    let mut pvd = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n");
+    let dt = case.time.as_ref().map_or(0.0, |t| t.dt_s);
+    for (step, text) in &rec.vtk {
+        let name = format!("lattice_{step:05}.vtk");
+        write_atomic(&out.join(&name), text.as_bytes())?;
+        pvd.push_str(&format!("<DataSet timestep=\"{:.6}\" file=\"{name}\"/>\n", *step as f64 * dt));
+    }
+    pvd.push_str("</Collection>\n</VTKFile>\n");
+    if !rec.vtk.is_empty() {
+        write_atomic(&out.join("lattice.pvd"), pvd.as_bytes())?;
+    }
+    eprintln!(
+        "{} steps in {:.2} s (lattice {:.2} s, structure {:.2} s, coupling {:.2} s); work: aero {:.4e} J, thrust {:.4e} J, damping {:.4e} J",
+        rec.steps, rec.wall_time_s, rec.timing_s[0], rec.timing_s[1], rec.timing_s[2], rec.work_j[0], rec.work_j[1], rec.work_j[2]
+    );
+    Ok(())
+}

@@ -1,0 +1,176 @@
+//! The clamped wing of Patil, Hodges and Cesnik (J. Aircraft 38(1), 2001), `bdf-examples/flight/patil_wing.bdf`,
+//! with the vortex lattice `bdf-examples/aero/patil_wing.toml` (flat plate, 6 x 16 panels, symmetry plane at the
+//! root: the wing acts as half of a 32 m wing) and a 5-mode ROM (flap 1-3, torsion 1, chordwise 1) fitted here.
+//!
+//! Checks:
+//! 1. static aeroelastic deflection at 2 deg grows monotonically with the dynamic pressure, and at small loads it
+//!    is the linear static aeroelastic answer (the ROM's linear stiffness with the lattice's generalized-force
+//!    derivative at the undeformed shape, one linear system) within 0.5 %;
+//! 2. flutter in the time domain: after a small disturbance the torsion coordinate decays below the flutter speed
+//!    and grows above it; the zero of the measured damping (log decrement of its peaks) is within 6 % of the
+//!    published 32.2 m/s (strip theory) and its frequency within 10 % of 22.6 rad/s.
+
+use flexrom::aeroelastic::steady::{evaluate, new_solver};
+use flexrom::app::aeroelastic_case::AeroelasticCase;
+use flexrom::app::aeroelastic_run::{clamped, time_run};
+use flexrom::flight::FlightState;
+use flexrom::math::Vec3;
+use flexrom::model::Model;
+use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
+use std::path::PathBuf;
+
+mod rom_common;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn rom() -> ReducedModel {
+    let path = root().join("bdf-examples/flight/patil_wing.bdf");
+    let deck = flexrom::bdf::parse_files(&[path]).unwrap();
+    let model = Model::from_deck(&deck).unwrap();
+    let c = rom_common::clamped(&model, 1, 5);
+    let w: Vec<f64> = c.modes.eigenvalues.iter().map(|l| l.sqrt()).collect();
+    println!("clamped frequencies [rad/s]: {w:.3?}");
+    let prov = Provenance::new(vec!["patil_wing.bdf".into()], Some(1), 16.0, 33);
+    let (rom, summary) = rom_common::fit(&c, prov, StiffnessForm::Energy);
+    assert!(summary.failures.is_empty(), "{:?}", summary.failures);
+    rom
+}
+
+fn case(name: &str) -> AeroelasticCase {
+    AeroelasticCase::from_file(&root().join("bdf-examples/flight").join(name), None).unwrap()
+}
+
+/// Tip (grid 33) vertical deflection [m] at q.
+fn tip_z(rom: &ReducedModel, q: &[f64]) -> f64 {
+    let g = rom.grids.iter().position(|g| g.id == 33).unwrap();
+    rom.displacement(q)[6 * g + 2]
+}
+
+#[test]
+fn static_deflection_grows_with_dynamic_pressure_and_matches_the_linear_answer() {
+    let rom = rom();
+    let mut base = case("patil_static.toml");
+    let mut tips = Vec::new();
+    for u in [5.0, 10.0, 15.0, 20.0, 25.0] {
+        base.set_speed(u);
+        let ac = base.aircraft(&rom).unwrap();
+        let (sol, _) = clamped(&base, &ac, &flexrom::progress::Silent).unwrap();
+        let z = tip_z(&rom, &sol.point.state.q);
+        println!(
+            "U = {u:5.1} m/s: tip {z:.5} m, q {:?}, root force z {:.3} N, {} iterations, residuals {:?}",
+            sol.point.state.q.iter().map(|v| format!("{v:.3e}")).collect::<Vec<_>>(),
+            sol.root_force_b.z,
+            sol.newton.iterations,
+            sol.newton.history
+        );
+        tips.push((u, z));
+    }
+    for w in tips.windows(2) {
+        assert!(w[1].1 > w[0].1, "tip deflection must grow with speed: {tips:?}");
+    }
+    // linear static aeroelastic answer at 10 m/s: (Omega^2 - dQ/dq) q = Q(0)
+    base.set_speed(10.0);
+    let ac = base.aircraft(&rom).unwrap();
+    let m = rom.m();
+    let mut solver = new_solver(&ac, 0.0).unwrap();
+    let wind = Vec3::new(base.alpha_rad.cos(), 0.0, base.alpha_rad.sin()) * 10.0;
+    let dt = 1.0 / 6.0 / 10.0;
+    let mut q_force = |q: &[f64]| {
+        let mut s = FlightState::at_rest(m);
+        s.q = q.to_vec();
+        evaluate(&ac, &mut solver, s, vec![], vec![], wind, dt)
+            .unwrap()
+            .loads
+            .generalized[6..]
+            .to_vec()
+    };
+    let q0 = q_force(&vec![0.0; m]);
+    let h = 1e-3;
+    let mut a = faer::Mat::<f64>::zeros(m, m);
+    for j in 0..m {
+        let mut qj = vec![0.0; m];
+        qj[j] = h;
+        let qf = q_force(&qj);
+        for i in 0..m {
+            a[(i, j)] = -(qf[i] - q0[i]) / h;
+        }
+        a[(j, j)] += rom.modes[j].omega2;
+    }
+    use faer::linalg::solvers::Solve;
+    let rhs = faer::Col::<f64>::from_fn(m, |i| q0[i]);
+    let ql = a.partial_piv_lu().solve(&rhs);
+    let ql: Vec<f64> = (0..m).map(|i| ql[i]).collect();
+    let g = rom.grids.iter().position(|g| g.id == 33).unwrap();
+    let lin_tip: f64 = (0..m).map(|p| rom.phi.at(6 * g + 2, p) * ql[p]).sum();
+    let nonlin = tips[1].1;
+    let rel = (nonlin - lin_tip).abs() / lin_tip.abs();
+    println!("10 m/s: nonlinear tip {nonlin:.6} m, linear {lin_tip:.6} m, difference {:.3} %", 100.0 * rel);
+    assert!(rel < 0.005, "{rel}");
+}
+
+/// Growth rate [1/s] and circular frequency [rad/s] of the peaks of `x(t)` after `t_start`.
+fn damping(t: &[f64], x: &[f64], t_start: f64) -> (f64, f64) {
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let mut peaks = Vec::new();
+    for k in 1..x.len() - 1 {
+        let (a, b, c) = (x[k - 1] - mean, x[k] - mean, x[k + 1] - mean);
+        if t[k] >= t_start && b.abs() > a.abs() && b.abs() >= c.abs() && a * b > 0.0 && b * c > 0.0 {
+            // parabola through the three samples for the peak time and value
+            let den = a - 2.0 * b + c;
+            let off = if den != 0.0 { 0.5 * (a - c) / den } else { 0.0 };
+            let dt = t[k + 1] - t[k];
+            peaks.push((t[k] + off * dt, (b - 0.25 * (a - c) * off).abs()));
+        }
+    }
+    assert!(peaks.len() >= 6, "too few peaks: {peaks:?}");
+    let n = peaks.len() as f64;
+    let (st, sy) = peaks.iter().fold((0.0, 0.0), |s, p| (s.0 + p.0, s.1 + p.1.ln()));
+    let (mt, my) = (st / n, sy / n);
+    let (num, den) = peaks.iter().fold((0.0, 0.0), |s, p| {
+        (s.0 + (p.0 - mt) * (p.1.ln() - my), s.1 + (p.0 - mt).powi(2))
+    });
+    // successive peaks of |x| are half a period apart
+    let half = (peaks[peaks.len() - 1].0 - peaks[0].0) / (n - 1.0);
+    (num / den, std::f64::consts::PI / half)
+}
+
+#[test]
+fn flutter_speed_and_frequency_from_the_time_response() {
+    let rom = rom();
+    let mut base = case("patil_flutter.toml");
+    let mut rates = Vec::new();
+    for u in [28.0, 31.0, 34.0, 37.0] {
+        base.set_speed(u);
+        let ac = base.aircraft(&rom).unwrap();
+        let (sol, solver) = clamped(&base, &ac, &flexrom::progress::Silent).unwrap();
+        let rec = time_run(&base, &ac, solver, sol.point, &flexrom::progress::Silent).unwrap();
+        if let Some(why) = &rec.stopped {
+            println!("U = {u}: stopped: {why}");
+        }
+        let t: Vec<f64> = rec.rows.iter().map(|r| r.t_s).collect();
+        let x: Vec<f64> = rec.rows.iter().map(|r| r.q[2]).collect();
+        let (sigma, omega) = damping(&t, &x, 0.6);
+        let sub: f64 = rec.rows.iter().map(|r| r.subiterations as f64).sum::<f64>() / rec.rows.len() as f64;
+        println!(
+            "U = {u:4.1} m/s: growth rate {sigma:+.4} 1/s, frequency {omega:.3} rad/s, {} steps, {:.1} sub-iterations per step, {:.1} s",
+            rec.steps, sub, rec.wall_time_s
+        );
+        rates.push((u, sigma, omega));
+    }
+    assert!(rates[0].1 < 0.0, "decays below the flutter speed: {rates:?}");
+    assert!(rates[rates.len() - 1].1 > 0.0, "grows above it: {rates:?}");
+    let k = rates.windows(2).position(|w| w[0].1 < 0.0 && w[1].1 >= 0.0).unwrap();
+    let (a, b) = (rates[k], rates[k + 1]);
+    let f = -a.1 / (b.1 - a.1);
+    let uf = a.0 + f * (b.0 - a.0);
+    let wf = a.2 + f * (b.2 - a.2);
+    println!(
+        "flutter: {uf:.2} m/s ({:+.2} % of 32.2), {wf:.2} rad/s ({:+.2} % of 22.6)",
+        100.0 * (uf / 32.2 - 1.0),
+        100.0 * (wf / 22.6 - 1.0)
+    );
+    assert!((uf / 32.2 - 1.0).abs() < 0.06, "{uf}");
+    assert!((wf / 22.6 - 1.0).abs() < 0.10, "{wf}");
+}
