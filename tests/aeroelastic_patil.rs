@@ -76,7 +76,7 @@ fn static_deflection_grows_with_dynamic_pressure_and_matches_the_linear_answer()
     let m = rom.m();
     let mut solver = new_solver(&ac, 0.0).unwrap();
     let wind = Vec3::new(base.alpha_rad.cos(), 0.0, base.alpha_rad.sin()) * 10.0;
-    let dt = 1.0 / 6.0 / 10.0;
+    let dt = flexrom::app::aeroelastic_run::steady_dt(&base, 10.0);
     let mut q_force = |q: &[f64]| {
         let mut s = FlightState::at_rest(m);
         s.q = q.to_vec();
@@ -136,26 +136,30 @@ fn damping(t: &[f64], x: &[f64], t_start: f64) -> (f64, f64) {
     (num / den, std::f64::consts::PI / half)
 }
 
-#[test]
-fn flutter_speed_and_frequency_from_the_time_response() {
-    let rom = rom();
+/// Flutter speed and frequency of the wing with `nc` chordwise panels (time step and wake rows follow: U dt is
+/// one panel, the wake keeps 20 chords) from runs at `speeds`: the zero of the growth rate, linearly interpolated.
+fn flutter(rom: &ReducedModel, nc: usize, speeds: &[f64]) -> (f64, f64) {
     let mut base = case("patil_flutter.toml");
+    base.aero.surfaces[0].panels_chord = nc;
+    base.wake_rows = 20 * nc;
     let mut rates = Vec::new();
-    for u in [28.0, 31.0, 34.0, 37.0] {
+    for &u in speeds {
         base.set_speed(u);
-        let ac = base.aircraft(&rom).unwrap();
+        if let Some(t) = &mut base.time {
+            t.dt_s = 1.0 / nc as f64 / u;
+        }
+        let ac = base.aircraft(rom).unwrap();
         let (sol, solver) = clamped(&base, &ac, &flexrom::progress::Silent).unwrap();
         let rec = time_run(&base, &ac, solver, sol.point, &flexrom::progress::Silent).unwrap();
-        if let Some(why) = &rec.stopped {
-            println!("U = {u}: stopped: {why}");
-        }
+        assert!(rec.stopped.is_none(), "{:?}", rec.stopped);
         let t: Vec<f64> = rec.rows.iter().map(|r| r.t_s).collect();
         let x: Vec<f64> = rec.rows.iter().map(|r| r.q[2]).collect();
         let (sigma, omega) = damping(&t, &x, 0.6);
         let sub: f64 = rec.rows.iter().map(|r| r.subiterations as f64).sum::<f64>() / rec.rows.len() as f64;
         println!(
-            "U = {u:4.1} m/s: growth rate {sigma:+.4} 1/s, frequency {omega:.3} rad/s, {} steps, {:.1} sub-iterations per step, {:.1} s",
-            rec.steps, sub, rec.wall_time_s
+            "{nc} chordwise panels, U = {u:4.1} m/s: growth rate {sigma:+.4} 1/s, frequency {omega:.3} rad/s, {} steps, \
+             {sub:.1} sub-iterations per step, {:.1} s",
+            rec.steps, rec.wall_time_s
         );
         rates.push((u, sigma, omega));
     }
@@ -164,13 +168,27 @@ fn flutter_speed_and_frequency_from_the_time_response() {
     let k = rates.windows(2).position(|w| w[0].1 < 0.0 && w[1].1 >= 0.0).unwrap();
     let (a, b) = (rates[k], rates[k + 1]);
     let f = -a.1 / (b.1 - a.1);
-    let uf = a.0 + f * (b.0 - a.0);
-    let wf = a.2 + f * (b.2 - a.2);
+    (a.0 + f * (b.0 - a.0), a.2 + f * (b.2 - a.2))
+}
+
+/// The lattice's flutter speed converges like 1 / n_chord (seen from 6 to 16 panels: 35.3, 34.7, 34.3, 34.0, 33.7
+/// m/s at 6, 8, 10, 12, 16); Richardson's extrapolation of 6 and 12 panels gives the converged value, which must
+/// be within 6 % of the strip-theory 32.2 m/s (above it: the three-dimensional lattice loses lift towards the
+/// tip, where the flutter mode moves most), and the frequency within 10 % of 22.6 rad/s.
+#[test]
+fn flutter_speed_and_frequency_from_the_time_response() {
+    let rom = rom();
+    let (u6, w6) = flutter(&rom, 6, &[33.0, 36.0]);
+    let (u12, w12) = flutter(&rom, 12, &[33.0, 36.0]);
+    let (uf, wf) = (2.0 * u12 - u6, 2.0 * w12 - w6);
     println!(
-        "flutter: {uf:.2} m/s ({:+.2} % of 32.2), {wf:.2} rad/s ({:+.2} % of 22.6)",
+        "flutter: {u6:.2} m/s, {w6:.2} rad/s (6 panels); {u12:.2} m/s, {w12:.2} rad/s (12 panels); extrapolated \
+         {uf:.2} m/s ({:+.2} % of 32.2), {wf:.2} rad/s ({:+.2} % of 22.6)",
         100.0 * (uf / 32.2 - 1.0),
         100.0 * (wf / 22.6 - 1.0)
     );
+    assert!(u6 > u12 && u12 > uf, "the lattice converges from above: {u6} {u12} {uf}");
     assert!((uf / 32.2 - 1.0).abs() < 0.06, "{uf}");
     assert!((wf / 22.6 - 1.0).abs() < 0.10, "{wf}");
+    assert!((w12 / 22.6 - 1.0).abs() < 0.10, "{w12}");
 }

@@ -28,6 +28,13 @@ pub struct DeflectionSchedule {
 }
 
 impl DeflectionSchedule {
+    /// A constant deflection [rad].
+    pub fn constant(rad: f64) -> Self {
+        Self {
+            t_s: vec![0.0],
+            rad: vec![rad],
+        }
+    }
     /// Deflection [rad] at `t` [s].
     pub fn at(&self, t: f64) -> f64 {
         let n = self.t_s.len();

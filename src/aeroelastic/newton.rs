@@ -1,8 +1,8 @@
 //! Newton's method for the steady aeroelastic problems (static aeroelastic solve, trim): residual r(x) = 0 with a
 //! forward-difference Jacobian (one residual evaluation per unknown; each is a steady lattice solve on the
 //! moved geometry, cheap after the first because the lattice re-solves by GMRES with its old factorization) and
-//! a backtracking line search on the largest scaled residual |r_i| / scale_i. Converged when that is below the
-//! tolerance; otherwise a typed error naming the residual that failed.
+//! a backtracking line search on the sum of squares of the scaled residuals r_i / scale_i. Converged when the
+//! largest scaled residual is below the tolerance; otherwise a typed error naming the residual that failed.
 
 use crate::aeroelastic::AeroelasticError;
 use crate::progress::Progress;
@@ -60,6 +60,11 @@ pub struct NewtonReport {
     pub evaluations: usize,
     /// Largest scaled residual at the start of each iteration, then at the solution.
     pub history: Vec<f64>,
+}
+
+/// Sum of squares of the scaled residuals: the merit function of the line search.
+fn merit(r: &[f64], res: &[Residual]) -> f64 {
+    r.iter().zip(res).map(|(v, s)| (v / s.scale).powi(2)).sum()
 }
 
 fn worst(r: &[f64], res: &[Residual]) -> (usize, f64) {
@@ -136,14 +141,15 @@ pub fn solve(
                 iteration: it,
             });
         }
-        // backtracking on the largest scaled residual
+        // backtracking (Armijo) on the sum of squares of the scaled residuals
+        let f0 = merit(&r, residuals);
         let mut lambda = 1.0;
         loop {
             let xt: Vec<f64> = (0..n).map(|i| x[i] + lambda * dx[i]).collect();
             let rt = f(&xt)?;
             evaluations += 1;
-            let (_, wt) = worst(&rt, residuals);
-            if wt < wv || lambda < 1.0 / 64.0 {
+            let ft = merit(&rt, residuals);
+            if ft <= (1.0 - 1e-4 * lambda) * f0 || lambda < 1.0 / 64.0 {
                 x = xt;
                 r = rt;
                 break;

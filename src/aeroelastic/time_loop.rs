@@ -42,12 +42,12 @@ pub struct CoupledOptions {
 }
 
 impl CoupledOptions {
-    /// Defaults for time step `dt_s`: 20 sub-iterations, 1e-6 relative, no absolute tolerance, 3x the range.
+    /// Defaults for time step `dt_s`: 20 sub-iterations, 1e-5 relative, no absolute tolerance, 3x the range.
     pub fn with_dt(dt_s: f64) -> Self {
         Self {
             dt_s,
             max_subiterations: 20,
-            relative_tolerance: 1e-6,
+            relative_tolerance: 1e-5,
             absolute_tolerance: 0.0,
             range_factor: 3.0,
         }

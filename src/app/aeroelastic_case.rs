@@ -218,7 +218,7 @@ fn sub_iter() -> usize {
     20
 }
 fn sub_tol() -> f64 {
-    1e-6
+    1e-5
 }
 fn every() -> usize {
     1

@@ -195,16 +195,16 @@ fn newton(case: &AeroelasticCase) -> NewtonOptions {
     })
 }
 
-/// The time step the steady wake is laid for.
-fn dt(case: &AeroelasticCase, speed: f64) -> f64 {
-    case.time.as_ref().map_or_else(
-        || {
-            let s = &case.aero.surfaces[0];
-            let c = (s.trailing_edge[0] - s.leading_edge[0]).norm();
-            c / s.panels_chord as f64 / speed
-        },
-        |t| t.dt_s * case.speed_m_s / speed,
-    )
+/// Length of the steady wake without a time run, in reference spans.
+pub const STEADY_WAKE_SPANS: f64 = 100.0;
+
+/// The time step the steady wake is laid for: the time run's (at `speed`), or without one a step that makes the
+/// wake rows reach [`STEADY_WAKE_SPANS`] spans (a steady wake, exact: equal rings in a row are one long ring).
+pub fn steady_dt(case: &AeroelasticCase, speed: f64) -> f64 {
+    match &case.time {
+        Some(t) => t.dt_s * case.speed_m_s / speed,
+        None => STEADY_WAKE_SPANS * case.aero.reference.span_m / ((case.wake_rows.max(2) - 1) as f64 * speed),
+    }
 }
 
 /// Trim the aircraft of `case` at `speed` [m/s] from `guess` (alpha, elevator, thrust).
@@ -226,7 +226,7 @@ pub fn trim_at(
         deflection: vec![],
         thrust_share: case.thrust_shares(),
         guess,
-        dt_s: dt(case, speed),
+        dt_s: steady_dt(case, speed),
         newton: newton(case),
     };
     let sol = trim(ac, &mut solver, &setup, progress)?;
@@ -279,7 +279,7 @@ pub fn clamped(
         speed_m_s: case.speed_m_s,
         alpha_rad: case.alpha_rad,
         deflection: vec![],
-        dt_s: dt(case, case.speed_m_s),
+        dt_s: steady_dt(case, case.speed_m_s),
         newton: newton(case),
     };
     let sol = clamped_static(ac, &mut solver, &setup, progress)?;

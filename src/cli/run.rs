@@ -1,7 +1,8 @@
 //! `flexrom run`: the X-HALE pipeline on the bundled deck, into `outputs/xhale/`: what is in
 //! the deck (inspect), its clamped normal modes (JSON + VTK), the reduced-order model (fit on
-//! corotational solves) and its validation against held-out nonlinear solves, and the rigid
-//! aircraft's steady vortex-lattice aerodynamics at 16 m/s.
+//! corotational solves) and its validation against held-out nonlinear solves, the rigid
+//! aircraft's steady vortex-lattice aerodynamics at 16 m/s, and the trim of the flexible aircraft
+//! (16 m/s and a 10-19 m/s sweep).
 
 use clap::Args;
 use std::path::PathBuf;
@@ -15,6 +16,9 @@ pub struct RunArgs {
     /// The aerodynamic case (default: the bundled X-HALE case).
     #[arg(long, default_value = "bdf-examples/aero/xhale_steady.toml")]
     pub aero: PathBuf,
+    /// The aeroelastic trim case (default: the bundled X-HALE case; the ROM fitted here replaces its `rom`).
+    #[arg(long, default_value = "bdf-examples/flight/xhale_trim.toml")]
+    pub trim: PathBuf,
     /// Output folder.
     #[arg(long, default_value = "outputs/xhale")]
     pub out: PathBuf,
@@ -31,12 +35,12 @@ pub struct RunArgs {
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&args.out)?;
     let deck = vec![args.deck.clone()];
-    eprintln!("[1/5] reading {}", args.deck.display());
+    eprintln!("[1/6] reading {}", args.deck.display());
     super::inspect::run(&super::inspect::InspectArgs {
         decks: deck.clone(),
         json: false,
     })?;
-    eprintln!("[2/5] clamped normal modes");
+    eprintln!("[2/6] clamped normal modes");
     super::modes::run(&super::modes::ModesArgs {
         decks: deck.clone(),
         count: Some(args.modes),
@@ -47,8 +51,9 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         out: Some(args.out.join("modes.json")),
         vtk: Some(args.out.join("modes_vtk")),
     })?;
-    eprintln!("[3/5] reduced-order model: load cases, corotational solves, fit");
+    eprintln!("[3/6] reduced-order model: load cases, corotational solves, fit");
     let rom = args.out.join("rom.json");
+    let rom_for_validation = rom.clone();
     super::fit::run(&super::fit::FitArgs {
         decks: deck.clone(),
         modes: args.rom_modes,
@@ -58,9 +63,9 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         spc: None,
         steps: 8,
     })?;
-    eprintln!("[4/5] validation against held-out nonlinear solutions");
+    eprintln!("[4/6] validation against held-out nonlinear solutions");
     let mut files = deck.clone();
-    files.push(rom);
+    files.push(rom_for_validation);
     super::validate::run(&super::validate::ValidateArgs {
         files,
         json: false,
@@ -69,10 +74,18 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         out: Some(args.out.join("validation")),
         levels: vec![0.1, 0.2, 0.3],
     })?;
-    eprintln!("[5/5] steady aerodynamics of the rigid aircraft");
+    eprintln!("[5/6] steady aerodynamics of the rigid aircraft");
     super::aero::run(&super::aero::AeroArgs {
         case: args.aero.clone(),
         out: Some(args.out.join("aero_steady")),
+    })?;
+    eprintln!("[6/6] trim of the flexible aircraft at 16 m/s and over 10-19 m/s");
+    super::trim::run(&super::trim::TrimArgs {
+        case: args.trim.clone(),
+        rom: Some(rom),
+        out: Some(args.out.join("trim")),
+        speed: None,
+        json: false,
     })?;
     eprintln!("results in {}", args.out.display());
     Ok(())
