@@ -142,27 +142,37 @@ fn flutter(rom: &ReducedModel, nc: usize, speeds: &[f64]) -> (f64, f64) {
     let mut base = case("patil_flutter.toml");
     base.aero.surfaces[0].panels_chord = nc;
     base.wake_rows = 20 * nc;
-    let mut rates = Vec::new();
-    for &u in speeds {
-        base.set_speed(u);
-        if let Some(t) = &mut base.time {
-            t.dt_s = 1.0 / nc as f64 / u;
-        }
-        let ac = base.aircraft(rom).unwrap();
-        let (sol, solver) = clamped(&base, &ac, &flexrom::progress::Silent).unwrap();
-        let rec = time_run(&base, &ac, solver, sol.point, &flexrom::progress::Silent).unwrap();
-        assert!(rec.stopped.is_none(), "{:?}", rec.stopped);
-        let t: Vec<f64> = rec.rows.iter().map(|r| r.t_s).collect();
-        let x: Vec<f64> = rec.rows.iter().map(|r| r.q[2]).collect();
-        let (sigma, omega) = damping(&t, &x, 0.6);
-        let sub: f64 = rec.rows.iter().map(|r| r.subiterations as f64).sum::<f64>() / rec.rows.len() as f64;
-        println!(
-            "{nc} chordwise panels, U = {u:4.1} m/s: growth rate {sigma:+.4} 1/s, frequency {omega:.3} rad/s, {} steps, \
-             {sub:.1} sub-iterations per step, {:.1} s",
-            rec.steps, rec.wall_time_s
-        );
-        rates.push((u, sigma, omega));
-    }
+    // the runs are independent (and mostly serial inside): one thread each
+    let rates: Vec<(f64, f64, f64)> = std::thread::scope(|scope| {
+        let runs: Vec<_> = speeds
+            .iter()
+            .map(|&u| {
+                let mut c = base.clone();
+                scope.spawn(move || {
+                    c.set_speed(u);
+                    if let Some(t) = &mut c.time {
+                        t.dt_s = 1.0 / nc as f64 / u;
+                    }
+                    let ac = c.aircraft(rom).unwrap();
+                    let (sol, solver) = clamped(&c, &ac, &flexrom::progress::Silent).unwrap();
+                    let rec = time_run(&c, &ac, solver, sol.point, &flexrom::progress::Silent).unwrap();
+                    assert!(rec.stopped.is_none(), "{:?}", rec.stopped);
+                    let t: Vec<f64> = rec.rows.iter().map(|r| r.t_s).collect();
+                    let x: Vec<f64> = rec.rows.iter().map(|r| r.q[2]).collect();
+                    let (sigma, omega) = damping(&t, &x, 0.6);
+                    let sub: f64 =
+                        rec.rows.iter().map(|r| r.subiterations as f64).sum::<f64>() / rec.rows.len() as f64;
+                    println!(
+                        "{nc} chordwise panels, U = {u:4.1} m/s: growth rate {sigma:+.4} 1/s, frequency {omega:.3} \
+                         rad/s, {} steps, {sub:.1} sub-iterations per step, {:.1} s",
+                        rec.steps, rec.wall_time_s
+                    );
+                    (u, sigma, omega)
+                })
+            })
+            .collect();
+        runs.into_iter().map(|h| h.join().unwrap()).collect()
+    });
     assert!(rates[0].1 < 0.0, "decays below the flutter speed: {rates:?}");
     assert!(rates[rates.len() - 1].1 > 0.0, "grows above it: {rates:?}");
     let k = rates.windows(2).position(|w| w[0].1 < 0.0 && w[1].1 >= 0.0).unwrap();
