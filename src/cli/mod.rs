@@ -4,6 +4,7 @@
 mod aero;
 mod deck;
 mod fit;
+mod fly;
 mod inspect;
 mod modes;
 mod run;
@@ -58,6 +59,10 @@ pub enum Command {
     /// elevator, thrust, elastic state; optionally over a speed sweep), or the static aeroelastic equilibrium of a
     /// clamped wing and its time response; JSON report, VTK of the deformed lattice and structure, CSV and plots.
     Trim(trim::TrimArgs),
+    /// Free flight of the flexible aircraft in the time domain: the case's trim, then the coupled lattice and
+    /// flight equations with its control inputs and gusts; CSV history, plots (tip, pitch, position, roll and
+    /// yaw), ParaView series of the lattice and wake.
+    Fly(fly::FlyArgs),
 }
 
 /// Parse the process arguments and run the chosen subcommand.
@@ -72,5 +77,6 @@ pub fn run() -> anyhow::Result<()> {
         Command::Aero(args) => aero::run(&args),
         Command::Solve(args) => solve::run(&args),
         Command::Trim(args) => trim::run(&args),
+        Command::Fly(args) => fly::run(&args),
     }
 }
