@@ -60,7 +60,12 @@ fn static_deflection_grows_with_dynamic_pressure_and_matches_the_linear_answer()
         let z = tip_z(&rom, &sol.point.state.q);
         println!(
             "U = {u:5.1} m/s: tip {z:.5} m, q {:?}, root force z {:.3} N, {} iterations, residuals {:?}",
-            sol.point.state.q.iter().map(|v| format!("{v:.3e}")).collect::<Vec<_>>(),
+            sol.point
+                .state
+                .q
+                .iter()
+                .map(|v| format!("{v:.3e}"))
+                .collect::<Vec<_>>(),
             sol.root_force_b.z,
             sol.newton.iterations,
             sol.newton.history
@@ -68,7 +73,10 @@ fn static_deflection_grows_with_dynamic_pressure_and_matches_the_linear_answer()
         tips.push((u, z));
     }
     for w in tips.windows(2) {
-        assert!(w[1].1 > w[0].1, "tip deflection must grow with speed: {tips:?}");
+        assert!(
+            w[1].1 > w[0].1,
+            "tip deflection must grow with speed: {tips:?}"
+        );
     }
     // linear static aeroelastic answer at 10 m/s: (Omega^2 - dQ/dq) q = Q(0)
     base.set_speed(10.0);
@@ -106,7 +114,10 @@ fn static_deflection_grows_with_dynamic_pressure_and_matches_the_linear_answer()
     let lin_tip: f64 = (0..m).map(|p| rom.phi.at(6 * g + 2, p) * ql[p]).sum();
     let nonlin = tips[1].1;
     let rel = (nonlin - lin_tip).abs() / lin_tip.abs();
-    println!("10 m/s: nonlinear tip {nonlin:.6} m, linear {lin_tip:.6} m, difference {:.3} %", 100.0 * rel);
+    println!(
+        "10 m/s: nonlinear tip {nonlin:.6} m, linear {lin_tip:.6} m, difference {:.3} %",
+        100.0 * rel
+    );
     assert!(rel < 0.005, "{rel}");
 }
 
@@ -116,7 +127,8 @@ fn damping(t: &[f64], x: &[f64], t_start: f64) -> (f64, f64) {
     let mut peaks = Vec::new();
     for k in 1..x.len() - 1 {
         let (a, b, c) = (x[k - 1] - mean, x[k] - mean, x[k + 1] - mean);
-        if t[k] >= t_start && b.abs() > a.abs() && b.abs() >= c.abs() && a * b > 0.0 && b * c > 0.0 {
+        if t[k] >= t_start && b.abs() > a.abs() && b.abs() >= c.abs() && a * b > 0.0 && b * c > 0.0
+        {
             // parabola through the three samples for the peak time and value
             let den = a - 2.0 * b + c;
             let off = if den != 0.0 { 0.5 * (a - c) / den } else { 0.0 };
@@ -126,7 +138,9 @@ fn damping(t: &[f64], x: &[f64], t_start: f64) -> (f64, f64) {
     }
     assert!(peaks.len() >= 6, "too few peaks: {peaks:?}");
     let n = peaks.len() as f64;
-    let (st, sy) = peaks.iter().fold((0.0, 0.0), |s, p| (s.0 + p.0, s.1 + p.1.ln()));
+    let (st, sy) = peaks
+        .iter()
+        .fold((0.0, 0.0), |s, p| (s.0 + p.0, s.1 + p.1.ln()));
     let (mt, my) = (st / n, sy / n);
     let (num, den) = peaks.iter().fold((0.0, 0.0), |s, p| {
         (s.0 + (p.0 - mt) * (p.1.ln() - my), s.1 + (p.0 - mt).powi(2))
@@ -173,9 +187,15 @@ fn flutter(rom: &ReducedModel, nc: usize, speeds: &[f64]) -> (f64, f64) {
             .collect();
         runs.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    assert!(rates[0].1 < 0.0, "decays below the flutter speed: {rates:?}");
+    assert!(
+        rates[0].1 < 0.0,
+        "decays below the flutter speed: {rates:?}"
+    );
     assert!(rates[rates.len() - 1].1 > 0.0, "grows above it: {rates:?}");
-    let k = rates.windows(2).position(|w| w[0].1 < 0.0 && w[1].1 >= 0.0).unwrap();
+    let k = rates
+        .windows(2)
+        .position(|w| w[0].1 < 0.0 && w[1].1 >= 0.0)
+        .unwrap();
     let (a, b) = (rates[k], rates[k + 1]);
     let f = -a.1 / (b.1 - a.1);
     (a.0 + f * (b.0 - a.0), a.2 + f * (b.2 - a.2))
@@ -197,7 +217,10 @@ fn flutter_speed_and_frequency_from_the_time_response() {
         100.0 * (uf / 32.2 - 1.0),
         100.0 * (wf / 22.6 - 1.0)
     );
-    assert!(u6 > u12 && u12 > uf, "the lattice converges from above: {u6} {u12} {uf}");
+    assert!(
+        u6 > u12 && u12 > uf,
+        "the lattice converges from above: {u6} {u12} {uf}"
+    );
     assert!((uf / 32.2 - 1.0).abs() < 0.06, "{uf}");
     assert!((wf / 22.6 - 1.0).abs() < 0.10, "{wf}");
     assert!((w12 / 22.6 - 1.0).abs() < 0.10, "{w12}");

@@ -48,8 +48,12 @@ fn coupling_conserves_work_on_a_moving_deformed_aircraft() {
     let case = case();
     let ac = case.aircraft(&rom).unwrap();
     let m = rom.m();
-    let q: Vec<f64> = (0..m).map(|p| 0.3 * rom.fit.q_scale[p] * (1.0 - 0.2 * p as f64)).collect();
-    let qdot: Vec<f64> = (0..m).map(|p| 0.5 * rom.fit.q_scale[p] * (0.7 - 0.3 * p as f64)).collect();
+    let q: Vec<f64> = (0..m)
+        .map(|p| 0.3 * rom.fit.q_scale[p] * (1.0 - 0.2 * p as f64))
+        .collect();
+    let qdot: Vec<f64> = (0..m)
+        .map(|p| 0.5 * rom.fit.q_scale[p] * (0.7 - 0.3 * p as f64))
+        .collect();
     let ns = ac.surfaces.len();
     let delta: Vec<f64> = (0..ns).map(|k| 0.01 * k as f64).collect();
     let ls = ac.surfaces.state(&q, &qdot, &delta, &[]);
@@ -59,7 +63,11 @@ fn coupling_conserves_work_on_a_moving_deformed_aircraft() {
     let mut forces = Vec::new();
     for g in &ls.surfaces.surfaces {
         for (k, x) in g.corners.iter().enumerate() {
-            forces.push(Vec3::new((k as f64).sin(), (1.3 * k as f64).cos(), 0.5 + x.y));
+            forces.push(Vec3::new(
+                (k as f64).sin(),
+                (1.3 * k as f64).cos(),
+                0.5 + x.y,
+            ));
         }
     }
     let gq = ac.surfaces.generalized_force(&ls, &forces);
@@ -76,7 +84,10 @@ fn coupling_conserves_work_on_a_moving_deformed_aircraft() {
     }
     let w: Vec<f64> = v.iter().chain(om.iter()).chain(&qdot).copied().collect();
     let qw: f64 = gq.iter().zip(&w).map(|(a, b)| a * b).sum();
-    println!("corner power {power:.12e} W, Q . w {qw:.12e} W, relative {:.2e}", (power - qw).abs() / scale);
+    println!(
+        "corner power {power:.12e} W, Q . w {qw:.12e} W, relative {:.2e}",
+        (power - qw).abs() / scale
+    );
     assert!((power - qw).abs() < 1e-12 * scale, "{power} vs {qw}");
     // corner velocities = d/dt of corner positions along (q + t qdot)
     let e = 1e-7;
@@ -93,7 +104,16 @@ fn coupling_conserves_work_on_a_moving_deformed_aircraft() {
     // the lattice's own loads: corner forces carry the panel loads' resultant and moment
     let mut solver = new_solver(&ac, 0.0).unwrap();
     let s = level_flight(16.0, 0.02, &q);
-    let p = evaluate(&ac, &mut solver, s, delta.clone(), vec![1.0; 5], Vec3::zeros(), 0.003).unwrap();
+    let p = evaluate(
+        &ac,
+        &mut solver,
+        s,
+        delta.clone(),
+        vec![1.0; 5],
+        Vec3::zeros(),
+        0.003,
+    )
+    .unwrap();
     let total: Vec3 = p.loads.panel.force.iter().sum();
     let corner: Vec3 = p.loads.panel.corner_force.iter().sum();
     let origin = Vec3::zeros();
@@ -124,7 +144,13 @@ fn stiffened(rom: &ReducedModel, factor: f64) -> ReducedModel {
 
 /// The rigid-geometry loads of the aero solver for the case's lattice at alpha, with hinge deflection `de` on
 /// `elevator`, and a steady wake of `wake_m`: (force, moment about the origin).
-fn rigid_loads(case: &AeroelasticCase, alpha: f64, elevator: &[usize], de: f64, wake_m: f64) -> (Vec3, Vec3) {
+fn rigid_loads(
+    case: &AeroelasticCase,
+    alpha: f64,
+    elevator: &[usize],
+    de: f64,
+    wake_m: f64,
+) -> (Vec3, Vec3) {
     let mut aero: AeroCase = case.aero.clone();
     aero.motion.alpha_rad = alpha;
     aero.motion.speed_m_s = case.speed_m_s;
@@ -156,7 +182,9 @@ fn stiff_structure_reproduces_the_rigid_lattice() {
     let ma = p.loads.moment_b;
     let ef = (fa - f).norm() / f.norm();
     let em = (ma - mo).norm() / (f.norm() * 0.2);
-    println!("trim, stiff: force {fa:?} vs rigid {f:?} ({ef:.2e}); moment {ma:?} vs {mo:?} ({em:.2e} of |F| c)");
+    println!(
+        "trim, stiff: force {fa:?} vs rigid {f:?} ({ef:.2e}); moment {ma:?} vs {mo:?} ({em:.2e} of |F| c)"
+    );
     assert!(ef < 1e-3 && em < 1e-3);
     // clamped wing in the tunnel at 2 deg, no gravity
     let mut cc = case.clone();
@@ -170,7 +198,9 @@ fn stiff_structure_reproduces_the_rigid_lattice() {
     let fa = p.loads.force_inviscid_b + p.loads.force_viscous_b;
     let ef = (fa - f).norm() / f.norm();
     let em = (p.loads.moment_b - mo).norm() / (f.norm() * 0.2);
-    println!("clamped, stiff: force {fa:?} vs rigid {f:?} ({ef:.2e}); moment error {em:.2e} of |F| c");
+    println!(
+        "clamped, stiff: force {fa:?} vs rigid {f:?} ({ef:.2e}); moment error {em:.2e} of |F| c"
+    );
     assert!(ef < 1e-3 && em < 1e-3);
     // the clamp carries the aerodynamic load
     assert!((sol.root_force_b + fa).norm() < 1e-6 * fa.norm());
@@ -189,12 +219,21 @@ fn trim_converges_from_10_to_19_m_s() {
         let tips: Vec<f64> = r.tips.iter().map(|t| t.deflection_m).collect();
         println!(
             "{u:5.1} m/s: alpha {:7.3} deg, elevator {:7.3} deg, thrust {:.3} N per motor, tips {tips:.4?} m, CL {:.4}, L/D {:.2}, {} iterations, {:.2} s",
-            r.alpha_deg, r.elevator_deg, sol.thrust_n, r.coefficients.cl, r.coefficients.l_over_d, r.iterations, r.wall_time_s
+            r.alpha_deg,
+            r.elevator_deg,
+            sol.thrust_n,
+            r.coefficients.cl,
+            r.coefficients.l_over_d,
+            r.iterations,
+            r.wall_time_s
         );
         assert!(r.iterations <= 8, "{}", r.iterations);
         // lift balances weight: the vertical (g) component of all forces is zero at the trim
         let lift = r.coefficients.cl * 0.5 * 1.22161 * u * u * 1.2;
-        assert!((lift / weight - 1.0).abs() < 0.02, "lift {lift} weight {weight}");
+        assert!(
+            (lift / weight - 1.0).abs() < 0.02,
+            "lift {lift} weight {weight}"
+        );
         assert!(sol.thrust_n > 0.0);
     }
 }

@@ -8,7 +8,7 @@
 
 use crate::aero::AeroError;
 use crate::aero::airfoil::CamberLine;
-use crate::aero::case_toml::{Counts, Mode, RawCase, RawProfile};
+use crate::aero::case_toml::{Counts, Mode, RawCase, RawGust, RawProfile};
 use crate::aero::flow::{Gust, GustProfile, RigidMotion, SpanwiseShape};
 use crate::aero::geometry::{Hinge, SurfaceSpec};
 use crate::aero::lattice::{Lattice, SurfaceState};
@@ -136,6 +136,39 @@ fn vec3(a: [f64; 3]) -> Vec3 {
     Vec3::new(a[0], a[1], a[2])
 }
 
+/// A gust table of a case file (`key`: its dotted key, e.g. `gust[0]`) checked and converted: the DARPA profile is
+/// the 1-cos profile with the cos(pi Y / b) spanwise form unless `spanwise` says otherwise.
+pub(crate) fn gust_from_raw(key: &str, g: &RawGust) -> Result<Gust, AeroError> {
+    let key = |f: &str| format!("{key}.{f}");
+    let (profile, default_shape) = match g.profile {
+        RawProfile::SharpEdged => (GustProfile::SharpEdged, SpanwiseShape::Uniform),
+        RawProfile::OneMinusCosine => (GustProfile::OneMinusCosine, SpanwiseShape::Uniform),
+        RawProfile::Darpa => (GustProfile::OneMinusCosine, SpanwiseShape::CosPiYOverB),
+    };
+    if profile == GustProfile::OneMinusCosine {
+        positive(&key("length_m"), g.length_m)?;
+    }
+    if g.sign != 1.0 && g.sign != -1.0 {
+        return Err(AeroError::config(key("sign"), "must be 1 or -1"));
+    }
+    let d = vec3(g.direction);
+    if !(d.norm() > 0.0) {
+        return Err(AeroError::config(
+            key("direction"),
+            "must be a non-zero vector",
+        ));
+    }
+    Ok(Gust {
+        profile,
+        amplitude_m_s: g.sign * g.amplitude_m_s,
+        length_m: g.length_m,
+        front_x_m: g.front_x_m,
+        direction: d.normalize(),
+        spanwise: g.spanwise.unwrap_or(default_shape),
+        semi_span_m: positive(&key("semi_span_m"), g.semi_span_m)?,
+    })
+}
+
 impl AeroCase {
     /// Read and validate a case file.
     pub fn from_file(path: &Path) -> Result<Self, AeroError> {
@@ -181,37 +214,12 @@ impl AeroCase {
                 2.0 * std::f64::consts::PI * positive("motion.frequency_hz", m.frequency_hz)?;
             motion.axis_point_m = vec3(m.axis_point_m);
         }
-        let mut gusts = Vec::new();
-        for (k, g) in raw.gust.iter().enumerate() {
-            let key = |f: &str| format!("gust[{k}].{f}");
-            let (profile, default_shape) = match g.profile {
-                RawProfile::SharpEdged => (GustProfile::SharpEdged, SpanwiseShape::Uniform),
-                RawProfile::OneMinusCosine => (GustProfile::OneMinusCosine, SpanwiseShape::Uniform),
-                RawProfile::Darpa => (GustProfile::OneMinusCosine, SpanwiseShape::CosPiYOverB),
-            };
-            if profile == GustProfile::OneMinusCosine {
-                positive(&key("length_m"), g.length_m)?;
-            }
-            if g.sign != 1.0 && g.sign != -1.0 {
-                return Err(AeroError::config(key("sign"), "must be 1 or -1"));
-            }
-            let d = vec3(g.direction);
-            if !(d.norm() > 0.0) {
-                return Err(AeroError::config(
-                    key("direction"),
-                    "must be a non-zero vector",
-                ));
-            }
-            gusts.push(Gust {
-                profile,
-                amplitude_m_s: g.sign * g.amplitude_m_s,
-                length_m: g.length_m,
-                front_x_m: g.front_x_m,
-                direction: d.normalize(),
-                spanwise: g.spanwise.unwrap_or(default_shape),
-                semi_span_m: positive(&key("semi_span_m"), g.semi_span_m)?,
-            });
-        }
+        let gusts = raw
+            .gust
+            .iter()
+            .enumerate()
+            .map(|(k, g)| gust_from_raw(&format!("gust[{k}]"), g))
+            .collect::<Result<Vec<_>, _>>()?;
         if raw.surface.is_empty() {
             return Err(AeroError::config(
                 "surface",

@@ -132,7 +132,12 @@ pub(crate) fn panel_loads(lat: &Lattice, inp: &LoadInputs<'_>, air: &dyn AirFiel
             let f = inp.rho * inp.dgamma_dt[u] * area;
             force_unsteady.push(f);
             let (i, j) = (r / surf.n_span, r % surf.n_span);
-            for v in [i * w + j, i * w + j + 1, (i + 1) * w + j, (i + 1) * w + j + 1] {
+            for v in [
+                i * w + j,
+                i * w + j + 1,
+                (i + 1) * w + j,
+                (i + 1) * w + j + 1,
+            ] {
                 vertex_force[voff + v] += 0.25 * f;
             }
             u += 1;

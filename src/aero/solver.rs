@@ -126,6 +126,16 @@ struct Factor {
     lu_key: Vec<Vec3>,
 }
 
+fn check_dt(dt: f64) -> Result<(), AeroError> {
+    if dt > 0.0 && dt.is_finite() {
+        Ok(())
+    } else {
+        Err(AeroError::State(format!(
+            "time step must be positive, got {dt}"
+        )))
+    }
+}
+
 fn same_geometry(a: &[Vec3], b: &[Vec3]) -> bool {
     a.len() == b.len()
         && a.iter()
@@ -288,11 +298,7 @@ impl UvlmSolver {
         air: &dyn AirField,
         dt: f64,
     ) -> Result<PanelLoads, AeroError> {
-        if !(dt > 0.0 && dt.is_finite()) {
-            return Err(AeroError::State(format!(
-                "time step must be positive, got {dt}"
-            )));
-        }
+        check_dt(dt)?;
         self.check_layout(state)?;
         let t_old = self.time;
         let t = t_old + dt;
@@ -425,11 +431,7 @@ impl UvlmSolver {
         air: &dyn AirField,
         dt: f64,
     ) -> Result<PanelLoads, AeroError> {
-        if !(dt > 0.0 && dt.is_finite()) {
-            return Err(AeroError::State(format!(
-                "time step must be positive, got {dt}"
-            )));
-        }
+        check_dt(dt)?;
         let t = self.time;
         let rows = self.settings.max_wake_rows.max(2);
         let span = (rows - 1) as f64 * dt;
@@ -446,7 +448,8 @@ impl UvlmSolver {
                 for k in 0..rows {
                     points.extend(te.iter().map(|p| p + air.velocity(p, t) * (k as f64 * dt)));
                 }
-                let te_gamma = &self.gamma[off + (s.n_chord - 1) * s.n_span..off + s.n_chord * s.n_span];
+                let te_gamma =
+                    &self.gamma[off + (s.n_chord - 1) * s.n_span..off + s.n_chord * s.n_span];
                 let gamma = (0..rows).flat_map(|_| te_gamma.iter().copied()).collect();
                 SurfaceWake {
                     n_span: s.n_span,
@@ -590,17 +593,20 @@ impl UvlmSolver {
                     });
                 }
             }
-            let f = self
-                .factor
-                .as_mut()
-                .ok_or_else(|| AeroError::Solve {
-                    t_s: t,
-                    message: "no influence matrix".into(),
-                })?;
+            let f = self.factor.as_mut().ok_or_else(|| AeroError::Solve {
+                t_s: t,
+                message: "no influence matrix".into(),
+            })?;
             if same_geometry(&f.lu_key, &key) {
                 f.lu.solve(&b)
             } else {
-                match gmres_lu(&f.aic, &f.lu, &b, self.settings.solve_tolerance, GMRES_MAX_ITER) {
+                match gmres_lu(
+                    &f.aic,
+                    &f.lu,
+                    &b,
+                    self.settings.solve_tolerance,
+                    GMRES_MAX_ITER,
+                ) {
                     Some(sol) => {
                         self.stats.gmres_iterations += sol.iterations;
                         if sol.iterations > REFACTOR_ITER {

@@ -109,7 +109,8 @@ pub fn add_to_corners(lat: &Lattice, drag: &[StripDrag], corner_force: &mut [Vec
 
 /// Total force [N] and moment [N m] about `point` of strip drags.
 pub fn totals(drag: &[StripDrag], point: &Vec3) -> (Vec3, Vec3) {
-    drag.iter().fold((Vec3::zeros(), Vec3::zeros()), |(f, m), d| {
-        (f + d.force, m + (d.point - point).cross(&d.force))
-    })
+    drag.iter()
+        .fold((Vec3::zeros(), Vec3::zeros()), |(f, m), d| {
+            (f + d.force, m + (d.point - point).cross(&d.force))
+        })
 }

@@ -62,7 +62,10 @@ impl Schedule {
                     (0.0, 0.0)
                 } else {
                     let w = 2.0 * PI * frequency_hz;
-                    (amplitude_rad * (w * tau).sin(), amplitude_rad * w * (w * tau).cos())
+                    (
+                        amplitude_rad * (w * tau).sin(),
+                        amplitude_rad * w * (w * tau).cos(),
+                    )
                 }
             }
             Schedule::Ramp {
@@ -120,8 +123,15 @@ pub struct ControlInput {
 }
 
 /// Deflections [rad] and rates [rad/s] of `n` surfaces at `t`: `base` plus every input.
-pub fn deflections(n: usize, base: &[f64], inputs: &[ControlInput], t: f64) -> (Vec<f64>, Vec<f64>) {
-    let mut d: Vec<f64> = (0..n).map(|k| base.get(k).copied().unwrap_or(0.0)).collect();
+pub fn deflections(
+    n: usize,
+    base: &[f64],
+    inputs: &[ControlInput],
+    t: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let mut d: Vec<f64> = (0..n)
+        .map(|k| base.get(k).copied().unwrap_or(0.0))
+        .collect();
     let mut r = vec![0.0; n];
     for inp in inputs {
         let (v, dv) = inp.schedule.at(t);

@@ -41,7 +41,9 @@ pub enum AeroelasticError {
         tolerance: f64,
     },
     /// The Newton matrix is singular (a trim variable has no effect on its residual).
-    #[error("{problem}: singular Jacobian at iteration {iteration} (does every trim variable act on the aircraft?)")]
+    #[error(
+        "{problem}: singular Jacobian at iteration {iteration} (does every trim variable act on the aircraft?)"
+    )]
     Singular {
         /// Which problem.
         problem: &'static str,

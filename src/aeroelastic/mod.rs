@@ -20,5 +20,5 @@ pub mod time_loop;
 pub use air::{AircraftAir, BodyMotion};
 pub use error::AeroelasticError;
 pub use model::{AeroLoads, Aircraft};
-pub use surfaces::{AeroSurfaces, Carrier, CarriedSurface, LatticeState};
+pub use surfaces::{AeroSurfaces, CarriedSurface, Carrier, LatticeState};
 pub use thrust::{Motor, Motors};

@@ -73,7 +73,11 @@ impl<'r> Aircraft<'r> {
                 self.rom.m()
             )));
         }
-        if let Some(z) = self.damping_ratio.iter().find(|z| !(**z >= 0.0 && z.is_finite())) {
+        if let Some(z) = self
+            .damping_ratio
+            .iter()
+            .find(|z| !(**z >= 0.0 && z.is_finite()))
+        {
             return Err(AeroelasticError::Input(format!(
                 "damping ratio {z} is not a non-negative number"
             )));

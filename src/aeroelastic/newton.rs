@@ -72,7 +72,10 @@ fn worst(r: &[f64], res: &[Residual]) -> (usize, f64) {
         .zip(res)
         .enumerate()
         .map(|(i, (v, s))| (i, (v / s.scale).abs()))
-        .fold((0, 0.0), |a, b| if b.1 > a.1 || b.1.is_nan() { b } else { a })
+        .fold(
+            (0, 0.0),
+            |a, b| if b.1 > a.1 || b.1.is_nan() { b } else { a },
+        )
 }
 
 /// Solve `f(x) = 0` from `x0` (see the module docs). `f` returns one residual per entry of `residuals`;

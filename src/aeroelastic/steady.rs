@@ -16,11 +16,11 @@
 //! (Fy, Mx, Mz) are not trim equations (a symmetric aircraft has none) and are reported.
 
 use crate::aero::UvlmSolver;
+use crate::aeroelastic::AeroelasticError;
 use crate::aeroelastic::air::{AircraftAir, BodyMotion};
 use crate::aeroelastic::model::{AeroLoads, Aircraft};
 use crate::aeroelastic::newton::{NewtonOptions, NewtonReport, Residual, Unknown, solve};
 use crate::aeroelastic::surfaces::LatticeState;
-use crate::aeroelastic::AeroelasticError;
 use crate::flight::FlightState;
 use crate::math::{UnitQuaternion, Vec3};
 use crate::progress::Progress;
@@ -57,9 +57,7 @@ pub fn evaluate(
     dt: f64,
 ) -> Result<SteadyPoint, AeroelasticError> {
     let m = ac.modes();
-    let lattice = ac
-        .surfaces
-        .state(&state.q, &vec![0.0; m], &deflection, &[]);
+    let lattice = ac.surfaces.state(&state.q, &vec![0.0; m], &deflection, &[]);
     let motion = BodyMotion::of(&state);
     let air = AircraftAir {
         before: motion,
@@ -70,7 +68,12 @@ pub fn evaluate(
     let panel = solver.solve_steady_start(&lattice.surfaces, &air, dt)?;
     let loads = ac.aero_loads(solver.lattice(), &lattice, panel, &air, state.t_s);
     let (thrust_force_b, qt) = ac.motors.forces(&state.q, &thrust_n);
-    let applied: Vec<f64> = loads.generalized.iter().zip(&qt).map(|(a, b)| a + b).collect();
+    let applied: Vec<f64> = loads
+        .generalized
+        .iter()
+        .zip(&qt)
+        .map(|(a, b)| a + b)
+        .collect();
     let (unbalanced, _) = ac.body.unbalanced_force(&state, &applied)?;
     Ok(SteadyPoint {
         state,
@@ -128,7 +131,14 @@ fn modal_unknowns(rom: &crate::rom::model::ReducedModel) -> Vec<Unknown> {
     (0..rom.m())
         .map(|p| Unknown {
             name: format!("q{}", p + 1),
-            step: 1e-4 * rom.fit.q_scale.get(p).copied().filter(|v| *v > 0.0).unwrap_or(1.0),
+            step: 1e-4
+                * rom
+                    .fit
+                    .q_scale
+                    .get(p)
+                    .copied()
+                    .filter(|v| *v > 0.0)
+                    .unwrap_or(1.0),
         })
         .collect()
 }
@@ -240,7 +250,9 @@ pub struct TrimSolution {
 
 /// The deflections of every surface for elevator `de` [rad].
 fn with_elevator(n: usize, base: &[f64], elevator: &[usize], de: f64) -> Vec<f64> {
-    let mut d: Vec<f64> = (0..n).map(|k| base.get(k).copied().unwrap_or(0.0)).collect();
+    let mut d: Vec<f64> = (0..n)
+        .map(|k| base.get(k).copied().unwrap_or(0.0))
+        .collect();
     for &k in elevator {
         d[k] += de;
     }
@@ -268,14 +280,20 @@ pub fn trim(
     let m = ac.modes();
     let ns = ac.surfaces.len();
     if ac.body.clamped {
-        return Err(AeroelasticError::Input("trim needs a free body, not a clamped one".into()));
+        return Err(AeroelasticError::Input(
+            "trim needs a free body, not a clamped one".into(),
+        ));
     }
     if setup.elevator.is_empty() || setup.elevator.iter().any(|&k| k >= ns) {
         return Err(AeroelasticError::Input(
             "trim needs an elevator: at least one surface, by a valid index".into(),
         ));
     }
-    if let Some(&k) = setup.elevator.iter().find(|&&k| ac.surfaces.surfaces()[k].spec.hinge.is_none()) {
+    if let Some(&k) = setup
+        .elevator
+        .iter()
+        .find(|&&k| ac.surfaces.surfaces()[k].spec.hinge.is_none())
+    {
         return Err(AeroelasticError::Input(format!(
             "elevator surface {} has no hinge",
             ac.surfaces.surfaces()[k].spec.name
@@ -290,7 +308,9 @@ pub fn trim(
     }
     let weight = ac.body.inertia().total_mass() * ac.body.gravity_g.norm();
     if !(weight > 0.0) {
-        return Err(AeroelasticError::Input("trim needs mass and gravity".into()));
+        return Err(AeroelasticError::Input(
+            "trim needs mass and gravity".into(),
+        ));
     }
     let chord = ac
         .surfaces
@@ -343,7 +363,15 @@ pub fn trim(
     ];
     unknowns.extend(modal_unknowns(ac.rom));
     let mut f = |x: &[f64]| Ok(pick(&eval(x)?.unbalanced));
-    let newton = solve("trim", x0, &unknowns, &residuals, setup.newton, &mut f, progress)?;
+    let newton = solve(
+        "trim",
+        x0,
+        &unknowns,
+        &residuals,
+        setup.newton,
+        &mut f,
+        progress,
+    )?;
     let x = newton.x.clone();
     let point = eval(&x)?;
     let u = &point.unbalanced;

@@ -14,8 +14,8 @@
 use crate::aero::geometry::SurfaceSpec;
 use crate::aero::lattice::{SurfaceGrid, SurfaceState};
 use crate::aeroelastic::AeroelasticError;
-use crate::flight::coupling::{CoupledState, nearest_grids};
 use crate::flight::CouplingPoints;
+use crate::flight::coupling::{CoupledState, nearest_grids};
 use crate::math::{UnitQuaternion, Vec3};
 use crate::rom::model::ReducedModel;
 
@@ -88,22 +88,24 @@ impl AeroSurfaces {
                             s.spec.name
                         )));
                     }
-                    let chosen = nearest_grids(rom, &g.corners, cand)
-                        .map_err(|source| AeroelasticError::Coupling {
+                    let chosen = nearest_grids(rom, &g.corners, cand).map_err(|source| {
+                        AeroelasticError::Coupling {
                             what: format!("surface {}", s.spec.name),
                             source,
-                        })?;
+                        }
+                    })?;
                     carried.push(Some(pts.len()..pts.len() + g.corners.len()));
                     pts.extend_from_slice(&g.corners);
                     grids.extend(chosen);
                 }
             }
         }
-        let points =
-            CouplingPoints::attach(rom, &pts, &grids).map_err(|source| AeroelasticError::Coupling {
+        let points = CouplingPoints::attach(rom, &pts, &grids).map_err(|source| {
+            AeroelasticError::Coupling {
                 what: "the lattice".into(),
                 source,
-            })?;
+            }
+        })?;
         Ok(Self {
             surfaces,
             rest,

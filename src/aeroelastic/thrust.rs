@@ -40,11 +40,12 @@ impl Motors {
         }
         let pts: Vec<Vec3> = motors.iter().map(|m| m.point_m).collect();
         let grids: Vec<usize> = motors.iter().map(|m| m.grid).collect();
-        let points =
-            CouplingPoints::attach(rom, &pts, &grids).map_err(|source| AeroelasticError::Coupling {
+        let points = CouplingPoints::attach(rom, &pts, &grids).map_err(|source| {
+            AeroelasticError::Coupling {
                 what: "the motors".into(),
                 source,
-            })?;
+            }
+        })?;
         let motors = motors
             .into_iter()
             .map(|mut m| {

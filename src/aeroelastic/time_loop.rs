@@ -232,7 +232,11 @@ impl<'a, 'r> Simulation<'a, 'r> {
         let scale = &self.ac.rom.fit.q_scale;
         for (p, q) in s.q.iter().enumerate() {
             if !q.is_finite() {
-                return Err(self.diverged(s.t_s, format!("modal coordinate q{}", p + 1), "is not finite".into()));
+                return Err(self.diverged(
+                    s.t_s,
+                    format!("modal coordinate q{}", p + 1),
+                    "is not finite".into(),
+                ));
             }
             let range = scale.get(p).copied().unwrap_or(f64::INFINITY);
             if q.abs() > self.options.range_factor * range {
@@ -247,8 +251,18 @@ impl<'a, 'r> Simulation<'a, 'r> {
                 ));
             }
         }
-        if !(s.position_g.iter().chain(s.velocity_b.iter()).chain(s.omega_b.iter()).all(|v| v.is_finite())) {
-            return Err(self.diverged(s.t_s, "the rigid-body state".into(), "is not finite".into()));
+        if !(s
+            .position_g
+            .iter()
+            .chain(s.velocity_b.iter())
+            .chain(s.omega_b.iter())
+            .all(|v| v.is_finite()))
+        {
+            return Err(self.diverged(
+                s.t_s,
+                "the rigid-body state".into(),
+                "is not finite".into(),
+            ));
         }
         Ok(())
     }
@@ -321,10 +335,19 @@ impl<'a, 'r> Simulation<'a, 'r> {
             let clock = Instant::now();
             let loads1 = ac.aero_loads(self.solver.lattice(), &ls1, panel, &air, t1);
             self.timing.coupling_s += clock.elapsed().as_secs_f64();
-            let r: Vec<f64> = loads1.generalized.iter().zip(&qa1).map(|(a, b)| a - b).collect();
+            let r: Vec<f64> = loads1
+                .generalized
+                .iter()
+                .zip(&qa1)
+                .map(|(a, b)| a - b)
+                .collect();
             let (rn, qn) = (norm(&r), norm(&loads1.generalized));
             if !(rn.is_finite() && qn.is_finite()) {
-                return Err(self.diverged(t1, "the aerodynamic force".into(), "is not finite".into()));
+                return Err(self.diverged(
+                    t1,
+                    "the aerodynamic force".into(),
+                    "is not finite".into(),
+                ));
             }
             let residual = rn / qn.max(1e-300);
             if rn <= opt.relative_tolerance * qn + opt.absolute_tolerance {

@@ -7,12 +7,14 @@
 // `!(x > 0.0)` is meant: NaN must fail these checks too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::aero::case::AeroCase;
-use crate::aero::flow::{Gust, GustProfile, SpanwiseShape};
+use crate::aero::case::{AeroCase, gust_from_raw};
+use crate::aero::flow::Gust;
 use crate::aero::viscous::ViscousAir;
 use crate::aero::{AeroError, WakeModel};
 use crate::aeroelastic::controls::{ControlInput, Schedule};
-use crate::aeroelastic::{AeroSurfaces, AeroelasticError, Aircraft, Carrier, CarriedSurface, Motor, Motors};
+use crate::aeroelastic::{
+    AeroSurfaces, AeroelasticError, Aircraft, CarriedSurface, Carrier, Motor, Motors,
+};
 use crate::flight::FreeFlexibleBody;
 use crate::math::Vec3;
 use crate::rom::model::{ReducedModel, StiffnessForm};
@@ -96,7 +98,7 @@ struct RawCase {
     #[serde(default)]
     control: Vec<RawControl>,
     #[serde(default)]
-    gust: Vec<RawGust>,
+    gust: Vec<crate::aero::case_toml::RawGust>,
     #[serde(default)]
     tips: Vec<u32>,
 }
@@ -260,35 +262,6 @@ enum RawSchedule {
     Table,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawGust {
-    profile: RawProfile,
-    amplitude_m_s: f64,
-    #[serde(default)]
-    length_m: f64,
-    #[serde(default)]
-    front_x_m: f64,
-    #[serde(default = "up")]
-    direction: [f64; 3],
-    spanwise: Option<SpanwiseShape>,
-    #[serde(default = "one")]
-    semi_span_m: f64,
-    #[serde(default = "one")]
-    sign: f64,
-}
-fn up() -> [f64; 3] {
-    [0.0, 0.0, 1.0]
-}
-
-#[derive(Debug, Deserialize, Clone, Copy, PartialEq)]
-#[serde(rename_all = "snake_case")]
-enum RawProfile {
-    SharpEdged,
-    OneMinusCosine,
-    Darpa,
-}
-
 /// The trim part of a case.
 #[derive(Debug, Clone)]
 pub struct TrimCase {
@@ -408,10 +381,12 @@ impl AeroelasticCase {
         })?;
         let names: Vec<String> = aero.surfaces.iter().map(|s| s.name.clone()).collect();
         let index = |key: &str, n: &str| {
-            names
-                .iter()
-                .position(|s| s == n)
-                .ok_or_else(|| cfg(key, format!("no surface `{n}` in the aero case (it has {names:?})")))
+            names.iter().position(|s| s == n).ok_or_else(|| {
+                cfg(
+                    key,
+                    format!("no surface `{n}` in the aero case (it has {names:?})"),
+                )
+            })
         };
         let f = &raw.flight;
         let speed = positive("flight.speed_m_s", f.speed_m_s)?;
@@ -428,12 +403,18 @@ impl AeroelasticCase {
             let mut ids = r.grids.clone();
             if let Some([a, b]) = r.grid_range {
                 if b < a {
-                    return Err(cfg(&format!("{key}.grid_range"), "the range runs backwards".into()));
+                    return Err(cfg(
+                        &format!("{key}.grid_range"),
+                        "the range runs backwards".into(),
+                    ));
                 }
                 ids.extend(a..=b);
             }
             if ids.is_empty() {
-                return Err(cfg(&format!("{key}.grids"), "give grids or grid_range".into()));
+                return Err(cfg(
+                    &format!("{key}.grids"),
+                    "give grids or grid_range".into(),
+                ));
             }
             rides.push((r.surfaces.clone(), ids));
         }
@@ -444,23 +425,38 @@ impl AeroelasticCase {
             .map(|(k, m)| {
                 let d = vec3(m.direction);
                 if !(d.norm() > 0.0) {
-                    return Err(cfg(&format!("motor[{k}].direction"), "must be a non-zero vector".into()));
+                    return Err(cfg(
+                        &format!("motor[{k}].direction"),
+                        "must be a non-zero vector".into(),
+                    ));
                 }
                 if !(m.share >= 0.0 && m.share.is_finite()) {
-                    return Err(cfg(&format!("motor[{k}].share"), "must be non-negative".into()));
+                    return Err(cfg(
+                        &format!("motor[{k}].share"),
+                        "must be non-negative".into(),
+                    ));
                 }
                 Ok((m.name.clone(), m.grid, m.point_m.map(vec3), d, m.share))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let damping = (raw.damping.ratio.unwrap_or(0.01), raw.damping.ratios.clone());
+        let damping = (
+            raw.damping.ratio.unwrap_or(0.01),
+            raw.damping.ratios.clone(),
+        );
         if !(damping.0 >= 0.0) || damping.1.iter().any(|z| !(*z >= 0.0)) {
-            return Err(cfg("damping.ratio", "damping ratios must be non-negative".into()));
+            return Err(cfg(
+                "damping.ratio",
+                "damping ratios must be non-negative".into(),
+            ));
         }
         let trim = match &raw.trim {
             None => None,
             Some(t) => {
                 if t.elevator.is_empty() {
-                    return Err(cfg("trim.elevator", "name at least one all-moving surface".into()));
+                    return Err(cfg(
+                        "trim.elevator",
+                        "name at least one all-moving surface".into(),
+                    ));
                 }
                 let elevator = t
                     .elevator
@@ -469,7 +465,10 @@ impl AeroelasticCase {
                     .collect::<Result<Vec<_>, _>>()?;
                 for (&k, n) in elevator.iter().zip(&t.elevator) {
                     if aero.surfaces[k].hinge.is_none() {
-                        return Err(cfg("trim.elevator", format!("surface `{n}` has no [surface.hinge]")));
+                        return Err(cfg(
+                            "trim.elevator",
+                            format!("surface `{n}` has no [surface.hinge]"),
+                        ));
                     }
                 }
                 for (i, v) in t.sweep_speeds_m_s.iter().enumerate() {
@@ -525,13 +524,19 @@ impl AeroelasticCase {
         for (k, c) in raw.control.iter().enumerate() {
             let key = |f: &str| format!("control[{k}].{f}");
             if !(c.gains.is_empty() || c.gains.len() == c.surfaces.len()) {
-                return Err(cfg(&key("gains"), "one gain per surface (or none: all 1)".into()));
+                return Err(cfg(
+                    &key("gains"),
+                    "one gain per surface (or none: all 1)".into(),
+                ));
             }
             let mut surfaces = Vec::new();
             for (i, n) in c.surfaces.iter().enumerate() {
                 let s = index(&key("surfaces"), n)?;
                 if aero.surfaces[s].hinge.is_none() {
-                    return Err(cfg(&key("surfaces"), format!("surface `{n}` has no [surface.hinge]")));
+                    return Err(cfg(
+                        &key("surfaces"),
+                        format!("surface `{n}` has no [surface.hinge]"),
+                    ));
                 }
                 surfaces.push((s, c.gains.get(i).copied().unwrap_or(1.0)));
             }
@@ -554,7 +559,10 @@ impl AeroelasticCase {
                 },
                 RawSchedule::Table => {
                     if c.t_s.is_empty() || c.t_s.len() != c.deflection_deg.len() {
-                        return Err(cfg(&key("deflection_deg"), "one value per t_s entry".into()));
+                        return Err(cfg(
+                            &key("deflection_deg"),
+                            "one value per t_s entry".into(),
+                        ));
                     }
                     if c.t_s.windows(2).any(|w| !(w[1] > w[0])) {
                         return Err(cfg(&key("t_s"), "times must increase".into()));
@@ -571,34 +579,20 @@ impl AeroelasticCase {
                 schedule,
             });
         }
-        let mut gusts = Vec::new();
-        for (k, g) in raw.gust.iter().enumerate() {
-            let key = |f: &str| format!("gust[{k}].{f}");
-            let (profile, default_shape) = match g.profile {
-                RawProfile::SharpEdged => (GustProfile::SharpEdged, SpanwiseShape::Uniform),
-                RawProfile::OneMinusCosine => (GustProfile::OneMinusCosine, SpanwiseShape::Uniform),
-                RawProfile::Darpa => (GustProfile::OneMinusCosine, SpanwiseShape::CosPiYOverB),
-            };
-            if profile == GustProfile::OneMinusCosine {
-                positive(&key("length_m"), g.length_m)?;
-            }
-            if g.sign != 1.0 && g.sign != -1.0 {
-                return Err(cfg(&key("sign"), "must be 1 or -1".into()));
-            }
-            let d = vec3(g.direction);
-            if !(d.norm() > 0.0) {
-                return Err(cfg(&key("direction"), "must be a non-zero vector".into()));
-            }
-            gusts.push(Gust {
-                profile,
-                amplitude_m_s: g.sign * g.amplitude_m_s,
-                length_m: g.length_m,
-                front_x_m: g.front_x_m,
-                direction: d.normalize(),
-                spanwise: g.spanwise.unwrap_or(default_shape),
-                semi_span_m: positive(&key("semi_span_m"), g.semi_span_m)?,
-            });
-        }
+        let gusts = raw
+            .gust
+            .iter()
+            .enumerate()
+            .map(|(k, g)| {
+                gust_from_raw(&format!("gust[{k}]"), g).map_err(|e| match e {
+                    AeroError::Config { key, message } => cfg(&key, message),
+                    other => CaseError::Aero {
+                        path: path.to_path_buf(),
+                        source: other,
+                    },
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         let rom_path = match rom {
             Some(p) => p.to_path_buf(),
             None => dir.join(&raw.rom),
@@ -647,7 +641,10 @@ impl AeroelasticCase {
         };
         let grid_index = |id: u32| {
             rom.grids.iter().position(|g| g.id == id).ok_or_else(|| {
-                err(AeroelasticError::Input(format!("grid {id} is not in the ROM {}", self.rom_path.display())))
+                err(AeroelasticError::Input(format!(
+                    "grid {id} is not in the ROM {}",
+                    self.rom_path.display()
+                )))
             })
         };
         let mut carriers = vec![Carrier::Body; self.aero.surfaces.len()];

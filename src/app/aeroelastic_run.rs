@@ -10,11 +10,11 @@
 
 use crate::aero::run::Snapshot;
 use crate::aero::vtk::snapshot_vtk;
-use crate::aeroelastic::steady::{
-    ClampedSetup, ClampedSolution, SteadyPoint, TrimSetup, TrimSolution, clamped_static, new_solver,
-    trim,
-};
 use crate::aeroelastic::newton::NewtonOptions;
+use crate::aeroelastic::steady::{
+    ClampedSetup, ClampedSolution, SteadyPoint, TrimSetup, TrimSolution, clamped_static,
+    new_solver, trim,
+};
 use crate::aeroelastic::time_loop::{CoupledOptions, Simulation};
 use crate::aeroelastic::{AeroelasticError, Aircraft};
 use crate::app::aeroelastic_case::AeroelasticCase;
@@ -143,7 +143,13 @@ pub fn tip_rows(rom: &ReducedModel, tips: &[usize]) -> FieldRows {
 }
 
 /// Tip reports at q.
-pub fn tips_at(rom: &ReducedModel, tips: &[usize], rows: &FieldRows, q: &[f64], half_span: f64) -> Vec<TipReport> {
+pub fn tips_at(
+    rom: &ReducedModel,
+    tips: &[usize],
+    rows: &FieldRows,
+    q: &[f64],
+    half_span: f64,
+) -> Vec<TipReport> {
     let v = rows.evaluate(q, &vec![0.0; q.len()]).value;
     tips.iter()
         .enumerate()
@@ -151,7 +157,12 @@ pub fn tips_at(rom: &ReducedModel, tips: &[usize], rows: &FieldRows, q: &[f64], 
             let u = [v[6 * k], v[6 * k + 1], v[6 * k + 2]];
             TipReport {
                 grid: rom.grids[g].id,
-                side: if rom.grids[g].x[1] < 0.0 { "left" } else { "right" }.into(),
+                side: if rom.grids[g].x[1] < 0.0 {
+                    "left"
+                } else {
+                    "right"
+                }
+                .into(),
                 displacement_m: u,
                 deflection_m: u[2],
                 deflection_percent_half_span: 100.0 * u[2] / half_span,
@@ -162,7 +173,12 @@ pub fn tips_at(rom: &ReducedModel, tips: &[usize], rows: &FieldRows, q: &[f64], 
 }
 
 /// Coefficients of aerodynamic force `inviscid` + `viscous` [N] in the body-frame air velocity `air_b`.
-pub fn coefficients(case: &AeroelasticCase, air_b: Vec3, inviscid: Vec3, viscous: Vec3) -> Coefficients {
+pub fn coefficients(
+    case: &AeroelasticCase,
+    air_b: Vec3,
+    inviscid: Vec3,
+    viscous: Vec3,
+) -> Coefficients {
     let u = air_b.norm();
     let q = 0.5 * case.air.density_kg_m3 * u * u * case.aero.reference.area_m2;
     let d = air_b / u;
@@ -187,12 +203,39 @@ fn air_at_origin(case: &AeroelasticCase, p: &SteadyPoint) -> Vec3 {
     }
 }
 
+/// The tips and the aerodynamic coefficients of a steady point.
+fn tips_and_coefficients(
+    case: &AeroelasticCase,
+    ac: &Aircraft<'_>,
+    p: &SteadyPoint,
+) -> (Vec<TipReport>, Coefficients) {
+    let tips = tip_grids(case, ac.rom);
+    let rows = tip_rows(ac.rom, &tips);
+    (
+        tips_at(
+            ac.rom,
+            &tips,
+            &rows,
+            &p.state.q,
+            0.5 * case.aero.reference.span_m,
+        ),
+        coefficients(
+            case,
+            air_at_origin(case, p),
+            p.loads.force_inviscid_b,
+            p.loads.force_viscous_b,
+        ),
+    )
+}
+
 /// Newton options of a case.
 fn newton(case: &AeroelasticCase) -> NewtonOptions {
-    case.trim.as_ref().map_or(NewtonOptions::default(), |t| NewtonOptions {
-        tolerance: t.tolerance,
-        max_iterations: t.max_iterations,
-    })
+    case.trim
+        .as_ref()
+        .map_or(NewtonOptions::default(), |t| NewtonOptions {
+            tolerance: t.tolerance,
+            max_iterations: t.max_iterations,
+        })
 }
 
 /// Length of the steady wake without a time run, in reference spans.
@@ -203,7 +246,10 @@ pub const STEADY_WAKE_SPANS: f64 = 100.0;
 pub fn steady_dt(case: &AeroelasticCase, speed: f64) -> f64 {
     match &case.time {
         Some(t) => t.dt_s * case.speed_m_s / speed,
-        None => STEADY_WAKE_SPANS * case.aero.reference.span_m / ((case.wake_rows.max(2) - 1) as f64 * speed),
+        None => {
+            STEADY_WAKE_SPANS * case.aero.reference.span_m
+                / ((case.wake_rows.max(2) - 1) as f64 * speed)
+        }
     }
 }
 
@@ -234,11 +280,14 @@ pub fn trim_at(
 }
 
 /// The report of a trim solution.
-pub fn trim_report(case: &AeroelasticCase, ac: &Aircraft<'_>, sol: &TrimSolution, speed: f64) -> TrimReport {
-    let rom = ac.rom;
-    let tips = tip_grids(case, rom);
-    let rows = tip_rows(rom, &tips);
+pub fn trim_report(
+    case: &AeroelasticCase,
+    ac: &Aircraft<'_>,
+    sol: &TrimSolution,
+    speed: f64,
+) -> TrimReport {
     let p = &sol.point;
+    let (tips, coefficients) = tips_and_coefficients(case, ac, p);
     TrimReport {
         title: case.title.clone(),
         speed_m_s: speed,
@@ -253,13 +302,8 @@ pub fn trim_report(case: &AeroelasticCase, ac: &Aircraft<'_>, sol: &TrimSolution
             .zip(&p.thrust_n)
             .map(|(m, t)| (m.name.clone(), *t))
             .collect(),
-        tips: tips_at(rom, &tips, &rows, &p.state.q, 0.5 * case.aero.reference.span_m),
-        coefficients: coefficients(
-            case,
-            air_at_origin(case, p),
-            p.loads.force_inviscid_b,
-            p.loads.force_viscous_b,
-        ),
+        tips,
+        coefficients,
         lateral_residuals: sol.lateral,
         iterations: sol.newton.iterations,
         evaluations: sol.newton.evaluations,
@@ -287,22 +331,19 @@ pub fn clamped(
 }
 
 /// The report of a clamped static solution.
-pub fn static_report(case: &AeroelasticCase, ac: &Aircraft<'_>, sol: &ClampedSolution) -> StaticReport {
-    let rom = ac.rom;
-    let tips = tip_grids(case, rom);
-    let rows = tip_rows(rom, &tips);
+pub fn static_report(
+    case: &AeroelasticCase,
+    ac: &Aircraft<'_>,
+    sol: &ClampedSolution,
+) -> StaticReport {
     let p = &sol.point;
+    let (tips, coefficients) = tips_and_coefficients(case, ac, p);
     StaticReport {
         title: case.title.clone(),
         speed_m_s: case.speed_m_s,
         alpha_deg: case.alpha_rad.to_degrees(),
-        tips: tips_at(rom, &tips, &rows, &p.state.q, 0.5 * case.aero.reference.span_m),
-        coefficients: coefficients(
-            case,
-            air_at_origin(case, p),
-            p.loads.force_inviscid_b,
-            p.loads.force_viscous_b,
-        ),
+        tips,
+        coefficients,
         root_force_n: sol.root_force_b.into(),
         root_moment_nm: sol.root_moment_b.into(),
         q: p.state.q.clone(),
@@ -384,7 +425,12 @@ fn row_of(
     let alpha = air.z.atan2(air.x);
     let beta = (air.y / air.norm()).clamp(-1.0, 1.0).asin();
     let t = tips_at(rom, tips, rows, &s.q, 0.5 * case.aero.reference.span_m);
-    let c = coefficients(case, air, sim.loads().force_inviscid_b, sim.loads().force_viscous_b);
+    let c = coefficients(
+        case,
+        air,
+        sim.loads().force_inviscid_b,
+        sim.loads().force_viscous_b,
+    );
     let a = sim.air();
     let nose_g = s.position_g + s.rot_g_from_b * nose_b;
     HistoryRow {
@@ -470,7 +516,8 @@ pub fn time_run(
     let steps = (tc.duration_s / tc.dt_s).round() as usize;
     progress.set_length(steps as u64);
     let mut rec = TimeRecord::default();
-    rec.rows.push(row_of(case, &sim, &tips, &rows, rom, 0, nose_b));
+    rec.rows
+        .push(row_of(case, &sim, &tips, &rows, rom, 0, nose_b));
     if tc.vtk_every > 0 {
         rec.vtk.push((0, vtk_of(&sim, &case.title)));
     }
@@ -478,8 +525,15 @@ pub fn time_run(
         match sim.step() {
             Ok(info) => {
                 if n % tc.output_every == 0 || n == steps {
-                    rec.rows
-                        .push(row_of(case, &sim, &tips, &rows, rom, info.subiterations, nose_b));
+                    rec.rows.push(row_of(
+                        case,
+                        &sim,
+                        &tips,
+                        &rows,
+                        rom,
+                        info.subiterations,
+                        nose_b,
+                    ));
                 }
                 if tc.vtk_every > 0 && n % tc.vtk_every == 0 {
                     rec.vtk.push((n, vtk_of(&sim, &case.title)));
@@ -514,7 +568,11 @@ pub fn history_csv(case: &AeroelasticCase, rows: &[HistoryRow]) -> String {
         _ => format!("tip{}", k + 1),
     };
     for k in 0..n_tips {
-        let _ = write!(s, ",{0}_tip_z_m,{0}_tip_pct_half_span,{0}_tip_twist_deg", sides(k));
+        let _ = write!(
+            s,
+            ",{0}_tip_z_m,{0}_tip_pct_half_span,{0}_tip_twist_deg",
+            sides(k)
+        );
     }
     let m = rows.first().map_or(0, |r| r.q.len());
     for p in 0..m {
@@ -538,7 +596,11 @@ pub fn history_csv(case: &AeroelasticCase, rows: &[HistoryRow]) -> String {
             let _ = write!(s, ",{v:.9e}");
         }
         for k in 0..r.tip_m.len() {
-            let _ = write!(s, ",{:.9e},{:.9e},{:.9e}", r.tip_m[k], r.tip_percent[k], r.tip_twist_deg[k]);
+            let _ = write!(
+                s,
+                ",{:.9e},{:.9e},{:.9e}",
+                r.tip_m[k], r.tip_percent[k], r.tip_twist_deg[k]
+            );
         }
         for v in r.q.iter().chain(&r.cl_cd).chain(&r.controls_deg) {
             let _ = write!(s, ",{v:.9e}");
@@ -556,16 +618,28 @@ pub fn steady_vtk(title: &str, rom: &ReducedModel, p: &SteadyPoint) -> (String, 
         gamma: p.loads.panel.gamma.clone(),
         wakes: vec![],
     };
-    (snapshot_vtk(&snap, title), structure_vtk(title, rom, &p.state.q))
+    (
+        snapshot_vtk(&snap, title),
+        structure_vtk(title, rom, &p.state.q),
+    )
 }
 
 /// VTK text of the ROM's grids displaced by u(q) (points with the displacement and the grid id).
 pub fn structure_vtk(title: &str, rom: &ReducedModel, q: &[f64]) -> String {
     let u = rom.displacement(q);
     let n = rom.grids.len();
-    let mut s = format!("# vtk DataFile Version 3.0\n{}\nASCII\nDATASET POLYDATA\nPOINTS {n} double\n", title.replace('\n', " "));
+    let mut s = format!(
+        "# vtk DataFile Version 3.0\n{}\nASCII\nDATASET POLYDATA\nPOINTS {n} double\n",
+        title.replace('\n', " ")
+    );
     for (i, g) in rom.grids.iter().enumerate() {
-        let _ = writeln!(s, "{:.9e} {:.9e} {:.9e}", g.x[0] + u[6 * i], g.x[1] + u[6 * i + 1], g.x[2] + u[6 * i + 2]);
+        let _ = writeln!(
+            s,
+            "{:.9e} {:.9e} {:.9e}",
+            g.x[0] + u[6 * i],
+            g.x[1] + u[6 * i + 1],
+            g.x[2] + u[6 * i + 2]
+        );
     }
     let _ = writeln!(s, "VERTICES {n} {}", 2 * n);
     for i in 0..n {
@@ -573,7 +647,13 @@ pub fn structure_vtk(title: &str, rom: &ReducedModel, q: &[f64]) -> String {
     }
     let _ = writeln!(s, "POINT_DATA {n}\nVECTORS displacement double");
     for i in 0..n {
-        let _ = writeln!(s, "{:.9e} {:.9e} {:.9e}", u[6 * i], u[6 * i + 1], u[6 * i + 2]);
+        let _ = writeln!(
+            s,
+            "{:.9e} {:.9e} {:.9e}",
+            u[6 * i],
+            u[6 * i + 1],
+            u[6 * i + 2]
+        );
     }
     let _ = writeln!(s, "SCALARS grid_id int 1\nLOOKUP_TABLE default");
     for g in &rom.grids {

@@ -36,9 +36,15 @@ pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
         case.set_speed(u);
     }
     if case.clamped {
-        anyhow::bail!("{}: `flexrom fly` is for a free aircraft (flight.clamped = false); `flexrom trim` runs clamped wings", args.case.display());
+        anyhow::bail!(
+            "{}: `flexrom fly` is for a free aircraft (flight.clamped = false); `flexrom trim` runs clamped wings",
+            args.case.display()
+        );
     }
-    let t = case.trim.clone().context("the case has no [trim] table: `fly` starts from the trim")?;
+    let t = case
+        .trim
+        .clone()
+        .context("the case has no [trim] table: `fly` starts from the trim")?;
     if case.time.is_none() {
         anyhow::bail!("{}: the case has no [time] table", args.case.display());
     }
@@ -70,21 +76,46 @@ pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
         rec.rows.iter().map(|r| (r.t_s, f(r))).collect()
     };
     let plots: [(&str, &str, Vec<(&str, Vec<(f64, f64)>)>); 3] = [
-        ("pitch", "pitch theta [deg]", vec![("theta", col(&|r| r.euler_deg[1]))]),
-        ("position", "inertial position [m]", vec![
-            ("x - x0 + U t", col(&|r| r.position_m[0] + case.speed_m_s * r.t_s)),
-            ("z", col(&|r| r.position_m[2])),
-        ]),
-        ("roll_yaw", "roll phi and yaw psi [deg]", vec![
-            ("phi", col(&|r| r.euler_deg[0])),
-            ("psi", col(&|r| r.euler_deg[2])),
-        ]),
+        (
+            "pitch",
+            "pitch theta [deg]",
+            vec![("theta", col(&|r| r.euler_deg[1]))],
+        ),
+        (
+            "position",
+            "inertial position [m]",
+            vec![
+                (
+                    "x - x0 + U t",
+                    col(&|r| r.position_m[0] + case.speed_m_s * r.t_s),
+                ),
+                ("z", col(&|r| r.position_m[2])),
+            ],
+        ),
+        (
+            "roll_yaw",
+            "roll phi and yaw psi [deg]",
+            vec![
+                ("phi", col(&|r| r.euler_deg[0])),
+                ("psi", col(&|r| r.euler_deg[2])),
+            ],
+        ),
     ];
     for (name, label, series) in &plots {
-        let s: Vec<Series> = series.iter().map(|(n, p)| Series { name: n, points: p }).collect();
+        let s: Vec<Series> = series
+            .iter()
+            .map(|(n, p)| Series { name: n, points: p })
+            .collect();
         for ext in ["svg", "png"] {
-            plot_series(&out.join(format!("{name}.{ext}")), &format!("{}: {label}", case.title), "t [s]", label, &s, false)
-                .map_err(|e| anyhow::anyhow!("plot {name}: {e}"))?;
+            plot_series(
+                &out.join(format!("{name}.{ext}")),
+                &format!("{}: {label}", case.title),
+                "t [s]",
+                label,
+                &s,
+                false,
+            )
+            .map_err(|e| anyhow::anyhow!("plot {name}: {e}"))?;
         }
     }
     let peak = rec
@@ -92,7 +123,12 @@ pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
         .iter()
         .flat_map(|r| r.tip_m.iter().copied())
         .fold(f64::NEG_INFINITY, f64::max);
-    let (tmin, tmax) = rec.rows.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, r| (a.0.min(r.euler_deg[1]), a.1.max(r.euler_deg[1])));
+    let (tmin, tmax) = rec
+        .rows
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, r| {
+            (a.0.min(r.euler_deg[1]), a.1.max(r.euler_deg[1]))
+        });
     println!(
         "{}: {:.2} s of flight in {:.1} s wall; peak tip deflection {:.4} m ({:.1} % of the half span), pitch {:.3} .. {:.3} deg; results in {}",
         case.title,
@@ -105,7 +141,10 @@ pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
         out.display()
     );
     if let Some(why) = &rec.stopped {
-        anyhow::bail!("{why} (history so far in {})", out.join("history.csv").display());
+        anyhow::bail!(
+            "{why} (history so far in {})",
+            out.join("history.csv").display()
+        );
     }
     Ok(())
 }

@@ -42,24 +42,48 @@ fn out_dir(case: &Path, out: &Option<PathBuf>) -> PathBuf {
 }
 
 fn print_trim(r: &TrimReport) {
-    println!("trim of {} at {:.2} m/s, rho {:.5} kg/m^3, mass {:.4} kg", r.title, r.speed_m_s, r.density_kg_m3, r.mass_kg);
+    println!(
+        "trim of {} at {:.2} m/s, rho {:.5} kg/m^3, mass {:.4} kg",
+        r.title, r.speed_m_s, r.density_kg_m3, r.mass_kg
+    );
     println!("  alpha (pitch)   {:>9.4} deg", r.alpha_deg);
     println!("  elevator        {:>9.4} deg", r.elevator_deg);
     let total: f64 = r.thrust_n.iter().map(|t| t.1).sum();
-    println!("  thrust          {:>9.4} N in all, per motor: {}", total, r.thrust_n.iter().map(|(n, t)| format!("{n} {t:.4}")).collect::<Vec<_>>().join(", "));
+    println!(
+        "  thrust          {:>9.4} N in all, per motor: {}",
+        total,
+        r.thrust_n
+            .iter()
+            .map(|(n, t)| format!("{n} {t:.4}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     for t in &r.tips {
         println!(
             "  {} tip (grid {}) deflection {:.4} m = {:.2} % of the half span, displacement ({:.4}, {:.4}, {:.4}) m, twist {:.3} deg",
-            t.side, t.grid, t.deflection_m, t.deflection_percent_half_span, t.displacement_m[0], t.displacement_m[1], t.displacement_m[2], t.twist_deg
+            t.side,
+            t.grid,
+            t.deflection_m,
+            t.deflection_percent_half_span,
+            t.displacement_m[0],
+            t.displacement_m[1],
+            t.displacement_m[2],
+            t.twist_deg
         );
     }
     let c = &r.coefficients;
-    println!("  CL {:.5}  CD {:.5} (induced {:.5}, viscous {:.5})  L/D {:.2}", c.cl, c.cd, c.cd_induced, c.cd_viscous, c.l_over_d);
+    println!(
+        "  CL {:.5}  CD {:.5} (induced {:.5}, viscous {:.5})  L/D {:.2}",
+        c.cl, c.cd, c.cd_induced, c.cd_viscous, c.l_over_d
+    );
     println!(
         "  lateral residuals (not trimmed): Fy {:.3e} N, Mx {:.3e} N m, Mz {:.3e} N m",
         r.lateral_residuals[0], r.lateral_residuals[1], r.lateral_residuals[2]
     );
-    println!("  {} Newton iterations, {} lattice solves, {:.2} s", r.iterations, r.evaluations, r.wall_time_s);
+    println!(
+        "  {} Newton iterations, {} lattice solves, {:.2} s",
+        r.iterations, r.evaluations, r.wall_time_s
+    );
 }
 
 /// Run `flexrom trim`.
@@ -87,14 +111,34 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
         if args.json {
             println!("{}", serde_json::to_string_pretty(&rep)?);
         } else {
-            println!("static aeroelastic solution of {} at {:.3} m/s, alpha {:.3} deg", rep.title, rep.speed_m_s, rep.alpha_deg);
+            println!(
+                "static aeroelastic solution of {} at {:.3} m/s, alpha {:.3} deg",
+                rep.title, rep.speed_m_s, rep.alpha_deg
+            );
             for t in &rep.tips {
-                println!("  {} tip (grid {}): deflection {:.5} m ({:.2} % of the half span), twist {:.4} deg", t.side, t.grid, t.deflection_m, t.deflection_percent_half_span, t.twist_deg);
+                println!(
+                    "  {} tip (grid {}): deflection {:.5} m ({:.2} % of the half span), twist {:.4} deg",
+                    t.side, t.grid, t.deflection_m, t.deflection_percent_half_span, t.twist_deg
+                );
             }
             let c = &rep.coefficients;
-            println!("  CL {:.5}  CD_induced {:.6}  CD_viscous {:.6}", c.cl, c.cd_induced, c.cd_viscous);
-            println!("  root force ({:.4}, {:.4}, {:.4}) N, root moment ({:.4}, {:.4}, {:.4}) N m", rep.root_force_n[0], rep.root_force_n[1], rep.root_force_n[2], rep.root_moment_nm[0], rep.root_moment_nm[1], rep.root_moment_nm[2]);
-            println!("  {} Newton iterations, {:.2} s", rep.iterations, rep.wall_time_s);
+            println!(
+                "  CL {:.5}  CD_induced {:.6}  CD_viscous {:.6}",
+                c.cl, c.cd_induced, c.cd_viscous
+            );
+            println!(
+                "  root force ({:.4}, {:.4}, {:.4}) N, root moment ({:.4}, {:.4}, {:.4}) N m",
+                rep.root_force_n[0],
+                rep.root_force_n[1],
+                rep.root_force_n[2],
+                rep.root_moment_nm[0],
+                rep.root_moment_nm[1],
+                rep.root_moment_nm[2]
+            );
+            println!(
+                "  {} Newton iterations, {:.2} s",
+                rep.iterations, rep.wall_time_s
+            );
         }
         if case.time.is_some() {
             let pb = bar("time steps {bar:40} {pos}/{len} {elapsed_precise} eta {eta}");
@@ -102,12 +146,18 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
             pb.finish_and_clear();
             write_history(&case, &out, &rec)?;
             if let Some(why) = &rec.stopped {
-                anyhow::bail!("{why} (history so far in {})", out.join("history.csv").display());
+                anyhow::bail!(
+                    "{why} (history so far in {})",
+                    out.join("history.csv").display()
+                );
             }
         }
         return Ok(());
     }
-    let t = case.trim.as_ref().context("the case has no [trim] table (and is not clamped)")?;
+    let t = case
+        .trim
+        .as_ref()
+        .context("the case has no [trim] table (and is not clamped)")?;
     let pb = bar("trim Newton {bar:30} {pos}/{len} {elapsed_precise}");
     let (sol, _) = trim_at(&case, &ac, case.speed_m_s, t.guess, &pb)?;
     pb.finish_and_clear();
@@ -135,12 +185,31 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
         write_sweep(&out, &sweep)?;
         if !args.json {
             println!("\ntrim sweep ({} speeds):", sweep.len());
-            println!("{:>8} {:>10} {:>12} {:>12} {:>12} {:>12} {:>8} {:>8} {:>8}", "U_m_s", "alpha_deg", "elevator_deg", "thrust_N", "tip_left_m", "tip_right_m", "CL", "L/D", "time_s");
+            println!(
+                "{:>8} {:>10} {:>12} {:>12} {:>12} {:>12} {:>8} {:>8} {:>8}",
+                "U_m_s",
+                "alpha_deg",
+                "elevator_deg",
+                "thrust_N",
+                "tip_left_m",
+                "tip_right_m",
+                "CL",
+                "L/D",
+                "time_s"
+            );
             for r in &sweep {
                 let tip = |k: usize| r.tips.get(k).map_or(f64::NAN, |t| t.deflection_m);
                 println!(
                     "{:>8.2} {:>10.4} {:>12.4} {:>12.4} {:>12.4} {:>12.4} {:>8.4} {:>8.2} {:>8.2}",
-                    r.speed_m_s, r.alpha_deg, r.elevator_deg, r.thrust_n.iter().map(|t| t.1).sum::<f64>(), tip(0), tip(1), r.coefficients.cl, r.coefficients.l_over_d, r.wall_time_s
+                    r.speed_m_s,
+                    r.alpha_deg,
+                    r.elevator_deg,
+                    r.thrust_n.iter().map(|t| t.1).sum::<f64>(),
+                    tip(0),
+                    tip(1),
+                    r.coefficients.cl,
+                    r.coefficients.l_over_d,
+                    r.wall_time_s
                 );
             }
         }
@@ -154,22 +223,54 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
 
 /// `trim_sweep.csv` and plots of alpha, elevator, thrust and tip deflection against speed.
 fn write_sweep(out: &Path, sweep: &[TrimReport]) -> anyhow::Result<()> {
-    let mut csv = String::from("speed_m_s,alpha_deg,elevator_deg,thrust_total_n,tip_left_z_m,tip_right_z_m,tip_left_pct,tip_right_pct,cl,cd,l_over_d,iterations,wall_time_s\n");
+    let mut csv = String::from(
+        "speed_m_s,alpha_deg,elevator_deg,thrust_total_n,tip_left_z_m,tip_right_z_m,tip_left_pct,tip_right_pct,cl,cd,l_over_d,iterations,wall_time_s\n",
+    );
     for r in sweep {
-        let tip = |k: usize| r.tips.get(k).map_or((f64::NAN, f64::NAN), |t| (t.deflection_m, t.deflection_percent_half_span));
+        let tip = |k: usize| {
+            r.tips.get(k).map_or((f64::NAN, f64::NAN), |t| {
+                (t.deflection_m, t.deflection_percent_half_span)
+            })
+        };
         csv.push_str(&format!(
             "{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.6},{:.6},{:.4},{},{:.3}\n",
-            r.speed_m_s, r.alpha_deg, r.elevator_deg, r.thrust_n.iter().map(|t| t.1).sum::<f64>(), tip(0).0, tip(1).0, tip(0).1, tip(1).1,
-            r.coefficients.cl, r.coefficients.cd, r.coefficients.l_over_d, r.iterations, r.wall_time_s
+            r.speed_m_s,
+            r.alpha_deg,
+            r.elevator_deg,
+            r.thrust_n.iter().map(|t| t.1).sum::<f64>(),
+            tip(0).0,
+            tip(1).0,
+            tip(0).1,
+            tip(1).1,
+            r.coefficients.cl,
+            r.coefficients.cd,
+            r.coefficients.l_over_d,
+            r.iterations,
+            r.wall_time_s
         ));
     }
     write_atomic(&out.join("trim_sweep.csv"), csv.as_bytes())?;
-    let col = |f: &dyn Fn(&TrimReport) -> f64| -> Vec<(f64, f64)> { sweep.iter().map(|r| (r.speed_m_s, f(r))).collect() };
+    let col = |f: &dyn Fn(&TrimReport) -> f64| -> Vec<(f64, f64)> {
+        sweep.iter().map(|r| (r.speed_m_s, f(r))).collect()
+    };
     let plots: [(&str, &str, Vec<(f64, f64)>); 4] = [
         ("alpha", "alpha [deg]", col(&|r| r.alpha_deg)),
         ("elevator", "elevator [deg]", col(&|r| r.elevator_deg)),
-        ("thrust", "total thrust [N]", col(&|r| r.thrust_n.iter().map(|t| t.1).sum())),
-        ("tip", "tip deflection [m]", col(&|r| r.tips.iter().map(|t| t.deflection_m).fold(f64::NEG_INFINITY, f64::max))),
+        (
+            "thrust",
+            "total thrust [N]",
+            col(&|r| r.thrust_n.iter().map(|t| t.1).sum()),
+        ),
+        (
+            "tip",
+            "tip deflection [m]",
+            col(&|r| {
+                r.tips
+                    .iter()
+                    .map(|t| t.deflection_m)
+                    .fold(f64::NEG_INFINITY, f64::max)
+            }),
+        ),
     ];
     for (name, label, pts) in &plots {
         for ext in ["svg", "png"] {
@@ -193,25 +294,52 @@ pub fn write_history(
     out: &Path,
     rec: &crate::app::aeroelastic_run::TimeRecord,
 ) -> anyhow::Result<()> {
-    write_atomic(&out.join("history.csv"), history_csv(case, &rec.rows).as_bytes())?;
+    write_atomic(
+        &out.join("history.csv"),
+        history_csv(case, &rec.rows).as_bytes(),
+    )?;
     let n_tips = rec.rows.first().map_or(0, |r| r.tip_m.len());
     let tips: Vec<Vec<(f64, f64)>> = (0..n_tips)
         .map(|k| rec.rows.iter().map(|r| (r.t_s, r.tip_m[k])).collect())
         .collect();
-    let names: Vec<String> = (0..n_tips).map(|k| if n_tips == 2 { ["left tip", "right tip"][k].to_string() } else { format!("tip {}", k + 1) }).collect();
-    let series: Vec<Series> = tips.iter().zip(&names).map(|(p, n)| Series { name: n, points: p }).collect();
+    let names: Vec<String> = (0..n_tips)
+        .map(|k| {
+            if n_tips == 2 {
+                ["left tip", "right tip"][k].to_string()
+            } else {
+                format!("tip {}", k + 1)
+            }
+        })
+        .collect();
+    let series: Vec<Series> = tips
+        .iter()
+        .zip(&names)
+        .map(|(p, n)| Series { name: n, points: p })
+        .collect();
     if !series.is_empty() {
         for ext in ["svg", "png"] {
-            plot_series(&out.join(format!("tip_deflection.{ext}")), &format!("{}: tip deflection", case.title), "t [s]", "tip z [m]", &series, false)
-                .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+            plot_series(
+                &out.join(format!("tip_deflection.{ext}")),
+                &format!("{}: tip deflection", case.title),
+                "t [s]",
+                "tip z [m]",
+                &series,
+                false,
+            )
+            .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
         }
     }
-    let mut pvd = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n");
+    let mut pvd = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n",
+    );
     let dt = case.time.as_ref().map_or(0.0, |t| t.dt_s);
     for (step, text) in &rec.vtk {
         let name = format!("lattice_{step:05}.vtk");
         write_atomic(&out.join(&name), text.as_bytes())?;
-        pvd.push_str(&format!("<DataSet timestep=\"{:.6}\" file=\"{name}\"/>\n", *step as f64 * dt));
+        pvd.push_str(&format!(
+            "<DataSet timestep=\"{:.6}\" file=\"{name}\"/>\n",
+            *step as f64 * dt
+        ));
     }
     pvd.push_str("</Collection>\n</VTKFile>\n");
     if !rec.vtk.is_empty() {
@@ -219,7 +347,14 @@ pub fn write_history(
     }
     eprintln!(
         "{} steps in {:.2} s (lattice {:.2} s, structure {:.2} s, coupling {:.2} s); work: aero {:.4e} J, thrust {:.4e} J, damping {:.4e} J",
-        rec.steps, rec.wall_time_s, rec.timing_s[0], rec.timing_s[1], rec.timing_s[2], rec.work_j[0], rec.work_j[1], rec.work_j[2]
+        rec.steps,
+        rec.wall_time_s,
+        rec.timing_s[0],
+        rec.timing_s[1],
+        rec.timing_s[2],
+        rec.work_j[0],
+        rec.work_j[1],
+        rec.work_j[2]
     );
     Ok(())
 }

@@ -173,7 +173,12 @@ impl CouplingPoints {
         self.evaluate(q, qdot, Some((x0, x0_rate)))
     }
 
-    fn evaluate(&self, q: &[f64], qdot: &[f64], moving: Option<(&[Vec3], &[Vec3])>) -> CoupledState {
+    fn evaluate(
+        &self,
+        q: &[f64],
+        qdot: &[f64],
+        moving: Option<(&[Vec3], &[Vec3])>,
+    ) -> CoupledState {
         let m = self.m;
         let f = self.rows.evaluate(q, qdot);
         // per grid: translation u, rotation R, tangent T, the rotation rows' Jacobian
@@ -208,8 +213,8 @@ impl CouplingPoints {
                     jac[i * m + p] = f.jacobian[(row + i, p)] + spin;
                 }
             }
-            let v = Vec3::from_fn(|i, _| (0..m).map(|p| jac[i * m + p] * qdot[p]).sum())
-                + rot * rdot;
+            let v =
+                Vec3::from_fn(|i, _| (0..m).map(|p| jac[i * m + p] * qdot[p]).sum()) + rot * rdot;
             position.push(xg + u + rr);
             jacobian.push(jac);
             elastic_velocity.push(v);

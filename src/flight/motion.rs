@@ -62,7 +62,11 @@ impl FlightState {
         let t = crate::math::Mat3::from_diagonal(&Vec3::new(-1.0, 1.0, -1.0));
         let a = t * r * t;
         let theta = (-a[(2, 0)]).clamp(-1.0, 1.0).asin();
-        (a[(2, 1)].atan2(a[(2, 2)]), theta, a[(1, 0)].atan2(a[(0, 0)]))
+        (
+            a[(2, 1)].atan2(a[(2, 2)]),
+            theta,
+            a[(1, 0)].atan2(a[(0, 0)]),
+        )
     }
 
     /// The generalized speeds w = [V, Omega, qdot].
