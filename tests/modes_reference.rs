@@ -3,25 +3,17 @@
 //! tests print a notice and pass, unless `FLEXROM_REQUIRE_SHARED=1`.
 
 use serde_json::Value;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
+#[path = "common/shared.rs"]
+mod shared;
+
 fn shared() -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared");
-    if p.join("xhale/XHALE.bdf").is_file() && p.join("wing16m/16MBEAM.bdf").is_file() {
-        return Some(p);
-    }
-    if std::env::var("FLEXROM_REQUIRE_SHARED").is_ok_and(|v| v == "1") {
-        panic!(
-            "FLEXROM_REQUIRE_SHARED=1 but the reference decks are missing under {}",
-            p.display()
-        );
-    }
-    eprintln!(
-        "NOTICE: reference decks not found under {}; skipping (set FLEXROM_REQUIRE_SHARED=1 to make this an error)",
-        p.display()
-    );
-    None
+    shared::shared_dir(
+        "reference-deck modes",
+        &["xhale/XHALE.bdf", "wing16m/16MBEAM.bdf"],
+    )
 }
 
 fn modes_json(decks: &[PathBuf], count: usize) -> Value {

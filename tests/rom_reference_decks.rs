@@ -18,19 +18,11 @@ use std::path::PathBuf;
 
 mod rom_common;
 
+#[path = "common/shared.rs"]
+mod shared;
+
 fn shared(parts: &[&str]) -> Option<Vec<PathBuf>> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
-        .join("shared");
-    let files: Vec<PathBuf> = parts.iter().map(|p| root.join(p)).collect();
-    if files.iter().all(|f| f.exists()) {
-        return Some(files);
-    }
-    if std::env::var("FLEXROM_REQUIRE_SHARED").as_deref() == Ok("1") {
-        panic!("reference data missing: {files:?} (FLEXROM_REQUIRE_SHARED=1)");
-    }
-    eprintln!("notice: {files:?} not found; skipping this reference-deck test");
-    None
+    shared::shared_files("ROM reference-deck test", parts)
 }
 
 fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm) {

@@ -14,24 +14,15 @@ fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+#[path = "common/shared.rs"]
+mod shared;
+
 /// The shared folder, or None (with a notice) when it is absent and not required.
 fn shared() -> Option<PathBuf> {
-    let dir = repo().join("..").join("shared");
-    if dir.join("xhale").join("XHALE.bdf").is_file() {
-        return Some(dir);
-    }
-    let required = std::env::var("FLEXROM_REQUIRE_SHARED").is_ok_and(|v| v == "1");
-    assert!(
-        !required,
-        "FLEXROM_REQUIRE_SHARED=1 but {} (with xhale/XHALE.bdf) is missing",
-        dir.display()
-    );
-    eprintln!(
-        "NOTICE: {} not found: skipping the comparison with the published X-HALE deck \
-         (set FLEXROM_REQUIRE_SHARED=1 to make this a failure)",
-        dir.display()
-    );
-    None
+    shared::shared_dir(
+        "the comparison with the published X-HALE deck",
+        &["xhale/XHALE.bdf"],
+    )
 }
 
 fn model(paths: &[PathBuf]) -> Model {

@@ -78,24 +78,13 @@ pub fn idx(m: &Model, id: u32) -> usize {
     m.node(flexrom::model::GridId(id)).expect("grid exists").0
 }
 
-/// The shared reference data folder, or None (with a notice) when absent; panics when absent
-/// and FLEXROM_REQUIRE_SHARED=1.
+#[path = "../common/shared.rs"]
+mod shared;
+
+/// The shared reference data folder with both reference decks, or None (with a notice) when
+/// absent; panics when absent and FLEXROM_REQUIRE_SHARED=1.
 pub fn shared_dir(test: &str) -> Option<PathBuf> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared");
-    if dir.join("xhale/XHALE.bdf").exists() && dir.join("wing16m/16MBEAM.bdf").exists() {
-        return Some(dir);
-    }
-    if std::env::var("FLEXROM_REQUIRE_SHARED").as_deref() == Ok("1") {
-        panic!(
-            "{test}: ../shared (X-HALE and 16 m wing decks) is required but absent at {}",
-            dir.display()
-        );
-    }
-    eprintln!(
-        "NOTICE: {test} skipped: ../shared with the reference decks is absent at {}",
-        dir.display()
-    );
-    None
+    shared::shared_dir(test, &["xhale/XHALE.bdf", "wing16m/16MBEAM.bdf"])
 }
 
 /// Largest relative difference between two solutions' translations, relative to the largest
