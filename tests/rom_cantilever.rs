@@ -201,10 +201,10 @@ fn rom_file_consistency_is_checked() {
     back.check().unwrap();
     let mut bad = back.clone();
     bad.phi_higher.data.pop();
-    assert!(bad.check().unwrap_err().contains("phi_higher"));
+    assert!(bad.check().unwrap_err().to_string().contains("phi_higher"));
     let mut bad = back.clone();
     bad.modes.pop();
-    assert!(bad.check().unwrap_err().contains("coordinates"));
+    assert!(bad.check().unwrap_err().to_string().contains("coordinates"));
     let corrupted = text.replacen("\"terms\":[[0,0]", "\"terms\":[[0,7]", 1);
     assert_ne!(
         corrupted, text,

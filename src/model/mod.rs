@@ -322,11 +322,11 @@ impl Model {
             let card = if p.bar { "PBARL" } else { "PBEAML" };
             let mut st = Vec::new();
             for s in &p.stations {
-                let section = sections::shape_section(p.shape, &s.dims, s.nsm).map_err(|msg| {
+                let section = sections::shape_section(p.shape, &s.dims, s.nsm).map_err(|e| {
                     ModelError::Invalid {
                         card,
                         id: p.id,
-                        msg,
+                        msg: e.to_string(),
                         loc: p.loc.clone(),
                     }
                 })?;

@@ -56,14 +56,29 @@ fn solid_rect_torsion(w: f64, h: f64) -> f64 {
     a * b.powi(3) * (1.0 / 3.0 - 0.21 * (b / a) * (1.0 - b.powi(4) / (12.0 * a.powi(4))))
 }
 
-/// Section properties of a shape; `dims` has `shape.ndim()` entries; returns an error message
+/// Dimensions that do not form their shape (e.g. walls thicker than the section).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{shape:?} dimensions {dims:?}: {what}")]
+pub struct ShapeError {
+    pub shape: ShapeType,
+    /// The DIMi values as given (m).
+    pub dims: Vec<f64>,
+    /// Which condition they break.
+    pub what: &'static str,
+}
+
+/// Section properties of a shape; `dims` has `shape.ndim()` entries; returns an error
 /// when the dimensions do not form the shape (e.g. walls thicker than the section).
-pub fn shape_section(shape: ShapeType, d: &[f64], nsm: f64) -> Result<Section, String> {
-    let need = |ok: bool, what: &str| {
+pub fn shape_section(shape: ShapeType, d: &[f64], nsm: f64) -> Result<Section, ShapeError> {
+    let need = |ok: bool, what: &'static str| {
         if ok {
             Ok(())
         } else {
-            Err(format!("{shape:?} dimensions {d:?}: {what}"))
+            Err(ShapeError {
+                shape,
+                dims: d.to_vec(),
+                what,
+            })
         }
     };
     let (a, i1, i2, i12, j) = match shape {

@@ -4,6 +4,20 @@
 use plotters::prelude::*;
 use std::path::Path;
 
+/// Why a plot was not written.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// No series has a point that can be drawn (finite, and positive on a logarithmic axis).
+    #[error("nothing to plot")]
+    Empty,
+    /// The drawing backend failed.
+    #[error("{0}")]
+    Draw(String),
+    /// The finished file could not be moved into place.
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+}
+
 /// One series: a name and (x, y) points.
 pub struct Series<'a> {
     pub name: &'a str,
@@ -31,7 +45,7 @@ pub fn plot_series(
     y_label: &str,
     series: &[Series],
     log_y: bool,
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     register_font();
     let pts: Vec<(f64, f64)> = series
         .iter()
@@ -39,7 +53,7 @@ pub fn plot_series(
         .filter(|(x, y)| x.is_finite() && y.is_finite() && (!log_y || *y > 0.0))
         .collect();
     if pts.is_empty() {
-        return Err("nothing to plot".into());
+        return Err(PlotError::Empty);
     }
     let (mut x0, mut x1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
         (a.0.min(p.0), a.1.max(p.0))
@@ -86,8 +100,8 @@ pub fn plot_series(
             ranges,
         )
     };
-    res.map_err(|e| e.to_string())?;
-    std::fs::rename(&tmp, path).map_err(|e| e.to_string())
+    res.map_err(|e| PlotError::Draw(e.to_string()))?;
+    Ok(std::fs::rename(&tmp, path)?)
 }
 
 #[allow(clippy::too_many_arguments)]

@@ -214,6 +214,50 @@ pub struct PreparedLoad {
     moments: Vec<(usize, Vec3)>,
 }
 
+/// The first part of a reduced-order model (as read from a file) that does not fit the others
+/// (see [`ReducedModel::check`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RomCheckError {
+    /// A monomial set is in another number of coordinates than the model has modes.
+    #[error("{name} are in {coordinates} coordinates, the model has {modes} modes")]
+    Coordinates {
+        name: &'static str,
+        coordinates: usize,
+        modes: usize,
+    },
+    /// A matrix has the wrong size.
+    #[error(
+        "{name} is {rows} x {cols} with {len} numbers, expected {expected_rows} x {expected_cols}"
+    )]
+    Shape {
+        name: &'static str,
+        rows: usize,
+        cols: usize,
+        len: usize,
+        expected_rows: usize,
+        expected_cols: usize,
+    },
+    /// A matrix holds NaN or an infinity.
+    #[error("{name} holds a non-finite number")]
+    NonFinite { name: &'static str },
+    /// The strain-energy coefficients do not match their monomials.
+    #[error("energy has {coefficients} coefficients for {monomials} monomials")]
+    EnergyLength {
+        coefficients: usize,
+        monomials: usize,
+    },
+    /// A mass point refers to a grid index out of range.
+    #[error("mass point {point} refers to grid index {grid} of {grids}")]
+    MassPointGrid {
+        point: usize,
+        grid: usize,
+        grids: usize,
+    },
+    /// A mode's squared circular frequency (rad^2/s^2) is not positive and finite.
+    #[error("mode {mode}: omega^2 = {omega2} is not positive")]
+    ModeNotPositive { mode: usize, omega2: f64 },
+}
+
 impl ReducedModel {
     pub fn m(&self) -> usize {
         self.modes.len()
@@ -222,19 +266,21 @@ impl ReducedModel {
     /// Check that the parts of a model read from a file fit together (sizes of every matrix against the modes,
     /// grids, mass points and monomials, mass-point grids in range, finite numbers), so that evaluating it cannot
     /// index out of bounds. The message names the first part that does not fit.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), RomCheckError> {
         let m = self.m();
         let rows = 6 * self.grids.len() + 3 * self.mass_points.len();
-        let shape = |name: &str, a: &Matrix, r: usize, c: usize| {
+        let shape = |name: &'static str, a: &Matrix, r: usize, c: usize| {
             if a.rows != r || a.cols != c || a.data.len() != r * c {
-                Err(format!(
-                    "{name} is {} x {} with {} numbers, expected {r} x {c}",
-                    a.rows,
-                    a.cols,
-                    a.data.len()
-                ))
+                Err(RomCheckError::Shape {
+                    name,
+                    rows: a.rows,
+                    cols: a.cols,
+                    len: a.data.len(),
+                    expected_rows: r,
+                    expected_cols: c,
+                })
             } else if a.data.iter().any(|v| !v.is_finite()) {
-                Err(format!("{name} holds a non-finite number"))
+                Err(RomCheckError::NonFinite { name })
             } else {
                 Ok(())
             }
@@ -245,10 +291,11 @@ impl ReducedModel {
             ("energy_monomials", &self.energy_monomials),
         ] {
             if mono.m != m {
-                return Err(format!(
-                    "{name} are in {} coordinates, the model has {m} modes",
-                    mono.m
-                ));
+                return Err(RomCheckError::Coordinates {
+                    name,
+                    coordinates: mono.m,
+                    modes: m,
+                });
             }
         }
         shape("phi", &self.phi, rows, m)?;
@@ -265,32 +312,31 @@ impl ReducedModel {
             self.stiffness_monomials.len(),
         )?;
         if self.energy.len() != self.energy_monomials.len() {
-            return Err(format!(
-                "energy has {} coefficients for {} monomials",
-                self.energy.len(),
-                self.energy_monomials.len()
-            ));
+            return Err(RomCheckError::EnergyLength {
+                coefficients: self.energy.len(),
+                monomials: self.energy_monomials.len(),
+            });
         }
         if let Some(k) = self
             .mass_points
             .iter()
             .position(|p| p.grid >= self.grids.len())
         {
-            return Err(format!(
-                "mass point {k} refers to grid index {} of {}",
-                self.mass_points[k].grid,
-                self.grids.len()
-            ));
+            return Err(RomCheckError::MassPointGrid {
+                point: k,
+                grid: self.mass_points[k].grid,
+                grids: self.grids.len(),
+            });
         }
         if let Some(p) = self
             .modes
             .iter()
             .position(|md| !(md.omega2.is_finite() && md.omega2 > 0.0))
         {
-            return Err(format!(
-                "mode {p}: omega^2 = {} is not positive",
-                self.modes[p].omega2
-            ));
+            return Err(RomCheckError::ModeNotPositive {
+                mode: p,
+                omega2: self.modes[p].omega2,
+            });
         }
         Ok(())
     }

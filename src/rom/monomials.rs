@@ -32,6 +32,21 @@ impl PartialEq for Monomials {
     }
 }
 
+/// A monomial tuple read from a file that is not a monomial of the set (see [`Monomials::from_terms`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum MonomialsError {
+    /// The tuple's degree is 0 or above [`MAX_DEGREE`].
+    #[error("monomial {index} has degree {degree} (1 to {max} allowed)", max = MAX_DEGREE)]
+    Degree { index: usize, degree: usize },
+    /// The tuple's indices are not sorted or not below the number of coordinates `m`.
+    #[error("monomial {index} {term:?}: indices must be sorted and below {m}")]
+    Indices {
+        index: usize,
+        term: Vec<u16>,
+        m: usize,
+    },
+}
+
 /// The file form: the coordinates count and the index tuples.
 #[derive(Clone, Serialize, Deserialize)]
 struct MonomialsFile {
@@ -40,8 +55,8 @@ struct MonomialsFile {
 }
 
 impl TryFrom<MonomialsFile> for Monomials {
-    type Error = String;
-    fn try_from(f: MonomialsFile) -> Result<Self, String> {
+    type Error = MonomialsError;
+    fn try_from(f: MonomialsFile) -> Result<Self, MonomialsError> {
         Monomials::from_terms(f.m, f.terms)
     }
 }
@@ -229,18 +244,20 @@ impl Monomials {
 
     /// Monomials from their index tuples (as read from a file): every tuple sorted, of degree 1 to
     /// [`MAX_DEGREE`], with indices below `m`; otherwise a message naming the first bad tuple.
-    pub fn from_terms(m: usize, terms: Vec<Vec<u16>>) -> Result<Self, String> {
+    pub fn from_terms(m: usize, terms: Vec<Vec<u16>>) -> Result<Self, MonomialsError> {
         for (a, t) in terms.iter().enumerate() {
             if t.is_empty() || t.len() > MAX_DEGREE {
-                return Err(format!(
-                    "monomial {a} has degree {} (1 to {MAX_DEGREE} allowed)",
-                    t.len()
-                ));
+                return Err(MonomialsError::Degree {
+                    index: a,
+                    degree: t.len(),
+                });
             }
             if t.iter().any(|&i| i as usize >= m) || t.windows(2).any(|w| w[0] > w[1]) {
-                return Err(format!(
-                    "monomial {a} {t:?}: indices must be sorted and below {m}"
-                ));
+                return Err(MonomialsError::Indices {
+                    index: a,
+                    term: t.clone(),
+                    m,
+                });
             }
         }
         let flat = ByDegree::new(&terms);
