@@ -143,7 +143,7 @@ fn solve_modes(m: &Model, spc: Option<u32>, mass: MassKind, n: usize) -> Solved<
 }
 
 fn shape(sol: &Solved, j: usize) -> Vec<[Vec3; 2]> {
-    let phi: Vec<f64> = (0..sol.s.n_free)
+    let phi: Vec<f64> = (0..sol.s.n_free())
         .map(|i| sol.modes.shapes[(i, j)])
         .collect();
     expand_linear(&sol.s, &phi)
@@ -501,7 +501,11 @@ fn rigid_link_mass_coupling() {
     for (name, text, xd) in cases {
         let m = model(&format!("{text}{conm2}"));
         let s = Structure::new(&m, StructureOptions::default()).unwrap();
-        assert_eq!(s.n_free, 6, "{name}: only the independent grid keeps DOFs");
+        assert_eq!(
+            s.n_free(),
+            6,
+            "{name}: only the independent grid keeps DOFs"
+        );
         let sys = assemble(&s).unwrap();
         let got = dense6(&sys);
         let arm = xd + Vec3::new(x1, x2, x3) - x_ind;
@@ -577,7 +581,7 @@ fn rigid_arm_torsional_pendulum() {
     );
     let m = model(&text);
     let s = Structure::new(&m, StructureOptions::default()).unwrap();
-    assert_eq!(s.n_free, 1, "grid 2 keeps only R1");
+    assert_eq!(s.n_free(), 1, "grid 2 keeps only R1");
     let sys = assemble(&s).unwrap();
     let modes = lowest_modes(&sys.stiffness, &sys.mass, 1).expect("modes of a 1-DOF model");
     let f = modes.frequencies_hz();

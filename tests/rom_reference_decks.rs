@@ -6,13 +6,14 @@
 //! the 3 % bound. The fitted ROM's mass points, flying free, must also reproduce the first two free-free
 //! frequencies of the full model within 1 % (from above: Rayleigh-Ritz).
 
+use flexrom::app::rom_validation::validate;
 use flexrom::fe::assembly::assemble;
 use flexrom::fe::modes::lowest_modes;
 use flexrom::fe::structure::{Structure, StructureOptions};
 use flexrom::model::Model;
-use flexrom::rom::design::RetainedModesOwned;
 use flexrom::rom::model::{Provenance, StiffnessForm};
-use flexrom::rom::validate::{held_out_cases, validate};
+use flexrom::rom::retained::RetainedModesOwned;
+use flexrom::rom::validate::held_out_cases;
 use flexrom::statics::SolverOptions;
 use std::path::PathBuf;
 
@@ -48,7 +49,7 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm) {
         &rom,
         &held,
         &SolverOptions::default(),
-        &indicatif::ProgressBar::hidden(),
+        &flexrom::progress::Silent,
     )
     .unwrap();
     let mut bad = Vec::new();

@@ -70,7 +70,7 @@ fn check(behaviour: LoadBehaviour) {
     let lambda = 0.7;
     let mut ev = Evaluation::default();
     system.evaluate(&state, lambda, &mut ev).unwrap();
-    let n = s.n_free;
+    let n = s.n_free();
     let k = dense_tangent(&system, &ev, n);
     let h = 1e-6;
     let mut worst: f64 = 0.0;

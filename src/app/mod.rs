@@ -2,4 +2,8 @@
 //! The CLI calls it; it calls the library stages, which compute from typed inputs and report progress through
 //! [`crate::progress::Progress`].
 
+pub mod free_flight_check;
+pub mod modes_report;
 pub mod progress;
+pub mod rom_build;
+pub mod rom_validation;

@@ -2,12 +2,13 @@
 //! model, written as JSON.
 
 use super::deck::{choose_spc, load_model};
+use crate::app::rom_build::build;
 use crate::fe::assembly::assemble;
 use crate::fe::modes::lowest_modes;
 use crate::fe::structure::{Structure, StructureOptions};
 use crate::rom::design::{Deflection, DesignOptions, reference_length};
-use crate::rom::fit::{RetainedModes, build};
 use crate::rom::model::{Provenance, StiffnessForm};
+use crate::rom::retained::RetainedModes;
 use crate::statics::SolverOptions;
 use anyhow::{Context, bail};
 use clap::Args;
@@ -77,12 +78,8 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         length,
         model.grids[tip.0].id
     );
-    let pb = indicatif::ProgressBar::new(0);
-    pb.set_style(
-        indicatif::ProgressStyle::with_template(
-            "solving load cases {bar:40} {pos}/{len} {elapsed_precise} eta {eta}",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    let pb = crate::app::progress::bar(
+        "solving load cases {bar:40} {pos}/{len} {elapsed_precise} eta {eta}",
     );
     let solver = SolverOptions {
         steps: args.steps,

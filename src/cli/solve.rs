@@ -167,7 +167,7 @@ pub fn run(args: &SolveArgs) -> anyhow::Result<()> {
             scale: args.scale,
             behaviour,
             spc_set: spc,
-            free_dofs: structure.n_free,
+            free_dofs: structure.n_free(),
             load_steps: solution.steps.len(),
             iterations,
             grids,
@@ -197,7 +197,7 @@ pub fn run(args: &SolveArgs) -> anyhow::Result<()> {
             "dead"
         },
         spc.map(|s| s.to_string()).unwrap_or_else(|| "none".into()),
-        structure.n_free
+        structure.n_free()
     );
     let u = solution.translations[max_grid];
     println!(

@@ -2,13 +2,15 @@
 //! on; JSON report and a plot of the error against the deflection.
 
 use super::deck::load_model;
+use crate::app::free_flight_check::{FreeFlight, free_flight};
+use crate::app::rom_validation::{CaseReport, validate};
 use crate::fe::assembly::assemble;
 use crate::fe::modes::lowest_modes;
 use crate::fe::structure::{Structure, StructureOptions};
 use crate::output::plot::{Series, plot_series};
 use crate::rom::ReducedModel;
-use crate::rom::design::RetainedModesOwned;
-use crate::rom::validate::{CaseReport, ValidationCase, held_out_cases, validate};
+use crate::rom::retained::RetainedModesOwned;
+use crate::rom::validate::{ValidationCase, held_out_cases};
 use crate::statics::SolverOptions;
 use anyhow::{Context, bail};
 use clap::Args;
@@ -43,48 +45,6 @@ struct Report {
     modes: usize,
     cases: Vec<CaseReport>,
     free_flight: FreeFlight,
-}
-
-/// The ROM's mass model in free flight: the linearized free vibration of its mass points with its modes
-/// (six rigid-body zeros first) against the free-free modes of the full model (no SPC, lumped mass).
-#[derive(Serialize)]
-struct FreeFlight {
-    rom_hz: Vec<f64>,
-    full_model_hz: Vec<f64>,
-    /// Why a part could not be computed.
-    notes: Vec<String>,
-}
-
-fn free_flight(model: &crate::model::Model, rom: &ReducedModel) -> FreeFlight {
-    let mut notes = Vec::new();
-    let rom_hz = crate::flight::FreeFlexibleBody::new(rom)
-        .free_vibration_frequencies_hz()
-        .unwrap_or_else(|e| {
-            notes.push(format!("ROM: {e}"));
-            Vec::new()
-        });
-    let full = Structure::new(
-        model,
-        StructureOptions {
-            spc_set: None,
-            mass: crate::fe::beam::MassKind::Lumped,
-        },
-    )
-    .map_err(anyhow::Error::from)
-    .and_then(|s| Ok(assemble(&s)?))
-    .and_then(|sys| Ok(lowest_modes(&sys.stiffness, &sys.mass, 6 + rom.m())?));
-    let full_model_hz = match full {
-        Ok(m) => m.frequencies_hz(),
-        Err(e) => {
-            notes.push(format!("full model free-free modes: {e}"));
-            Vec::new()
-        }
-    };
-    FreeFlight {
-        rom_hz,
-        full_model_hz,
-        notes,
-    }
 }
 
 /// Run `flexrom validate`.
@@ -152,12 +112,11 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
                 modes,
                 columns: rom.modes.iter().map(|m| m.number - 1).collect(),
             };
-            held_out_cases(&s, &sys, &retained, &args.levels).map_err(anyhow::Error::msg)?
+            held_out_cases(&s, &sys, &retained, &args.levels)?
         }
     };
     let pb = indicatif::ProgressBar::new(cases.len() as u64);
-    let reports =
-        validate(&s, &rom, &cases, &SolverOptions::default(), &pb).map_err(anyhow::Error::msg)?;
+    let reports = validate(&s, &rom, &cases, &SolverOptions::default(), &pb)?;
     pb.finish_and_clear();
     let report = Report {
         rom: rom_path.display().to_string(),
@@ -198,8 +157,7 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
                 "tip displacement error (%)",
                 &series,
                 true,
-            )
-            .map_err(anyhow::Error::msg)?;
+            )?;
         }
     }
     if args.json {

@@ -78,7 +78,7 @@ pub fn assemble(s: &Structure) -> Result<LinearSystem, StructureError> {
     for pm in &s.masses {
         add_point_mass(s, pm, &mut tm);
     }
-    let n = s.n_free;
+    let n = s.n_free();
     let stiffness =
         SparseColMat::try_new_from_triplets(n, n, &tk).expect("indices are below n_free");
     let mass = SparseColMat::try_new_from_triplets(n, n, &tm).expect("indices are below n_free");
@@ -87,54 +87,26 @@ pub fn assemble(s: &Structure) -> Result<LinearSystem, StructureError> {
 
 fn add_point_mass(s: &Structure, pm: &PlacedMass, out: &mut Vec<Triplet<usize, usize, f64>>) {
     let m6 = point_mass_matrix(pm.mass, &pm.offset, &pm.inertia);
-    let q = s.frame[pm.node.0];
+    let q = s.dofs().frame(pm.node);
     let mut t = nalgebra::Matrix6::zeros();
-    t.fixed_view_mut::<3, 3>(0, 0).copy_from(&q);
-    t.fixed_view_mut::<3, 3>(3, 3).copy_from(&q);
+    t.fixed_view_mut::<3, 3>(0, 0).copy_from(q);
+    t.fixed_view_mut::<3, 3>(3, 3).copy_from(q);
     let m6 = t.transpose() * m6 * t;
-    scatter(out, &s.dof[pm.node.0], m6.as_slice(), 6);
+    scatter(out, s.dofs().node_dofs(pm.node), m6.as_slice(), 6);
 }
 
 /// Linear load vector over the free DOFs (reference configuration).
 pub fn load_vector(s: &Structure, lc: &LoadCase) -> Vec<f64> {
-    let mut f = vec![0.0; s.n_free];
+    let mut f = vec![0.0; s.n_free()];
     for (node, force, moment) in s.reference_loads(lc) {
-        let q = s.frame[node.0];
-        let (fl, ml) = (q.transpose() * force, q.transpose() * moment);
-        for k in 0..3 {
-            if let Some(i) = s.dof[node.0][k] {
-                f[i] += fl[k];
-            }
-            if let Some(i) = s.dof[node.0][k + 3] {
-                f[i] += ml[k];
-            }
-        }
+        s.dofs().scatter(node, [force, moment], &mut f);
     }
     f
 }
 
 /// Displacement of every grid (translation m, rotation rad; basic) from a free-DOF vector of
-/// small displacements: carried grids follow their master rigidly, `u = u_m + theta_m x arm`.
+/// small displacements: carried grids follow their master rigidly, `u = u_m + theta_m x arm`
+/// ([`super::dof_map::DofMap::expand`]).
 pub fn expand_linear(s: &Structure, x: &[f64]) -> Vec<[Vec3; 2]> {
-    let own = |g: usize| -> [Vec3; 2] {
-        let q = s.frame[g];
-        let mut u = Vec3::zeros();
-        let mut r = Vec3::zeros();
-        for k in 0..3 {
-            if let Some(i) = s.dof[g][k] {
-                u[k] = x[i];
-            }
-            if let Some(i) = s.dof[g][k + 3] {
-                r[k] = x[i];
-            }
-        }
-        [q * u, q * r]
-    };
-    (0..s.model.grids.len())
-        .map(|g| {
-            let (m, arm) = s.carried(crate::model::NodeIndex(g));
-            let [u, r] = own(m.0);
-            [u + r.cross(&arm), r]
-        })
-        .collect()
+    s.dofs().expand(x)
 }

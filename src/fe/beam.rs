@@ -160,7 +160,8 @@ fn check_length(length: f64) -> Result<(), FeError> {
 mod tests {
     use super::*;
     use crate::fe::Vec12;
-    use crate::fe::section::{BeamSection, Material};
+    use crate::fe::section::Material;
+    use crate::model::Section;
     use approx::assert_relative_eq;
 
     const L: f64 = 1.7;
@@ -173,8 +174,8 @@ mod tests {
         }
     }
 
-    fn section() -> BeamSection {
-        BeamSection {
+    fn section() -> Section {
+        Section {
             a: 3.0e-4,
             i1: 4.0e-8,
             i2: 1.5e-8,

@@ -129,8 +129,9 @@ pub fn global_matrices(elem: &BeamElement, mass: MassKind) -> Result<(Mat12, Mat
 pub(crate) mod tests {
     use super::*;
     use crate::fe::Vec12;
-    use crate::fe::section::{BeamSection, Material};
+    use crate::fe::section::Material;
     use crate::math::rotation::exp_so3;
+    use crate::model::Section;
     use approx::assert_relative_eq;
 
     fn element() -> BeamElement {
@@ -140,7 +141,7 @@ pub(crate) mod tests {
     /// A skew, offset, tapered element with I12 and shear flexibility (also the corotational tests' element),
     /// with non-structural mass `nsm` [kg/m].
     pub(crate) fn element_with_nsm(nsm: f64) -> BeamElement {
-        let sec = BeamSection {
+        let sec = Section {
             a: 2.0e-4,
             i1: 3.0e-8,
             i2: 1.0e-8,

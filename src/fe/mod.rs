@@ -15,6 +15,7 @@
 pub mod assembly;
 pub mod beam;
 pub mod corotational;
+pub mod dof_map;
 pub mod frame;
 pub mod modes;
 #[cfg(test)]

@@ -9,9 +9,10 @@
 
 use super::corotational::{CorotationalBeam, NodalState};
 use super::frame::BeamElement;
-use super::section::{BeamProperties, BeamSection, Material};
+use super::section::{BeamProperties, Material};
 use crate::math::Vec3;
 use crate::math::rotation::{quat_from_rotvec, rotvec_from_quat};
+use crate::model::Section;
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::{FRAC_2_PI, PI};
 
@@ -21,7 +22,7 @@ const EI: f64 = 3.0;
 /// Straight cantilever along basic x, grid 0 clamped, `n` elements; element y along basic y.
 fn cantilever(n: usize) -> Vec<CorotationalBeam> {
     let (e, i) = (3.0e8, 1.0e-8);
-    let sec = BeamSection {
+    let sec = Section {
         a: 1e7 * EI / (LENGTH * LENGTH) / e,
         i1: i,
         i2: i,

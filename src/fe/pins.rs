@@ -105,11 +105,12 @@ pub fn condense_pins(k: &Mat12, pins: &PinFlags) -> Result<Mat12, FeError> {
 mod tests {
     use super::*;
     use crate::fe::beam::local_stiffness;
-    use crate::fe::section::{BeamProperties, BeamSection, Material};
+    use crate::fe::section::{BeamProperties, Material};
+    use crate::model::Section;
     use approx::assert_relative_eq;
 
     fn stiffness() -> (Mat12, f64, f64) {
-        let sec = BeamSection {
+        let sec = Section {
             a: 3.0e-4,
             i1: 4.0e-8,
             i2: 1.5e-8,

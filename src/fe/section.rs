@@ -1,5 +1,6 @@
 //! Section and material data of a beam (Nastran PBEAM/PBAR and MAT1 meaning) and their linear
-//! variation along a tapered element.
+//! variation along a tapered element. The section at a station is the model's
+//! [`crate::model::Section`].
 //!
 //! Element frame `e` (see [`super::frame::element_frame`]). `I1 = ∫ y^2 dA` (about element z,
 //! bending in plane 1 = x-y), `I2 = ∫ z^2 dA` (about element y, bending in plane 2 = x-z),
@@ -10,6 +11,7 @@
 //! Properties at the fraction `s = x/L` of the element are linear interpolations of the end A and
 //! end B values, as Nastran interpolates PBEAM stations.
 
+use crate::model::Section;
 use nalgebra::SMatrix;
 
 /// Linear elastic isotropic material (MAT1).
@@ -23,45 +25,13 @@ pub struct Material {
     pub rho: f64,
 }
 
-/// Section properties at one station (PBEAM meaning), element frame.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct BeamSection {
-    /// Area A, m^2.
-    pub a: f64,
-    /// Area moment in plane 1, `I1 = ∫ y^2 dA` (about element z), m^4.
-    pub i1: f64,
-    /// Area moment in plane 2, `I2 = ∫ z^2 dA` (about element y), m^4.
-    pub i2: f64,
-    /// Product of inertia `I12 = ∫ y z dA`, m^4.
-    pub i12: f64,
-    /// Torsion constant J, m^4.
-    pub j: f64,
-    /// Non-structural mass per length, kg/m.
-    pub nsm: f64,
-}
-
-impl BeamSection {
-    /// `(1 - s) self + s other`.
-    pub fn lerp(&self, other: &BeamSection, s: f64) -> BeamSection {
-        let f = |a: f64, b: f64| a + s * (b - a);
-        BeamSection {
-            a: f(self.a, other.a),
-            i1: f(self.i1, other.i1),
-            i2: f(self.i2, other.i2),
-            i12: f(self.i12, other.i12),
-            j: f(self.j, other.j),
-            nsm: f(self.nsm, other.nsm),
-        }
-    }
-}
-
 /// Everything a linear beam element needs besides its geometry.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BeamProperties {
     /// Section at end A.
-    pub end_a: BeamSection,
+    pub end_a: Section,
     /// Section at end B (equal to `end_a` for a uniform element).
-    pub end_b: BeamSection,
+    pub end_b: Section,
     /// Material.
     pub material: Material,
     /// Shear factor K1: shear area `K1 A` for shear in plane 1 (element y). `None`: shear rigid.
@@ -76,7 +46,7 @@ pub type Compliance = SMatrix<f64, 6, 6>;
 
 impl BeamProperties {
     /// A uniform element.
-    pub fn uniform(section: BeamSection, material: Material) -> Self {
+    pub fn uniform(section: Section, material: Material) -> Self {
         BeamProperties {
             end_a: section,
             end_b: section,
@@ -87,7 +57,7 @@ impl BeamProperties {
     }
 
     /// Section at the fraction `s = x / L` (0 at end A, 1 at end B).
-    pub fn section_at(&self, s: f64) -> BeamSection {
+    pub fn section_at(&self, s: f64) -> Section {
         self.end_a.lerp(&self.end_b, s)
     }
 
@@ -192,7 +162,7 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn props() -> BeamProperties {
-        let sec = BeamSection {
+        let sec = Section {
             a: 0.01,
             i1: 2e-5,
             i2: 1e-5,

@@ -7,18 +7,22 @@
 //!   and loads at a dependent grid act on the master with that arm as an extra rigid offset, so
 //!   the arm rotates with the master exactly in the nonlinear solver.
 //! * DOFs: 6 per carrying grid, `[T1, T2, T3, R1, R2, R3]` in the grid's displacement (CD) frame;
-//!   components fixed by SPC/SPC1 (the selected set) and GRID PS are removed.
+//!   components fixed by SPC/SPC1 (the selected set) and GRID PS are removed. The numbering,
+//!   frames and carriers are the structure's [`DofMap`] (gather, scatter, expand).
+//! * Building it, in steps: carriers of the rigid elements, fixed components, the DOF numbering,
+//!   the beams and the masses placed on their carrying grids.
 //! * Units SI; matrices in N/m, kg; frames as in [`crate::model`].
 
 use super::beam::MassKind;
+use super::dof_map::Carrier;
+use super::dof_map::DofMap;
 use super::frame::BeamElement as FeBeam;
 use super::pins::PinFlags;
-use super::section::{BeamProperties, BeamSection, Material};
+use super::section::{BeamProperties, Material};
 use super::{FeError, Mat12};
-use crate::bdf::Components;
 use crate::math::{Mat3, Vec3, skew};
 use crate::model::loads::LoadCase;
-use crate::model::{GridId, Model, NodeIndex};
+use crate::model::{DofSet, GridId, Model, NodeIndex};
 
 /// Errors of building or using the finite-element structure.
 #[derive(Debug, thiserror::Error)]
@@ -42,17 +46,6 @@ pub enum StructureError {
     Model(#[from] crate::model::ModelError),
     #[error("the structure has no free degree of freedom left after the constraints")]
     NoFreeDofs,
-}
-
-/// How a grid moves: with its own DOFs, or rigidly with a master grid.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Carrier {
-    Own,
-    Rigid {
-        master: NodeIndex,
-        /// Arm from the master to this grid in the reference configuration, m, basic.
-        arm: Vec3,
-    },
 }
 
 /// A beam as the solvers see it: attached to carrying grids, offsets include rigid arms.
@@ -111,13 +104,8 @@ pub struct BeamEndMass {
 pub struct Structure<'m> {
     pub model: &'m Model,
     pub options: StructureOptions,
-    /// Per grid: how it moves.
-    pub carrier: Vec<Carrier>,
-    /// Per grid: DOF frame (columns: CD axes in basic).
-    pub frame: Vec<Mat3>,
-    /// Per grid: free DOF index of each component (None: fixed, or the grid is carried).
-    pub dof: Vec<[Option<usize>; 6]>,
-    pub n_free: usize,
+    /// Carriers, DOF frames and free DOF numbering of every grid.
+    dofs: DofMap,
     pub beams: Vec<PlacedBeam>,
     pub masses: Vec<PlacedMass>,
     pub warnings: Vec<String>,
@@ -137,219 +125,228 @@ pub fn point_mass_matrix(mass: f64, c: &Vec3, j: &Mat3) -> nalgebra::Matrix6<f64
     m
 }
 
-impl<'m> Structure<'m> {
-    /// Build the structure of `model` with the constraint set of `options`.
-    pub fn new(model: &'m Model, options: StructureOptions) -> Result<Self, StructureError> {
-        let n = model.grids.len();
-        let mut warnings = Vec::new();
-        // Direct masters of dependent grids.
-        let mut direct: Vec<Option<(NodeIndex, u32, &'static str)>> = vec![None; n];
-        for link in &model.rigid {
-            for &(d, comps) in &link.dependent {
-                if comps != Components::ALL {
-                    return Err(StructureError::Unsupported {
-                        card: link.card,
-                        id: link.id,
-                        msg: format!(
-                            "grid {} depends in components {comps} only; flexrom's rigid elements need all six (123456)",
-                            model.grids[d.0].id
-                        ),
-                    });
-                }
-                if let Some((_, other, _)) = direct[d.0] {
-                    return Err(StructureError::Unsupported {
-                        card: link.card,
-                        id: link.id,
-                        msg: format!(
-                            "grid {} is already dependent in rigid element {other}",
-                            model.grids[d.0].id
-                        ),
-                    });
-                }
-                direct[d.0] = Some((link.independent, link.id, link.card));
+/// Step 1: how every grid moves. A dependent grid of a rigid element is carried by its
+/// (ultimate) independent grid, following chains of rigid elements, with the arm between their
+/// reference positions; a closed loop or a grid dependent twice is refused.
+fn rigid_carriers(model: &Model) -> Result<Vec<Carrier>, StructureError> {
+    let n = model.grids.len();
+    // Direct masters of dependent grids.
+    let mut direct: Vec<Option<(NodeIndex, u32, &'static str)>> = vec![None; n];
+    for link in &model.rigid {
+        for &(d, comps) in &link.dependent {
+            if comps != DofSet::ALL {
+                return Err(StructureError::Unsupported {
+                    card: link.card,
+                    id: link.id,
+                    msg: format!(
+                        "grid {} depends in components {comps} only; flexrom's rigid elements need all six (123456)",
+                        model.grids[d.0].id
+                    ),
+                });
             }
+            if let Some((_, other, _)) = direct[d.0] {
+                return Err(StructureError::Unsupported {
+                    card: link.card,
+                    id: link.id,
+                    msg: format!(
+                        "grid {} is already dependent in rigid element {other}",
+                        model.grids[d.0].id
+                    ),
+                });
+            }
+            direct[d.0] = Some((link.independent, link.id, link.card));
         }
-        // Ultimate masters (chains of rigid elements), with cycle detection.
-        let mut carrier = vec![Carrier::Own; n];
-        for i in 0..n {
-            let mut m = i;
-            let mut steps = 0;
-            while let Some((next, id, card)) = direct[m] {
-                m = next.0;
-                steps += 1;
-                if steps > n {
-                    return Err(StructureError::Unsupported {
-                        card,
-                        id,
-                        msg: "rigid elements form a closed loop".into(),
-                    });
-                }
-            }
-            if m != i {
-                carrier[i] = Carrier::Rigid {
-                    master: NodeIndex(m),
-                    arm: model.grids[i].x - model.grids[m].x,
-                };
-            }
-        }
-        let carried = |g: NodeIndex| -> (NodeIndex, Vec3) {
-            match carrier[g.0] {
-                Carrier::Own => (g, Vec3::zeros()),
-                Carrier::Rigid { master, arm } => (master, arm),
-            }
-        };
-
-        // Fixed components: PS and the selected set.
-        let mut fixed = vec![Components::NONE; n];
-        for (i, g) in model.grids.iter().enumerate() {
-            fixed[i].0 |= g.ps.0;
-        }
-        if let Some(sid) = options.spc_set {
-            for item in model.loads.spc_set(sid)? {
-                if item.value != 0.0 {
-                    return Err(StructureError::Grid {
-                        grid: model.grids[item.node.0].id.0,
-                        msg: format!(
-                            "SPC set {sid} enforces a displacement of {}: only zero values are supported",
-                            item.value
-                        ),
-                    });
-                }
-                fixed[item.node.0].0 |= item.components.0;
-            }
-        }
-        for i in 0..n {
-            if !fixed[i].is_empty() && carrier[i] != Carrier::Own {
-                return Err(StructureError::Grid {
-                    grid: model.grids[i].id.0,
-                    msg: "is constrained (SPC/PS) and also dependent on a rigid element; constrain its independent grid".into(),
+    }
+    // Ultimate masters (chains of rigid elements), with cycle detection.
+    let mut carrier = vec![Carrier::Own; n];
+    for i in 0..n {
+        let mut m = i;
+        let mut steps = 0;
+        while let Some((next, id, card)) = direct[m] {
+            m = next.0;
+            steps += 1;
+            if steps > n {
+                return Err(StructureError::Unsupported {
+                    card,
+                    id,
+                    msg: "rigid elements form a closed loop".into(),
                 });
             }
         }
-        let frame: Vec<Mat3> = model.grids.iter().map(|g| g.cd_basis).collect();
-        let mut dof = vec![[None; 6]; n];
-        let mut n_free = 0;
-        for i in 0..n {
-            if carrier[i] != Carrier::Own {
-                continue;
-            }
-            for k in 0..6 {
-                if !fixed[i].has(k + 1) {
-                    dof[i][k] = Some(n_free);
-                    n_free += 1;
-                }
-            }
+        if m != i {
+            carrier[i] = Carrier::Rigid {
+                master: NodeIndex(m),
+                arm: model.grids[i].x - model.grids[m].x,
+            };
         }
-        if n_free == 0 {
-            return Err(StructureError::NoFreeDofs);
-        }
+    }
+    Ok(carrier)
+}
 
-        let mut beams = Vec::with_capacity(model.beams.len());
-        for b in &model.beams {
-            let card = match b.card {
-                crate::bdf::cards::BeamCard::Cbar => "CBAR",
-                crate::bdf::cards::BeamCard::Cbeam => "CBEAM",
-            };
-            let (ma, arm_a) = carried(b.nodes[0]);
-            let (mb, arm_b) = carried(b.nodes[1]);
-            if ma == mb {
-                warnings.push(format!("{card} {}: both ends move with grid {} through rigid elements; the beam carries no load and is left out", b.id, model.grids[ma.0].id));
-                continue;
+/// Step 2: the fixed components of every grid, GRID PS and the selected SPC/SPC1 set (zero
+/// values only); a carried grid may not be constrained.
+fn fixed_components(
+    model: &Model,
+    spc_set: Option<u32>,
+    carrier: &[Carrier],
+) -> Result<Vec<DofSet>, StructureError> {
+    let n = model.grids.len();
+    let mut fixed = vec![DofSet::NONE; n];
+    for (i, g) in model.grids.iter().enumerate() {
+        fixed[i] = fixed[i].union(g.ps);
+    }
+    if let Some(sid) = spc_set {
+        for item in model.loads.spc_set(sid)? {
+            if item.value != 0.0 {
+                return Err(StructureError::Grid {
+                    grid: model.grids[item.node.0].id.0,
+                    msg: format!(
+                        "SPC set {sid} enforces a displacement of {}: only zero values are supported",
+                        item.value
+                    ),
+                });
             }
-            let p = &model.beam_properties[b.property];
-            if p.stations.len() > 2 {
-                warnings.push(format!(
-                    "{card} {}: property {} has {} stations; flexrom varies the section linearly from end A to end B",
-                    b.id,
-                    p.id,
-                    p.stations.len()
-                ));
-            }
-            let sec = |s: &crate::bdf::cards::Section| BeamSection {
-                a: s.a,
-                i1: s.i1,
-                i2: s.i2,
-                i12: s.i12,
-                j: s.j,
-                nsm: s.nsm,
-            };
-            let props = BeamProperties {
-                end_a: sec(&p.stations[0].section),
-                end_b: sec(&p.stations[p.stations.len() - 1].section),
-                material: Material {
-                    e: p.material.e,
-                    g: p.material.g,
-                    rho: p.material.rho,
-                },
-                k1: p.k1,
-                k2: p.k2,
-            };
-            let pins =
-                PinFlags::from_nastran(components_digits(b.pin_a), components_digits(b.pin_b))
-                    .map_err(|source| StructureError::Element {
-                        card,
-                        id: b.id,
-                        source,
-                    })?;
-            let element = FeBeam {
-                xa: model.grids[ma.0].x,
-                xb: model.grids[mb.0].x,
-                v: b.orientation,
-                wa: arm_a + b.offset_a,
-                wb: arm_b + b.offset_b,
-                props,
-                pins,
-            };
-            element
-                .props
-                .validate()
-                .map_err(|source| StructureError::Element {
-                    card,
-                    id: b.id,
-                    source,
-                })?;
-            element.frame().map_err(|source| StructureError::Element {
-                card,
-                id: b.id,
-                source,
-            })?;
-            beams.push(PlacedBeam {
-                id: b.id,
-                nodes: [ma, mb],
-                element,
+            fixed[item.node.0] = fixed[item.node.0].union(item.components);
+        }
+    }
+    for i in 0..n {
+        if !fixed[i].is_empty() && carrier[i] != Carrier::Own {
+            return Err(StructureError::Grid {
+                grid: model.grids[i].id.0,
+                msg: "is constrained (SPC/PS) and also dependent on a rigid element; constrain its independent grid".into(),
             });
         }
-        let masses = model
-            .masses
-            .iter()
-            .map(|m| {
-                let (node, arm) = carried(m.node);
-                PlacedMass {
-                    node,
-                    offset: arm + m.offset,
-                    mass: m.mass,
-                    inertia: m.inertia,
-                }
-            })
-            .collect();
+    }
+    Ok(fixed)
+}
+
+/// The element properties of a model beam property: its first and last stations as ends A and B.
+fn element_properties(p: &crate::model::BeamProperty) -> BeamProperties {
+    BeamProperties {
+        end_a: p.stations[0].section,
+        end_b: p.stations[p.stations.len() - 1].section,
+        material: Material {
+            e: p.material.e,
+            g: p.material.g,
+            rho: p.material.rho,
+        },
+        k1: p.k1,
+        k2: p.k2,
+    }
+}
+
+/// Step 4: the beams on their carrying grids, rigid arms added to the offsets, properties and
+/// pins checked. A beam whose ends move with the same grid carries nothing and is left out
+/// (with a warning).
+fn place_beams(
+    model: &Model,
+    dofs: &DofMap,
+    warnings: &mut Vec<String>,
+) -> Result<Vec<PlacedBeam>, StructureError> {
+    let mut beams = Vec::with_capacity(model.beams.len());
+    for b in &model.beams {
+        let card = b.kind.card_name();
+        let (ma, arm_a) = dofs.carried(b.nodes[0]);
+        let (mb, arm_b) = dofs.carried(b.nodes[1]);
+        if ma == mb {
+            warnings.push(format!("{card} {}: both ends move with grid {} through rigid elements; the beam carries no load and is left out", b.id, model.grids[ma.0].id));
+            continue;
+        }
+        let p = &model.beam_properties[b.property];
+        if p.stations.len() > 2 {
+            warnings.push(format!(
+                "{card} {}: property {} has {} stations; flexrom varies the section linearly from end A to end B",
+                b.id,
+                p.id,
+                p.stations.len()
+            ));
+        }
+        let element_error = |source| StructureError::Element {
+            card,
+            id: b.id,
+            source,
+        };
+        let pins =
+            PinFlags::from_nastran(b.pin_a.digits(), b.pin_b.digits()).map_err(element_error)?;
+        let element = FeBeam {
+            xa: model.grids[ma.0].x,
+            xb: model.grids[mb.0].x,
+            v: b.orientation,
+            wa: arm_a + b.offset_a,
+            wb: arm_b + b.offset_b,
+            props: element_properties(p),
+            pins,
+        };
+        element.props.validate().map_err(element_error)?;
+        element.frame().map_err(element_error)?;
+        beams.push(PlacedBeam {
+            id: b.id,
+            nodes: [ma, mb],
+            element,
+        });
+    }
+    Ok(beams)
+}
+
+/// Step 5: the point masses on their carrying grids, rigid arms added to the offsets.
+fn place_masses(model: &Model, dofs: &DofMap) -> Vec<PlacedMass> {
+    model
+        .masses
+        .iter()
+        .map(|m| {
+            let (node, arm) = dofs.carried(m.node);
+            PlacedMass {
+                node,
+                offset: arm + m.offset,
+                mass: m.mass,
+                inertia: m.inertia,
+            }
+        })
+        .collect()
+}
+
+impl<'m> Structure<'m> {
+    /// Build the structure of `model` with the constraint set of `options`: carriers of the
+    /// rigid elements, fixed components, the free DOF numbering (step 3, [`DofMap::new`]), then
+    /// the beams and masses on their carrying grids.
+    pub fn new(model: &'m Model, options: StructureOptions) -> Result<Self, StructureError> {
+        let mut warnings = Vec::new();
+        let carrier = rigid_carriers(model)?;
+        let fixed = fixed_components(model, options.spc_set, &carrier)?;
+        let frame: Vec<Mat3> = model.grids.iter().map(|g| g.cd_basis).collect();
+        let dofs = DofMap::new(carrier, frame, &fixed);
+        if dofs.n_free() == 0 {
+            return Err(StructureError::NoFreeDofs);
+        }
+        let beams = place_beams(model, &dofs, &mut warnings)?;
+        let masses = place_masses(model, &dofs);
         Ok(Structure {
             model,
             options,
-            carrier,
-            frame,
-            dof,
-            n_free,
+            dofs,
             beams,
             masses,
             warnings,
         })
     }
 
+    /// Carriers, DOF frames and free DOF numbering of every grid.
+    #[inline]
+    pub fn dofs(&self) -> &DofMap {
+        &self.dofs
+    }
+
+    /// Number of free DOFs.
+    #[inline]
+    pub fn n_free(&self) -> usize {
+        self.dofs.n_free()
+    }
+
     /// Free DOF indices of the 12 element DOFs of a beam (None: fixed).
     pub fn element_dofs(&self, nodes: [NodeIndex; 2]) -> [Option<usize>; 12] {
         let mut out = [None; 12];
         for (e, n) in nodes.iter().enumerate() {
-            out[6 * e..6 * e + 6].copy_from_slice(&self.dof[n.0]);
+            out[6 * e..6 * e + 6].copy_from_slice(self.dofs.node_dofs(*n));
         }
         out
     }
@@ -358,9 +355,9 @@ impl<'m> Structure<'m> {
     pub fn frame_transform(&self, nodes: [NodeIndex; 2]) -> Mat12 {
         let mut t = Mat12::zeros();
         for (e, n) in nodes.iter().enumerate() {
-            let q = self.frame[n.0];
-            t.fixed_view_mut::<3, 3>(6 * e, 6 * e).copy_from(&q);
-            t.fixed_view_mut::<3, 3>(6 * e + 3, 6 * e + 3).copy_from(&q);
+            let q = self.dofs.frame(*n);
+            t.fixed_view_mut::<3, 3>(6 * e, 6 * e).copy_from(q);
+            t.fixed_view_mut::<3, 3>(6 * e + 3, 6 * e + 3).copy_from(q);
         }
         t
     }
@@ -372,10 +369,7 @@ impl<'m> Structure<'m> {
 
     /// Carrying grid and arm of any grid.
     pub fn carried(&self, g: NodeIndex) -> (NodeIndex, Vec3) {
-        match self.carrier[g.0] {
-            Carrier::Own => (g, Vec3::zeros()),
-            Carrier::Rigid { master, arm } => (master, arm),
-        }
+        self.dofs.carried(g)
     }
 
     /// The distributed beam mass lumped to the beam ends (as [`MassKind::Lumped`] does): for both ends of every
@@ -437,11 +431,4 @@ impl<'m> Structure<'m> {
         }
         out
     }
-}
-
-/// Nastran component digits of a component list (e.g. 456 for R1-R3), 0 when empty.
-fn components_digits(c: Components) -> u32 {
-    (1..=6)
-        .filter(|&k| c.has(k))
-        .fold(0, |a, k| a * 10 + k as u32)
 }

@@ -3,10 +3,11 @@
 
 use super::GridPoint;
 use super::coords::CoordSystem;
+use super::dof_set::DofSet;
 use super::error::ModelError;
 use super::ids::{GridId, NodeIndex};
+use crate::bdf::Deck;
 use crate::bdf::cards::NodalLoadKind;
-use crate::bdf::{Components, Deck};
 use crate::math::Vec3;
 use std::collections::{BTreeMap, HashMap};
 
@@ -22,7 +23,7 @@ pub struct NodalLoad {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpcItem {
     pub node: NodeIndex,
-    pub components: Components,
+    pub components: DofSet,
     pub value: f64,
 }
 
@@ -159,7 +160,7 @@ impl LoadData {
                         })?;
                 d.spc_sets.entry(s.sid).or_default().push(SpcItem {
                     node,
-                    components: e.components,
+                    components: e.components.into(),
                     value: e.value,
                 });
             }

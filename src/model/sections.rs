@@ -12,7 +12,8 @@
 //! approximation a b³ (1/3 - 0.21 (b/a)(1 - b⁴/12a⁴)) for BAR, Bredt's thin-wall formula on the
 //! wall centre line for BOX, and Σ b t³/3 over the walls for the open shapes.
 
-use crate::bdf::cards::{Section, ShapeType};
+use super::property::Section;
+use crate::bdf::cards::ShapeType;
 use std::f64::consts::PI;
 
 /// A rectangle of width `w` (figure horizontal, element z) and height `h` (figure vertical,

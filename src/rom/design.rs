@@ -7,29 +7,15 @@
 //! the static response to the modal force of the first mode (see [`mode_amplitudes`]), so stiff
 //! modes are not driven past what realistic loads reach.
 
-use super::fit::RetainedModes;
+use super::retained::RetainedModes;
 use crate::fe::assembly::{LinearSystem, expand_linear};
 use crate::fe::structure::Structure;
 use crate::math::Vec3;
 use crate::model::NodeIndex;
 use crate::model::loads::{LoadCase, NodalLoad};
+use crate::progress::Progress;
 use crate::statics::{SolverOptions, StaticSolution, StaticsError};
 use rayon::prelude::*;
-
-/// Retained modes owning their data (for validation, where they are recomputed).
-pub struct RetainedModesOwned {
-    pub modes: crate::fe::modes::Modes,
-    pub columns: Vec<usize>,
-}
-
-impl RetainedModesOwned {
-    pub fn as_ref(&self) -> RetainedModes<'_> {
-        RetainedModes {
-            modes: &self.modes,
-            columns: self.columns.clone(),
-        }
-    }
-}
 
 /// Target deflection of the load cases.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -113,10 +99,7 @@ fn structural_grids(s: &Structure) -> Vec<usize> {
 pub(crate) fn free_lengths(s: &Structure) -> Option<Vec<f64>> {
     let grids = &s.model.grids;
     let fixed: Vec<usize> = (0..grids.len())
-        .filter(|&g| {
-            s.carrier[g] == crate::fe::structure::Carrier::Own
-                && s.dof[g].iter().any(|d| d.is_none())
-        })
+        .filter(|&g| s.dofs().is_constrained(NodeIndex(g)))
         .collect();
     if fixed.is_empty() {
         return None;
@@ -161,25 +144,15 @@ pub fn tip_candidates(s: &Structure) -> Vec<NodeIndex> {
 pub fn load_from_free_vector(s: &Structure, f: &[f64]) -> LoadCase {
     let mut nodal = Vec::new();
     for g in 0..s.model.grids.len() {
-        if s.dof[g].iter().all(|d| d.is_none()) {
+        if !s.dofs().has_free(NodeIndex(g)) {
             continue;
         }
-        let mut fl = Vec3::zeros();
-        let mut ml = Vec3::zeros();
-        for k in 0..3 {
-            if let Some(i) = s.dof[g][k] {
-                fl[k] = f[i];
-            }
-            if let Some(i) = s.dof[g][k + 3] {
-                ml[k] = f[i];
-            }
-        }
-        let q = s.frame[g];
-        if fl.norm() > 0.0 || ml.norm() > 0.0 {
+        let [force, moment] = s.dofs().gather(NodeIndex(g), f);
+        if force.norm() > 0.0 || moment.norm() > 0.0 {
             nodal.push(NodalLoad {
                 node: NodeIndex(g),
-                force: q * fl,
-                moment: q * ml,
+                force,
+                moment,
             });
         }
     }
@@ -196,7 +169,7 @@ pub fn modal_load(
     retained: &RetainedModes,
     c: &[f64],
 ) -> LoadCase {
-    let n = s.n_free;
+    let n = s.n_free();
     let v = faer::Col::<f64>::from_fn(n, |i| {
         retained
             .columns
@@ -228,7 +201,7 @@ pub fn mode_amplitudes(
         .columns
         .iter()
         .map(|&c| {
-            let x: Vec<f64> = (0..s.n_free)
+            let x: Vec<f64> = (0..s.n_free())
                 .map(|i| retained.modes.shapes[(i, c)])
                 .collect();
             let e = expand_linear(s, &x);
@@ -345,7 +318,7 @@ pub fn solve_cases(
     s: &Structure,
     loads: &[LoadCase],
     options: &SolverOptions,
-    progress: &indicatif::ProgressBar,
+    progress: &dyn Progress,
 ) -> Vec<Result<StaticSolution, StaticsError>> {
     loads
         .par_iter()

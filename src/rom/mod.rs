@@ -10,9 +10,12 @@
 
 pub mod design;
 pub mod fit;
+mod lstsq;
 pub mod model;
 pub mod monomials;
+pub mod retained;
 pub mod solve;
 pub mod validate;
 
 pub use model::{ReducedModel, RomLoad, StiffnessForm};
+pub use retained::{RetainedModes, RetainedModesOwned};

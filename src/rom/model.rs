@@ -60,6 +60,10 @@ impl Matrix {
     }
     /// `self^T * w` (length `cols`). A `w` with few non-zero entries (a few loaded grids) costs only their rows.
     pub fn tr_mul_vec(&self, w: &[f64]) -> Vec<f64> {
+        self.tr_mul_vec_with(w, faer::get_global_parallelism())
+    }
+    /// [`Matrix::tr_mul_vec`] with the parallelism `par` of the dense product.
+    pub fn tr_mul_vec_with(&self, w: &[f64], par: faer::Par) -> Vec<f64> {
         let nnz = w.iter().filter(|v| **v != 0.0).count();
         if self.rows == 0 || self.cols == 0 || nnz * 8 < self.rows {
             let mut y = vec![0.0; self.cols];
@@ -73,7 +77,15 @@ impl Matrix {
             return y;
         }
         let a = faer::MatRef::from_row_major_slice(&self.data, self.rows, self.cols);
-        let y = a.transpose() * faer::ColRef::from_slice(w);
+        let mut y = faer::Col::<f64>::zeros(self.cols);
+        faer::linalg::matmul::matmul(
+            y.as_mut(),
+            faer::Accum::Replace,
+            a.transpose(),
+            faer::ColRef::from_slice(w),
+            1.0,
+            par,
+        );
         y.iter().copied().collect()
     }
 }
@@ -121,7 +133,7 @@ pub struct Provenance {
 
 impl Provenance {
     /// Provenance of a fit of `decks`; the case counts and the largest tip deflection are
-    /// filled in by [`crate::rom::fit::build`].
+    /// filled in by the fit driver (`app::rom_build::build`).
     pub fn new(
         decks: Vec<String>,
         spc_set: Option<u32>,
@@ -363,6 +375,11 @@ impl ReducedModel {
 
     /// Prepare a dead load: forces and gravity become weights on the field rows.
     pub fn prepare_load(&self, load: &RomLoad) -> PreparedLoad {
+        self.prepare_load_with(load, faer::get_global_parallelism())
+    }
+
+    /// [`ReducedModel::prepare_load`] with the parallelism `par` of the projections on the field.
+    pub fn prepare_load_with(&self, load: &RomLoad, par: faer::Par) -> PreparedLoad {
         let mut w = vec![0.0; self.rows()];
         let mut moments = Vec::new();
         for (g, f, mo) in &load.nodal {
@@ -382,8 +399,8 @@ impl ReducedModel {
             }
         }
         PreparedLoad {
-            linear: self.phi.tr_mul_vec(&w),
-            higher: self.phi_higher.tr_mul_vec(&w),
+            linear: self.phi.tr_mul_vec_with(&w, par),
+            higher: self.phi_higher.tr_mul_vec_with(&w, par),
             moments,
         }
     }

@@ -17,18 +17,18 @@ use faer::linalg::solvers::Solve;
 pub fn solve_linear(s: &Structure, load: &LoadCase) -> Result<StaticSolution, StaticsError> {
     let sys = assemble(s)?;
     let f = load_vector(s, load);
-    let rhs = Col::<f64>::from_fn(s.n_free, |i| f[i]);
+    let rhs = Col::<f64>::from_fn(s.n_free(), |i| f[i]);
     let llt = sys
         .stiffness
         .sp_cholesky(Side::Lower)
         .map_err(|_| StaticsError::Singular { load_factor: 1.0 })?;
     let x = llt.solve(&rhs);
-    let x: Vec<f64> = (0..s.n_free).map(|i| x[i]).collect();
+    let x: Vec<f64> = (0..s.n_free()).map(|i| x[i]).collect();
     if x.iter().any(|v| !v.is_finite()) {
         return Err(StaticsError::Singular { load_factor: 1.0 });
     }
     let kx = &sys.stiffness * faer::col::ColRef::from_slice(&x);
-    let res = (0..s.n_free)
+    let res = (0..s.n_free())
         .map(|i| (kx[i] - f[i]).powi(2))
         .sum::<f64>()
         .sqrt();

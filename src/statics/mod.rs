@@ -19,6 +19,7 @@ pub use system::{ElementFailure, Evaluation, System};
 
 use crate::fe::structure::Structure;
 use crate::math::Vec3;
+use crate::model::NodeIndex;
 use crate::model::loads::LoadCase;
 use nalgebra::UnitQuaternion;
 
@@ -116,19 +117,11 @@ impl StaticSolution {
     /// The state as a vector over the structure's free DOFs (translations and rotation vectors
     /// in each grid's DOF frame), as the modal projection `q = Phi^T M u` uses it.
     pub fn free_dof_vector(&self, s: &Structure) -> Vec<f64> {
-        let mut x = vec![0.0; s.n_free];
+        let mut x = vec![0.0; s.n_free()];
         let rv = self.rotation_vectors();
         for g in 0..s.model.grids.len() {
-            let q = s.frame[g];
-            let (u, r) = (q.transpose() * self.translations[g], q.transpose() * rv[g]);
-            for k in 0..3 {
-                if let Some(i) = s.dof[g][k] {
-                    x[i] = u[k];
-                }
-                if let Some(i) = s.dof[g][k + 3] {
-                    x[i] = r[k];
-                }
-            }
+            s.dofs()
+                .scatter(NodeIndex(g), [self.translations[g], rv[g]], &mut x);
         }
         x
     }

@@ -4,9 +4,11 @@
 
 use super::StaticSolution;
 use crate::fe::corotational::NodalState;
-use crate::fe::structure::{Carrier, Structure};
+use crate::fe::dof_map::Carrier;
+use crate::fe::structure::Structure;
 use crate::math::Vec3;
 use crate::math::rotation::{quat_from_rotvec, rotvec_from_quat};
+use crate::model::NodeIndex;
 use nalgebra::UnitQuaternion;
 
 /// Translation (m, basic) and total rotation of every grid; only carrying grids are meaningful
@@ -48,34 +50,16 @@ impl State {
     /// `max(|du| / length, |dw|)` over the grids (inf-norms per grid).
     pub fn apply_increment(&mut self, s: &Structure, dx: &[f64], length: f64) -> f64 {
         let mut size = 0.0f64;
-        let du_of = |g: usize| -> Vec3 {
-            let dofs = &s.dof[g];
-            let mut du = Vec3::zeros();
-            for k in 0..3 {
-                if let Some(i) = dofs[k] {
-                    du[k] = dx[i];
-                }
-            }
-            s.frame[g] * du
-        };
+        let dofs = s.dofs();
+        let du_of = |g: usize| -> Vec3 { dofs.gather_translation(NodeIndex(g), dx) };
         for (rel, b) in self.beam_relative.iter_mut().zip(&s.beams) {
             *rel += du_of(b.nodes[1].0) - du_of(b.nodes[0].0);
         }
-        for (g, dofs) in s.dof.iter().enumerate() {
-            if dofs.iter().all(Option::is_none) {
+        for g in 0..dofs.n_grids() {
+            if !dofs.has_free(NodeIndex(g)) {
                 continue;
             }
-            let (mut du, mut dw) = (Vec3::zeros(), Vec3::zeros());
-            for k in 0..3 {
-                if let Some(i) = dofs[k] {
-                    du[k] = dx[i];
-                }
-                if let Some(i) = dofs[k + 3] {
-                    dw[k] = dx[i];
-                }
-            }
-            let q = s.frame[g];
-            let (du, dw) = (q * du, q * dw);
+            let [du, dw] = dofs.gather(NodeIndex(g), dx);
             size = size.max(du.amax() / length).max(dw.amax());
             let n = &mut self.nodes[g];
             n.translation += du;
@@ -130,7 +114,7 @@ impl State {
         let mut translations = Vec::with_capacity(n);
         let mut rotations: Vec<UnitQuaternion<f64>> = Vec::with_capacity(n);
         for g in 0..n {
-            match s.carrier[g] {
+            match s.dofs().carrier(NodeIndex(g)) {
                 Carrier::Own => {
                     translations.push(self.nodes[g].translation);
                     rotations.push(self.nodes[g].rotation);

@@ -16,6 +16,7 @@ use crate::fe::corotational::CorotationalBeam;
 use crate::fe::structure::{Structure, StructureError};
 use crate::fe::{FeError, Mat12, Vec12};
 use crate::math::Mat3;
+use crate::model::NodeIndex;
 use faer::sparse::{Pair, SparseColMatRef, SymbolicSparseColMat};
 use rayon::prelude::*;
 
@@ -82,8 +83,8 @@ fn slot_of(col_ptr: &[usize], row_idx: &[usize], i: usize, j: usize) -> usize {
 impl<'s, 'm> System<'s, 'm> {
     /// Prepare the elements, loads and the sparse pattern.
     pub fn new(s: &'s Structure<'m>, loads: PreparedLoads) -> Result<Self, StructureError> {
-        let n = s.n_free;
-        let node_dofs = |g: usize| s.dof[g];
+        let n = s.n_free();
+        let node_dofs = |g: usize| *s.dofs().node_dofs(NodeIndex(g));
         let mut pairs: Vec<Pair<usize, usize>> =
             Vec::with_capacity(144 * s.beams.len() + 36 * s.model.grids.len());
         let mut push_block = |dofs: &[Option<usize>]| {
@@ -125,10 +126,11 @@ impl<'s, 'm> System<'s, 'm> {
             let dofs = s.element_dofs(b.nodes);
             push_block(&dofs);
             let nodes = [b.nodes[0].0, b.nodes[1].0];
-            let frames = if nodes.iter().all(|&g| s.frame[g] == Mat3::identity()) {
+            let frame = |g: usize| *s.dofs().frame(NodeIndex(g));
+            let frames = if nodes.iter().all(|&g| frame(g) == Mat3::identity()) {
                 None
             } else {
-                Some([s.frame[nodes[0]], s.frame[nodes[1]]])
+                Some([frame(nodes[0]), frame(nodes[1])])
             };
             beams.push(Beam {
                 element,
@@ -212,7 +214,7 @@ impl<'s, 'm> System<'s, 'm> {
     ) -> Result<(), ElementFailure> {
         let s = self.structure;
         ev.residual.clear();
-        ev.residual.resize(s.n_free, 0.0);
+        ev.residual.resize(s.n_free(), 0.0);
         ev.values.clear();
         ev.values.resize(self.pattern.row_idx().len(), 0.0);
         ev.element_out
@@ -264,9 +266,9 @@ impl<'s, 'm> System<'s, 'm> {
             }
         }
         // external loads: r -= f_ext, K += -d f_ext / dx
-        let mut ext = vec![0.0; s.n_free];
+        let mut ext = vec![0.0; s.n_free()];
         for c in self.loads.contributions(state, lambda) {
-            let q = s.frame[c.node];
+            let q = *s.dofs().frame(NodeIndex(c.node));
             let (res, stiff) = if q == Mat3::identity() {
                 (c.resultant, c.stiffness)
             } else {
@@ -275,7 +277,7 @@ impl<'s, 'm> System<'s, 'm> {
                 t.fixed_view_mut::<3, 3>(3, 3).copy_from(&q);
                 (t.transpose() * c.resultant, t.transpose() * c.stiffness * t)
             };
-            let d = s.dof[c.node];
+            let d = s.dofs().node_dofs(NodeIndex(c.node));
             for a in 0..6 {
                 if let Some(i) = d[a] {
                     ev.residual[i] -= res[a];

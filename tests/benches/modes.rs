@@ -127,7 +127,7 @@ fn child(grids_wanted: usize) {
     let _ = std::fs::remove_file(&path);
     println!(
         "RESULT\t{grids}\t{}\t{}\t{:.3}\t{:.2}\t{:.3}\t{:.2}\t{:.3}\t{:.2}\t{:.0}\t{:.5}\t{:.5}",
-        s.n_free,
+        s.n_free(),
         sys.stiffness.compute_nnz(),
         (t1 - t0).as_secs_f64(),
         c1 - c0,

@@ -6,9 +6,9 @@
 //! sets N (default 10).
 
 use flexrom::model::Model;
-use flexrom::rom::design::RetainedModesOwned;
 use flexrom::rom::fit::rom_load;
 use flexrom::rom::model::{Provenance, StiffnessForm};
+use flexrom::rom::retained::RetainedModesOwned;
 use flexrom::rom::solve::{RomSolveOptions, solve_modal, solve_static};
 use flexrom::rom::validate::held_out_cases;
 use flexrom::statics::SolverOptions;

@@ -2,13 +2,14 @@
 //! modes, and a ROM fitted on them with the default load-case design and solver settings.
 #![allow(dead_code)]
 
+use flexrom::app::rom_build::{BuildSummary, build};
 use flexrom::fe::assembly::{LinearSystem, assemble};
 use flexrom::fe::modes::{Modes, lowest_modes};
 use flexrom::fe::structure::{Structure, StructureOptions};
 use flexrom::model::Model;
 use flexrom::rom::design::DesignOptions;
-use flexrom::rom::fit::{BuildSummary, RetainedModes, build};
 use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
+use flexrom::rom::retained::RetainedModes;
 use flexrom::statics::SolverOptions;
 
 /// A model clamped by constraint set `spc`, assembled, with its lowest `nmodes` modes.
@@ -50,7 +51,7 @@ pub fn fit(
         &SolverOptions::default(),
         provenance,
         form,
-        &indicatif::ProgressBar::hidden(),
+        &flexrom::progress::Silent,
     )
     .unwrap()
 }
