@@ -12,8 +12,15 @@
 //!    wrong rigid-elastic coupling term would miss by far more (the clamped first flap mode is at 40 % of the
 //!    free-free one);
 //! 3. without gravity or aerodynamics, a spinning, translating, large-amplitude vibrating body keeps its energy and
-//!    linear and angular momentum in `g` to integrator accuracy: the drift is below 1e-7 and shrinks like dt^4
-//!    (fourth-order Runge-Kutta) when the step is halved, so it is integration error, not a modelling leak.
+//!    linear and angular momentum in `g` to integrator accuracy: the drift shrinks like dt^4 (fourth-order
+//!    Runge-Kutta) when the step is halved, so it is integration error, not a modelling leak.
+//!
+//! Tolerances are the figures the README quotes (flight dynamics) with a margin of 2 to 5:
+//! * first elastic free-free mode: the README's 0.95919 Hz against 0.95918 Hz (X-HALE) is a relative excess of at
+//!   most 2.1e-5 in its five digits; bound 5e-5 (this deck: 1.2e-5). The second (in-plane) mode, for which the
+//!   README quotes nothing, is held to the 0.22 % it reaches here with a margin of about 2: 0.5 %.
+//! * drifts at dt = 1e-4: the README's energy 4.7e-9 and momenta 1e-8, each with a margin of 2: energy 1e-8,
+//!   linear and angular momentum 2e-8 (this deck: 3.6e-9, 5.2e-9, 1.1e-8).
 
 use flexrom::fe::assembly::assemble;
 use flexrom::fe::beam::MassKind;
@@ -99,17 +106,22 @@ fn rigid_block_and_free_free_frequencies() {
             f_fe[i]
         );
     }
-    // first flap and first in-plane free-free modes: Ritz upper bounds within 1 %
-    for i in 6..8 {
+    // first flap and first in-plane free-free modes: Ritz upper bounds, within 5e-5 and 0.5 % (see the top)
+    for (i, bound) in [(6, 5e-5), (7, 5e-3)] {
         let e = f_rom[i] / f_fe[i] - 1.0;
         println!(
-            "elastic mode {}: ROM {:.4} Hz, FE {:.4} Hz ({:+.3} %)",
+            "elastic mode {}: ROM {:.4} Hz, FE {:.4} Hz ({:+.3} %, {e:+.2e}, bound {bound:.0e})",
             i - 5,
             f_rom[i],
             f_fe[i],
             100.0 * e
         );
-        assert!(e > -1e-6 && e < 0.01, "mode {}: {:+.3} %", i - 5, 100.0 * e);
+        assert!(
+            e > -1e-6 && e < bound,
+            "mode {}: {:+.3} %",
+            i - 5,
+            100.0 * e
+        );
     }
 }
 
@@ -153,12 +165,13 @@ fn free_body_conserves_energy_and_momenta() {
     s0.qdot = vec![0.0, 0.3, 0.5, -0.2];
     let (e1, l1, h1) = drift(&body, &s0, 2e-4, 0.3);
     let (e2, l2, h2) = drift(&body, &s0, 1e-4, 0.3);
-    for (name, a, b) in [
-        ("energy", e1, e2),
-        ("momentum", l1, l2),
-        ("angular momentum", h1, h2),
+    // the README's figures with a margin of 2 (see the top)
+    for (name, a, b, bound) in [
+        ("energy", e1, e2, 1e-8),
+        ("momentum", l1, l2, 2e-8),
+        ("angular momentum", h1, h2, 2e-8),
     ] {
-        assert!(b < 1e-7, "{name} drift {b:.2e}");
+        assert!(b < bound, "{name} drift {b:.2e} (bound {bound:.0e})");
         // fourth order: halving dt divides the drift by about 16 (at least 8 here, or it is at rounding level)
         assert!(
             a / b > 8.0 || b < 1e-12,

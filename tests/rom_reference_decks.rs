@@ -4,7 +4,11 @@
 //! tip-displacement error below 1 % at 10 % of the free length and below 3 % at 30 %.
 //! The deflection bands: cases up to 15 % of the free length use the 1 % bound, larger ones
 //! the 3 % bound. The fitted ROM's mass points, flying free, must also reproduce the first two free-free
-//! frequencies of the full model within 1 % (from above: Rayleigh-Ritz).
+//! frequencies of the full model from above (Rayleigh-Ritz), within bounds that are the figures quoted with a
+//! margin of 2 to 3:
+//! * X-HALE: the README's first mode, 0.95919 Hz against 0.95918 Hz, is a relative excess of at most 2.1e-5 in
+//!   its five digits (8e-6 here; the second mode 5e-6): bound 5e-5 for both;
+//! * 16 m wing (no README figure): 3.0e-4 and 1.9e-3 here, bounds 1e-3 and 5e-3.
 
 use flexrom::app::rom_validation::validate;
 use flexrom::fe::assembly::assemble;
@@ -26,7 +30,8 @@ fn shared(parts: &[&str]) -> Option<Vec<PathBuf>> {
     shared::shared_files("ROM reference-deck test", parts)
 }
 
-fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm) {
+/// `free_flight_bounds`: largest relative excess of the first two free-flight elastic frequencies.
+fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm, free_flight_bounds: [f64; 2]) {
     let deck = flexrom::bdf::parse_files(files).unwrap();
     let model = Model::from_deck(&deck).unwrap();
     let spc = *model.loads.spc_sets.keys().next().unwrap();
@@ -97,17 +102,17 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm) {
     let f_fe = lowest_modes(&fsys.stiffness, &fsys.mass, 8)
         .unwrap()
         .frequencies_hz();
-    for i in 6..8 {
+    for (i, bound) in (6..8).zip(free_flight_bounds) {
         let e = f_rom[i] / f_fe[i] - 1.0;
         println!(
-            "free-flight elastic mode {}: ROM {:.5} Hz, FE free-free {:.5} Hz ({:+.4} %)",
+            "free-flight elastic mode {}: ROM {:.5} Hz, FE free-free {:.5} Hz ({:+.4} %, bound {bound:.0e})",
             i - 5,
             f_rom[i],
             f_fe[i],
             100.0 * e
         );
         assert!(
-            e > -1e-5 && e < 0.01,
+            e > -1e-5 && e < bound,
             "free-flight mode {}: {:+.4} %",
             i - 5,
             100.0 * e
@@ -120,7 +125,7 @@ fn wing16m_rom_validates() {
     let Some(files) = shared(&["wing16m/16MBEAM.bdf", "wing16m/SPC1.bdf"]) else {
         return;
     };
-    check_deck(&files, 6, StiffnessForm::Tensors);
+    check_deck(&files, 6, StiffnessForm::Tensors, [1e-3, 5e-3]);
 }
 
 #[test]
@@ -131,5 +136,5 @@ fn xhale_rom_validates() {
     // 12 modes: first and second bending, torsion, in-plane bending, second torsion and third
     // bending of each wing (left and right pairs). With 10 the concentrated tip force misses the
     // third bending pair: a linear truncation error of 1.9 % at any load level.
-    check_deck(&files, 12, StiffnessForm::Tensors);
+    check_deck(&files, 12, StiffnessForm::Tensors, [5e-5, 5e-5]);
 }
