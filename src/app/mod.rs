@@ -4,4 +4,8 @@
 
 pub mod aeroelastic_case;
 pub mod aeroelastic_run;
+pub mod free_flight_check;
+pub mod modes_report;
 pub mod progress;
+pub mod rom_build;
+pub mod rom_validation;

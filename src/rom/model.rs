@@ -60,6 +60,10 @@ impl Matrix {
     }
     /// `self^T * w` (length `cols`). A `w` with few non-zero entries (a few loaded grids) costs only their rows.
     pub fn tr_mul_vec(&self, w: &[f64]) -> Vec<f64> {
+        self.tr_mul_vec_with(w, faer::get_global_parallelism())
+    }
+    /// [`Matrix::tr_mul_vec`] with the parallelism `par` of the dense product.
+    pub fn tr_mul_vec_with(&self, w: &[f64], par: faer::Par) -> Vec<f64> {
         let nnz = w.iter().filter(|v| **v != 0.0).count();
         if self.rows == 0 || self.cols == 0 || nnz * 8 < self.rows {
             let mut y = vec![0.0; self.cols];
@@ -73,7 +77,15 @@ impl Matrix {
             return y;
         }
         let a = faer::MatRef::from_row_major_slice(&self.data, self.rows, self.cols);
-        let y = a.transpose() * faer::ColRef::from_slice(w);
+        let mut y = faer::Col::<f64>::zeros(self.cols);
+        faer::linalg::matmul::matmul(
+            y.as_mut(),
+            faer::Accum::Replace,
+            a.transpose(),
+            faer::ColRef::from_slice(w),
+            1.0,
+            par,
+        );
         y.iter().copied().collect()
     }
 }
@@ -121,7 +133,7 @@ pub struct Provenance {
 
 impl Provenance {
     /// Provenance of a fit of `decks`; the case counts and the largest tip deflection are
-    /// filled in by [`crate::rom::fit::build`].
+    /// filled in by the fit driver (`app::rom_build::build`).
     pub fn new(
         decks: Vec<String>,
         spc_set: Option<u32>,
@@ -214,6 +226,50 @@ pub struct PreparedLoad {
     moments: Vec<(usize, Vec3)>,
 }
 
+/// The first part of a reduced-order model (as read from a file) that does not fit the others
+/// (see [`ReducedModel::check`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RomCheckError {
+    /// A monomial set is in another number of coordinates than the model has modes.
+    #[error("{name} are in {coordinates} coordinates, the model has {modes} modes")]
+    Coordinates {
+        name: &'static str,
+        coordinates: usize,
+        modes: usize,
+    },
+    /// A matrix has the wrong size.
+    #[error(
+        "{name} is {rows} x {cols} with {len} numbers, expected {expected_rows} x {expected_cols}"
+    )]
+    Shape {
+        name: &'static str,
+        rows: usize,
+        cols: usize,
+        len: usize,
+        expected_rows: usize,
+        expected_cols: usize,
+    },
+    /// A matrix holds NaN or an infinity.
+    #[error("{name} holds a non-finite number")]
+    NonFinite { name: &'static str },
+    /// The strain-energy coefficients do not match their monomials.
+    #[error("energy has {coefficients} coefficients for {monomials} monomials")]
+    EnergyLength {
+        coefficients: usize,
+        monomials: usize,
+    },
+    /// A mass point refers to a grid index out of range.
+    #[error("mass point {point} refers to grid index {grid} of {grids}")]
+    MassPointGrid {
+        point: usize,
+        grid: usize,
+        grids: usize,
+    },
+    /// A mode's squared circular frequency (rad^2/s^2) is not positive and finite.
+    #[error("mode {mode}: omega^2 = {omega2} is not positive")]
+    ModeNotPositive { mode: usize, omega2: f64 },
+}
+
 impl ReducedModel {
     pub fn m(&self) -> usize {
         self.modes.len()
@@ -222,19 +278,21 @@ impl ReducedModel {
     /// Check that the parts of a model read from a file fit together (sizes of every matrix against the modes,
     /// grids, mass points and monomials, mass-point grids in range, finite numbers), so that evaluating it cannot
     /// index out of bounds. The message names the first part that does not fit.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), RomCheckError> {
         let m = self.m();
         let rows = 6 * self.grids.len() + 3 * self.mass_points.len();
-        let shape = |name: &str, a: &Matrix, r: usize, c: usize| {
+        let shape = |name: &'static str, a: &Matrix, r: usize, c: usize| {
             if a.rows != r || a.cols != c || a.data.len() != r * c {
-                Err(format!(
-                    "{name} is {} x {} with {} numbers, expected {r} x {c}",
-                    a.rows,
-                    a.cols,
-                    a.data.len()
-                ))
+                Err(RomCheckError::Shape {
+                    name,
+                    rows: a.rows,
+                    cols: a.cols,
+                    len: a.data.len(),
+                    expected_rows: r,
+                    expected_cols: c,
+                })
             } else if a.data.iter().any(|v| !v.is_finite()) {
-                Err(format!("{name} holds a non-finite number"))
+                Err(RomCheckError::NonFinite { name })
             } else {
                 Ok(())
             }
@@ -245,10 +303,11 @@ impl ReducedModel {
             ("energy_monomials", &self.energy_monomials),
         ] {
             if mono.m != m {
-                return Err(format!(
-                    "{name} are in {} coordinates, the model has {m} modes",
-                    mono.m
-                ));
+                return Err(RomCheckError::Coordinates {
+                    name,
+                    coordinates: mono.m,
+                    modes: m,
+                });
             }
         }
         shape("phi", &self.phi, rows, m)?;
@@ -265,32 +324,31 @@ impl ReducedModel {
             self.stiffness_monomials.len(),
         )?;
         if self.energy.len() != self.energy_monomials.len() {
-            return Err(format!(
-                "energy has {} coefficients for {} monomials",
-                self.energy.len(),
-                self.energy_monomials.len()
-            ));
+            return Err(RomCheckError::EnergyLength {
+                coefficients: self.energy.len(),
+                monomials: self.energy_monomials.len(),
+            });
         }
         if let Some(k) = self
             .mass_points
             .iter()
             .position(|p| p.grid >= self.grids.len())
         {
-            return Err(format!(
-                "mass point {k} refers to grid index {} of {}",
-                self.mass_points[k].grid,
-                self.grids.len()
-            ));
+            return Err(RomCheckError::MassPointGrid {
+                point: k,
+                grid: self.mass_points[k].grid,
+                grids: self.grids.len(),
+            });
         }
         if let Some(p) = self
             .modes
             .iter()
             .position(|md| !(md.omega2.is_finite() && md.omega2 > 0.0))
         {
-            return Err(format!(
-                "mode {p}: omega^2 = {} is not positive",
-                self.modes[p].omega2
-            ));
+            return Err(RomCheckError::ModeNotPositive {
+                mode: p,
+                omega2: self.modes[p].omega2,
+            });
         }
         Ok(())
     }
@@ -317,6 +375,11 @@ impl ReducedModel {
 
     /// Prepare a dead load: forces and gravity become weights on the field rows.
     pub fn prepare_load(&self, load: &RomLoad) -> PreparedLoad {
+        self.prepare_load_with(load, faer::get_global_parallelism())
+    }
+
+    /// [`ReducedModel::prepare_load`] with the parallelism `par` of the projections on the field.
+    pub fn prepare_load_with(&self, load: &RomLoad, par: faer::Par) -> PreparedLoad {
         let mut w = vec![0.0; self.rows()];
         let mut moments = Vec::new();
         for (g, f, mo) in &load.nodal {
@@ -336,8 +399,8 @@ impl ReducedModel {
             }
         }
         PreparedLoad {
-            linear: self.phi.tr_mul_vec(&w),
-            higher: self.phi_higher.tr_mul_vec(&w),
+            linear: self.phi.tr_mul_vec_with(&w, par),
+            higher: self.phi_higher.tr_mul_vec_with(&w, par),
             moments,
         }
     }
