@@ -30,10 +30,8 @@ const BDF_READERS: [&str; 3] = ["model", "app", "cli"];
 /// Only these modules write output files or draw progress bars.
 const APPLICATION: [&str; 2] = ["app", "cli"];
 
-/// Known violations, (module, what it uses): the vortex-lattice stage still writes its own reports and draws
-/// its own progress bar until its case, run and report code moves to the application layer. Delete an entry
-/// when the import goes; a stale entry fails the test.
-const ALLOWED: [(&str, &str); 2] = [("aero", "output"), ("aero", "indicatif")];
+/// Known violations, (module, what it uses). Delete an entry when the import goes; a stale entry fails the test.
+const ALLOWED: [(&str, &str); 0] = [];
 
 fn rank(module: &str) -> usize {
     if module == CLI {

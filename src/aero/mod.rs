@@ -23,7 +23,6 @@ pub mod loads;
 pub mod multipole;
 pub mod patches;
 pub mod polar;
-pub mod report;
 pub mod run;
 pub mod solver;
 pub mod viscous;

@@ -104,7 +104,7 @@ impl AeroCase {
 
     /// Run the case. `vtk` enables the snapshots.
     pub fn run(&self, vtk: bool) -> Result<CaseResult, AeroError> {
-        self.run_with_progress(vtk, &indicatif::ProgressBar::hidden())
+        self.run_with_progress(vtk, &crate::progress::Silent)
     }
 
     /// Run the case, advancing `progress` by one per time step (unsteady) or per angle of attack (steady); its
@@ -112,7 +112,7 @@ impl AeroCase {
     pub fn run_with_progress(
         &self,
         vtk: bool,
-        progress: &indicatif::ProgressBar,
+        progress: &dyn crate::progress::Progress,
     ) -> Result<CaseResult, AeroError> {
         match self.mode {
             RunMode::Steady => self.run_steady(vtk, progress),
@@ -123,7 +123,7 @@ impl AeroCase {
     fn run_steady(
         &self,
         vtk: bool,
-        progress: &indicatif::ProgressBar,
+        progress: &dyn crate::progress::Progress,
     ) -> Result<CaseResult, AeroError> {
         let alphas = if self.alpha_sweep_rad.is_empty() {
             vec![self.motion.alpha_rad]
@@ -166,7 +166,7 @@ impl AeroCase {
     fn run_unsteady(
         &self,
         vtk: bool,
-        progress: &indicatif::ProgressBar,
+        progress: &dyn crate::progress::Progress,
     ) -> Result<CaseResult, AeroError> {
         let air = BodyFrameAir {
             motion: self.motion,

@@ -2,6 +2,7 @@
 //! The CLI calls it; it calls the library stages, which compute from typed inputs and report progress through
 //! [`crate::progress::Progress`].
 
+pub mod aero_report;
 pub mod aeroelastic_case;
 pub mod aeroelastic_run;
 pub mod free_flight_check;

@@ -1,7 +1,7 @@
 //! `flexrom aero CASE.toml [--out DIR]`: rigid-surface vortex-lattice runs (steady and unsteady).
 
 use crate::aero::case::{AeroCase, RunMode};
-use crate::aero::report::write_outputs;
+use crate::app::aero_report::write_outputs;
 use std::path::PathBuf;
 
 /// Arguments of `flexrom aero`.
