@@ -626,7 +626,10 @@ fn every_bad_deck_fails_with_a_located_message() {
         .expect("bdf-examples/bad exists")
         .filter_map(|e| e.ok())
         .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".bdf") && n != "unsupported_cquad4.bdf")
+        // strict_*.bdf read with warnings and fail only with --strict: tests/strict_decks.rs.
+        .filter(|n| {
+            n.ends_with(".bdf") && n != "unsupported_cquad4.bdf" && !n.starts_with("strict_")
+        })
         .collect();
     on_disk.sort();
     let mut listed: Vec<String> = BAD.iter().map(|b| b.0.to_string()).collect();

@@ -1,9 +1,10 @@
-//! Executive and case control: `SOL`, `CEND`, `SUBCASE`, `LOAD =`, `SPC =`, `METHOD =`,
-//! `TITLE`, `SUBTITLE`, `LABEL`. Commands before the first SUBCASE apply to every subcase
+//! Executive and case control: `SOL`, `CEND`, `SUBCASE n` (or `SUBCASE = n`), `LOAD =`,
+//! `SPC =`, `MPC =`, `METHOD =`, `TITLE`, `SUBTITLE`, `LABEL`. Commands before the first SUBCASE apply to every subcase
 //! unless a subcase sets its own. Other commands (output requests and the like) are kept and
 //! listed, but have no effect.
 
 use super::error::{BdfError, Location};
+use super::issue::{Issue, Scope};
 use nom::{
     IResult, Parser,
     bytes::complete::{take_till, take_while, take_while1},
@@ -18,6 +19,8 @@ pub struct Subcase {
     pub id: u32,
     pub load: Option<u32>,
     pub spc: Option<u32>,
+    /// Multipoint-constraint set (MPC/MPCADD cards, which flexrom does not model).
+    pub mpc: Option<u32>,
     pub method: Option<u32>,
     pub title: Option<String>,
     pub subtitle: Option<String>,
@@ -35,6 +38,9 @@ pub struct CaseControl {
     pub subcases: Vec<Subcase>,
     /// Commands without effect in flexrom (name only).
     pub ignored: Vec<String>,
+    /// Lines that are not case control commands (skipped).
+    #[serde(skip)]
+    pub issues: Vec<Issue>,
 }
 
 /// `KEY`, `KEY(options)`, then an optional `= value`.
@@ -67,10 +73,20 @@ impl CaseControl {
             loc: loc.clone(),
             msg,
         };
-        let (_, (key, value)) = command(t).map_err(|_| err(format!("cannot read '{t}'")))?;
+        let Ok((_, (key, value))) = command(t) else {
+            self.issues.push(Issue::at(
+                loc.clone(),
+                None,
+                Scope::Reading,
+                format!("case control line '{t}' is not a command: skipped"),
+            ));
+            return Ok(());
+        };
         let key_up = key.to_ascii_uppercase();
         if key_up == "SUBCASE" || key_up == "SUBC" {
-            let arg = &t[key.len()..];
+            // `SUBCASE 10` and `SUBCASE = 10`.
+            let arg = t[key.len()..].trim_start();
+            let arg = arg.strip_prefix('=').unwrap_or(arg);
             let (_, d) =
                 subcase_id(arg).map_err(|_| err(format!("SUBCASE needs an integer id: '{t}'")))?;
             let id: u32 = d
@@ -96,6 +112,7 @@ impl CaseControl {
         match key_up.as_str() {
             "LOAD" => target.load = Some(int_value(value)?),
             "SPC" => target.spc = Some(int_value(value)?),
+            "MPC" => target.mpc = Some(int_value(value)?),
             "METHOD" | "METH" => target.method = Some(int_value(value)?),
             "TITLE" => target.title = value.map(|v| v.trim().to_string()),
             "SUBTITLE" | "SUBT" => target.subtitle = value.map(|v| v.trim().to_string()),
@@ -115,7 +132,8 @@ impl CaseControl {
         if !self.subcases.is_empty() {
             return self.subcases.clone();
         }
-        if self.global.load.is_some() || self.global.spc.is_some() || self.global.method.is_some() {
+        let g = &self.global;
+        if g.load.is_some() || g.spc.is_some() || g.mpc.is_some() || g.method.is_some() {
             let mut s = self.global.clone();
             s.id = 1;
             return vec![s];
@@ -157,5 +175,10 @@ mod tests {
         assert_eq!(cc.ignored, vec!["DISP".to_string()]);
         assert!(cc.line("LOAD = x", &loc).is_err());
         assert!(cc.line("SUBCASE 10", &loc).is_err());
+        cc.line("SUBCASE = 30", &loc).unwrap();
+        cc.line("MPC = 4", &loc).unwrap();
+        assert_eq!((cc.subcases[2].id, cc.subcases[2].mpc), (30, Some(4)));
+        cc.line("= 3 THRU 7", &loc).unwrap();
+        assert_eq!(cc.issues.len(), 1);
     }
 }

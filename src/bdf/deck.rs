@@ -3,6 +3,7 @@
 use super::cards::*;
 use super::case_control::CaseControl;
 use super::error::{BdfError, Location};
+use super::issue::{Issue, Scope};
 use super::lines::CardBuffer;
 use super::reader::CardReader;
 use std::collections::BTreeMap;
@@ -48,6 +49,21 @@ pub struct Deck {
     pub unsupported_counts: BTreeMap<String, usize>,
     /// Non-fatal findings (ignored text, parameters without effect, ...).
     pub warnings: Vec<String>,
+    /// What flexrom reads past but does not model (superelement grids, warping points, stray
+    /// lines, part superelements): warnings in `inspect`, errors where an analysis needs them.
+    pub issues: Vec<Issue>,
+    /// Part superelements (`BEGIN SUPER = n` sections): counted, their cards not read.
+    pub parts: Vec<Part>,
+}
+
+/// A part superelement section of the bulk data (`BEGIN SUPER = n`, `BEGIN BULK SUPER = n`,
+/// `BEGIN AUXMODEL = n`, ...): where it starts, what the BEGIN line names, how many cards it has.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Part {
+    /// The BEGIN line's qualifier, upper case (e.g. `SUPER=10`).
+    pub name: String,
+    pub cards: usize,
+    pub loc: Location,
 }
 
 fn bump(map: &mut BTreeMap<String, usize>, name: &str) {
@@ -66,14 +82,45 @@ impl Deck {
         let name = card.name.as_str();
         bump(&mut self.card_counts, name);
         match name {
-            "GRID" => self.grids.push(Grid::read(&r)?),
+            "GRID" => {
+                let g = Grid::read(&r)?;
+                if g.seid != 0 {
+                    self.issues.push(r.issue(
+                        8,
+                        "SEID",
+                        Scope::Analysis,
+                        format!(
+                            "grid {} belongs to superelement {}: flexrom models the residual \
+                             structure only",
+                            g.id, g.seid
+                        ),
+                    ));
+                }
+                self.grids.push(g);
+            }
             "CORD2R" => self.cord2.push(Cord2::read(&r, CoordKind::Rectangular)?),
             "CORD2C" => self.cord2.push(Cord2::read(&r, CoordKind::Cylindrical)?),
             "CORD2S" => self.cord2.push(Cord2::read(&r, CoordKind::Spherical)?),
             "CORD1R" => self.cord1.extend(Cord1::read(&r, CoordKind::Rectangular)?),
             "CORD1C" => self.cord1.extend(Cord1::read(&r, CoordKind::Cylindrical)?),
             "CORD1S" => self.cord1.extend(Cord1::read(&r, CoordKind::Spherical)?),
-            "CBEAM" => self.beams.push(Beam::read(&r, BeamCard::Cbeam)?),
+            "CBEAM" => {
+                let b = Beam::read(&r, BeamCard::Cbeam)?;
+                for (k, (i, n)) in [(17, "SA"), (18, "SB")].into_iter().enumerate() {
+                    if b.warping[k] != 0 {
+                        self.issues.push(r.issue(
+                            i,
+                            n,
+                            Scope::Analysis,
+                            format!(
+                                "CBEAM {}: warping scalar point {} is not modelled by flexrom",
+                                b.id, b.warping[k]
+                            ),
+                        ));
+                    }
+                }
+                self.beams.push(b);
+            }
             "CBAR" => self.beams.push(Beam::read(&r, BeamCard::Cbar)?),
             "PBEAM" => self.pbeams.push(PBeam::read(&r)?),
             "PBAR" => self.pbars.push(PBar::read(&r)?),
@@ -127,6 +174,30 @@ impl Deck {
         Ok(())
     }
 
+    /// Keep a card whose text is not in fields (DEQATN): counted as unsupported, its text as
+    /// one field.
+    pub(crate) fn add_text_card(&mut self, name: &str, text: &str, loc: Location) {
+        bump(&mut self.card_counts, name);
+        bump(&mut self.unsupported_counts, name);
+        self.unsupported.push(RawCard {
+            name: name.to_string(),
+            fields: vec![text.trim().to_string()],
+            loc,
+        });
+    }
+
+    /// Continue the text of the last text card.
+    pub(crate) fn continue_text_card(&mut self, text: &str) {
+        if let Some(f) = self
+            .unsupported
+            .last_mut()
+            .and_then(|c| c.fields.last_mut())
+        {
+            f.push(' ');
+            f.push_str(text.trim());
+        }
+    }
+
     /// Append the cards of `other` (read after this deck's cards).
     pub(crate) fn append(&mut self, other: Deck) {
         let Deck {
@@ -153,6 +224,8 @@ impl Deck {
             card_counts,
             unsupported_counts,
             warnings,
+            issues,
+            parts,
         } = other;
         self.files.extend(files);
         self.grids.extend(grids);
@@ -180,6 +253,8 @@ impl Deck {
             *self.unsupported_counts.entry(k).or_insert(0) += v;
         }
         self.warnings.extend(warnings);
+        self.issues.extend(issues);
+        self.parts.extend(parts);
     }
 
     /// Total number of bulk cards read.

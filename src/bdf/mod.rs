@@ -12,12 +12,15 @@ pub mod case_control;
 mod deck;
 pub mod error;
 pub mod field;
+pub mod issue;
 mod lines;
 pub mod reader;
+mod syntax;
 
 pub use case_control::{CaseControl, Subcase};
-pub use deck::{Deck, RawCard};
+pub use deck::{Deck, Part, RawCard};
 pub use error::{BdfError, FieldProblem, Location};
+pub use issue::{Issue, Scope};
 pub use reader::Components;
 
 use lines::CardBuffer;
@@ -35,6 +38,8 @@ enum Section {
     Executive,
     CaseControl,
     Bulk,
+    /// Inside the part superelement `deck.parts[k]`: cards are counted, not read.
+    Part(usize),
     Done,
 }
 
@@ -43,6 +48,8 @@ struct Reader {
     card: CardBuffer,
     tabs: String,
     section: Section,
+    /// The last card is a text card (DEQATN): indented lines continue its text.
+    text_card: bool,
 }
 
 /// Read one or more files into a single deck.
@@ -104,14 +111,6 @@ fn starts_with_word(line: &str, word: &str) -> bool {
         && t.get(word.len()).is_none_or(|c| !c.is_ascii_alphanumeric())
 }
 
-fn is_begin_bulk(line: &str) -> bool {
-    if !starts_with_word(line, "BEGIN") {
-        return false;
-    }
-    let rest = line.trim_start()[5..].trim_start();
-    rest.is_empty() || starts_with_word(rest, "BULK")
-}
-
 /// Where a top-level file starts: in the executive section if it has `CEND`, in case control if
 /// it has `BEGIN BULK` but no `CEND`, otherwise in the bulk data.
 fn initial_section(text: &str) -> Section {
@@ -129,7 +128,7 @@ fn initial_section(text: &str) -> Section {
         let l = lines::strip_comment(line);
         if starts_with_word(l, "CEND") {
             cend = true;
-        } else if is_begin_bulk(l) {
+        } else if starts_with_word(l, "BEGIN") {
             return if cend {
                 Section::Executive
             } else {
@@ -151,14 +150,21 @@ impl Reader {
             card: CardBuffer::default(),
             tabs: String::new(),
             section,
+            text_card: false,
         }
     }
 
     /// The deck, or [`BdfError::Empty`] (naming `path`) when it holds no card and no subcase.
-    fn finish(self, path: PathBuf) -> Result<Deck, BdfError> {
-        if self.deck.card_total() == 0 && self.deck.case_control.effective_subcases().is_empty() {
+    fn finish(mut self, path: PathBuf) -> Result<Deck, BdfError> {
+        if self.deck.card_total() == 0
+            && self.deck.case_control.effective_subcases().is_empty()
+            && self.deck.parts.is_empty()
+        {
             return Err(BdfError::Empty { path });
         }
+        let mut early = std::mem::take(&mut self.deck.case_control.issues);
+        early.extend(self.deck.parts.iter().map(syntax::part_issue));
+        self.deck.issues.splice(0..0, early);
         Ok(self.deck)
     }
 
@@ -184,6 +190,8 @@ impl Reader {
         first_line: u32,
     ) -> Result<(), BdfError> {
         let mut it = lines::LineIter::new(text);
+        // Part sections change how later lines are read: such text is read in one piece.
+        let mut splittable: Option<bool> = None;
         while let Some((idx, line_start, raw)) = it.next() {
             if self.section == Section::Done {
                 break;
@@ -191,6 +199,8 @@ impl Reader {
             if self.section == Section::Bulk
                 && text.len() - line_start > PARALLEL_BYTES
                 && !self.card.active
+                && !self.text_card
+                && *splittable.get_or_insert_with(|| !syntax::may_have_begin(&text[line_start..]))
             {
                 return self.read_bulk_parallel(
                     &text[line_start..],
@@ -221,10 +231,15 @@ impl Reader {
             }
             if starts_with_word(line, "INCLUDE") {
                 self.flush(path)?;
+                self.text_card = false;
                 let target =
                     include_target(line, &mut it.by_ref().map(|(i, _, l)| (i, l)), &loc())?;
-                let base = path.parent().unwrap_or(Path::new(""));
-                let full = base.join(&target);
+                if let Section::Part(k) = self.section {
+                    // A part's files belong to the part: not read.
+                    self.deck.parts[k].cards += 1;
+                    continue;
+                }
+                let full = syntax::resolve_include(path, &target);
                 if depth >= MAX_INCLUDE_DEPTH {
                     return Err(BdfError::IncludeDepth {
                         loc: loc(),
@@ -249,10 +264,22 @@ impl Reader {
                     }
                 }
                 Section::CaseControl => {
-                    if is_begin_bulk(line) {
+                    if starts_with_word(line, "BEGIN") {
                         self.section = Section::Bulk;
+                        self.begin_line(line, loc(), path)?;
                     } else {
                         self.deck.case_control.line(line, &loc())?;
+                    }
+                }
+                Section::Part(k) => {
+                    if starts_with_word(line, "ENDDATA") {
+                        self.section = Section::Done;
+                        break;
+                    }
+                    if starts_with_word(line, "BEGIN") {
+                        self.begin_line(line, loc(), path)?;
+                    } else if line.as_bytes()[0].is_ascii_alphabetic() {
+                        self.deck.parts[k].cards += 1;
                     }
                 }
                 Section::Bulk => {
@@ -261,7 +288,7 @@ impl Reader {
                         self.section = Section::Done;
                         break;
                     }
-                    if is_begin_bulk(line) {
+                    if self.special_bulk_line(line, scan.has_tab, loc, path)? {
                         continue;
                     }
                     let Reader {
@@ -292,6 +319,76 @@ impl Reader {
         // A card does not continue across the end of a file.
         self.flush(path)?;
         Ok(())
+    }
+
+    /// A `BEGIN` line in the bulk data: `BEGIN BULK` continues the residual, any other
+    /// (`BEGIN SUPER = 10`, `BEGIN BULK SUPER = 10`, `BEGIN AUXMODEL = 1`) opens a part.
+    fn begin_line(&mut self, line: &str, loc: Location, path: &Arc<Path>) -> Result<(), BdfError> {
+        self.flush(path)?;
+        self.text_card = false;
+        let q = syntax::begin_qualifier(line);
+        if q.is_empty() {
+            self.section = Section::Bulk;
+        } else {
+            self.section = Section::Part(self.deck.parts.len());
+            self.deck.parts.push(Part {
+                name: q,
+                cards: 0,
+                loc,
+            });
+        }
+        Ok(())
+    }
+
+    /// Bulk lines that are not fields of a card: `BEGIN` lines, text cards (DEQATN) and their
+    /// indented continuations, stray assignments (`PART = ALL`). True when the line was used.
+    fn special_bulk_line(
+        &mut self,
+        line: &str,
+        has_tab: bool,
+        loc: impl Fn() -> Location,
+        path: &Arc<Path>,
+    ) -> Result<bool, BdfError> {
+        let first = line.as_bytes()[0];
+        if self.text_card {
+            if first == b' ' || first == b'\t' {
+                self.deck.continue_text_card(line);
+                return Ok(true);
+            }
+            self.text_card = false;
+        }
+        if !first.is_ascii_alphabetic() {
+            return Ok(false);
+        }
+        if starts_with_word(line, "BEGIN") {
+            self.begin_line(line, loc(), path)?;
+            return Ok(true);
+        }
+        if let Some(name) = syntax::text_card_name(line) {
+            self.flush(path)?;
+            self.deck.add_text_card(name, &line[name.len()..], loc());
+            self.text_card = true;
+            return Ok(true);
+        }
+        if syntax::is_assignment(line) {
+            self.flush(path)?;
+            let shown = if has_tab {
+                line.replace('\t', " ")
+            } else {
+                line.to_string()
+            };
+            self.deck.issues.push(Issue::at(
+                loc(),
+                None,
+                Scope::Reading,
+                format!(
+                    "'{}' is not bulk data (an assignment): skipped",
+                    shown.trim()
+                ),
+            ));
+            return Ok(true);
+        }
+        Ok(false)
     }
 
     /// Read a long bulk section in chunks that start at card boundaries, in parallel, and

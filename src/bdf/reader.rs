@@ -3,6 +3,7 @@
 
 use super::error::{BdfError, FieldProblem, Location};
 use super::field::{Value, classify, is_thru, parse_int, parse_real};
+use super::issue::{Issue, Scope};
 use super::lines::CardBuffer;
 use std::path::Path;
 use std::sync::Arc;
@@ -104,9 +105,39 @@ impl<'a> CardReader<'a> {
         self.card.field(i)
     }
 
+    /// A finding about field `i` that does not stop reading (see [`Issue`]).
+    pub fn issue(&self, i: usize, name: &'static str, scope: Scope, msg: String) -> Issue {
+        let (line, field) = self.field_position(i);
+        Issue {
+            loc: Some(Location {
+                file: self.file.clone(),
+                line,
+            }),
+            card: Some(self.card.name.clone()),
+            field: Some((field, name)),
+            scope,
+            msg,
+        }
+    }
+
     /// Build a field error for field `i`.
     pub fn error(&self, i: usize, name: &'static str, problem: FieldProblem) -> BdfError {
-        let (line, field) = match self.card.spans.get(i.wrapping_sub(1)) {
+        let (line, field) = self.field_position(i);
+        BdfError::Field {
+            loc: Location {
+                file: self.file.clone(),
+                line,
+            },
+            card: self.card.name.clone(),
+            field,
+            name,
+            problem,
+        }
+    }
+
+    /// The line and the Nastran field number (on that line) of data field `i`.
+    fn field_position(&self, i: usize) -> (u32, usize) {
+        match self.card.spans.get(i.wrapping_sub(1)) {
             Some(s) => (s.line, s.column_field as usize),
             None => {
                 // Past the end: name the card's last line and the Nastran field it would have.
@@ -118,16 +149,6 @@ impl<'a> CardReader<'a> {
                     .unwrap_or(self.card.line);
                 (last, (i.saturating_sub(1)) % 8 + 2)
             }
-        };
-        BdfError::Field {
-            loc: Location {
-                file: self.file.clone(),
-                line,
-            },
-            card: self.card.name.clone(),
-            field,
-            name,
-            problem,
         }
     }
 

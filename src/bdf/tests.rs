@@ -171,8 +171,15 @@ fn bad_fields_name_line_card_and_field() {
     assert!(e.contains("does not follow a card"), "{e}");
     assert!(err("").contains("empty"));
     assert!(err("$ only a comment\n").contains("empty"));
-    let e = err(&sf(&["GRID", "1", "", "1.", "2.", "3.", "0", "0", "9"]));
-    assert!(e.contains("SEID"), "{e}");
+    // A superelement grid is read, with a finding that names its field (an error only for
+    // the analyses, or everywhere with --strict).
+    let d = deck(&sf(&["GRID", "1", "", "1.", "2.", "3.", "0", "0", "9"]));
+    let i = d.issues[0].to_string();
+    assert!(
+        i.contains("test.bdf:1") && i.contains("field 9 (SEID)"),
+        "{i}"
+    );
+    assert_eq!(d.issues[0].scope, Scope::Analysis);
     let e = err("INCLUDE 'does/not/exist.bdf'\n");
     assert!(
         e.contains("does/not/exist.bdf") && e.contains("test.bdf:1"),
@@ -235,4 +242,69 @@ fn binary_garbage_is_rejected() {
     let e = parse_file(dir.join("h.bdf")).unwrap_err().to_string();
     assert!(e.contains(":2:"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn real_deck_syntax_is_read_with_findings() {
+    let text = "\
+SOL 101
+CEND
+SUBCASE = 1
+  SPC = 1
+BEGIN BULK
+PART=ALL
+GRID,1,,0.,0.,0.
+DEQATN  10      F(A,B) = A + B*
+                    SIN(A)
+DEQATN,11,G(X)=X**2
+GRID,2,,1.,0.,0.
+CBEAM,5,1,1,2,0.,1.,0.,,+
++,,,,,,,,,+
++,7,8
+BEGIN SUPER = 3
+GRID,100,,0.,0.,0.
+CQUAD4,1,1,100,101,102,103
+BEGIN BULK SUPER=4
+GRID,200,,0.,0.,0.
+ENDDATA
+";
+    let d = deck(text);
+    assert_eq!(d.case_control.subcases[0].id, 1);
+    assert_eq!(d.grids.len(), 2, "the parts' grids are not read");
+    assert_eq!(d.card_counts.get("DEQATN"), Some(&2));
+    assert_eq!(d.unsupported_counts.get("DEQATN"), Some(&2));
+    let eq = &d
+        .unsupported
+        .iter()
+        .find(|c| c.name == "DEQATN")
+        .unwrap()
+        .fields[0];
+    assert!(eq.contains("A + B*") && eq.contains("SIN(A)"), "{eq}");
+    assert_eq!(d.beams[0].warping, [7, 8]);
+    let parts: Vec<(String, usize)> = d.parts.iter().map(|p| (p.name.clone(), p.cards)).collect();
+    assert_eq!(parts, vec![("SUPER=3".into(), 2), ("SUPER=4".into(), 1)]);
+    let issues: Vec<String> = d.issues.iter().map(|i| i.to_string()).collect();
+    let has = |w: &str| issues.iter().any(|i| i.contains(w));
+    assert!(has("test.bdf:6: 'PART=ALL' is not bulk data"), "{issues:?}");
+    assert!(has("test.bdf:14: card CBEAM, field 2 (SA)"), "{issues:?}");
+    assert!(
+        has("test.bdf:15: part superelement SUPER=3 (2 cards)"),
+        "{issues:?}"
+    );
+}
+
+#[test]
+fn include_falls_back_to_the_working_directory() {
+    // A path relative to neither the including file's folder: found from the working
+    // directory (cargo runs tests in the package root).
+    let dir = std::env::temp_dir().join(format!("flexrom-cwd-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("main.bdf"),
+        "INCLUDE 'bdf-examples/include/formats_mat.bdf'\nGRID,1,,0.,0.,0.\n",
+    )
+    .unwrap();
+    let d = parse_file(dir.join("main.bdf")).unwrap();
+    assert_eq!(d.mat1s.len(), 1);
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -1,24 +1,85 @@
 //! Reading decks into a model and choosing the constraint set: shared by the subcommands.
+//!
+//! Reading is lenient: what flexrom reads past but does not model is an [`Issue`] of the model.
+//! [`read_model`] (for `inspect`) refuses none of them; [`load_model`] (for the analyses)
+//! refuses those that stop every analysis and prints the others as warnings; [`find_subcase`]
+//! and [`choose_spc`] refuse those of the chosen subcase. With `--strict` (see [`set_strict`])
+//! every issue is an error, as flexrom refused such decks before.
 
-use crate::bdf::Subcase;
+use crate::bdf::{Issue, Subcase};
 use crate::model::Model;
 use anyhow::{Context, bail};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Read and cross-reference the decks.
-pub fn load_model(decks: &[PathBuf]) -> anyhow::Result<Model> {
-    let deck = crate::bdf::parse_files(decks)?;
-    Model::from_deck(&deck).context("the deck is inconsistent")
+static STRICT: AtomicBool = AtomicBool::new(false);
+
+/// Make every [`Issue`] an error (the `--strict` flag of every command).
+pub fn set_strict(on: bool) {
+    STRICT.store(on, Ordering::Relaxed);
 }
 
-/// Case-control subcase `id` of the deck, or an error naming the subcases it has.
+/// True under `--strict`.
+pub fn strict() -> bool {
+    STRICT.load(Ordering::Relaxed)
+}
+
+/// Read and cross-reference the decks; under `--strict` the first issue is an error.
+pub fn read_model(decks: &[PathBuf]) -> anyhow::Result<(crate::bdf::Deck, Model)> {
+    let deck = crate::bdf::parse_files(decks)?;
+    let model = Model::from_deck(&deck).context("the deck is inconsistent")?;
+    if strict()
+        && let Some(i) = model.issues.first()
+    {
+        bail!("{i} (--strict)");
+    }
+    Ok((deck, model))
+}
+
+fn refuse(what: &str, blocking: &[&Issue]) -> anyhow::Result<()> {
+    if blocking.is_empty() {
+        return Ok(());
+    }
+    let list: Vec<String> = blocking.iter().map(|i| format!("  {i}")).collect();
+    bail!(
+        "{what} needs what flexrom does not model ({} finding(s)):\n{}",
+        blocking.len(),
+        list.join("\n")
+    )
+}
+
+/// Read and cross-reference the decks for an analysis: findings that stop every analysis are
+/// an error naming each; the others are printed to stderr as warnings.
+pub fn load_model(decks: &[PathBuf]) -> anyhow::Result<Model> {
+    let (_, model) = read_model(decks)?;
+    let blocking: Vec<&Issue> = model.issues.iter().filter(|i| i.blocks(None)).collect();
+    refuse("the analysis", &blocking)?;
+    for i in model
+        .issues
+        .iter()
+        .filter(|i| i.scope == crate::bdf::Scope::Reading)
+    {
+        eprintln!("warning: {i}");
+    }
+    Ok(model)
+}
+
+/// Case-control subcase `id` of the deck, or an error naming the subcases it has, or the
+/// findings that stop its analysis (a LOAD, SPC or MPC set flexrom cannot build).
 pub fn find_subcase(model: &Model, id: u32) -> anyhow::Result<&Subcase> {
-    model.subcases.iter().find(|s| s.id == id).with_context(|| {
-        format!(
-            "--subcase {id}: no such subcase (the deck has {:?})",
-            model.subcases.iter().map(|s| s.id).collect::<Vec<_>>()
-        )
-    })
+    let s = model
+        .subcases
+        .iter()
+        .find(|s| s.id == id)
+        .with_context(|| {
+            format!(
+                "--subcase {id}: no such subcase (the deck has {:?})",
+                model.subcases.iter().map(|s| s.id).collect::<Vec<_>>()
+            )
+        })?;
+    let blocking: Vec<&Issue> = model.issues.iter().filter(|i| i.blocks(Some(id))).collect();
+    refuse(&format!("subcase {id}"), &blocking)?;
+    Ok(s)
 }
 
 /// The constraint set to use: `--spc`, else the subcase's SPC, else the only SPC set of the
@@ -43,6 +104,7 @@ pub fn choose_spc(
     if let Some(sc) = model.subcases.first()
         && sc.spc.is_some()
     {
+        find_subcase(model, sc.id)?;
         eprintln!(
             "constraints: SPC = {} of subcase {}",
             sc.spc.unwrap_or_default(),

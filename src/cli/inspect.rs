@@ -1,6 +1,5 @@
 //! `flexrom inspect`: what is in a deck.
 
-use anyhow::Context;
 use clap::Args;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -39,12 +38,15 @@ struct Report<'a> {
     case_control_ignored: &'a [String],
     sol: Option<&'a str>,
     warnings: Vec<String>,
+    /// What the deck holds that flexrom reads past, with what each one stops.
+    issues: &'a [crate::bdf::Issue],
+    /// Part superelements (counted, not read).
+    parts: &'a [crate::bdf::Part],
 }
 
 /// Run `flexrom inspect`.
 pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
-    let deck = crate::bdf::parse_files(&args.decks)?;
-    let model = crate::model::Model::from_deck(&deck).context("the deck is inconsistent")?;
+    let (deck, model) = super::deck::read_model(&args.decks)?;
     let mut mass = model.mass_properties();
     // Print a massless deck as 0, not -0.
     mass.total_kg += 0.0;
@@ -56,9 +58,18 @@ pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
         *v += 0.0;
     }
     let mut warnings = model.warnings.clone();
+    warnings.extend(model.issues.iter().map(|i| match i.scope {
+        crate::bdf::Scope::Reading => i.to_string(),
+        crate::bdf::Scope::Analysis => format!("{i} [an analysis refuses this]"),
+        crate::bdf::Scope::Subcase(id) => format!("{i} [an analysis of subcase {id} refuses this]"),
+    }));
     for (name, n) in &deck.unsupported_counts {
+        let first = deck.unsupported.iter().find(|c| &c.name == name);
+        let at = first
+            .map(|c| format!(" (first at {})", c.loc))
+            .unwrap_or_default();
         warnings.push(format!(
-            "{n} {name} card(s) not supported by flexrom: kept, but they have no effect"
+            "{n} {name} card(s) not supported by flexrom{at}: kept, but they have no effect"
         ));
     }
     if !deck.case_control.ignored.is_empty() {
@@ -96,6 +107,8 @@ pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
         case_control_ignored: &deck.case_control.ignored,
         sol: deck.case_control.sol.as_deref(),
         warnings,
+        issues: &model.issues,
+        parts: &deck.parts,
     };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);

@@ -17,6 +17,11 @@ use clap::{Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "flexrom", version, about, long_about = None)]
 pub struct Cli {
+    /// Refuse every deck item flexrom reads past but does not model (superelement grids,
+    /// warping points, part superelements, ids shared by masses and elements, stray lines,
+    /// subcases selecting sets flexrom cannot build), instead of reporting it.
+    #[arg(long, global = true)]
+    pub strict: bool,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -58,6 +63,7 @@ pub enum Command {
 /// Parse the process arguments and run the chosen subcommand.
 pub fn run() -> anyhow::Result<()> {
     let cli = Cli::parse();
+    deck::set_strict(cli.strict);
     match cli.command {
         Command::Inspect(args) => inspect::run(&args),
         Command::Modes(args) => modes::run(&args),

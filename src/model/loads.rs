@@ -133,17 +133,8 @@ impl LoadData {
                     loc: c.loc.clone(),
                 });
             }
-            for &(_, l) in &c.terms {
-                if !d.nodal_sets.contains_key(&l) && !d.grav_sets.contains_key(&l) {
-                    return Err(ModelError::MissingReference {
-                        card: "LOAD",
-                        id: c.sid,
-                        what: "FORCE/MOMENT/GRAV set",
-                        target: l,
-                        loc: c.loc.clone(),
-                    });
-                }
-            }
+            // Terms naming sets flexrom does not build (PLOAD4, SPCD, ...) are findings of
+            // `warnings::check_sets`, not errors: they stop only the subcases that use them.
         }
         for s in &deck.spcs {
             for e in &s.entries {

@@ -6,10 +6,12 @@
 
 mod coords;
 mod error;
+mod id_spaces;
 mod ids;
 pub mod loads;
 mod mass;
 pub mod sections;
+mod warnings;
 
 pub use coords::CoordSystem;
 pub use error::ModelError;
@@ -17,7 +19,7 @@ pub use ids::{GridId, NodeIndex};
 pub use mass::MassProperties;
 
 use crate::bdf::cards::{BeamCard, OffsetFrame, Orientation, Section, Station};
-use crate::bdf::{Components, Deck, Location, Subcase};
+use crate::bdf::{Components, Deck, Issue, Location, Subcase};
 use crate::math::{Mat3, Vec3};
 use std::collections::HashMap;
 
@@ -159,6 +161,9 @@ pub struct Model {
     /// Requested number of modes per EIGRL set id.
     pub eigrl: HashMap<u32, Option<u32>>,
     pub warnings: Vec<String>,
+    /// What the deck holds that flexrom reads past (from the reader and from cross-referencing):
+    /// see [`Issue`]; the analysis commands refuse the ones their analysis needs.
+    pub issues: Vec<Issue>,
 }
 
 fn check_unique<'a>(
@@ -187,6 +192,7 @@ impl Model {
     pub fn from_deck(deck: &Deck) -> Result<Model, ModelError> {
         let wtmass = deck.wtmass();
         let mut warnings = deck.warnings.clone();
+        let mut issues = deck.issues.clone();
         check_unique("GRID", deck.grids.iter().map(|g| (g.id, &g.loc)))?;
         let (coords, positions) = coords::resolve(deck)?;
         let mut grids = Vec::with_capacity(deck.grids.len());
@@ -227,16 +233,8 @@ impl Model {
                 })
         };
 
-        // Element ids are one space across beams, masses and rigid elements.
-        check_unique(
-            "element",
-            deck.beams
-                .iter()
-                .map(|b| (b.id, &b.loc))
-                .chain(deck.conm2s.iter().map(|m| (m.id, &m.loc)))
-                .chain(deck.rbe2s.iter().map(|r| (r.id, &r.loc)))
-                .chain(deck.rbars.iter().map(|r| (r.id, &r.loc))),
-        )?;
+        id_spaces::check_elements(deck, &mut issues)?;
+        id_spaces::check_unsupported_grids(&deck.unsupported, &grid_index, &mut issues);
         let mats = check_unique("MAT1", deck.mat1s.iter().map(|m| (m.id, &m.loc)))?;
         check_unique(
             "property",
@@ -320,18 +318,14 @@ impl Model {
         }
         for p in &deck.pshapes {
             let card = if p.bar { "PBARL" } else { "PBEAML" };
-            let mut st = Vec::new();
-            for s in &p.stations {
-                let section = sections::shape_section(p.shape, &s.dims, s.nsm).map_err(|msg| {
-                    ModelError::Invalid {
-                        card,
-                        id: p.id,
-                        msg,
-                        loc: p.loc.clone(),
-                    }
-                })?;
-                st.push(Station { xb: s.xb, section });
-            }
+            let st = sections::shape_stations(p.shape, &p.stations).map_err(|msg| {
+                ModelError::Invalid {
+                    card,
+                    id: p.id,
+                    msg,
+                    loc: p.loc.clone(),
+                }
+            })?;
             prop_index.insert(p.id, beam_properties.len());
             // Nastran derives shear factors for the library shapes; flexrom treats them as
             // shear-rigid unless given otherwise (stated in the inspect warnings).
@@ -507,24 +501,7 @@ impl Model {
 
         let loads = loads::LoadData::from_deck(deck, &grid_index, &coords, &grids)?;
         let subcases = deck.case_control.effective_subcases();
-        for s in &subcases {
-            if let Some(l) = s.load
-                && !loads.has_load_set(l)
-            {
-                return Err(ModelError::Subcase {
-                    subcase: s.id,
-                    msg: format!("selects LOAD = {l}, but the deck has no load set {l}"),
-                });
-            }
-            if let Some(c) = s.spc
-                && !loads.spc_sets.contains_key(&c)
-            {
-                return Err(ModelError::Subcase {
-                    subcase: s.id,
-                    msg: format!("selects SPC = {c}, but the deck has no constraint set {c}"),
-                });
-            }
-        }
+        issues.extend(warnings::check_sets(deck, &loads));
         let mut eigrl = HashMap::new();
         check_unique("EIGRL", deck.eigrls.iter().map(|e| (e.sid, &e.loc)))?;
         for e in &deck.eigrls {
@@ -549,6 +526,7 @@ impl Model {
             wtmass,
             eigrl,
             warnings,
+            issues,
         })
     }
 

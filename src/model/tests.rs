@@ -111,8 +111,18 @@ fn reference_errors_name_the_card() {
     assert!(e.contains("cycle"), "{e}");
     let e = model("GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCBEAM,7,1,1,2,1.,0.,0.\nPBEAM,1,1,1.,1.,1.\nMAT1,1,1.,,.3\n").unwrap_err();
     assert!(e.contains("parallel"), "{e}");
-    let e = model("SOL 101\nCEND\nLOAD = 3\nBEGIN BULK\nGRID,1,,0.,0.,0.\n").unwrap_err();
-    assert!(e.contains("LOAD = 3"), "{e}");
+    // A subcase selecting a set the deck lacks is read; the finding stops its analysis.
+    let deck = crate::bdf::parse_str(
+        "SOL 101\nCEND\nLOAD = 3\nBEGIN BULK\nGRID,1,,0.,0.,0.\n",
+        "m.bdf",
+    )
+    .unwrap();
+    let m = Model::from_deck(&deck).unwrap();
+    let i = &m.issues[0];
+    assert!(
+        i.to_string().contains("LOAD = 3") && i.blocks(Some(1)),
+        "{i}"
+    );
 }
 
 #[test]
@@ -124,4 +134,30 @@ fn load_combinations_resolve() {
     let lc = m.loads.load_case(3).unwrap();
     assert_relative_eq!(lc.nodal[0].force, Vec3::new(0.0, 0.0, 20.0));
     assert_relative_eq!(lc.gravity, Vec3::new(0.0, 0.0, -9.81));
+}
+
+#[test]
+fn masses_have_their_own_id_space_and_sets_of_unmodelled_cards_are_findings() {
+    let text = "SOL 101\nCEND\nSUBCASE 1\nSPC = 7\nLOAD = 8\nSUBCASE 2\nMPC = 9\nBEGIN BULK\n\
+GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCBEAM,5,1,1,2,0.,1.,0.\nPBEAM,1,1,1.,1.,1.\nMAT1,1,1.,,.3\n\
+CONM2,5,2,,1.\nSPCADD,7,1\nPLOAD4,6,33,1.\nLOAD,8,1.,1.,6\nCQUAD4,33,1,1,2,3,4\n";
+    let deck = crate::bdf::parse_str(text, "m.bdf").unwrap();
+    let m = Model::from_deck(&deck).unwrap();
+    let issues: Vec<String> = m.issues.iter().map(|i| i.to_string()).collect();
+    let find = |w: &str| {
+        m.issues
+            .iter()
+            .find(|i| i.to_string().contains(w))
+            .unwrap_or_else(|| panic!("no finding with '{w}': {issues:?}"))
+    };
+    assert_eq!(
+        find("also the id of the element").scope,
+        crate::bdf::Scope::Reading
+    );
+    assert!(find("SPC = 7, but constraint set 7 is defined only by SPCADD").blocks(Some(1)));
+    assert!(find("MPC = 9").blocks(Some(2)));
+    assert!(find("grid(s) [3, 4]").blocks(None));
+    assert!(find("LOAD 8 combines set 6").to_string().contains("PLOAD4"));
+    assert!(find("selects LOAD = 8, which combines sets [6]").blocks(Some(1)));
+    assert_eq!(m.masses.len(), 1);
 }

@@ -48,6 +48,9 @@ pub struct Beam {
     /// End offsets from the grid to the beam end.
     pub wa: [f64; 3],
     pub wb: [f64; 3],
+    /// CBEAM SA, SB: scalar points of the warping degree of freedom at A and B (0 = none;
+    /// flexrom does not model warping).
+    pub warping: [u32; 2],
     pub loc: Location,
 }
 
@@ -126,7 +129,7 @@ impl Beam {
                 r.real_or(i + 2, n[2], 0.0)?,
             ])
         };
-        let b = Beam {
+        let mut b = Beam {
             card,
             id,
             pid,
@@ -138,19 +141,14 @@ impl Beam {
             pb: r.components_or(10, "PB", Components::NONE)?,
             wa: w(11, ["W1A", "W2A", "W3A"])?,
             wb: w(14, ["W1B", "W2B", "W3B"])?,
+            warping: [0, 0],
             loc: r.location(),
         };
         match card {
             BeamCard::Cbar => r.no_fields_after(16)?,
             BeamCard::Cbeam => {
-                for (i, n) in [(17, "SA"), (18, "SB")] {
-                    if r.int_opt(i, n)?.is_some_and(|v| v != 0) {
-                        return Err(r.error(
-                            i,
-                            n,
-                            FieldProblem::Invalid("warping scalar points are not supported".into()),
-                        ));
-                    }
+                for (k, (i, n)) in [(17, "SA"), (18, "SB")].into_iter().enumerate() {
+                    b.warping[k] = r.id_opt(i, n)?.unwrap_or(0);
                 }
                 r.no_fields_after(18)?
             }

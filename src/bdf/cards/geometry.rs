@@ -21,6 +21,8 @@ pub struct Grid {
     pub x: [f64; 3],
     pub cd: u32,
     pub ps: Components,
+    /// Superelement the grid belongs to (0 = the residual structure, the one flexrom models).
+    pub seid: u32,
     pub loc: Location,
 }
 
@@ -35,6 +37,10 @@ impl Grid {
         if cd < -1 {
             return Err(r.error(6, "CD", FieldProblem::Invalid("must be >= -1".into())));
         }
+        let seid = r.int_or(8, "SEID", 0)?;
+        if seid < 0 || seid > u32::MAX as i64 {
+            return Err(r.error(8, "SEID", FieldProblem::Invalid("must be >= 0".into())));
+        }
         let g = Grid {
             id,
             cp: cp as u32,
@@ -45,16 +51,9 @@ impl Grid {
             ],
             cd: cd.max(0) as u32,
             ps: r.components_or(7, "PS", Components::NONE)?,
+            seid: seid as u32,
             loc: r.location(),
         };
-        let seid = r.int_or(8, "SEID", 0)?;
-        if seid != 0 {
-            return Err(r.error(
-                8,
-                "SEID",
-                FieldProblem::Invalid("superelements are not supported".into()),
-            ));
-        }
         r.no_fields_after(8)?;
         Ok(g)
     }

@@ -257,41 +257,74 @@ impl PBar {
     }
 }
 
-/// Cross-section shapes of PBEAML/PBARL (MSC Nastran library, group MSCBML0).
+/// Cross-section shapes of PBEAML/PBARL: the MSC/NX section library (group MSCBML0). The
+/// meaning of each DIMi is documented with its formulas in `model::sections`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub enum ShapeType {
     Rod,
     Tube,
-    Bar,
-    Box,
+    Tube2,
     I,
-    T,
-    L,
+    I1,
     Chan,
+    Chan1,
+    Chan2,
+    T,
+    T1,
+    T2,
+    Box,
+    Box1,
+    Bar,
+    Cross,
+    H,
+    Z,
+    Hexa,
+    Hat,
+    Hat1,
+    Dbox,
+    L,
 }
 
 impl ShapeType {
-    fn parse(t: &str) -> Option<Self> {
-        Some(match t {
-            "ROD" => ShapeType::Rod,
-            "TUBE" => ShapeType::Tube,
-            "BAR" => ShapeType::Bar,
-            "BOX" => ShapeType::Box,
-            "I" => ShapeType::I,
-            "T" => ShapeType::T,
-            "L" => ShapeType::L,
-            "CHAN" => ShapeType::Chan,
-            _ => return None,
-        })
+    /// Every shape with its library name and number of dimensions.
+    pub const ALL: [(ShapeType, &'static str, usize); 22] = [
+        (ShapeType::Rod, "ROD", 1),
+        (ShapeType::Tube, "TUBE", 2),
+        (ShapeType::Tube2, "TUBE2", 2),
+        (ShapeType::I, "I", 6),
+        (ShapeType::I1, "I1", 4),
+        (ShapeType::Chan, "CHAN", 4),
+        (ShapeType::Chan1, "CHAN1", 4),
+        (ShapeType::Chan2, "CHAN2", 4),
+        (ShapeType::T, "T", 4),
+        (ShapeType::T1, "T1", 4),
+        (ShapeType::T2, "T2", 4),
+        (ShapeType::Box, "BOX", 4),
+        (ShapeType::Box1, "BOX1", 6),
+        (ShapeType::Bar, "BAR", 2),
+        (ShapeType::Cross, "CROSS", 4),
+        (ShapeType::H, "H", 4),
+        (ShapeType::Z, "Z", 4),
+        (ShapeType::Hexa, "HEXA", 3),
+        (ShapeType::Hat, "HAT", 4),
+        (ShapeType::Hat1, "HAT1", 5),
+        (ShapeType::Dbox, "DBOX", 10),
+        (ShapeType::L, "L", 4),
+    ];
+
+    /// The shape of a library name (upper case).
+    pub fn parse(t: &str) -> Option<Self> {
+        Self::ALL.iter().find(|e| e.1 == t).map(|e| e.0)
     }
+
+    /// The library name (`"CHAN1"`).
+    pub fn name(self) -> &'static str {
+        Self::ALL.iter().find(|e| e.0 == self).map_or("?", |e| e.1)
+    }
+
     /// Number of DIMi of the shape.
     pub fn ndim(self) -> usize {
-        match self {
-            ShapeType::Rod => 1,
-            ShapeType::Tube | ShapeType::Bar => 2,
-            ShapeType::Box | ShapeType::T | ShapeType::L | ShapeType::Chan => 4,
-            ShapeType::I => 6,
-        }
+        Self::ALL.iter().find(|e| e.0 == self).map_or(0, |e| e.2)
     }
 }
 
@@ -338,7 +371,9 @@ impl PShape {
                 4,
                 "TYPE",
                 FieldProblem::Invalid(format!(
-                    "section type '{ty}' is not supported (ROD, TUBE, BAR, BOX, I, T, L, CHAN)"
+                    "'{ty}' is not a section type of the MSC/NX library (ROD, TUBE, TUBE2, I, \
+                     I1, CHAN, CHAN1, CHAN2, T, T1, T2, BOX, BOX1, BAR, CROSS, H, Z, HEXA, HAT, \
+                     HAT1, DBOX, L)"
                 )),
             )
         })?;
@@ -348,7 +383,9 @@ impl PShape {
             }
         }
         let nd = shape.ndim();
-        let dim_names: [&'static str; 6] = ["DIM1", "DIM2", "DIM3", "DIM4", "DIM5", "DIM6"];
+        let dim_names: [&'static str; 10] = [
+            "DIM1", "DIM2", "DIM3", "DIM4", "DIM5", "DIM6", "DIM7", "DIM8", "DIM9", "DIM10",
+        ];
         let read_dims = |at: usize, fallback: Option<&[f64]>| -> Result<Vec<f64>, BdfError> {
             let mut d = Vec::with_capacity(nd);
             for k in 0..nd {
