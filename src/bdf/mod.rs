@@ -129,6 +129,9 @@ fn initial_section(text: &str) -> Section {
         if starts_with_word(l, "CEND") {
             cend = true;
         } else if starts_with_word(l, "BEGIN") {
+            if !syntax::begin_qualifier(l).is_empty() {
+                break; // a part section: the residual's bulk data came first
+            }
             return if cend {
                 Section::Executive
             } else {
