@@ -63,10 +63,14 @@ pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
         crate::bdf::Scope::Analysis => format!("{i} [an analysis refuses this]"),
         crate::bdf::Scope::Subcase(id) => format!("{i} [an analysis of subcase {id} refuses this]"),
     }));
+    let mut first: std::collections::HashMap<&str, &crate::bdf::Location> = Default::default();
+    for c in &deck.unsupported {
+        first.entry(c.name.as_str()).or_insert(&c.loc);
+    }
     for (name, n) in &deck.unsupported_counts {
-        let first = deck.unsupported.iter().find(|c| &c.name == name);
         let at = first
-            .map(|c| format!(" (first at {})", c.loc))
+            .get(name.as_str())
+            .map(|l| format!(" (first at {l})"))
             .unwrap_or_default();
         warnings.push(format!(
             "{n} {name} card(s) not supported by flexrom{at}: kept, but they have no effect"
