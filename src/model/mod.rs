@@ -14,6 +14,7 @@ mod coords;
 mod dof_set;
 mod error;
 mod grids;
+mod id_spaces;
 mod ids;
 pub mod loads;
 mod mass;
@@ -21,6 +22,7 @@ mod point_masses;
 mod property;
 mod rigid;
 pub mod sections;
+mod warnings;
 
 pub use beams::{BeamElement, BeamKind};
 pub use coords::CoordSystem;
@@ -33,7 +35,7 @@ pub use point_masses::PointMass;
 pub use property::{BeamProperty, Material, Section, Station};
 pub use rigid::RigidLink;
 
-use crate::bdf::{Deck, Location, Subcase};
+use crate::bdf::{Deck, Issue, Location, Subcase};
 use crate::math::Vec3;
 use std::collections::HashMap;
 
@@ -54,6 +56,9 @@ pub struct Model {
     /// Requested number of modes per EIGRL set id.
     pub eigrl: HashMap<u32, Option<u32>>,
     pub warnings: Vec<String>,
+    /// What the deck holds that flexrom reads past (from the reader and from cross-referencing):
+    /// see [`Issue`]; the analysis commands refuse the ones their analysis needs.
+    pub issues: Vec<Issue>,
 }
 
 fn check_unique<'a>(
@@ -77,48 +82,18 @@ fn check_unique<'a>(
     Ok(seen)
 }
 
-/// Every LOAD and SPC set a subcase selects exists.
-fn check_subcases(subcases: &[Subcase], loads: &loads::LoadData) -> Result<(), ModelError> {
-    for s in subcases {
-        if let Some(l) = s.load
-            && !loads.has_load_set(l)
-        {
-            return Err(ModelError::Subcase {
-                subcase: s.id,
-                msg: format!("selects LOAD = {l}, but the deck has no load set {l}"),
-            });
-        }
-        if let Some(c) = s.spc
-            && !loads.spc_sets.contains_key(&c)
-        {
-            return Err(ModelError::Subcase {
-                subcase: s.id,
-                msg: format!("selects SPC = {c}, but the deck has no constraint set {c}"),
-            });
-        }
-    }
-    Ok(())
-}
-
 impl Model {
     /// Cross-reference a deck.
     pub fn from_deck(deck: &Deck) -> Result<Model, ModelError> {
         let wtmass = deck.wtmass();
         let mut warnings = deck.warnings.clone();
+        let mut issues = deck.issues.clone();
         check_unique("GRID", deck.grids.iter().map(|g| (g.id, &g.loc)))?;
         let (coords, positions) = coords::resolve(deck)?;
         let (grids, grid_index) = grids::resolve(deck, &coords, &positions)?;
 
-        // Element ids are one space across beams, masses and rigid elements.
-        check_unique(
-            "element",
-            deck.beams
-                .iter()
-                .map(|b| (b.id, &b.loc))
-                .chain(deck.conm2s.iter().map(|m| (m.id, &m.loc)))
-                .chain(deck.rbe2s.iter().map(|r| (r.id, &r.loc)))
-                .chain(deck.rbars.iter().map(|r| (r.id, &r.loc))),
-        )?;
+        id_spaces::check_elements(deck, &mut issues)?;
+        id_spaces::check_unsupported_grids(&deck.unsupported, &grid_index, &mut issues);
         let mats = check_unique("MAT1", deck.mat1s.iter().map(|m| (m.id, &m.loc)))?;
         check_unique(
             "property",
@@ -135,7 +110,7 @@ impl Model {
 
         let loads = loads::LoadData::from_deck(deck, &grid_index, &coords, &grids)?;
         let subcases = deck.case_control.effective_subcases();
-        check_subcases(&subcases, &loads)?;
+        issues.extend(warnings::check_sets(deck, &loads));
         let mut eigrl = HashMap::new();
         check_unique("EIGRL", deck.eigrls.iter().map(|e| (e.sid, &e.loc)))?;
         for e in &deck.eigrls {
@@ -160,6 +135,7 @@ impl Model {
             wtmass,
             eigrl,
             warnings,
+            issues,
         })
     }
 

@@ -214,18 +214,12 @@ pub(super) fn resolve(
     }
     for p in &deck.pshapes {
         let card = if p.bar { "PBARL" } else { "PBEAML" };
-        let mut st = Vec::new();
-        for s in &p.stations {
-            let section = sections::shape_section(p.shape, &s.dims, s.nsm).map_err(|e| {
-                ModelError::Invalid {
-                    card,
-                    id: p.id,
-                    msg: e.to_string(),
-                    loc: p.loc.clone(),
-                }
-            })?;
-            st.push(Station { xb: s.xb, section });
-        }
+        let st = sections::shape_stations(p.shape, &p.stations).map_err(|e| ModelError::Invalid {
+            card,
+            id: p.id,
+            msg: e.to_string(),
+            loc: p.loc.clone(),
+        })?;
         prop_index.insert(p.id, beam_properties.len());
         // Nastran derives shear factors for the library shapes; flexrom treats them as
         // shear-rigid unless given otherwise (stated in the inspect warnings).
