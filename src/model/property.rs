@@ -214,12 +214,13 @@ pub(super) fn resolve(
     }
     for p in &deck.pshapes {
         let card = if p.bar { "PBARL" } else { "PBEAML" };
-        let st = sections::shape_stations(p.shape, &p.stations).map_err(|e| ModelError::Invalid {
-            card,
-            id: p.id,
-            msg: e.to_string(),
-            loc: p.loc.clone(),
-        })?;
+        let st =
+            sections::shape_stations(p.shape, &p.stations).map_err(|e| ModelError::Invalid {
+                card,
+                id: p.id,
+                msg: e.to_string(),
+                loc: p.loc.clone(),
+            })?;
         prop_index.insert(p.id, beam_properties.len());
         // Nastran derives shear factors for the library shapes; flexrom treats them as
         // shear-rigid unless given otherwise (stated in the inspect warnings).
