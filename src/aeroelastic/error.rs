@@ -13,7 +13,7 @@ pub enum AeroelasticError {
     #[error(transparent)]
     Motion(#[from] MotionError),
     /// Points could not be attached to the structure.
-    #[error("attaching {what}: {source}")]
+    #[error("attaching {what}")]
     Coupling {
         /// What was being attached (a surface or motor name).
         what: String,

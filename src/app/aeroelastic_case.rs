@@ -15,17 +15,17 @@ use crate::aeroelastic::controls::{ControlInput, Schedule};
 use crate::aeroelastic::{
     AeroSurfaces, AeroelasticError, Aircraft, CarriedSurface, Carrier, Motor, Motors,
 };
+use crate::app::aeroelastic_case_toml::{RawCase, RawForm, RawSchedule};
 use crate::flight::FreeFlexibleBody;
 use crate::math::Vec3;
 use crate::rom::model::{ReducedModel, StiffnessForm};
-use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
 /// Why a case could not be read or built.
 #[derive(Debug, thiserror::Error)]
 pub enum CaseError {
     /// A file could not be read.
-    #[error("cannot read {path}: {source}")]
+    #[error("cannot read {path}")]
     Io {
         /// The file.
         path: PathBuf,
@@ -59,7 +59,7 @@ pub enum CaseError {
         message: String,
     },
     /// The aero case named by the case failed.
-    #[error("{path}: aero case: {source}")]
+    #[error("{path}: in its aero case")]
     Aero {
         /// The aeroelastic case file.
         path: PathBuf,
@@ -67,199 +67,13 @@ pub enum CaseError {
         source: AeroError,
     },
     /// The model could not be built.
-    #[error("{path}: {source}")]
+    #[error("{path}")]
     Model {
         /// The case file.
         path: PathBuf,
         /// Why.
         source: AeroelasticError,
     },
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawCase {
-    title: Option<String>,
-    rom: PathBuf,
-    aero: PathBuf,
-    #[serde(default)]
-    symmetry_plane: bool,
-    #[serde(default)]
-    stiffness_form: Option<RawForm>,
-    flight: RawFlight,
-    #[serde(default)]
-    ride: Vec<RawRide>,
-    #[serde(default)]
-    motor: Vec<RawMotor>,
-    #[serde(default)]
-    damping: RawDamping,
-    trim: Option<RawTrim>,
-    time: Option<RawTime>,
-    #[serde(default)]
-    control: Vec<RawControl>,
-    #[serde(default)]
-    gust: Vec<crate::aero::case_toml::RawGust>,
-    #[serde(default)]
-    tips: Vec<u32>,
-}
-
-#[derive(Debug, Deserialize, Clone, Copy)]
-#[serde(rename_all = "snake_case")]
-enum RawForm {
-    Energy,
-    Tensors,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawFlight {
-    speed_m_s: f64,
-    density_kg_m3: f64,
-    #[serde(default = "default_mu")]
-    viscosity_pa_s: f64,
-    #[serde(default = "yes")]
-    gravity: bool,
-    #[serde(default)]
-    clamped: bool,
-    #[serde(default)]
-    alpha_deg: f64,
-}
-fn default_mu() -> f64 {
-    1.81e-5
-}
-fn yes() -> bool {
-    true
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawRide {
-    surfaces: Vec<String>,
-    #[serde(default)]
-    grids: Vec<u32>,
-    #[serde(default)]
-    grid_range: Option<[u32; 2]>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawMotor {
-    name: String,
-    grid: u32,
-    point_m: Option<[f64; 3]>,
-    #[serde(default = "forward")]
-    direction: [f64; 3],
-    #[serde(default = "one")]
-    share: f64,
-}
-fn forward() -> [f64; 3] {
-    [-1.0, 0.0, 0.0]
-}
-fn one() -> f64 {
-    1.0
-}
-
-#[derive(Debug, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-struct RawDamping {
-    ratio: Option<f64>,
-    #[serde(default)]
-    ratios: Vec<f64>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawTrim {
-    elevator: Vec<String>,
-    #[serde(default)]
-    alpha_guess_deg: f64,
-    #[serde(default)]
-    elevator_guess_deg: f64,
-    #[serde(default)]
-    thrust_guess_n: f64,
-    #[serde(default = "trim_tol")]
-    tolerance: f64,
-    #[serde(default = "trim_iter")]
-    max_iterations: usize,
-    #[serde(default)]
-    sweep_speeds_m_s: Vec<f64>,
-}
-fn trim_tol() -> f64 {
-    1e-6
-}
-fn trim_iter() -> usize {
-    20
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawTime {
-    duration_s: f64,
-    dt_s: Option<f64>,
-    #[serde(default = "wake_rows")]
-    wake_rows: usize,
-    #[serde(default = "sub_iter")]
-    max_subiterations: usize,
-    #[serde(default = "sub_tol")]
-    tolerance: f64,
-    #[serde(default)]
-    initial_q: Vec<f64>,
-    #[serde(default)]
-    initial_qdot: Vec<f64>,
-    #[serde(default = "every")]
-    output_every: usize,
-    #[serde(default)]
-    vtk_every: usize,
-    #[serde(default = "range")]
-    range_factor: f64,
-}
-fn wake_rows() -> usize {
-    200
-}
-fn sub_iter() -> usize {
-    20
-}
-fn sub_tol() -> f64 {
-    1e-5
-}
-fn every() -> usize {
-    1
-}
-fn range() -> f64 {
-    3.0
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawControl {
-    name: String,
-    surfaces: Vec<String>,
-    #[serde(default)]
-    gains: Vec<f64>,
-    schedule: RawSchedule,
-    #[serde(default)]
-    amplitude_deg: f64,
-    #[serde(default)]
-    frequency_hz: f64,
-    #[serde(default)]
-    start_s: f64,
-    #[serde(default = "one")]
-    periods: f64,
-    #[serde(default)]
-    duration_s: f64,
-    #[serde(default)]
-    t_s: Vec<f64>,
-    #[serde(default)]
-    deflection_deg: Vec<f64>,
-}
-
-#[derive(Debug, Deserialize, Clone, Copy)]
-#[serde(rename_all = "snake_case")]
-enum RawSchedule {
-    Sinusoid,
-    Ramp,
-    Step,
-    Table,
 }
 
 /// The trim part of a case.

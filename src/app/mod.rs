@@ -4,6 +4,7 @@
 
 pub mod aero_report;
 pub mod aeroelastic_case;
+pub mod aeroelastic_case_toml;
 pub mod aeroelastic_run;
 pub mod free_flight_check;
 pub mod modes_report;
