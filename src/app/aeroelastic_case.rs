@@ -552,6 +552,16 @@ impl AeroelasticCase {
         self.speed_m_s = speed;
     }
 
+    /// The uniform wind [m/s] in `g`: the tunnel stream U (cos alpha, 0, sin alpha) of a clamped wing, zero in
+    /// free flight.
+    pub fn wind_g(&self) -> Vec3 {
+        if self.clamped {
+            Vec3::new(self.alpha_rad.cos(), 0.0, self.alpha_rad.sin()) * self.speed_m_s
+        } else {
+            Vec3::zeros()
+        }
+    }
+
     /// Thrust shares per motor.
     pub fn thrust_shares(&self) -> Vec<f64> {
         self.motors.iter().map(|m| m.4).collect()

@@ -194,13 +194,10 @@ pub fn coefficients(
     }
 }
 
-/// The body-frame air velocity at the origin of a steady point.
-fn air_at_origin(case: &AeroelasticCase, p: &SteadyPoint) -> Vec3 {
-    if case.clamped {
-        Vec3::new(case.alpha_rad.cos(), 0.0, case.alpha_rad.sin()) * case.speed_m_s
-    } else {
-        -p.state.velocity_b
-    }
+/// The body-frame air velocity at the body origin of a state: the case's wind seen from the body, minus the
+/// body's own velocity.
+fn air_at_origin(case: &AeroelasticCase, s: &crate::flight::FlightState) -> Vec3 {
+    s.rot_g_from_b.inverse() * case.wind_g() - s.velocity_b
 }
 
 /// The tips and the aerodynamic coefficients of a steady point.
@@ -221,7 +218,7 @@ fn tips_and_coefficients(
         ),
         coefficients(
             case,
-            air_at_origin(case, p),
+            air_at_origin(case, &p.state),
             p.loads.force_inviscid_b,
             p.loads.force_viscous_b,
         ),
@@ -415,13 +412,7 @@ fn row_of(
 ) -> HistoryRow {
     let s = sim.state();
     let (phi, theta, psi) = s.euler_angles();
-    let wind_b = s.rot_g_from_b.inverse()
-        * if case.clamped {
-            Vec3::new(case.alpha_rad.cos(), 0.0, case.alpha_rad.sin()) * case.speed_m_s
-        } else {
-            Vec3::zeros()
-        };
-    let air = wind_b - s.velocity_b;
+    let air = air_at_origin(case, s);
     let alpha = air.z.atan2(air.x);
     let beta = (air.y / air.norm()).clamp(-1.0, 1.0).asin();
     let t = tips_at(rom, tips, rows, &s.q, 0.5 * case.aero.reference.span_m);
@@ -487,11 +478,7 @@ pub fn time_run(
     let rom = ac.rom;
     let tips = tip_grids(case, rom);
     let rows = tip_rows(rom, &tips);
-    let wind = if case.clamped {
-        Vec3::new(case.alpha_rad.cos(), 0.0, case.alpha_rad.sin()) * case.speed_m_s
-    } else {
-        Vec3::zeros()
-    };
+    let wind = case.wind_g();
     let nose_b = case
         .aero
         .surfaces
