@@ -298,3 +298,65 @@ fn coupling_points_follow_the_structure_and_conserve_work() {
         );
     }
 }
+
+/// The field rows' value, Jacobian and Jacobian rate (the one evaluation the inertia and the coupling points use)
+/// agree with the whole field and its central differences: value to rounding, Jacobian and rate to the
+/// truncation of a difference step of 1e-5 of the fitted range (relative error ~1e-9; bound 1e-6).
+#[test]
+fn field_rows_match_the_field_and_its_differences() {
+    use flexrom::flight::field_rows::FieldRows;
+    let model = model();
+    let rom = rom(&model);
+    let rows: Vec<usize> = (0..rom.rows()).step_by(5).collect();
+    let fr = FieldRows::new(&rom, &rows);
+    let scale = &rom.fit.q_scale;
+    let q: Vec<f64> = (0..MODES)
+        .map(|p| 0.4 * scale[p] * (1.0 - 0.3 * p as f64))
+        .collect();
+    let qd: Vec<f64> = (0..MODES)
+        .map(|p| 0.7 * scale[p] * (0.5 - 0.2 * p as f64))
+        .collect();
+    let f = fr.evaluate(&q, &qd);
+    let u = rom.displacement(&q);
+    let umax = u.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    for (i, &r) in rows.iter().enumerate() {
+        assert!((f.value[i] - u[r]).abs() <= 1e-12 * umax, "value row {r}");
+    }
+    let at = |x: &[f64]| rom.displacement(x);
+    for p in 0..MODES {
+        let h = 1e-5 * scale[p];
+        let mut qp = q.clone();
+        let mut qm = q.clone();
+        qp[p] += h;
+        qm[p] -= h;
+        let (up, um) = (at(&qp), at(&qm));
+        let jmax = (0..rows.len()).fold(0.0f64, |a, i| a.max(f.jacobian[(i, p)].abs()));
+        for (i, &r) in rows.iter().enumerate() {
+            let fd = (up[r] - um[r]) / (2.0 * h);
+            assert!(
+                (f.jacobian[(i, p)] - fd).abs() <= 1e-6 * jmax,
+                "jacobian row {r} mode {p}"
+            );
+        }
+    }
+    // rate: d/ds of J(q + s qd) qd at s = 0
+    let eps = 1e-5;
+    let shifted = |s: f64| {
+        let x: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a + s * b).collect();
+        let g = fr.evaluate(&x, &qd);
+        (0..rows.len())
+            .map(|i| (0..MODES).map(|p| g.jacobian[(i, p)] * qd[p]).sum::<f64>())
+            .collect::<Vec<f64>>()
+    };
+    let (jp, jm) = (shifted(eps), shifted(-eps));
+    let rmax = f.jacobian_rate.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    assert!(rmax > 0.0, "the field is nonlinear, so its Jacobian moves");
+    for i in 0..rows.len() {
+        let fd = (jp[i] - jm[i]) / (2.0 * eps);
+        assert!(
+            (f.jacobian_rate[i] - fd).abs() <= 1e-6 * rmax,
+            "rate row {}",
+            rows[i]
+        );
+    }
+}

@@ -52,13 +52,34 @@ pub struct RingTree {
 impl RingTree {
     /// The tree of `lattices` (rings from each one's `first_row` on).
     pub fn new(lattices: &[RingLattice<'_>]) -> Self {
+        // one tree per lattice, in parallel, then joined
+        let parts: Vec<RingTree> = lattices
+            .par_iter()
+            .map(|lat| {
+                let mut t = Self::default();
+                let (k0, k1) = (lat.first_row, lat.ring_rows());
+                if k0 < k1 && lat.n_span > 0 {
+                    let root = t.build(lat, k0..k1, 0..lat.n_span);
+                    t.roots.push(root.index);
+                }
+                t
+            })
+            .collect();
         let mut t = Self::default();
-        for lat in lattices {
-            let (k0, k1) = (lat.first_row, lat.ring_rows());
-            if k0 < k1 && lat.n_span > 0 {
-                let root = t.build(lat, k0..k1, 0..lat.n_span);
-                t.roots.push(root.index);
-            }
+        for part in parts {
+            let (n0, p0) = (t.nodes.len() as u32, t.patches.len() as u32);
+            t.patches.append(&part.patches);
+            t.roots.extend(part.roots.iter().map(|r| r + n0));
+            t.nodes.extend(part.nodes.into_iter().map(|mut node| {
+                if node.n_children == 0 {
+                    node.patch += p0;
+                } else {
+                    for c in &mut node.children[..node.n_children as usize] {
+                        *c += n0;
+                    }
+                }
+                node
+            }));
         }
         t
     }

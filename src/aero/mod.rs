@@ -32,4 +32,6 @@ pub mod wake;
 pub use error::AeroError;
 pub use lattice::{Lattice, SurfaceGrid, SurfaceLattice, SurfaceState};
 pub use loads::PanelLoads;
-pub use solver::{AirField, SolverSettings, SolverStats, UniformFlow, UvlmSolver, WakeModel};
+pub use solver::{
+    AirField, PhaseTimes, SolverSettings, SolverStats, UniformFlow, UvlmSolver, WakeModel,
+};

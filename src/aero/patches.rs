@@ -113,6 +113,19 @@ impl Patches {
         (self.vstart[p]..self.vstart[p + 1]).map(|v| Vec3::new(self.vx[v], self.vy[v], self.vz[v]))
     }
 
+    /// Append every patch of `other` (their indices shift by the patches already here).
+    pub fn append(&mut self, other: &Patches) {
+        let (v0, s0) = (self.vx.len(), self.seg_g.len());
+        self.vx.extend_from_slice(&other.vx);
+        self.vy.extend_from_slice(&other.vy);
+        self.vz.extend_from_slice(&other.vz);
+        self.seg_a.extend_from_slice(&other.seg_a);
+        self.seg_b.extend_from_slice(&other.seg_b);
+        self.seg_g.extend_from_slice(&other.seg_g);
+        self.vstart.extend(other.vstart[1..].iter().map(|v| v + v0));
+        self.sstart.extend(other.sstart[1..].iter().map(|v| v + s0));
+    }
+
     /// Append the patch of rings `rows` x `cols` of `lat` (at most [`MAX_SIDE`] each way) and return its index.
     /// Segments with zero net circulation are left out.
     pub fn push(

@@ -21,6 +21,8 @@ use crate::math::Vec3;
 use crate::math::gmres::gmres_lu;
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{Col, Mat};
+use rayon::prelude::*;
+use std::sync::Arc;
 
 /// The undisturbed air velocity field seen in the solver frame (free stream, frame motion, gusts).
 pub trait AirField: Sync {
@@ -108,6 +110,18 @@ pub struct SolverStats {
     pub assemblies: usize,
     /// GMRES iterations (on a re-assembled matrix, preconditioned with an older factorization).
     pub gmres_iterations: usize,
+    /// Wall time [s] of the steps by phase: wake convection and shedding; the wake's velocities at the
+    /// collocation points (right-hand side); influence matrix and solve; loads.
+    pub phase_s: PhaseTimes,
+}
+
+/// Wall time [s] of the lattice steps by phase (see [`SolverStats::phase_s`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PhaseTimes {
+    pub wake_s: f64,
+    pub rhs_s: f64,
+    pub solve_s: f64,
+    pub loads_s: f64,
 }
 
 /// GMRES iterations allowed before giving up on the old factorization and factoring the new matrix.
@@ -151,10 +165,25 @@ pub struct SolverCheckpoint {
     wakes: Vec<SurfaceWake>,
     gamma: Vec<f64>,
     gamma_hist: [Vec<f64>; 2],
-    bound_tree: RingTree,
-    wake_tree: RingTree,
+    bound_tree: Arc<RingTree>,
+    wake_tree: Arc<RingTree>,
     time: f64,
     steps: usize,
+    state_id: u64,
+}
+
+/// The start of a step that does not depend on the surfaces' new position: the wake convected with the air at
+/// the step's start (before the new row is shed) and the tree of its rings. A step tried again from a restored
+/// checkpoint (a coupled step's sub-iterations) reuses it.
+struct ConvectedWake {
+    /// The solver state it was computed from, the time step and the air velocity at three wake points (so a
+    /// different air field at the step's start is not mistaken for the same one).
+    state_id: u64,
+    dt: f64,
+    fingerprint: [Vec3; 3],
+    wakes: Vec<SurfaceWake>,
+    /// Ring rows 1.. after shedding (the old rows, as convected).
+    tree: Arc<RingTree>,
 }
 
 /// The unsteady vortex-lattice solver: owns the wake and the circulation history.
@@ -167,11 +196,15 @@ pub struct UvlmSolver {
     gamma_hist: [Vec<f64>; 2],
     factor: Option<Factor>,
     /// The bound rings (with the tied wake row) of the last solution, for the free-wake convection.
-    bound_tree: RingTree,
+    bound_tree: Arc<RingTree>,
     /// Ring rows 1.. of `wakes` as the last step left them (the Kutta row 0 is in `bound_tree`).
-    wake_tree: RingTree,
+    wake_tree: Arc<RingTree>,
     time: f64,
     stats: SolverStats,
+    /// Identifies the time-dependent state: new at every step, that of the checkpoint after a restore.
+    state_id: u64,
+    next_id: u64,
+    convected: Option<ConvectedWake>,
 }
 
 impl UvlmSolver {
@@ -209,10 +242,13 @@ impl UvlmSolver {
             gamma: vec![0.0; n],
             gamma_hist: [vec![0.0; n], vec![0.0; n]],
             factor: None,
-            bound_tree: RingTree::default(),
-            wake_tree: RingTree::default(),
+            bound_tree: Arc::default(),
+            wake_tree: Arc::default(),
             time: t0,
             stats: SolverStats::default(),
+            state_id: 0,
+            next_id: 1,
+            convected: None,
         })
     }
 
@@ -252,6 +288,7 @@ impl UvlmSolver {
             wake_tree: self.wake_tree.clone(),
             time: self.time,
             steps: self.stats.steps,
+            state_id: self.state_id,
         }
     }
 
@@ -265,6 +302,56 @@ impl UvlmSolver {
         self.wake_tree = c.wake_tree.clone();
         self.time = c.time;
         self.stats.steps = c.steps;
+        self.state_id = c.state_id;
+    }
+
+    /// A new identity for the time-dependent state (after any change of it but a restore).
+    fn new_state(&mut self) {
+        self.state_id = self.next_id;
+        self.next_id += 1;
+    }
+
+    /// The air velocity at the first, middle and last wake points at `t`.
+    fn fingerprint(&self, air: &dyn AirField, t: f64) -> [Vec3; 3] {
+        let pts: Vec<&Vec3> = self.wakes.iter().flat_map(|w| w.points.iter()).collect();
+        let n = pts.len();
+        if n == 0 {
+            return [Vec3::zeros(); 3];
+        }
+        [pts[0], pts[n / 2], pts[n - 1]].map(|p| air.velocity(p, t))
+    }
+
+    /// The wake points moved over `dt` with the air velocity at `t_old` (plus the lattice's own in a free wake),
+    /// the newest row by the shed fraction of it.
+    fn convect(&self, air: &dyn AirField, t_old: f64, dt: f64) -> Vec<SurfaceWake> {
+        let rc_w = self.settings.wake_core_radius_m;
+        let theta = self.settings.far_field_theta;
+        let all_points: Vec<Vec3> = self
+            .wakes
+            .iter()
+            .flat_map(|w| w.points.iter().copied())
+            .collect();
+        let mut vel: Vec<Vec3> = all_points
+            .par_iter()
+            .with_min_len(1024)
+            .map(|p| air.velocity(p, t_old))
+            .collect();
+        if self.settings.wake == WakeModel::Free && self.stats.steps > 0 {
+            let sources = [&*self.bound_tree, &*self.wake_tree];
+            add_velocities(&sources, &all_points, rc_w, theta, &mut vel);
+        }
+        let mut wakes = self.wakes.clone();
+        let mut at = 0;
+        let f = self.settings.shed_fraction;
+        for w in &mut wakes {
+            let m = w.points.len();
+            for v in &mut vel[at..at + w.n_span + 1] {
+                *v *= f;
+            }
+            w.convect(&vel[at..at + m], dt);
+            at += m;
+        }
+        wakes
     }
 
     fn check_layout(&self, state: &SurfaceState) -> Result<(), AeroError> {
@@ -302,29 +389,19 @@ impl UvlmSolver {
         self.check_layout(state)?;
         let t_old = self.time;
         let t = t_old + dt;
-        // (1) wake convection with the velocities at t_old
-        let rc_w = self.settings.wake_core_radius_m;
         let theta = self.settings.far_field_theta;
-        let all_points: Vec<Vec3> = self
-            .wakes
-            .iter()
-            .flat_map(|w| w.points.iter().copied())
-            .collect();
-        let mut vel: Vec<Vec3> = all_points.iter().map(|p| air.velocity(p, t_old)).collect();
-        if self.settings.wake == WakeModel::Free && self.stats.steps > 0 {
-            let sources = [&self.bound_tree, &self.wake_tree];
-            add_velocities(&sources, &all_points, rc_w, theta, &mut vel);
-        }
-        let mut at = 0;
-        let f = self.settings.shed_fraction;
-        for w in &mut self.wakes {
-            let m = w.points.len();
-            for v in &mut vel[at..at + w.n_span + 1] {
-                *v *= f;
-            }
-            w.convect(&vel[at..at + m], dt);
-            at += m;
-        }
+        let clock = std::time::Instant::now();
+        // (1) wake convection with the velocities at t_old (or as the first try of this step left it)
+        let fingerprint = self.fingerprint(air, t_old);
+        let cached = self
+            .convected
+            .take()
+            .filter(|c| c.state_id == self.state_id && c.dt == dt && c.fingerprint == fingerprint);
+        let (convected, tree) = match cached {
+            Some(c) => (c.wakes, Some(c.tree)),
+            None => (self.convect(air, t_old, dt), None),
+        };
+        self.wakes = convected.clone();
         // (2) new geometry, (3) shed
         self.lattice = Lattice::new(state)?;
         for (w, s) in self.wakes.iter_mut().zip(&self.lattice.surfaces) {
@@ -336,8 +413,21 @@ impl UvlmSolver {
             .map(|w| &w.points[w.n_span + 1..2 * (w.n_span + 1)])
             .collect();
         let vertices = self.topology.extended_vertices(&self.lattice, &row1);
+        self.wake_tree = tree.unwrap_or_else(|| Arc::new(RingTree::of_wakes(&self.wakes, 1)));
+        self.convected = Some(ConvectedWake {
+            state_id: self.state_id,
+            dt,
+            fingerprint,
+            wakes: convected,
+            tree: self.wake_tree.clone(),
+        });
         // (4) right-hand side and solve
-        self.wake_tree = RingTree::of_wakes(&self.wakes, 1);
+        let lap = |phase: &mut f64, clock: &mut std::time::Instant| {
+            *phase += clock.elapsed().as_secs_f64();
+            *clock = std::time::Instant::now();
+        };
+        let mut clock = clock;
+        lap(&mut self.stats.phase_s.wake_s, &mut clock);
         let colloc = self.lattice.collocation();
         let normals = self.lattice.normals();
         let rc_b = self.settings.bound_core_radius_m;
@@ -349,10 +439,12 @@ impl UvlmSolver {
                 at += 1;
             }
         }
-        add_velocities(&[&self.wake_tree], &colloc, rc_b, theta, &mut vc);
+        add_velocities(&[&*self.wake_tree], &colloc, rc_b, theta, &mut vc);
         let rhs: Vec<f64> = vc.iter().zip(&normals).map(|(v, n)| -v.dot(n)).collect();
+        lap(&mut self.stats.phase_s.rhs_s, &mut clock);
         let gamma = self.solve(&vertices, &colloc, &normals, &rhs, t)?;
         self.apply_kutta(&gamma);
+        lap(&mut self.stats.phase_s.solve_s, &mut clock);
         // (5) loads
         let k = self.stats.steps + 1;
         let dgdt: Vec<f64> = (0..gamma.len())
@@ -365,7 +457,7 @@ impl UvlmSolver {
             })
             .collect();
         let seg_gamma = self.topology.segment_gamma(&gamma);
-        self.bound_tree = self.topology.ring_tree(&self.lattice, &vertices, &gamma);
+        self.bound_tree = Arc::new(self.topology.ring_tree(&self.lattice, &vertices, &gamma));
         let loads = panel_loads(
             &self.lattice,
             &LoadInputs {
@@ -390,6 +482,8 @@ impl UvlmSolver {
         self.gamma = gamma;
         self.time = t;
         self.stats.steps += 1;
+        self.new_state();
+        lap(&mut self.stats.phase_s.loads_s, &mut clock);
         Ok(loads)
     }
 
@@ -416,7 +510,7 @@ impl UvlmSolver {
             .iter()
             .map(|s| SurfaceWake::new(s.trailing_vertices()))
             .collect();
-        self.wake_tree = RingTree::default();
+        self.wake_tree = Arc::default();
         Ok(loads)
     }
 
@@ -458,7 +552,7 @@ impl UvlmSolver {
                 }
             })
             .collect();
-        self.wake_tree = RingTree::of_wakes(&self.wakes, 1);
+        self.wake_tree = Arc::new(RingTree::of_wakes(&self.wakes, 1));
         Ok(loads)
     }
 
@@ -505,7 +599,7 @@ impl UvlmSolver {
         let gamma = self.solve(&vertices, &colloc, &normals, &rhs, t)?;
         self.apply_kutta(&gamma);
         let seg_gamma = self.topology.segment_gamma(&gamma);
-        self.bound_tree = self.topology.ring_tree(&self.lattice, &vertices, &gamma);
+        self.bound_tree = Arc::new(self.topology.ring_tree(&self.lattice, &vertices, &gamma));
         let zero = vec![0.0; gamma.len()];
         let loads = panel_loads(
             &self.lattice,
@@ -526,6 +620,7 @@ impl UvlmSolver {
         );
         self.gamma_hist = [gamma.clone(), gamma.clone()];
         self.gamma = gamma;
+        self.new_state();
         Ok(loads)
     }
 

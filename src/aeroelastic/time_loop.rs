@@ -286,34 +286,43 @@ impl<'a, 'r> Simulation<'a, 'r> {
         let mut omega = 1.0;
         let mut r_prev: Option<Vec<f64>> = None;
         let weights = [1.0, 2.0, 2.0, 1.0];
+        // the first Runge-Kutta stage (at t_n, with Q_n) is the same in every sub-iteration
+        let mut first = None;
+        // stage powers of the aerodynamic force, thrust and damping
+        let mut stage_power = [[0.0f64; 3]; 4];
         for k in 0..opt.max_subiterations.max(1) {
             // structure over the step with the current load estimate
             let clock = Instant::now();
-            let mut stage = 0usize;
-            let mut power = [0.0f64; 3];
+            let mut stage = if first.is_some() { 1 } else { 0 };
             let thrust = &self.thrust_n;
             let qa0r = &qa0;
             let qa1r = &qa1;
             let s1 = ac
                 .body
-                .step_rk4_with(&s0, dt, &mut |st| {
+                .step_rk4_reusing(&s0, dt, &mut first, &mut |st| {
                     let tau = ((st.t_s - s0.t_s) / dt).clamp(0.0, 1.0);
                     let w = st.speeds();
                     let (_, qt) = ac.motors.forces(&st.q, thrust);
                     let qd = ac.damping_force(&st.qdot);
                     let mut f = vec![0.0; w.len()];
-                    let wt = weights[stage.min(3)] / 6.0;
+                    let sp = &mut stage_power[stage.min(3)];
+                    *sp = [0.0; 3];
                     for i in 0..w.len() {
                         let qa = qa0r[i] + tau * (qa1r[i] - qa0r[i]);
                         f[i] = qa + qt[i] + qd[i];
-                        power[0] += wt * qa * w[i];
-                        power[1] += wt * qt[i] * w[i];
-                        power[2] += wt * qd[i] * w[i];
+                        sp[0] += qa * w[i];
+                        sp[1] += qt[i] * w[i];
+                        sp[2] += qd[i] * w[i];
                     }
                     stage += 1;
                     f
                 })
                 .map_err(|e| self.motion_error(e))?;
+            let power: [f64; 3] = std::array::from_fn(|j| {
+                (0..4)
+                    .map(|st| weights[st] / 6.0 * stage_power[st][j])
+                    .sum()
+            });
             self.timing.structure_s += clock.elapsed().as_secs_f64();
             self.check(&s1)?;
             // lattice on the new structure

@@ -18,6 +18,7 @@ use crate::aeroelastic::steady::{
 use crate::aeroelastic::time_loop::{CoupledOptions, Simulation};
 use crate::aeroelastic::{AeroelasticError, Aircraft};
 use crate::app::aeroelastic_case::AeroelasticCase;
+use crate::flight::FlightState;
 use crate::flight::field_rows::FieldRows;
 use crate::math::Vec3;
 use crate::progress::Progress;
@@ -399,6 +400,28 @@ pub struct TimeRecord {
     pub steps: usize,
     /// Work done by aerodynamic loads, thrust and damping [J].
     pub work_j: [f64; 3],
+    /// The lattice's time by phase and its work counters.
+    pub lattice: crate::aero::SolverStats,
+    /// Mechanical energy (kinetic + strain + gravitational potential) [J] at the start and at the end.
+    pub energy_j: [f64; 2],
+}
+
+impl TimeRecord {
+    /// The energy balance: change of the mechanical energy minus the work of the aerodynamic loads, thrust and
+    /// damping [J] (zero up to the integration error).
+    pub fn energy_residual_j(&self) -> f64 {
+        (self.energy_j[1] - self.energy_j[0]) - self.work_j.iter().sum::<f64>()
+    }
+}
+
+/// Kinetic + strain + gravitational potential energy [J] of the aircraft in state `s`.
+pub fn mechanical_energy(ac: &Aircraft<'_>, s: &FlightState) -> Result<f64, AeroelasticError> {
+    let inv = ac.body.invariants(s).map_err(AeroelasticError::Motion)?;
+    let pot = ac
+        .body
+        .potential_energy(s)
+        .map_err(AeroelasticError::Motion)?;
+    Ok(inv.kinetic_j + inv.strain_j + pot)
 }
 
 fn row_of(
@@ -500,6 +523,7 @@ pub fn time_run(
         opts,
     )?;
     sim.perturb(&tc.initial_q, &tc.initial_qdot);
+    let energy0 = mechanical_energy(ac, sim.state())?;
     let steps = (tc.duration_s / tc.dt_s).round() as usize;
     progress.set_length(steps as u64);
     let mut rec = TimeRecord::default();
@@ -539,6 +563,8 @@ pub fn time_run(
     rec.timing_s = [tm.lattice_s, tm.structure_s, tm.coupling_s];
     rec.work_j = [w.aero_j, w.thrust_j, w.damping_j];
     rec.steps = sim.steps();
+    rec.lattice = sim.solver().stats();
+    rec.energy_j = [energy0, mechanical_energy(ac, sim.state())?];
     rec.wall_time_s = t0.elapsed().as_secs_f64();
     Ok(rec)
 }

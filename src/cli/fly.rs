@@ -3,12 +3,13 @@
 //! trim value; the history (CSV, plots) and a ParaView series of the lattice and wake.
 
 use crate::app::aeroelastic_case::AeroelasticCase;
-use crate::app::aeroelastic_run::{time_run, trim_at, trim_report};
+use crate::app::aeroelastic_run::{HistoryRow, TimeRecord, time_run, trim_at, trim_report};
 use crate::app::progress::bar;
-use crate::output::plot::{Series, plot_series};
+use crate::output::panels::{Panel, plot_panels};
+use crate::output::plot::Series;
 use crate::output::write_json;
 use anyhow::Context;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `flexrom fly`.
 #[derive(Debug, clap::Args)]
@@ -26,6 +27,49 @@ pub struct FlyArgs {
     pub out: Option<PathBuf>,
 }
 
+/// What one flight gives: the figures a reader looks at first (the pipeline's summary collects them).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct FlightSummary {
+    /// The case's title.
+    pub title: String,
+    /// Output folder.
+    pub out: PathBuf,
+    /// Flight time simulated [s] and the wall time it took [s].
+    pub flight_s: f64,
+    pub wall_time_s: f64,
+    /// Time steps taken and the time step [s].
+    pub steps: usize,
+    pub dt_s: f64,
+    /// Trim: angle of attack and elevator [deg], tip deflections (left, right) [m, body z].
+    pub trim_alpha_deg: f64,
+    pub trim_elevator_deg: f64,
+    pub trim_tip_m: Vec<f64>,
+    /// Peak tip deflection [m] (either tip, body z) and as % of the half span.
+    pub peak_tip_m: f64,
+    pub peak_tip_percent_half_span: f64,
+    /// Largest excursion of a tip from its trim deflection [m] (the dynamic tip deflection).
+    pub dynamic_tip_m: f64,
+    /// Pitch theta range [deg].
+    pub pitch_min_deg: f64,
+    pub pitch_max_deg: f64,
+    /// Largest |roll phi| and |yaw psi| [deg] and lateral drift |y| [m].
+    pub roll_max_deg: f64,
+    pub yaw_max_deg: f64,
+    pub side_max_m: f64,
+    /// Work [J] of the aerodynamic loads, thrust and damping, and the energy balance residual [J] (change of the
+    /// kinetic, strain and potential energy minus that work).
+    pub work_aero_j: f64,
+    pub work_thrust_j: f64,
+    pub work_damping_j: f64,
+    pub energy_residual_j: f64,
+    /// Wall time [s] by part: lattice, structure (ROM, inertia, integration), coupling.
+    pub timing_s: [f64; 3],
+    /// Mean sub-iterations per step.
+    pub mean_subiterations: f64,
+    /// Why the run stopped early (divergence), if it did.
+    pub stopped: Option<String>,
+}
+
 /// Run `flexrom fly`.
 pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
     let mut case = AeroelasticCase::from_file(&args.case, args.rom.as_deref())?;
@@ -35,21 +79,6 @@ pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
         }
         case.set_speed(u);
     }
-    if case.clamped {
-        anyhow::bail!(
-            "{}: `flexrom fly` is for a free aircraft (flight.clamped = false); `flexrom trim` runs clamped wings",
-            args.case.display()
-        );
-    }
-    let t = case
-        .trim
-        .clone()
-        .context("the case has no [trim] table: `fly` starts from the trim")?;
-    if case.time.is_none() {
-        anyhow::bail!("{}: the case has no [time] table", args.case.display());
-    }
-    let rom = case.read_rom()?;
-    let ac = case.aircraft(&rom)?;
     let out = args.out.clone().unwrap_or_else(|| {
         PathBuf::from("outputs").join("flight").join(
             args.case
@@ -58,93 +87,197 @@ pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
                 .unwrap_or_else(|| "case".into()),
         )
     });
-    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    let s = fly_case(&case, &args.case, &out)?;
+    println!(
+        "{}: {:.2} s of flight in {:.1} s wall; peak tip deflection {:.4} m ({:.1} % of the half span, {:.4} m from \
+         trim), pitch {:.3} .. {:.3} deg; energy balance residual {:.2e} J ({:.2e} of the aerodynamic work); results \
+         in {}",
+        s.title,
+        s.flight_s,
+        s.wall_time_s,
+        s.peak_tip_m,
+        s.peak_tip_percent_half_span,
+        s.dynamic_tip_m,
+        s.pitch_min_deg,
+        s.pitch_max_deg,
+        s.energy_residual_j,
+        s.energy_residual_j / s.work_aero_j.abs().max(1e-300),
+        out.display()
+    );
+    if let Some(why) = &s.stopped {
+        anyhow::bail!(
+            "{why} (history so far in {})",
+            out.join("history.csv").display()
+        );
+    }
+    Ok(())
+}
+
+/// Trim the free aircraft of `case` (read from `path`), fly it for the case's duration and write the results into
+/// `out`: trim.json, history.csv, response and tip plots (SVG and PNG), the ParaView series. A divergence ends the
+/// flight early: the results so far are written and the summary says why (`stopped`).
+pub fn fly_case(case: &AeroelasticCase, path: &Path, out: &Path) -> anyhow::Result<FlightSummary> {
+    if case.clamped {
+        anyhow::bail!(
+            "{}: `flexrom fly` is for a free aircraft (flight.clamped = false); `flexrom trim` runs clamped wings",
+            path.display()
+        );
+    }
+    let t = case.trim.clone().with_context(|| {
+        format!(
+            "{}: the case has no [trim] table: `fly` starts from the trim",
+            path.display()
+        )
+    })?;
+    let tc = case
+        .time
+        .clone()
+        .with_context(|| format!("{}: the case has no [time] table", path.display()))?;
+    let rom = case.read_rom()?;
+    let ac = case.aircraft(&rom)?;
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let pb = bar("trim Newton {bar:30} {pos}/{len} {elapsed_precise}");
-    let (sol, solver) = trim_at(&case, &ac, case.speed_m_s, t.guess, &pb)?;
+    let (sol, solver) = trim_at(case, &ac, case.speed_m_s, t.guess, &pb)?;
     pb.finish_and_clear();
-    let rep = trim_report(&case, &ac, &sol, case.speed_m_s);
+    let rep = trim_report(case, &ac, &sol, case.speed_m_s);
     write_json(&out.join("trim.json"), &rep)?;
     eprintln!(
         "trim at {:.2} m/s: alpha {:.4} deg, elevator {:.4} deg, thrust {:.4} N per unit share, {} iterations",
         case.speed_m_s, rep.alpha_deg, rep.elevator_deg, sol.thrust_n, rep.iterations
     );
     let pb = bar("time steps {bar:40} {pos}/{len} {elapsed_precise} eta {eta}");
-    let rec = time_run(&case, &ac, solver, sol.point, &pb)?;
+    let rec = time_run(case, &ac, solver, sol.point, &pb)?;
     pb.finish_and_clear();
-    super::trim::write_history(&case, &out, &rec)?;
-    let col = |f: &dyn Fn(&crate::app::aeroelastic_run::HistoryRow) -> f64| -> Vec<(f64, f64)> {
-        rec.rows.iter().map(|r| (r.t_s, f(r))).collect()
+    super::trim::write_history(case, out, &rec)?;
+    response_plot(case, out, &rec)?;
+    let rows = &rec.rows;
+    let trim_tip: Vec<f64> = rows.first().map(|r| r.tip_m.clone()).unwrap_or_default();
+    let fold = |f: &dyn Fn(&HistoryRow) -> f64| {
+        rows.iter()
+            .map(f)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, v| {
+                (a.0.min(v), a.1.max(v))
+            })
     };
-    let plots: [(&str, &str, Vec<(&str, Vec<(f64, f64)>)>); 3] = [
-        (
-            "pitch",
-            "pitch theta [deg]",
-            vec![("theta", col(&|r| r.euler_deg[1]))],
-        ),
-        (
-            "position",
-            "inertial position [m]",
-            vec![
-                (
-                    "x - x0 + U t",
-                    col(&|r| r.position_m[0] + case.speed_m_s * r.t_s),
-                ),
-                ("z", col(&|r| r.position_m[2])),
-            ],
-        ),
-        (
-            "roll_yaw",
-            "roll phi and yaw psi [deg]",
-            vec![
-                ("phi", col(&|r| r.euler_deg[0])),
-                ("psi", col(&|r| r.euler_deg[2])),
-            ],
-        ),
-    ];
-    for (name, label, series) in &plots {
-        let s: Vec<Series> = series
+    let peak = fold(&|r| r.tip_m.iter().copied().fold(f64::NEG_INFINITY, f64::max)).1;
+    let dynamic = fold(&|r| {
+        r.tip_m
             .iter()
-            .map(|(n, p)| Series { name: n, points: p })
-            .collect();
-        for ext in ["svg", "png"] {
-            plot_series(
-                &out.join(format!("{name}.{ext}")),
-                &format!("{}: {label}", case.title),
-                "t [s]",
-                label,
-                &s,
-                false,
-            )
-            .map_err(|e| anyhow::anyhow!("plot {name}: {e}"))?;
-        }
-    }
-    let peak = rec
-        .rows
-        .iter()
-        .flat_map(|r| r.tip_m.iter().copied())
-        .fold(f64::NEG_INFINITY, f64::max);
-    let (tmin, tmax) = rec
-        .rows
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, r| {
-            (a.0.min(r.euler_deg[1]), a.1.max(r.euler_deg[1]))
-        });
-    println!(
-        "{}: {:.2} s of flight in {:.1} s wall; peak tip deflection {:.4} m ({:.1} % of the half span), pitch {:.3} .. {:.3} deg; results in {}",
-        case.title,
-        rec.rows.last().map_or(0.0, |r| r.t_s),
-        rec.wall_time_s,
-        peak,
-        100.0 * peak / (0.5 * case.aero.reference.span_m),
-        tmin,
-        tmax,
-        out.display()
+            .zip(&trim_tip)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    })
+    .1;
+    let pitch = fold(&|r| r.euler_deg[1]);
+    let amax = |f: &dyn Fn(&HistoryRow) -> f64| fold(&|r| f(r).abs()).1;
+    let half_span = 0.5 * case.aero.reference.span_m;
+    let subits: usize = rows.iter().skip(1).map(|r| r.subiterations).sum();
+    Ok(FlightSummary {
+        title: case.title.clone(),
+        out: out.to_path_buf(),
+        flight_s: rows.last().map_or(0.0, |r| r.t_s) - rows.first().map_or(0.0, |r| r.t_s),
+        wall_time_s: rec.wall_time_s,
+        steps: rec.steps,
+        dt_s: tc.dt_s,
+        trim_alpha_deg: rep.alpha_deg,
+        trim_elevator_deg: rep.elevator_deg,
+        trim_tip_m: trim_tip,
+        peak_tip_m: peak,
+        peak_tip_percent_half_span: 100.0 * peak / half_span,
+        dynamic_tip_m: dynamic,
+        pitch_min_deg: pitch.0,
+        pitch_max_deg: pitch.1,
+        roll_max_deg: amax(&|r| r.euler_deg[0]),
+        yaw_max_deg: amax(&|r| r.euler_deg[2]),
+        side_max_m: amax(&|r| r.position_m[1]),
+        work_aero_j: rec.work_j[0],
+        work_thrust_j: rec.work_j[1],
+        work_damping_j: rec.work_j[2],
+        energy_residual_j: rec.energy_residual_j(),
+        timing_s: rec.timing_s,
+        mean_subiterations: subits as f64 / (rows.len().saturating_sub(1)).max(1) as f64,
+        stopped: rec.stopped.clone(),
+    })
+}
+
+/// The response figure (SVG and PNG): tip deflections, pitch, inertial x (relative to the trim flight path) and
+/// z, roll and yaw, stacked over time.
+fn response_plot(case: &AeroelasticCase, out: &Path, rec: &TimeRecord) -> anyhow::Result<()> {
+    let rows = &rec.rows;
+    let col = |f: &dyn Fn(&HistoryRow) -> f64| -> Vec<(f64, f64)> {
+        rows.iter().map(|r| (r.t_s, f(r))).collect()
+    };
+    let n_tips = rows.first().map_or(0, |r| r.tip_m.len());
+    let tips: Vec<Vec<(f64, f64)>> = (0..n_tips).map(|k| col(&|r| r.tip_m[k])).collect();
+    let tip_names: Vec<String> = (0..n_tips)
+        .map(|k| {
+            if n_tips == 2 {
+                ["left tip", "right tip"][k].into()
+            } else {
+                format!("tip {}", k + 1)
+            }
+        })
+        .collect();
+    let (x0, u) = (
+        rows.first().map_or(0.0, |r| r.position_m[0]),
+        case.speed_m_s,
     );
-    if let Some(why) = &rec.stopped {
-        anyhow::bail!(
-            "{why} (history so far in {})",
-            out.join("history.csv").display()
-        );
+    let dx = col(&|r| r.position_m[0] - x0 + u * r.t_s);
+    let z = col(&|r| r.position_m[2]);
+    let theta = col(&|r| r.euler_deg[1]);
+    let (phi, psi) = (col(&|r| r.euler_deg[0]), col(&|r| r.euler_deg[2]));
+    let panels = [
+        Panel {
+            y_label: "tip z [m] (body)",
+            series: tips
+                .iter()
+                .zip(&tip_names)
+                .map(|(p, n)| Series { name: n, points: p })
+                .collect(),
+        },
+        Panel {
+            y_label: "pitch theta [deg]",
+            series: vec![Series {
+                name: "theta",
+                points: &theta,
+            }],
+        },
+        Panel {
+            y_label: "x - x0 + U t [m]",
+            series: vec![Series {
+                name: "x (g) off the trim path",
+                points: &dx,
+            }],
+        },
+        Panel {
+            y_label: "z [m] (g, up)",
+            series: vec![Series {
+                name: "z",
+                points: &z,
+            }],
+        },
+        Panel {
+            y_label: "roll, yaw [deg]",
+            series: vec![
+                Series {
+                    name: "roll phi",
+                    points: &phi,
+                },
+                Series {
+                    name: "yaw psi",
+                    points: &psi,
+                },
+            ],
+        },
+    ];
+    for ext in ["svg", "png"] {
+        plot_panels(
+            &out.join(format!("response.{ext}")),
+            &case.title,
+            "t [s]",
+            &panels,
+        )
+        .map_err(|e| anyhow::anyhow!("response plot: {e}"))?;
     }
     Ok(())
 }

@@ -356,5 +356,17 @@ pub fn write_history(
         rec.work_j[1],
         rec.work_j[2]
     );
+    let (ls, ph) = (&rec.lattice, &rec.lattice.phase_s);
+    eprintln!(
+        "lattice: {} solves, {} assemblies, {} factorizations, {} GMRES iterations; wake {:.2} s, right-hand side {:.2} s, solve {:.2} s, loads {:.2} s",
+        ls.steps,
+        ls.assemblies,
+        ls.factorizations,
+        ls.gmres_iterations,
+        ph.wake_s,
+        ph.rhs_s,
+        ph.solve_s,
+        ph.loads_s
+    );
     Ok(())
 }

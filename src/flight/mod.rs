@@ -12,4 +12,4 @@ pub mod motion;
 
 pub use coupling::{CouplingError, CouplingPoints};
 pub use inertia::InertiaModel;
-pub use motion::{FlightState, FreeFlexibleBody, Invariants, MotionError};
+pub use motion::{FirstStage, FlightState, FreeFlexibleBody, Invariants, MotionError};

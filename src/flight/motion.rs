@@ -88,6 +88,11 @@ struct Rates {
     q: Vec<f64>,
 }
 
+/// The rates at the start of a Runge-Kutta step, kept for a retry of the step (see
+/// [`FreeFlexibleBody::step_rk4_reusing`]).
+#[derive(Debug, Clone)]
+pub struct FirstStage(Rates);
+
 /// Energy and momenta of a state (no aerodynamic state).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Invariants {
@@ -250,6 +255,19 @@ impl<'r> FreeFlexibleBody<'r> {
         dt: f64,
         applied: &mut dyn FnMut(&FlightState) -> Vec<f64>,
     ) -> Result<FlightState, MotionError> {
+        self.step_rk4_reusing(s, dt, &mut None, applied)
+    }
+
+    /// [`FreeFlexibleBody::step_rk4_with`] that keeps the first stage's rates in `first` (computed when `None`) for
+    /// a retry of the same step from the same state whose applied force differs only after the step's start
+    /// (a coupled step's sub-iterations): `applied` is then not called for the first stage.
+    pub fn step_rk4_reusing(
+        &self,
+        s: &FlightState,
+        dt: f64,
+        first: &mut Option<FirstStage>,
+        applied: &mut dyn FnMut(&FlightState) -> Vec<f64>,
+    ) -> Result<FlightState, MotionError> {
         let advance = |base: &FlightState, r: &Rates, h: f64| -> FlightState {
             let quat = base.rot_g_from_b.into_inner() + r.quat * h;
             let mut next = base.clone();
@@ -270,7 +288,14 @@ impl<'r> FreeFlexibleBody<'r> {
             let f = applied(st);
             self.rates(st, &f)
         };
-        let k1 = rates(s)?;
+        let k1 = match first {
+            Some(f) => f.0.clone(),
+            None => {
+                let k = rates(s)?;
+                *first = Some(FirstStage(k.clone()));
+                k
+            }
+        };
         let k2 = rates(&advance(s, &k1, 0.5 * dt))?;
         let k3 = rates(&advance(s, &k2, 0.5 * dt))?;
         let k4 = rates(&advance(s, &k3, dt))?;
@@ -336,6 +361,19 @@ impl<'r> FreeFlexibleBody<'r> {
         Ok((0..n)
             .map(|i| s[i].max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
             .collect())
+    }
+
+    /// Potential energy [J] of gravity at `s`: -sum_k m_k g . (P + R p_k(q)), zero at the `g` origin.
+    pub fn potential_energy(&self, s: &FlightState) -> Result<f64, MotionError> {
+        self.check_sizes(s, &[])?;
+        let kin = self.inertia.kinematics(&s.q, &s.qdot);
+        Ok(self
+            .inertia
+            .masses()
+            .iter()
+            .zip(&kin.position)
+            .map(|(m, p)| -m * self.gravity_g.dot(&(s.position_g + s.rot_g_from_b * p)))
+            .sum())
     }
 
     /// Energy and momenta of `s`.

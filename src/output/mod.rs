@@ -1,6 +1,7 @@
 //! Output files: every file is written whole or not at all (temporary file in the same folder,
 //! then an atomic rename).
 
+pub mod panels;
 pub mod plot;
 pub mod solution;
 pub mod vtk;

@@ -24,7 +24,7 @@ pub struct Series<'a> {
     pub points: &'a [(f64, f64)],
 }
 
-fn register_font() {
+pub(crate) fn register_font() {
     use std::sync::Once;
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {

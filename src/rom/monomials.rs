@@ -189,6 +189,45 @@ fn directional_hessian_d<const D: usize>(
     }
 }
 
+/// The derivatives of every monomial at one (q, v) (see [`Monomials::derivatives_along`]).
+#[derive(Debug, Clone, Default)]
+pub struct MonomialDerivatives {
+    /// q^a.
+    pub value: Vec<f64>,
+    /// sum_pr d2(q^a)/dq_p dq_r v_p v_r.
+    pub second: Vec<f64>,
+    /// Per monomial, one (index p, partial) per factor position (the first `degree[a]` entries): the partial
+    /// d(q^a)/dq_p is the sum of the entries with index p (a repeated factor appears once per repetition).
+    pub partials: Vec<[(u16, f64); MAX_DEGREE]>,
+    /// Degree of each monomial (the number of valid entries of `partials`).
+    pub degree: Vec<u8>,
+}
+
+fn derivatives_d<const D: usize>(
+    list: &[(u32, [u16; D])],
+    q: &[f64],
+    v: &[f64],
+    out: &mut MonomialDerivatives,
+) {
+    for (a, t) in list {
+        let a = *a as usize;
+        let x = gather(q, t);
+        let w = gather(v, t);
+        out.value[a] = x.iter().product();
+        let mut second = 0.0;
+        for i in 0..D {
+            for j in i + 1..D {
+                second += 2.0 * w[i] * w[j] * product_without2(&x, i, j);
+            }
+        }
+        out.second[a] = second;
+        for i in 0..D {
+            out.partials[a][i] = (t[i], product_without(&x, i));
+        }
+        out.degree[a] = D as u8;
+    }
+}
+
 fn jacobian_d<const D: usize>(list: &[(u32, [u16; D])], q: &[f64], m: usize, jac: &mut [f64]) {
     for (a, t) in list {
         let v = gather(q, t);
@@ -329,6 +368,22 @@ impl Monomials {
         out
     }
 
+    /// Values, first partials and second directional derivatives of every monomial at `q` along `v`, into
+    /// `out` (resized; no allocation once it has the size): what a field `Phi_h * monomials(q)` needs for its
+    /// value, Jacobian and Jacobian rate with one pass over `Phi_h` (see `flight::field_rows`).
+    pub fn derivatives_along(&self, q: &[f64], v: &[f64], out: &mut MonomialDerivatives) {
+        let n = self.len();
+        out.value.resize(n, 0.0);
+        out.second.resize(n, 0.0);
+        out.partials.resize(n, [(0, 0.0); MAX_DEGREE]);
+        out.degree.resize(n, 0);
+        let f = &self.flat;
+        derivatives_d(&f.d1, q, v, out);
+        derivatives_d(&f.d2, q, v, out);
+        derivatives_d(&f.d3, q, v, out);
+        derivatives_d(&f.d4, q, v, out);
+    }
+
     /// Degree of monomial `a`.
     pub fn degree(&self, a: usize) -> usize {
         self.terms[a].len()
@@ -362,6 +417,33 @@ mod tests {
             Monomials::new(3, 1..=1, 3).terms,
             vec![vec![0], vec![1], vec![2]]
         );
+    }
+
+    /// `derivatives_along` agrees with the values, the Jacobian and the directional Hessian contracted once more.
+    #[test]
+    fn derivatives_along_match_the_jacobian_and_hessian() {
+        let mono = Monomials::new(4, 1..=4, 3);
+        let q = [0.3, -0.7, 1.1, 0.45];
+        let v = [-0.2, 0.9, 0.35, -1.3];
+        let mut d = MonomialDerivatives::default();
+        mono.derivatives_along(&q, &v, &mut d);
+        let (vals, jac, dh) = (
+            mono.values(&q),
+            mono.jacobian(&q),
+            mono.directional_hessian(&q, &v),
+        );
+        for a in 0..mono.len() {
+            assert!((d.value[a] - vals[a]).abs() < 1e-15);
+            let mut row = [0.0; 4];
+            for &(p, x) in &d.partials[a][..d.degree[a] as usize] {
+                row[p as usize] += x;
+            }
+            for p in 0..4 {
+                assert!((row[p] - jac[a * 4 + p]).abs() < 1e-14, "{a} {p}");
+            }
+            let second: f64 = (0..4).map(|p| dh[a * 4 + p] * v[p]).sum();
+            assert!((d.second[a] - second).abs() < 1e-13, "{a}");
+        }
     }
 
     /// The file form round-trips and rebuilds the evaluation arrays; malformed tuples are errors, not panics.
