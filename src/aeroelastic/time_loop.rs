@@ -39,6 +39,9 @@ pub struct CoupledOptions {
     pub absolute_tolerance: f64,
     /// A modal coordinate beyond this multiple of the ROM's fitted range stops the run.
     pub range_factor: f64,
+    /// Take a step whose sub-iterations did not converge with its last iterate (counted, see
+    /// [`Simulation::unconverged_steps`]) instead of stopping the run.
+    pub accept_unconverged: bool,
 }
 
 impl CoupledOptions {
@@ -50,6 +53,7 @@ impl CoupledOptions {
             relative_tolerance: 1e-5,
             absolute_tolerance: 0.0,
             range_factor: 3.0,
+            accept_unconverged: false,
         }
     }
 }
@@ -85,6 +89,8 @@ pub struct StepInfo {
     pub subiterations: usize,
     /// Final relative change of the aerodynamic generalized force.
     pub residual: f64,
+    /// False for a step taken unconverged (see [`CoupledOptions::accept_unconverged`]).
+    pub converged: bool,
 }
 
 /// A coupled simulation in progress.
@@ -103,6 +109,7 @@ pub struct Simulation<'a, 'r> {
     previous_force: Option<Vec<f64>>,
     options: CoupledOptions,
     steps: usize,
+    unconverged: usize,
     work: Work,
     timing: Timing,
 }
@@ -145,6 +152,7 @@ impl<'a, 'r> Simulation<'a, 'r> {
             previous_force: None,
             options,
             steps: 0,
+            unconverged: 0,
             work: Work::default(),
             timing: Timing::default(),
         })
@@ -195,6 +203,10 @@ impl<'a, 'r> Simulation<'a, 'r> {
     /// Steps taken.
     pub fn steps(&self) -> usize {
         self.steps
+    }
+    /// Steps taken with sub-iterations that did not converge.
+    pub fn unconverged_steps(&self) -> usize {
+        self.unconverged
     }
     /// The air field at the current instant (for gust velocities in reports).
     pub fn air(&self) -> AircraftAir<'_> {
@@ -359,7 +371,12 @@ impl<'a, 'r> Simulation<'a, 'r> {
                 ));
             }
             let residual = rn / qn.max(1e-300);
-            if rn <= opt.relative_tolerance * qn + opt.absolute_tolerance {
+            let converged = rn <= opt.relative_tolerance * qn + opt.absolute_tolerance;
+            let last = k + 1 == opt.max_subiterations.max(1);
+            if converged || (last && opt.accept_unconverged) {
+                if !converged {
+                    self.unconverged += 1;
+                }
                 self.work.aero_j += power[0] * dt;
                 self.work.thrust_j += power[1] * dt;
                 self.work.damping_j += power[2] * dt;
@@ -373,6 +390,7 @@ impl<'a, 'r> Simulation<'a, 'r> {
                     t_s: t1,
                     subiterations: k + 1,
                     residual,
+                    converged,
                 });
             }
             if let Some(rp) = &r_prev {
@@ -387,13 +405,13 @@ impl<'a, 'r> Simulation<'a, 'r> {
                 *q += omega * ri;
             }
             r_prev = Some(r);
-            if k + 1 == opt.max_subiterations.max(1) {
+            if last {
                 return Err(self.diverged(
                     t1,
                     "the aerodynamic generalized force".into(),
                     format!(
                         "did not converge in {} sub-iterations (relative change {residual:.2e}, tolerance {:.1e}): \
-                         reduce the time step",
+                         reduce the time step, or let such steps pass (`time.accept_unconverged`)",
                         opt.max_subiterations, opt.relative_tolerance
                     ),
                 ));

@@ -114,6 +114,8 @@ pub struct TimeCase {
     pub range_factor: f64,
     /// True when `dt_s` was given (else it follows the speed).
     pub dt_given: bool,
+    /// Take steps whose sub-iterations do not converge (counted) instead of stopping.
+    pub accept_unconverged: bool,
 }
 
 /// A validated aeroelastic case.
@@ -139,6 +141,8 @@ pub struct AeroelasticCase {
     pub gravity: bool,
     /// Clamped wing (wind tunnel) instead of free flight.
     pub clamped: bool,
+    /// Fly the aircraft rigid in its trim shape (the modal coordinates held; the trim still deforms it).
+    pub rigid: bool,
     /// Tunnel angle of attack [rad] (clamped).
     pub alpha_rad: f64,
     /// (surface names, grid ids) of the riding surfaces.
@@ -328,9 +332,11 @@ impl AeroelasticCase {
                 vtk_every: t.vtk_every,
                 range_factor: positive("time.range_factor", t.range_factor)?,
                 dt_given: t.dt_s.is_some(),
+                accept_unconverged: t.accept_unconverged,
             }),
         };
         let wake_rows = raw.time.as_ref().map_or(200, |t| t.wake_rows);
+
         if wake_rows < 2 {
             return Err(cfg("time.wake_rows", "at least 2".into()));
         }
@@ -428,6 +434,7 @@ impl AeroelasticCase {
             air,
             gravity: f.gravity,
             clamped: f.clamped,
+            rigid: f.rigid,
             alpha_rad: f.alpha_deg.to_radians(),
             rides,
             motors,
@@ -518,6 +525,7 @@ impl AeroelasticCase {
         let mut body = FreeFlexibleBody::new(rom);
         body.form = self.form;
         body.clamped = self.clamped;
+        body.rigid = self.rigid;
         if !self.gravity {
             body.gravity_g = Vec3::zeros();
         }

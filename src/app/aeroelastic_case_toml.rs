@@ -51,6 +51,8 @@ pub(crate) struct RawFlight {
     #[serde(default)]
     pub(crate) clamped: bool,
     #[serde(default)]
+    pub(crate) rigid: bool,
+    #[serde(default)]
     pub(crate) alpha_deg: f64,
 }
 fn default_mu() -> f64 {
@@ -141,6 +143,8 @@ pub(crate) struct RawTime {
     pub(crate) vtk_every: usize,
     #[serde(default = "range")]
     pub(crate) range_factor: f64,
+    #[serde(default)]
+    pub(crate) accept_unconverged: bool,
 }
 fn wake_rows() -> usize {
     200

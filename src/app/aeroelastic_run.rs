@@ -404,6 +404,8 @@ pub struct TimeRecord {
     pub lattice: crate::aero::SolverStats,
     /// Mechanical energy (kinetic + strain + gravitational potential) [J] at the start and at the end.
     pub energy_j: [f64; 2],
+    /// Steps taken with unconverged sub-iterations (`time.accept_unconverged`).
+    pub unconverged_steps: usize,
 }
 
 impl TimeRecord {
@@ -511,6 +513,7 @@ pub fn time_run(
         .unwrap_or_else(Vec3::zeros);
     let mut opts = CoupledOptions::with_dt(tc.dt_s);
     opts.max_subiterations = tc.max_subiterations;
+    opts.accept_unconverged = tc.accept_unconverged;
     opts.relative_tolerance = tc.tolerance;
     opts.range_factor = tc.range_factor;
     let mut sim = Simulation::from_steady(
@@ -564,6 +567,7 @@ pub fn time_run(
     rec.work_j = [w.aero_j, w.thrust_j, w.damping_j];
     rec.steps = sim.steps();
     rec.lattice = sim.solver().stats();
+    rec.unconverged_steps = sim.unconverged_steps();
     rec.energy_j = [energy0, mechanical_energy(ac, sim.state())?];
     rec.wall_time_s = t0.elapsed().as_secs_f64();
     Ok(rec)

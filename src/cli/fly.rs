@@ -64,8 +64,9 @@ pub struct FlightSummary {
     pub energy_residual_j: f64,
     /// Wall time [s] by part: lattice, structure (ROM, inertia, integration), coupling.
     pub timing_s: [f64; 3],
-    /// Mean sub-iterations per step.
+    /// Mean sub-iterations per step, and the steps taken with sub-iterations that did not converge.
     pub mean_subiterations: f64,
+    pub unconverged_steps: usize,
     /// Why the run stopped early (divergence), if it did.
     pub stopped: Option<String>,
 }
@@ -90,8 +91,8 @@ pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
     let s = fly_case(&case, &args.case, &out)?;
     println!(
         "{}: {:.2} s of flight in {:.1} s wall; peak tip deflection {:.4} m ({:.1} % of the half span, {:.4} m from \
-         trim), pitch {:.3} .. {:.3} deg; energy balance residual {:.2e} J ({:.2e} of the aerodynamic work); results \
-         in {}",
+         trim), pitch {:.3} .. {:.3} deg; energy balance residual {:.2e} J ({:.2e} of the aerodynamic work); {} steps \
+         taken unconverged; results in {}",
         s.title,
         s.flight_s,
         s.wall_time_s,
@@ -102,6 +103,7 @@ pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
         s.pitch_max_deg,
         s.energy_residual_j,
         s.energy_residual_j / s.work_aero_j.abs().max(1e-300),
+        s.unconverged_steps,
         out.display()
     );
     if let Some(why) = &s.stopped {
@@ -196,6 +198,7 @@ pub fn fly_case(case: &AeroelasticCase, path: &Path, out: &Path) -> anyhow::Resu
         energy_residual_j: rec.energy_residual_j(),
         timing_s: rec.timing_s,
         mean_subiterations: subits as f64 / (rows.len().saturating_sub(1)).max(1) as f64,
+        unconverged_steps: rec.unconverged_steps,
         stopped: rec.stopped.clone(),
     })
 }

@@ -1,9 +1,15 @@
 //! `flexrom run`: the X-HALE pipeline on the bundled deck, into `outputs/xhale/`: what is in
 //! the deck (inspect), its clamped normal modes (JSON + VTK), the reduced-order model (fit on
 //! corotational solves) and its validation against held-out nonlinear solves, the rigid
-//! aircraft's steady vortex-lattice aerodynamics at 16 m/s, and the trim of the flexible aircraft
-//! (16 m/s and a 10-19 m/s sweep).
+//! aircraft's steady vortex-lattice aerodynamics at 16 m/s, the trim of the flexible aircraft
+//! (16 m/s and a 10-19 m/s sweep), and the free flight of the four maneuvers (symmetric and asymmetric tail
+//! inputs, DARPA gusts of 0.5 and 2 m/s), each from the 16 m/s trim. `summary.md` (and `summary.json`; `--json`
+//! prints it) collects what a reader looks at first.
 
+use super::fly::FlightSummary;
+use crate::app::aeroelastic_case::AeroelasticCase;
+use crate::output::{write_atomic, write_json};
+use anyhow::Context;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -29,18 +35,61 @@ pub struct RunArgs {
     /// of the X-HALE wing).
     #[arg(long, default_value_t = 12)]
     pub rom_modes: usize,
+    /// The free-flight cases flown from the trim (default: the four bundled X-HALE maneuvers; the ROM fitted
+    /// here replaces their `rom`); each writes into OUT/<case name>/.
+    #[arg(
+        long,
+        num_args = 1..,
+        default_values = [
+            "bdf-examples/flight/xhale_tails_symmetric.toml",
+            "bdf-examples/flight/xhale_tails_asymmetric.toml",
+            "bdf-examples/flight/xhale_darpa_0p5.toml",
+            "bdf-examples/flight/xhale_darpa_2.toml",
+        ]
+    )]
+    pub maneuvers: Vec<PathBuf>,
+    /// Stop after the trim (no maneuvers: about 3 of the pipeline's minutes instead of 12).
+    #[arg(long)]
+    pub no_flight: bool,
+    /// Print the summary as JSON on standard output.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// An input path as given, or, when it is relative and not found from the working directory, the same path in
+/// this source tree (the bundled decks and cases), so that `flexrom run` works from any directory.
+fn input(path: &std::path::Path) -> PathBuf {
+    let bundled = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+    if path.is_relative() && !path.exists() && bundled.exists() {
+        bundled
+    } else {
+        path.to_path_buf()
+    }
 }
 
 /// Run the pipeline.
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
+    let resolved = RunArgs {
+        deck: input(&args.deck),
+        aero: input(&args.aero),
+        trim: input(&args.trim),
+        out: args.out.clone(),
+        modes: args.modes,
+        rom_modes: args.rom_modes,
+        maneuvers: args.maneuvers.iter().map(|p| input(p)).collect(),
+        no_flight: args.no_flight,
+        json: args.json,
+    };
+    let args = &resolved;
     std::fs::create_dir_all(&args.out)?;
     let deck = vec![args.deck.clone()];
-    eprintln!("[1/6] reading {}", args.deck.display());
+    let steps = if args.no_flight { 6 } else { 7 };
+    eprintln!("[1/{steps}] reading {}", args.deck.display());
     super::inspect::run(&super::inspect::InspectArgs {
         decks: deck.clone(),
         json: false,
     })?;
-    eprintln!("[2/6] clamped normal modes");
+    eprintln!("[2/{steps}] clamped normal modes");
     super::modes::run(&super::modes::ModesArgs {
         decks: deck.clone(),
         count: Some(args.modes),
@@ -51,7 +100,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         out: Some(args.out.join("modes.json")),
         vtk: Some(args.out.join("modes_vtk")),
     })?;
-    eprintln!("[3/6] reduced-order model: load cases, corotational solves, fit");
+    eprintln!("[3/{steps}] reduced-order model: load cases, corotational solves, fit");
     let rom = args.out.join("rom.json");
     let rom_for_validation = rom.clone();
     super::fit::run(&super::fit::FitArgs {
@@ -63,7 +112,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         spc: None,
         steps: 8,
     })?;
-    eprintln!("[4/6] validation against held-out nonlinear solutions");
+    eprintln!("[4/{steps}] validation against held-out nonlinear solutions");
     let mut files = deck.clone();
     files.push(rom_for_validation);
     super::validate::run(&super::validate::ValidateArgs {
@@ -74,19 +123,274 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         out: Some(args.out.join("validation")),
         levels: vec![0.1, 0.2, 0.3],
     })?;
-    eprintln!("[5/6] steady aerodynamics of the rigid aircraft");
+    eprintln!("[5/{steps}] steady aerodynamics of the rigid aircraft");
     super::aero::run(&super::aero::AeroArgs {
         case: args.aero.clone(),
         out: Some(args.out.join("aero_steady")),
     })?;
-    eprintln!("[6/6] trim of the flexible aircraft at 16 m/s and over 10-19 m/s");
+    eprintln!("[6/{steps}] trim of the flexible aircraft at 16 m/s and over 10-19 m/s");
     super::trim::run(&super::trim::TrimArgs {
         case: args.trim.clone(),
-        rom: Some(rom),
+        rom: Some(rom.clone()),
         out: Some(args.out.join("trim")),
         speed: None,
         json: false,
     })?;
-    eprintln!("results in {}", args.out.display());
+    let mut flights = Vec::new();
+    if !args.no_flight {
+        for (k, path) in args.maneuvers.iter().enumerate() {
+            let name = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| format!("maneuver_{}", k + 1));
+            eprintln!(
+                "[7/{steps}] free flight {}/{}: {}",
+                k + 1,
+                args.maneuvers.len(),
+                path.display()
+            );
+            let case = AeroelasticCase::from_file(path, Some(&rom))?;
+            let out = args.out.join(&name);
+            let f = super::fly::fly_case(&case, path, &out)
+                .with_context(|| format!("maneuver {}", path.display()))?;
+            if let Some(why) = &f.stopped {
+                eprintln!("  stopped early: {why}");
+            }
+            flights.push((name, f));
+        }
+    }
+    let summary = summary(args, &flights)?;
+    write_json(&args.out.join("summary.json"), &summary)?;
+    write_atomic(
+        &args.out.join("summary.md"),
+        summary_markdown(&summary).as_bytes(),
+    )?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    }
+    eprintln!(
+        "results in {} (start with {})",
+        args.out.display(),
+        args.out.join("summary.md").display()
+    );
+    if let Some((name, f)) = flights.iter().find(|(_, f)| f.stopped.is_some()) {
+        anyhow::bail!(
+            "maneuver {name} stopped early: {}",
+            f.stopped.as_deref().unwrap_or_default()
+        );
+    }
     Ok(())
+}
+
+/// The pipeline's summary: the trim against the references, the ROM validation, and each maneuver's figures.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Summary {
+    pub deck: PathBuf,
+    pub rom_modes: usize,
+    /// Trim at the case's speed: angle of attack, elevator [deg], thrust per unit share [N], tips [m].
+    pub trim: Option<serde_json::Value>,
+    /// The tip deflection of the seed paper's lattice trim at 16 m/s [m] (about).
+    pub reference_trim_tip_m: f64,
+    /// Validation: worst relative tip error of the held-out static solves, the case it occurs in, and the
+    /// number of cases.
+    pub validation_worst_tip_relative: Option<f64>,
+    pub validation_worst_case: Option<String>,
+    pub validation_cases: usize,
+    /// Free-flight frequencies [Hz] of the ROM and of the full model (first elastic ones).
+    pub free_flight_rom_hz: Vec<f64>,
+    pub free_flight_full_hz: Vec<f64>,
+    /// The maneuvers, by case name.
+    pub maneuvers: Vec<(String, FlightSummary)>,
+}
+
+fn read_value(path: &std::path::Path) -> anyhow::Result<serde_json::Value> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("{} is not valid JSON", path.display()))
+}
+
+fn summary(args: &RunArgs, flights: &[(String, FlightSummary)]) -> anyhow::Result<Summary> {
+    let trim = read_value(&args.out.join("trim").join("trim.json")).ok();
+    let val = read_value(&args.out.join("validation").join("validation.json"))?;
+    let cases = val["cases"].as_array().cloned().unwrap_or_default();
+    let worst = cases
+        .iter()
+        .filter_map(|c| {
+            Some((
+                c["error"]["tip_relative"].as_f64()?,
+                c["name"].as_str()?.to_string(),
+            ))
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    let hz = |key: &str| -> Vec<f64> {
+        val["free_flight"][key]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|v| v.as_f64())
+                    .filter(|f| *f > 0.01)
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    Ok(Summary {
+        deck: args.deck.clone(),
+        rom_modes: args.rom_modes,
+        trim,
+        reference_trim_tip_m: 0.16,
+        validation_worst_tip_relative: worst.as_ref().map(|w| w.0),
+        validation_worst_case: worst.map(|w| w.1),
+        validation_cases: cases.len(),
+        free_flight_rom_hz: hz("rom_hz"),
+        free_flight_full_hz: hz("full_model_hz"),
+        maneuvers: flights.to_vec(),
+    })
+}
+
+/// The seed paper's figures for a maneuver, by case name (what its text states).
+fn seed_note(name: &str) -> &'static str {
+    match name {
+        "xhale_darpa_0p5" => {
+            "dynamic tip deflection about 0.22 m (12 % of the half span with the trim's 0.16 m)"
+        }
+        "xhale_darpa_2" => "total tip deflection about 30 % of the half span",
+        "xhale_tails_symmetric" => {
+            "linear structural response; pitch and x follow the tail input for 4 s, then a phugoid"
+        }
+        "xhale_tails_asymmetric" => {
+            "asymmetric deflections, motion about all axes; yaw differs between the codes"
+        }
+        _ => "-",
+    }
+}
+
+fn summary_markdown(s: &Summary) -> String {
+    use std::fmt::Write as _;
+    let mut md = String::new();
+    let _ = writeln!(md, "# X-HALE: pipeline summary\n");
+    let _ = writeln!(
+        md,
+        "Written by `flexrom run` from `{}` with a {}-mode reduced-order model. Every figure below comes from the \
+         files beside this one.\n",
+        s.deck.display(),
+        s.rom_modes
+    );
+    let _ = writeln!(md, "## Trim (`trim/trim.json`)\n");
+    if let Some(t) = &s.trim {
+        let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+        let tips: Vec<String> = t["tips"]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .map(|x| {
+                        format!(
+                            "{} {:.3} m ({:.1} %)",
+                            x["side"].as_str().unwrap_or("?"),
+                            f(&x["deflection_m"]),
+                            f(&x["deflection_percent_half_span"])
+                        )
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        let _ = writeln!(
+            md,
+            "| speed [m/s] | alpha [deg] | elevator [deg] | thrust [N/motor] | tips | CL | CD | L/D |"
+        );
+        let _ = writeln!(md, "|---|---|---|---|---|---|---|---|");
+        let c = &t["coefficients"];
+        let _ = writeln!(
+            md,
+            "| {:.1} | {:.2} | {:.2} | {:.2} | {} | {:.3} | {:.4} | {:.1} |\n",
+            f(&t["speed_m_s"]),
+            f(&t["alpha_deg"]),
+            f(&t["elevator_deg"]),
+            f(&t["thrust_n"]),
+            tips.join(", "),
+            f(&c["cl"]),
+            f(&c["cd"]),
+            f(&c["l_over_d"])
+        );
+        let _ = writeln!(
+            md,
+            "Reference: the seed paper's lattice trim deflects the tips about {:.2} m at 16 m/s (UM/NAST's strip \
+             theory 0.25 m; see the README's trim table).\n",
+            s.reference_trim_tip_m
+        );
+    }
+    let _ = writeln!(
+        md,
+        "## Reduced-order model validation (`validation/validation.json`)\n"
+    );
+    if let (Some(w), Some(name)) = (s.validation_worst_tip_relative, &s.validation_worst_case) {
+        let _ = writeln!(
+            md,
+            "{} held-out nonlinear static solves; worst tip error {:.2} % ({name}).",
+            s.validation_cases,
+            100.0 * w
+        );
+    }
+    let pairs: Vec<String> = s
+        .free_flight_rom_hz
+        .iter()
+        .zip(&s.free_flight_full_hz)
+        .take(4)
+        .map(|(r, f)| format!("{r:.3} / {f:.3}"))
+        .collect();
+    let _ = writeln!(
+        md,
+        "First free-flight elastic frequencies, ROM / full model [Hz]: {}.\n",
+        pairs.join(", ")
+    );
+    if !s.maneuvers.is_empty() {
+        let _ = writeln!(md, "## Maneuvers, each from the trim\n");
+        let _ = writeln!(
+            md,
+            "| case | flight [s] | peak tip [m] (% half span) | dynamic tip [m] | pitch [deg] | max roll, yaw [deg] | \
+             energy residual / aero work | unconverged steps | wall [s] | seed paper |"
+        );
+        let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
+        for (name, f) in &s.maneuvers {
+            let _ = writeln!(
+                md,
+                "| {} | {:.1}{} | {:.3} ({:.1} %) | {:.3} | {:.2} .. {:.2} | {:.3}, {:.3} | {:.1e} | {} | {:.0} | {} |",
+                f.title,
+                f.flight_s,
+                if f.stopped.is_some() {
+                    " (stopped)"
+                } else {
+                    ""
+                },
+                f.peak_tip_m,
+                f.peak_tip_percent_half_span,
+                f.dynamic_tip_m,
+                f.pitch_min_deg,
+                f.pitch_max_deg,
+                f.roll_max_deg,
+                f.yaw_max_deg,
+                f.energy_residual_j / f.work_aero_j.abs().max(1e-300),
+                f.unconverged_steps,
+                f.wall_time_s,
+                seed_note(name)
+            );
+        }
+        let _ = writeln!(md);
+        for (name, f) in &s.maneuvers {
+            let _ = writeln!(md, "### {}\n", f.title);
+            if let Some(why) = &f.stopped {
+                let _ = writeln!(md, "Stopped early: {why}\n");
+            }
+            let _ = writeln!(
+                md,
+                "![{}]({name}/response.png)\n\n`{name}/history.csv` (every quantity), `{name}/lattice.pvd` \
+                 (ParaView). {} steps of {:.2} ms, {:.2} sub-iterations per step, {} steps taken unconverged.\n",
+                f.title,
+                f.steps,
+                1e3 * f.dt_s,
+                f.mean_subiterations,
+                f.unconverged_steps
+            );
+        }
+    }
+    md
 }

@@ -139,6 +139,9 @@ pub struct FreeFlexibleBody<'r> {
     /// Hold the body frame fixed in `g` (a wing clamped in a wind tunnel): only the elastic equations are
     /// integrated; V and Omega must be zero and stay zero.
     pub clamped: bool,
+    /// Hold the modal coordinates (a rigid aircraft in its current shape): only the rigid-body equations are
+    /// integrated; qdot must be zero and stays zero.
+    pub rigid: bool,
 }
 
 impl<'r> FreeFlexibleBody<'r> {
@@ -150,6 +153,7 @@ impl<'r> FreeFlexibleBody<'r> {
             form: StiffnessForm::Energy,
             gravity_g: Vec3::new(0.0, 0.0, -STANDARD_GRAVITY),
             clamped: false,
+            rigid: false,
         }
     }
 
@@ -209,15 +213,26 @@ impl<'r> FreeFlexibleBody<'r> {
     ) -> Result<Vec<f64>, MotionError> {
         let n = self.inertia.dofs();
         let (rhs, mass) = self.unbalanced_force(s, q_applied)?;
-        // clamped: the elastic block alone, the rigid accelerations zero
-        let first = if self.clamped { 6 } else { 0 };
-        let block = mass.as_ref().submatrix(first, first, n - first, n - first);
+        // clamped: the elastic block alone, the rigid accelerations zero; rigid: the rigid block alone
+        let (first, end) = match (self.clamped, self.rigid) {
+            (true, _) => (6, n),
+            (false, true) => (0, 6),
+            (false, false) => (0, n),
+        };
+        let k = end - first;
+        let block = mass.as_ref().submatrix(first, first, k, k);
         let llt = block
             .llt(faer::Side::Lower)
             .map_err(|_| MotionError::MassMatrix { t_s: s.t_s })?;
-        let x = llt.solve(Col::<f64>::from_fn(n - first, |i| rhs[first + i]));
+        let x = llt.solve(Col::<f64>::from_fn(k, |i| rhs[first + i]));
         let out: Vec<f64> = (0..n)
-            .map(|i| if i < first { 0.0 } else { x[i - first] })
+            .map(|i| {
+                if (first..end).contains(&i) {
+                    x[i - first]
+                } else {
+                    0.0
+                }
+            })
             .collect();
         if out.iter().any(|v| !v.is_finite()) {
             return Err(MotionError::NonFinite { t_s: s.t_s });

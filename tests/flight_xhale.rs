@@ -1,0 +1,352 @@
+//! Free flight of the X-HALE (`bdf-examples/flight/xhale_*.toml`: the project's deck, the flight lattice of
+//! `aero/xhale_flight.toml`, five motors) on a 6-mode ROM fitted here (first bending, torsion and in-plane pairs;
+//! `flexrom run` uses 12 modes), each run from the 16 m/s trim.
+//!
+//! Checks (the figures seen here are in the README's flight table):
+//! 1. time-step convergence and energy bookkeeping, DARPA gust of 0.5 m/s over its first 2 s (the tip peak is at
+//!    about 1.6 s): halving dt (the wake panel length with it, the wake kept 12 m long) changes the peak tip
+//!    deflection by less than 2 % and the pitch history by less than 0.1 deg; over each run the change of kinetic,
+//!    strain and gravitational energy equals the work of the aerodynamic loads, thrust and damping to 1 % of the
+//!    aerodynamic work (seen: about 1e-10, rounding), the residual no larger at dt/2 (or at that rounding floor);
+//! 2. against the seed paper's gust histories (sec. 5.3): the dynamic tip deflection of the 0.5 m/s gust, about
+//!    0.22 m, and the total tip deflection of the 2 m/s gust, about 30 % of the half span, each within 25 % (the
+//!    seed's numbers are read off its text and figures; its structural damping, DARPA sign and spanwise form are
+//!    not stated: see the README);
+//! 3. rigid-aircraft dynamics: the aircraft held rigid in its trimmed shape, a one-period 1 deg pulse of the four
+//!    outer tails excites a phugoid and a short-period motion, both identified from the history (period from the
+//!    speed's zero crossings, damping from their extremes; the short period from the pitch rate less its running
+//!    mean). The reference is the quasi-steady linear model of the same aircraft: the longitudinal state
+//!    (u, w, q, pitch) perturbed one at a time, the steady lattice loads (with the pitch rate's flow), thrust and
+//!    gravity giving the accelerations of the rigid-body equations; its eigenvalues. At the phugoid's reduced
+//!    frequency (k = omega c / 2U ~ 0.005) the lattice's unsteady lift is within 1 % of the quasi-steady one, and
+//!    three zero crossings fix the period to a few percent: the identified period must be within 5 % of the
+//!    model's, and the short period must be damped to a tenth within 2.5 s. Lanchester's sqrt(2) pi U / g
+//!    (7.25 s at 16 m/s) is printed beside them: it holds for a large static margin, and the X-HALE's small one
+//!    (a pitch stiffness comparable to its pitch damping) lengthens the phugoid, which the linear model shows.
+
+use flexrom::aeroelastic::controls::Schedule;
+use flexrom::app::aeroelastic_case::AeroelasticCase;
+use flexrom::app::aeroelastic_run::{HistoryRow, TimeRecord, time_run, trim_at};
+use flexrom::model::Model;
+use flexrom::progress::Silent;
+use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+mod rom_common;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The 6-mode X-HALE ROM, fitted once for the tests of this binary.
+fn rom() -> &'static ReducedModel {
+    static ROM: OnceLock<ReducedModel> = OnceLock::new();
+    ROM.get_or_init(|| {
+        let deck = flexrom::bdf::parse_files(&[root().join("bdf-examples/xhale.bdf")]).unwrap();
+        let model = Model::from_deck(&deck).unwrap();
+        let c = rom_common::clamped(&model, 1, 6);
+        let prov = Provenance::new(vec!["xhale.bdf".into()], Some(1), 2.98, 1130);
+        let (rom, summary) = rom_common::fit(&c, prov, StiffnessForm::Energy);
+        assert!(summary.failures.is_empty(), "{:?}", summary.failures);
+        rom
+    })
+}
+
+/// A bundled flight case, with its duration and time step (the wake kept 12 m long).
+fn case(name: &str, duration_s: f64, dt_s: f64) -> AeroelasticCase {
+    let mut c =
+        AeroelasticCase::from_file(&root().join("bdf-examples/flight").join(name), None).unwrap();
+    let t = c.time.as_mut().expect("a time table");
+    t.duration_s = duration_s;
+    t.dt_s = dt_s;
+    t.dt_given = true;
+    t.output_every = 1;
+    t.vtk_every = 0;
+    c.wake_rows = (12.0 / (c.speed_m_s * dt_s)).round() as usize;
+    c
+}
+
+fn fly(case: &AeroelasticCase) -> TimeRecord {
+    let rom = rom();
+    let ac = case.aircraft(rom).unwrap();
+    let guess = case.trim.as_ref().unwrap().guess;
+    let (sol, solver) = trim_at(case, &ac, case.speed_m_s, guess, &Silent).unwrap();
+    let rec = time_run(case, &ac, solver, sol.point, &Silent).unwrap();
+    assert!(rec.stopped.is_none(), "{:?}", rec.stopped);
+    rec
+}
+
+fn peak_tip(rows: &[HistoryRow]) -> f64 {
+    rows.iter()
+        .flat_map(|r| r.tip_m.iter().copied())
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+fn energy_check(label: &str, rec: &TimeRecord) -> f64 {
+    let rel = rec.energy_residual_j().abs() / rec.work_j[0].abs();
+    println!(
+        "{label}: energy {:.6e} -> {:.6e} J, work aero {:.6e} thrust {:.6e} damping {:.6e} J, residual {:.3e} J \
+         ({rel:.2e} of the aerodynamic work)",
+        rec.energy_j[0],
+        rec.energy_j[1],
+        rec.work_j[0],
+        rec.work_j[1],
+        rec.work_j[2],
+        rec.energy_residual_j()
+    );
+    assert!(
+        rel < 0.01,
+        "{label}: energy residual {rel:.3e} of the aerodynamic work"
+    );
+    rel
+}
+
+/// The largest excursion of a tip from its trim deflection [m].
+fn dynamic_tip(rows: &[HistoryRow]) -> f64 {
+    let trim = &rows[0].tip_m;
+    rows.iter()
+        .flat_map(|r| r.tip_m.iter().zip(trim).map(|(a, b)| a - b))
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+#[test]
+fn gust_response_converges_in_the_time_step_and_matches_the_seed() {
+    let dt = 0.00625;
+    let coarse = fly(&case("xhale_darpa_0p5.toml", 2.0, dt));
+    let fine = fly(&case("xhale_darpa_0p5.toml", 2.0, 0.5 * dt));
+    let (p1, p2) = (peak_tip(&coarse.rows), peak_tip(&fine.rows));
+    let change = (p1 - p2).abs() / p2;
+    // pitch at the coarse run's times (every other fine row)
+    let mut pitch = 0.0f64;
+    for r in &coarse.rows {
+        let f = fine
+            .rows
+            .iter()
+            .min_by(|a, b| (a.t_s - r.t_s).abs().total_cmp(&(b.t_s - r.t_s).abs()))
+            .unwrap();
+        assert!((f.t_s - r.t_s).abs() < 1e-9, "common times");
+        pitch = pitch.max((f.euler_deg[1] - r.euler_deg[1]).abs());
+    }
+    println!(
+        "DARPA 0.5 m/s, 2 s: peak tip {p1:.5} m (dt {dt}) vs {p2:.5} m (dt/2): {:.3} %; pitch histories within \
+         {pitch:.4} deg",
+        100.0 * change
+    );
+    assert!(
+        change < 0.02,
+        "peak tip changes {:.3} % when dt is halved",
+        100.0 * change
+    );
+    assert!(pitch < 0.1, "pitch histories differ by {pitch:.4} deg");
+    let r1 = energy_check("dt", &coarse);
+    let r2 = energy_check("dt/2", &fine);
+    assert!(
+        r2 <= r1 || r2 < 1e-8,
+        "the energy residual grows when dt is halved: {r1:.3e} -> {r2:.3e}"
+    );
+    let dynamic = dynamic_tip(&fine.rows);
+    println!(
+        "DARPA 0.5 m/s: trim tips {:?} m, dynamic tip deflection {dynamic:.4} m (seed: about 0.22 m), total {:.1} % \
+         of the half span (seed: 12 %)",
+        fine.rows[0].tip_m,
+        100.0 * p2 / 3.0
+    );
+    assert!(
+        (dynamic / 0.22 - 1.0).abs() < 0.25,
+        "dynamic tip deflection {dynamic:.4} m"
+    );
+}
+
+#[test]
+fn two_metre_per_second_gust_against_the_seed() {
+    let rec = fly(&case("xhale_darpa_2.toml", 2.0, 0.00625));
+    let total = peak_tip(&rec.rows) / 3.0;
+    println!(
+        "DARPA 2 m/s: total tip deflection {:.1} % of the half span (seed: about 30 %), dynamic {:.4} m",
+        100.0 * total,
+        dynamic_tip(&rec.rows)
+    );
+    assert!(
+        (total / 0.30 - 1.0).abs() < 0.25,
+        "total tip deflection {:.1} %",
+        100.0 * total
+    );
+    energy_check("DARPA 2 m/s", &rec);
+}
+
+/// Times [s] where `y` crosses zero (linear interpolation), after `t_min`.
+fn zero_crossings(t: &[f64], y: &[f64], t_min: f64) -> Vec<f64> {
+    (1..t.len())
+        .filter(|&i| t[i - 1] >= t_min && y[i - 1] * y[i] < 0.0)
+        .map(|i| t[i - 1] + (t[i] - t[i - 1]) * y[i - 1] / (y[i - 1] - y[i]))
+        .collect()
+}
+
+/// Eigenvalues of the quasi-steady longitudinal model of the rigid aircraft about its trim (see the module docs),
+/// sorted by frequency: (rate [1/s], angular frequency [rad/s]).
+fn quasi_steady_longitudinal(c: &AeroelasticCase) -> Vec<(f64, f64)> {
+    use flexrom::aeroelastic::steady::evaluate;
+    use flexrom::math::{UnitQuaternion, Vec3};
+    let rom = rom();
+    let ac = c.aircraft(rom).unwrap();
+    let guess = c.trim.as_ref().unwrap().guess;
+    let (sol, mut solver) = trim_at(c, &ac, c.speed_m_s, guess, &Silent).unwrap();
+    let p0 = sol.point.clone();
+    let dt = flexrom::app::aeroelastic_run::steady_dt(c, c.speed_m_s);
+    // x = [V_x, V_z, Omega_y, pitch angle about g's y]
+    let mut rates = |x: [f64; 4]| -> [f64; 4] {
+        let mut s = p0.state.clone();
+        s.velocity_b.x = x[0];
+        s.velocity_b.z = x[1];
+        s.omega_b = Vec3::new(0.0, x[2], 0.0);
+        s.rot_g_from_b = UnitQuaternion::from_axis_angle(&Vec3::y_axis(), x[3]);
+        let pt = evaluate(
+            &ac,
+            &mut solver,
+            s.clone(),
+            p0.deflection.clone(),
+            p0.thrust_n.clone(),
+            Vec3::zeros(),
+            dt,
+        )
+        .unwrap();
+        let (_, qt) = ac.motors.forces(&s.q, &p0.thrust_n);
+        let applied: Vec<f64> = pt
+            .loads
+            .generalized
+            .iter()
+            .zip(&qt)
+            .map(|(a, b)| a + b)
+            .collect();
+        let wdot = ac.body.accelerations(&s, &applied).unwrap();
+        [wdot[0], wdot[2], wdot[4], x[2]]
+    };
+    let s0 = p0.state.clone();
+    let x0 = [s0.velocity_b.x, s0.velocity_b.z, 0.0, sol.alpha_rad];
+    let h = [1e-2, 1e-2, 1e-3, 1e-3];
+    let mut a = nalgebra::Matrix4::<f64>::zeros();
+    for j in 0..4 {
+        let (mut xp, mut xm) = (x0, x0);
+        xp[j] += h[j];
+        xm[j] -= h[j];
+        let (fp, fm) = (rates(xp), rates(xm));
+        for i in 0..4 {
+            a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h[j]);
+        }
+    }
+    let mut ev: Vec<(f64, f64)> = a
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| (z.re, z.im.abs()))
+        .collect();
+    ev.sort_by(|p, q| p.1.total_cmp(&q.1));
+    ev
+}
+
+#[test]
+fn rigid_aircraft_phugoid_and_short_period() {
+    let dt = 0.0125;
+    let mut c = case("xhale_tails_symmetric.toml", 16.0, dt);
+    c.rigid = true;
+    for ci in &mut c.controls {
+        ci.schedule = Schedule::Sinusoid {
+            amplitude_rad: 1f64.to_radians(),
+            frequency_hz: 2.0,
+            start_s: 0.1,
+            periods: 1.0,
+        };
+    }
+    let rec = fly(&c);
+    let t: Vec<f64> = rec.rows.iter().map(|r| r.t_s).collect();
+    let speed: Vec<f64> = rec
+        .rows
+        .iter()
+        .map(|r| r.velocity_m_s.iter().map(|v| v * v).sum::<f64>().sqrt())
+        .collect();
+    let dv: Vec<f64> = speed.iter().map(|v| v - speed[0]).collect();
+    let q0 = &rec.rows[0].q;
+    assert!(
+        rec.rows.iter().all(|r| r.q == *q0),
+        "a rigid aircraft keeps its trim shape"
+    );
+    // phugoid: the speed oscillates about the trim speed; half periods between zero crossings
+    let zc = zero_crossings(&t, &dv, 1.0);
+    assert!(zc.len() >= 3, "speed zero crossings {zc:?}");
+    let half: Vec<f64> = zc.windows(2).map(|w| w[1] - w[0]).collect();
+    let period = 2.0 * half.iter().sum::<f64>() / half.len() as f64;
+    // damping from the extremes between crossings (log decrement per half period)
+    let extremes: Vec<f64> = zc
+        .windows(2)
+        .map(|w| {
+            t.iter()
+                .zip(&dv)
+                .filter(|(ti, _)| **ti > w[0] && **ti < w[1])
+                .map(|(_, v)| v.abs())
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    let zeta = if extremes.len() >= 2 {
+        let dec = (extremes[0] / extremes[extremes.len() - 1]).ln() / (extremes.len() - 1) as f64;
+        2.0 * dec / (4.0 * std::f64::consts::PI * std::f64::consts::PI + 4.0 * dec * dec).sqrt()
+    } else {
+        f64::NAN
+    };
+    let u = c.speed_m_s;
+    let lanchester = std::f64::consts::SQRT_2 * std::f64::consts::PI * u / 9.80665;
+    let ev = quasi_steady_longitudinal(&c);
+    let osc: Vec<&(f64, f64)> = ev.iter().filter(|e| e.1 > 1e-6).collect();
+    let (ph, model_sp) = (osc[0], osc.get(2).copied());
+    let model_period = 2.0 * std::f64::consts::PI / ph.1;
+    let model_zeta = -ph.0 / (ph.0 * ph.0 + ph.1 * ph.1).sqrt();
+    println!(
+        "phugoid: period {period:.3} s, damping ratio {zeta:.4} (speed crossings {zc:?}); quasi-steady model \
+         {model_period:.3} s, {model_zeta:.4}; Lanchester {lanchester:.3} s ({:+.1} % from the identified); model \
+         eigenvalues {ev:?}",
+        100.0 * (period / lanchester - 1.0)
+    );
+    if let Some(sp) = model_sp {
+        println!(
+            "quasi-steady short period: {:.3} s, damping ratio {:.3}",
+            2.0 * std::f64::consts::PI / sp.1,
+            -sp.0 / (sp.0 * sp.0 + sp.1 * sp.1).sqrt()
+        );
+    }
+    assert!(
+        (period / model_period - 1.0).abs() < 0.05,
+        "phugoid period {period:.3} s against the quasi-steady model's {model_period:.3} s"
+    );
+    // short period: the pitch rate less its 2-s running mean (the phugoid's part)
+    let qrate: Vec<f64> = rec.rows.iter().map(|r| r.rates_deg_s[1]).collect();
+    let w = (1.0 / dt).round() as usize;
+    let hp: Vec<f64> = (0..qrate.len())
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(w), (i + w).min(qrate.len() - 1));
+            qrate[i] - qrate[a..=b].iter().sum::<f64>() / (b - a + 1) as f64
+        })
+        .collect();
+    let band = |t0: f64, t1: f64| {
+        t.iter()
+            .zip(&hp)
+            .filter(|(ti, _)| **ti >= t0 && **ti <= t1)
+            .map(|(_, v)| v.abs())
+            .fold(0.0, f64::max)
+    };
+    let (during, after) = (band(0.1, 1.5), band(2.6, 4.0));
+    let sp = zero_crossings(&t, &hp, 0.3);
+    let sp: Vec<f64> = sp.into_iter().filter(|x| *x < 2.6).collect();
+    let sp_period = if sp.len() >= 3 {
+        2.0 * (sp[sp.len() - 1] - sp[0]) / (sp.len() - 1) as f64
+    } else {
+        f64::NAN
+    };
+    println!(
+        "short period: pitch-rate oscillation {during:.4} deg/s during the pulse, {after:.5} deg/s 2.5 s after it \
+         (ratio {:.3}); period about {sp_period:.2} s",
+        after / during
+    );
+    assert!(
+        after < 0.1 * during,
+        "the short-period motion is not damped"
+    );
+}
