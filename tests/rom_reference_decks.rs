@@ -26,7 +26,7 @@ mod rom_common;
 #[path = "common/shared.rs"]
 mod shared;
 
-fn shared(parts: &[&str]) -> Option<Vec<PathBuf>> {
+fn shared(parts: &[&str]) -> Vec<PathBuf> {
     shared::shared_files("ROM reference-deck test", parts)
 }
 
@@ -121,18 +121,16 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm, free_flight
 }
 
 #[test]
+#[ignore = "needs ../shared reference data"]
 fn wing16m_rom_validates() {
-    let Some(files) = shared(&["wing16m/16MBEAM.bdf", "wing16m/SPC1.bdf"]) else {
-        return;
-    };
+    let files = shared(&["wing16m/16MBEAM.bdf", "wing16m/SPC1.bdf"]);
     check_deck(&files, 6, StiffnessForm::Tensors, [1e-3, 5e-3]);
 }
 
 #[test]
+#[ignore = "needs ../shared reference data"]
 fn xhale_rom_validates() {
-    let Some(files) = shared(&["xhale/XHALE.bdf", "xhale/SPC1.bdf"]) else {
-        return;
-    };
+    let files = shared(&["xhale/XHALE.bdf", "xhale/SPC1.bdf"]);
     // 12 modes: first and second bending, torsion, in-plane bending, second torsion and third
     // bending of each wing (left and right pairs). With 10 the concentrated tip force misses the
     // third bending pair: a linear truncation error of 1.9 % at any load level.

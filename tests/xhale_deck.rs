@@ -3,8 +3,8 @@
 //! CG, inertia about the CG and an equivalent wing beam. Also: both published decks (and the
 //! 16 m wing) parse with no unsupported card.
 //!
-//! `../shared` sits beside the repository. When it is absent the reference comparisons print a
-//! notice and pass, unless `FLEXROM_REQUIRE_SHARED=1`, which turns the absence into a failure.
+//! `../shared` sits beside the repository. The reference comparisons are ignored by plain
+//! `cargo test`; `cargo test -- --include-ignored` runs them and fails when `../shared` is absent.
 
 use flexrom::bdf::parse_files;
 use flexrom::model::{MassProperties, Model};
@@ -17,8 +17,8 @@ fn repo() -> PathBuf {
 #[path = "common/shared.rs"]
 mod shared;
 
-/// The shared folder, or None (with a notice) when it is absent and not required.
-fn shared() -> Option<PathBuf> {
+/// The shared folder (a panic when it is absent).
+fn shared() -> PathBuf {
     shared::shared_dir(
         "the comparison with the published X-HALE deck",
         &["xhale/XHALE.bdf"],
@@ -114,8 +114,9 @@ fn assert_equivalent(a: &MassProperties, b: &MassProperties) {
 }
 
 #[test]
+#[ignore = "needs ../shared reference data"]
 fn our_deck_matches_the_published_mass_properties() {
-    let Some(shared) = shared() else { return };
+    let shared = shared();
     let r = reference(&shared).mass_properties();
     assert!(
         (r.total_kg - REF_MASS_KG).abs() < 5e-4,
@@ -127,8 +128,9 @@ fn our_deck_matches_the_published_mass_properties() {
 }
 
 #[test]
+#[ignore = "needs ../shared reference data"]
 fn our_wing_beam_is_equivalent_to_the_published_one() {
-    let Some(shared) = shared() else { return };
+    let shared = shared();
     let (o, r) = (ours(), reference(&shared));
     assert_eq!(o.beams.len(), 60);
     assert_eq!(r.beams.len(), 60);
@@ -189,8 +191,9 @@ fn our_wing_beam_is_equivalent_to_the_published_one() {
 }
 
 #[test]
+#[ignore = "needs ../shared reference data"]
 fn published_decks_parse_without_unsupported_cards() {
-    let Some(shared) = shared() else { return };
+    let shared = shared();
     let r = reference(&shared);
     assert_eq!(r.grids.len(), 185);
     let w = shared.join("wing16m");
