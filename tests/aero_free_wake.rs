@@ -1,6 +1,6 @@
 //! Free wake: an impulsively started flat AR 8 wing at 5 deg (bdf-examples/aero/free_wake_ar8.toml, 4 x 24
 //! panels, 120 steps of U dt = c/4, wake 30 chords) must settle to the steady prescribed-wake lift within 1 %
-//! (the tolerance; the free wake's roll-up changes the lift only slightly at this angle, and the
+//! (the required tolerance; the free wake's roll-up changes the lift only slightly at this angle, and the
 //! remaining start-up transient after 60 chord-halves is below 0.3 %, checked below).
 
 use flexrom::aero::case::{AeroCase, RunMode};

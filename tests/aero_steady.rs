@@ -1,7 +1,7 @@
 //! Steady flat rectangular wings, AR 4, 8, 20: lift slope against the converged vortex-lattice values of
-//! /work/shared/reference/README.md B2 (copied here: 3.612, 4.586, 5.434 per rad, first-order Richardson
+//! `../shared/reference/README.md`, table B2 (copied here: 3.612, 4.586, 5.434 per rad, first-order Richardson
 //! extrapolation of 16x96 and 24x144 horseshoe grids). Same extrapolation here from 8x48 and 16x96 ring grids
-//! (uniform chordwise, cosine spanwise): CL* = 2 CL(16x96) - CL(8x48). Tolerance 0.5 % (the issue's); the
+//! (uniform chordwise, cosine spanwise): CL* = 2 CL(16x96) - CL(8x48). Tolerance 0.5 %; the
 //! reference itself is good to about 0.1 % (its 16 -> 24 step moves 0.2-0.3 % and is extrapolated out).
 
 use flexrom::aero::geometry::{Spacing, SurfaceSpec};

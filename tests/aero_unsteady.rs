@@ -1,6 +1,6 @@
 //! Unsteady verification in the 2-D limit (span 10^4 chords, one spanwise panel, so tip effects are below
 //! 0.1 %): Wagner (sudden start), Kussner (sharp-edged gust), Theodorsen (harmonic plunge). References: the exact
-//! columns of /work/shared/reference/README.md B1a and B1c (computed there from Theodorsen's function by exact
+//! columns of `../shared/reference/README.md`, tables B1a and B1c (computed there from Theodorsen's function by exact
 //! inverse transforms), copied here as constants. Grid: 16 chordwise panels, U dt = c/16 (wake panels as long
 //! as the bound ones), the case files in bdf-examples/aero/; the Kussner case is also refined to 128 panels.
 
@@ -57,7 +57,7 @@ fn wagner_errors() -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Wagner: CL(s) / CL_steady within 2 % of the exact phi(s) for s >= 1 (the tolerance). The early lift is
+/// Wagner: CL(s) / CL_steady within 2 % of the exact phi(s) for s >= 1 (the required tolerance). The early lift is
 /// sensitive to where the newest shed vortex sits: with the default (a quarter panel behind the trailing edge,
 /// Katz & Plotkin's 0.2-0.3 U dt) the error is below 1 % from s = 1; shedding it half a step further aft
 /// (`shed_fraction = 0.25`) gives +7 % at s = 1 and +2.5 % at s = 4 on this grid.
@@ -104,7 +104,7 @@ fn kussner_within_2_percent_tail_16_panels() {
 /// just after the penetration (0 < s <= 2, worst at s = 2 where the front leaves the plate and psi has a kink)
 /// is first order in the panel size: +9 %, +4.9 %, +2.6 %, +1.4 % at s = 2. Checks: (1) the observed order is
 /// one (each halving of the panel divides the error by 1.6 to 2.4) at every s; (2) the 128-panel run is within
-/// the 2 % at every s >= 1; (3) the first-order Richardson extrapolation 2 r(128) - r(64) is within
+/// the required 2 % at every s >= 1; (3) the first-order Richardson extrapolation 2 r(128) - r(64) is within
 /// 0.5 % (the reference's own accuracy is 1e-4), i.e. the lattice converges to Kussner's function itself.
 #[test]
 fn kussner_converges_to_exact_from_s1() {
@@ -221,7 +221,7 @@ const C_K01: (f64, f64) = (0.83192, -0.17230);
 const C_K05: (f64, f64) = (0.59794, -0.15071);
 
 /// k = 0.1, plunge and pitch about the quarter chord, on the case files' grid (16 chordwise panels): within the
-/// issue's 3 %. Four periods: the start-up transient decays like Wagner's tail (about 1 % after one period).
+/// required 3 %. Four periods: the start-up transient decays like Wagner's tail (about 1 % after one period).
 #[test]
 fn theodorsen_k01_within_3_percent() {
     for name in ["theodorsen_plunge_k01.toml", "theodorsen_pitch_k01.toml"] {
