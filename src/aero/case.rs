@@ -186,6 +186,11 @@ impl AeroCase {
                 path: path.to_path_buf(),
                 message,
             },
+            AeroError::Config { key, message } => AeroError::FileConfig {
+                path: path.to_path_buf(),
+                key,
+                message,
+            },
             other => other,
         })
     }

@@ -29,6 +29,16 @@ pub enum AeroError {
         /// What is wrong with it.
         message: String,
     },
+    /// A config value of the case file `path` is out of range or inconsistent.
+    #[error("{path}: config key `{key}`: {message}")]
+    FileConfig {
+        /// The case file.
+        path: PathBuf,
+        /// The dotted key, e.g. `surface.wing.panels_chord`.
+        key: String,
+        /// What is wrong with it.
+        message: String,
+    },
     /// An airfoil or polar file is malformed.
     #[error("{path}:{line}: {message}")]
     DataFile {

@@ -7,7 +7,9 @@
 //! every issue is an error, as flexrom refused such decks before.
 
 use crate::bdf::{Issue, Subcase};
-use crate::model::Model;
+use crate::fe::modes::ModesError;
+use crate::model::{Model, unmodelled};
+use crate::statics::StaticsError;
 use anyhow::{Context, bail};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -49,9 +51,16 @@ fn refuse(what: &str, blocking: &[&Issue]) -> anyhow::Result<()> {
 }
 
 /// Read and cross-reference the decks for an analysis: findings that stop every analysis are
-/// an error naming each; the others are printed to stderr as warnings.
+/// an error naming each; the others are printed to stderr as warnings, and so are the structural
+/// cards the analysis leaves out.
 pub fn load_model(decks: &[PathBuf]) -> anyhow::Result<Model> {
     let (_, model) = read_model(decks)?;
+    if let Some(cards) = unmodelled::summary(&model.unmodelled_structure) {
+        eprintln!(
+            "warning: flexrom does not model the deck's {cards}: the analysis leaves their \
+             stiffness and mass out"
+        );
+    }
     let blocking: Vec<&Issue> = model.issues.iter().filter(|i| i.blocks(None)).collect();
     refuse("the analysis", &blocking)?;
     for i in model
@@ -62,6 +71,29 @@ pub fn load_model(decks: &[PathBuf]) -> anyhow::Result<Model> {
         eprintln!("warning: {i}");
     }
     Ok(model)
+}
+
+/// The deck's unmodelled structural cards as the likely cause of a mechanism, or None when it
+/// has none.
+pub fn unmodelled_cause(model: &Model) -> Option<String> {
+    unmodelled::summary(&model.unmodelled_structure).map(|cards| {
+        format!("likely cause: the deck's cards {cards}, which flexrom does not model (their stiffness and mass are left out)")
+    })
+}
+
+/// `err`, with [`unmodelled_cause`] added when `err` is a singular stiffness or a failed
+/// eigensolution (what a structure held only by unmodelled cards gives).
+pub fn name_unmodelled(model: &Model, err: anyhow::Error) -> anyhow::Error {
+    let singular = err.chain().any(|e| {
+        matches!(
+            e.downcast_ref::<StaticsError>(),
+            Some(StaticsError::Singular { .. })
+        ) || e.downcast_ref::<ModesError>().is_some()
+    });
+    match unmodelled_cause(model) {
+        Some(cause) if singular => err.context(cause),
+        _ => err,
+    }
 }
 
 /// Case-control subcase `id` of the deck, or an error naming the subcases it has, or the

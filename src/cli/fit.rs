@@ -55,10 +55,9 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     )?;
     let (length, tip) = reference_length(&s).context("the model has no constraints: the reduced-order model is built on clamped modes (give --spc)")?;
     let sys = assemble(&s)?;
-    if args.modes == 0 {
-        bail!("--modes must be at least 1");
-    }
-    let modes = lowest_modes(&sys.stiffness, &sys.mass, args.modes).context("clamped modes")?;
+    let modes = lowest_modes(&sys.stiffness, &sys.mass, args.modes)
+        .context("clamped modes")
+        .map_err(|e| super::deck::name_unmodelled(&model, e))?;
     if modes.eigenvalues[0] <= 0.0 {
         bail!("the constrained model still has a zero-frequency mode: it is not clamped");
     }

@@ -62,10 +62,15 @@ pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
     let t = std::time::Instant::now();
     let modes = lowest_modes(&sys.stiffness, &sys.mass, count.min(structure.n_free()))
         .map_err(|e| match unsupported_dofs(&structure, &sys) {
-            Some(names) => anyhow::anyhow!(e).context(format!(
-                "normal modes: degrees of freedom with neither stiffness nor mass: {names} (constrain them or connect the grids)"
-            )),
-            None => anyhow::anyhow!(e).context("normal modes"),
+            Some(names) => {
+                let cause = super::deck::unmodelled_cause(&model)
+                    .map(|c| format!("; {c}"))
+                    .unwrap_or_default();
+                anyhow::anyhow!(e).context(format!(
+                    "normal modes: degrees of freedom with neither stiffness nor mass: {names} (constrain them or connect the grids{cause})"
+                ))
+            }
+            None => super::deck::name_unmodelled(&model, anyhow::anyhow!(e).context("normal modes")),
         })?;
     eprintln!(
         "{} modes of {} free DOFs in {:.3} s",

@@ -110,15 +110,16 @@ pub fn run(args: &SolveArgs) -> anyhow::Result<()> {
     };
     let started = std::time::Instant::now();
     let solution: StaticSolution = if args.linear {
-        solve_linear(&structure, &load)?
+        solve_linear(&structure, &load)
     } else {
         let options = SolverOptions {
             steps: args.steps,
             behaviour,
             ..Default::default()
         };
-        solve(&structure, &load, &options)?
-    };
+        solve(&structure, &load, &options)
+    }
+    .map_err(|e| super::deck::name_unmodelled(&model, e.into()))?;
     let elapsed = started.elapsed();
     let rotvec = solution.rotation_vectors();
     let positions: Vec<Vec3> = model

@@ -22,6 +22,7 @@ mod point_masses;
 mod property;
 mod rigid;
 pub mod sections;
+pub mod unmodelled;
 mod warnings;
 
 pub use beams::{BeamElement, BeamKind};
@@ -37,7 +38,7 @@ pub use rigid::RigidLink;
 
 use crate::bdf::{Deck, Issue, Location, Subcase};
 use crate::math::Vec3;
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 
 /// The cross-referenced structural model.
 #[derive(Debug, Clone)]
@@ -59,6 +60,9 @@ pub struct Model {
     /// What the deck holds that flexrom reads past (from the reader and from cross-referencing):
     /// see [`Issue`]; the analysis commands refuse the ones their analysis needs.
     pub issues: Vec<Issue>,
+    /// The deck's structural cards flexrom does not model (card name -> count; see [`unmodelled`]):
+    /// the analyses leave their stiffness and mass out.
+    pub unmodelled_structure: BTreeMap<String, usize>,
 }
 
 fn check_unique<'a>(
@@ -136,6 +140,12 @@ impl Model {
             eigrl,
             warnings,
             issues,
+            unmodelled_structure: deck
+                .unsupported_counts
+                .iter()
+                .filter(|(name, _)| unmodelled::is_unmodelled_structure(name))
+                .map(|(name, n)| (name.clone(), *n))
+                .collect(),
         })
     }
 
