@@ -10,7 +10,7 @@ pub struct AeroArgs {
     /// The case file (TOML; format in bdf-examples/aero/README.md).
     pub case: PathBuf,
     /// Output folder (default: outputs/aero/<case name>).
-    #[arg(long)]
+    #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 }
 

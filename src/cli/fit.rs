@@ -23,12 +23,12 @@ pub struct FitArgs {
     /// Number of retained clamped modes (the lowest N).
     #[arg(long, default_value_t = 6)]
     pub modes: usize,
-    /// Output ROM file (JSON).
-    #[arg(long)]
+    /// Output ROM file (JSON); a missing folder is created (and said so on stderr).
+    #[arg(long, value_name = "ROM")]
     pub out: PathBuf,
     /// Largest deflection of the fit cases: a fraction of the largest free length (0.4) or
     /// metres (1.2m).
-    #[arg(long, default_value = "0.4")]
+    #[arg(long, default_value = "0.4", allow_hyphen_values = true)]
     pub max_tip_deflection: Deflection,
     /// Use the conservative strain-energy form for static solves (both forms are stored).
     #[arg(long)]
@@ -44,6 +44,10 @@ pub struct FitArgs {
 /// Run `flexrom fit`.
 pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     let t0 = std::time::Instant::now();
+    if args.modes == 0 {
+        bail!("--modes must be at least 1");
+    }
+    super::create_output_folder("--out", &args.out)?;
     let model = load_model(&args.decks)?;
     let spc = choose_spc(&model, args.spc, None)?;
     let s = Structure::new(

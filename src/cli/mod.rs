@@ -19,10 +19,11 @@ use clap::{Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "flexrom", version, about, long_about = None)]
 pub struct Cli {
-    /// Refuse every deck item flexrom reads past but does not model (superelement grids,
-    /// warping points, part superelements, ids shared by masses and elements, stray lines,
-    /// subcases selecting sets flexrom cannot build), instead of reporting it.
-    #[arg(long, global = true)]
+    /// Refuse what flexrom reads past but does not model, instead of a warning.
+    ///
+    /// Superelement grids, warping points, part superelements, ids shared by masses and elements,
+    /// stray lines, subcases selecting sets flexrom cannot build.
+    #[arg(long, global = true, display_order = 1000)]
     pub strict: bool,
     #[command(subcommand)]
     pub command: Command,
@@ -30,49 +31,98 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Read BDF decks and report what is in them: card counts (supported and unsupported),
-    /// model sizes, subcases, and mass properties (total mass, CG, inertia about the CG, basic frame).
+    /// Report what a deck holds: cards, model sizes, subcases, mass properties.
+    ///
+    /// Card counts (supported and unsupported), model sizes, subcases, and mass properties (total
+    /// mass, CG, inertia about the CG, basic frame).
     Inspect(inspect::InspectArgs),
-    /// Normal modes of the constrained structure: frequencies (Hz), generalized and effective
-    /// masses, mode shapes per grid (basic frame); `--json` for all of it, `--vtk DIR` for
-    /// ParaView files. Shift-invert Lanczos on the sparse stiffness and mass.
+    /// Normal modes of the constrained structure.
+    ///
+    /// Frequencies (Hz), generalized and effective masses, mode shapes per grid (basic frame);
+    /// `--json` for all of it, `--vtk DIR` for ParaView files. Shift-invert Lanczos on the sparse
+    /// stiffness and mass.
     Modes(modes::ModesArgs),
-    /// Fit the enhanced-modal reduced-order model of a clamped deck: load cases shaped like the
-    /// lowest N modes, corotational solves in parallel, least squares of the quadratic to
-    /// quartic mode components and the stiffness tensors (and a strain-energy polynomial);
-    /// writes the ROM as JSON.
-    Fit(fit::FitArgs),
-    /// Validate a ROM against full nonlinear solutions it was not fitted on (other amplitudes
-    /// and mode combinations, tip, uniform and elliptic loads, gravity), or one subcase with
-    /// --subcase/--scale; also the free-flight vibration of the ROM's mass model against the full
-    /// model's free-free modes; JSON report and an error-vs-deflection plot.
-    Validate(validate::ValidateArgs),
-    /// The X-HALE pipeline on the bundled deck, results into outputs/xhale/: deck summary,
-    /// clamped modes (JSON, VTK), the reduced-order model, its validation against held-out
-    /// nonlinear solves, and the steady aerodynamics of the rigid aircraft.
-    Run(run::RunArgs),
-    /// Vortex-lattice aerodynamics of rigid or prescribed-motion surfaces from a TOML case: steady solves
-    /// (CL, induced drag, CM, span efficiency) or unsteady runs (time histories CSV, SVG plot, VTK of the wake).
-    Aero(aero::AeroArgs),
-    /// Static solution of a subcase's LOAD set (times `--scale`): geometrically nonlinear
-    /// (corotational beams, Newton-Raphson with load steps and automatic cutback; dead or
-    /// `--follower` loads, gravity on every mass) or `--linear`. Per grid the displaced position,
-    /// translation and rotation vector (basic frame); `--json` for all of it with the convergence
-    /// history, `--vtk DIR` for the deformed shape. Exit status 1 when Newton does not converge.
+    /// Static solution of a subcase's load, geometrically nonlinear or linear.
+    ///
+    /// The subcase's LOAD set (times `--scale`): corotational beams, Newton-Raphson with load steps
+    /// and automatic cutback; dead or `--follower` loads, gravity on every mass; or `--linear`. Per
+    /// grid the displaced position, translation and rotation vector (basic frame); `--json` for all
+    /// of it with the convergence history, `--vtk DIR` for the deformed shape. Exit status 1 when
+    /// Newton does not converge.
     Solve(solve::SolveArgs),
-    /// Steady aeroelastic solution of a case: the trim of the free aircraft in level flight (angle of attack,
-    /// elevator, thrust, elastic state; optionally over a speed sweep), or the static aeroelastic equilibrium of a
-    /// clamped wing and its time response; JSON report, VTK of the deformed lattice and structure, CSV and plots.
+    /// Fit the nonlinear reduced-order model (ROM) of a clamped deck.
+    ///
+    /// Load cases shaped like the lowest N modes, corotational solves in parallel, least squares of
+    /// the quadratic to quartic mode components and the stiffness tensors (and a strain-energy
+    /// polynomial); writes the ROM file.
+    Fit(fit::FitArgs),
+    /// Validate a ROM against full nonlinear solutions it was not fitted on.
+    ///
+    /// Held-out cases (other amplitudes and mode combinations, tip, uniform and elliptic loads,
+    /// gravity), or one subcase with --subcase/--scale; also the free-flight vibration of the ROM's
+    /// mass model against the full model's free-free modes; JSON report and an error-vs-deflection
+    /// plot, with a pass/warn verdict against stated thresholds.
+    Validate(validate::ValidateArgs),
+    /// Vortex-lattice aerodynamics of rigid or prescribed-motion surfaces.
+    ///
+    /// From a TOML case: steady solves (CL, induced drag, CM, span efficiency) or unsteady runs
+    /// (time histories CSV, SVG and PNG plots, VTK of the wake).
+    Aero(aero::AeroArgs),
+    /// Trim of the free aircraft, or the static aeroelastic solution of a clamped wing.
+    ///
+    /// The trim in level flight (angle of attack, elevator, thrust, elastic state; optionally over
+    /// a speed sweep), or the static aeroelastic equilibrium of a clamped wing and its time
+    /// response; JSON report, VTK of the deformed lattice and structure, CSV and plots.
     Trim(trim::TrimArgs),
-    /// Free flight of the flexible aircraft in the time domain: the case's trim, then the coupled lattice and
-    /// flight equations with its control inputs and gusts; CSV history, plots (tip, pitch, position, roll and
-    /// yaw), ParaView series of the lattice and wake.
+    /// Free flight of the flexible aircraft in the time domain.
+    ///
+    /// The case's trim, then the coupled lattice and flight equations with its control inputs and
+    /// gusts; CSV history, plots (tip, pitch, position, roll and yaw), ParaView series of the
+    /// lattice and wake.
     Fly(fly::FlyArgs),
+    /// The X-HALE pipeline on the bundled deck, results into outputs/xhale/.
+    ///
+    /// Deck summary, clamped modes (JSON, VTK), the reduced-order model, its validation against
+    /// held-out nonlinear solves, the steady aerodynamics of the rigid aircraft and its trim.
+    Run(run::RunArgs),
 }
 
-/// Parse the process arguments and run the chosen subcommand.
+/// Create the missing folder of the output file `file` (given as option `option`), saying so on
+/// stderr: `--out results/rom.json` makes `results/` when it is not there, and the user learns where the
+/// file goes before the run, not after.
+pub fn create_output_folder(option: &str, file: &std::path::Path) -> anyhow::Result<()> {
+    use anyhow::Context;
+    match file.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() && !dir.is_dir() => {
+            std::fs::create_dir_all(dir).with_context(|| {
+                format!(
+                    "{option} {}: cannot create the folder {}",
+                    file.display(),
+                    dir.display()
+                )
+            })?;
+            eprintln!(
+                "{option} {}: created the folder {}",
+                file.display(),
+                dir.display()
+            );
+            Ok(())
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Parse the process arguments and run the chosen subcommand. A command line that does not parse
+/// prints clap's message and exits with status 1, like every other error (help and version exit 0).
 pub fn run() -> anyhow::Result<()> {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if e.use_stderr() => {
+            let _ = e.print();
+            std::process::exit(1);
+        }
+        Err(e) => e.exit(),
+    };
     deck::set_strict(cli.strict);
     match cli.command {
         Command::Inspect(args) => inspect::run(&args),

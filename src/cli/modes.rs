@@ -33,16 +33,22 @@ pub struct ModesArgs {
     /// Print one JSON document (frequencies, generalized and effective masses, shapes) on stdout.
     #[arg(long)]
     pub json: bool,
-    /// Write the JSON document to this file as well.
-    #[arg(long)]
+    /// Write the JSON document to this file as well (a missing folder is created).
+    #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
     /// Write one legacy VTK file per mode (shape as point vectors) into this folder.
-    #[arg(long)]
+    #[arg(long, value_name = "DIR")]
     pub vtk: Option<PathBuf>,
 }
 
 /// Run `flexrom modes`.
 pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
+    if args.count == Some(0) {
+        anyhow::bail!("--count 0: ask for at least one mode");
+    }
+    if let Some(out) = &args.out {
+        super::create_output_folder("--out", out)?;
+    }
     let model = load_model(&args.decks)?;
     let spc = choose_spc(&model, args.spc, args.subcase)?;
     let count = mode_count(&model, args.count, args.subcase);

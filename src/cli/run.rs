@@ -10,13 +10,13 @@ use std::path::PathBuf;
 /// Arguments of `flexrom run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// The structural deck (default: the bundled X-HALE deck).
+    /// The structural deck.
     #[arg(long, default_value = "bdf-examples/xhale.bdf")]
     pub deck: PathBuf,
-    /// The aerodynamic case (default: the bundled X-HALE case).
+    /// The aerodynamic case of the rigid aircraft.
     #[arg(long, default_value = "bdf-examples/aero/xhale_steady.toml")]
     pub aero: PathBuf,
-    /// The aeroelastic trim case (default: the bundled X-HALE case; the ROM fitted here replaces its `rom`).
+    /// The aeroelastic trim case (the ROM fitted here replaces its `rom`).
     #[arg(long, default_value = "bdf-examples/flight/xhale_trim.toml")]
     pub trim: PathBuf,
     /// Output folder.
@@ -31,7 +31,8 @@ pub struct RunArgs {
     pub rom_modes: usize,
 }
 
-/// Run the pipeline.
+/// Run the pipeline. The step headings go to stdout with the tables they title (a redirected run keeps
+/// both); progress bars and diagnostics stay on stderr.
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&args.out)?;
     let deck = vec![args.deck.clone()];

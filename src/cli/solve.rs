@@ -22,8 +22,8 @@ pub struct SolveArgs {
     /// Subcase whose LOAD set (and SPC set) is solved; default: the first subcase.
     #[arg(long)]
     pub subcase: Option<u32>,
-    /// Multiply the load set by this factor.
-    #[arg(long, default_value_t = 1.0)]
+    /// Multiply the load set by this factor (negative reverses it).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub scale: f64,
     /// Nodal forces and moments turn with their grid (follower loads); gravity stays dead.
     #[arg(long)]
@@ -38,7 +38,7 @@ pub struct SolveArgs {
     #[arg(long)]
     pub json: bool,
     /// Write the deformed shape as a legacy VTK file into this folder.
-    #[arg(long)]
+    #[arg(long, value_name = "DIR")]
     pub vtk: Option<PathBuf>,
 }
 
