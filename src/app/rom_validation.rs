@@ -1,8 +1,11 @@
 //! The ROM validation driver: solve the held-out cases fully with the corotational solver (in
 //! parallel, reporting progress per case), solve them with the ROM, and compare; the report keeps
 //! both solutions per grid in the shape of `flexrom solve --json` (translations m, rotation
-//! vectors rad, basic frame) with the error measures and timings.
+//! vectors rad, basic frame) with the error measures and timings, and says whether each is good:
+//! a [`Verdict`] against the thresholds [`TIP_ERROR_BANDS`], and a [`ValidationSummary`] of the
+//! cases and the free-flight check together.
 
+use crate::app::free_flight_check::{FREE_FLIGHT_THRESHOLD, FreeFlight};
 use crate::fe::structure::Structure;
 use crate::math::Vec3;
 use crate::model::NodeIndex;
@@ -18,6 +21,123 @@ use crate::rom::validate::{
 use crate::statics::{SolverOptions, StaticSolution};
 use serde::Serialize;
 use std::collections::BTreeMap;
+
+/// The accuracy a ROM is held to on the held-out cases: (largest tip deflection as a fraction of the
+/// free length, largest relative tip error): 1 % up to 15 % of the free length, 3 % beyond.
+pub const TIP_ERROR_BANDS: [(f64, f64); 2] = [(0.15, 0.01), (f64::INFINITY, 0.03)];
+
+/// The tip-error threshold of a case deflecting `fraction` of the free length ([`TIP_ERROR_BANDS`]).
+pub fn tip_error_threshold(fraction: f64) -> f64 {
+    TIP_ERROR_BANDS
+        .iter()
+        .find(|(upto, _)| fraction <= *upto)
+        .map_or(TIP_ERROR_BANDS[1].1, |b| b.1)
+}
+
+/// Whether a compared quantity is good.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// Within its threshold.
+    Pass,
+    /// Beyond its threshold: the ROM is less accurate here than it is held to be.
+    Warn,
+    /// A solution failed, so there is nothing to compare.
+    Failed,
+    /// A free-flight mode above the band of the retained clamped modes: the ROM cannot represent it,
+    /// so its difference says nothing about the fit (not counted in the summary's verdict).
+    NotRepresented,
+}
+
+impl Verdict {
+    /// The word of the text report.
+    pub fn label(self) -> &'static str {
+        match self {
+            Verdict::Pass => "pass",
+            Verdict::Warn => "WARN",
+            Verdict::Failed => "FAILED",
+            Verdict::NotRepresented => "not represented",
+        }
+    }
+}
+
+/// The validation in one line: counts of the verdicts and the overall one (pass only when every case
+/// and every represented free-flight mode passes).
+#[derive(Debug, Clone, Serialize)]
+pub struct ValidationSummary {
+    pub verdict: Verdict,
+    pub cases: usize,
+    pub cases_pass: usize,
+    pub cases_warn: usize,
+    pub cases_failed: usize,
+    pub free_flight_modes_pass: usize,
+    pub free_flight_modes_warn: usize,
+    pub free_flight_modes_not_represented: usize,
+    /// The thresholds, in words.
+    pub thresholds: String,
+    /// The line the text report and the plot title print.
+    pub text: String,
+}
+
+/// The summary of `cases` and the free-flight check `ff`.
+pub fn summary(cases: &[CaseReport], ff: &FreeFlight) -> ValidationSummary {
+    let count = |v: Verdict| cases.iter().filter(|c| c.verdict == v).count();
+    let modes = |v: Verdict| ff.modes.iter().filter(|m| m.verdict == v).count();
+    let (pass, warn, failed) = (
+        count(Verdict::Pass),
+        count(Verdict::Warn),
+        count(Verdict::Failed),
+    );
+    let (mpass, mwarn, mnot) = (
+        modes(Verdict::Pass),
+        modes(Verdict::Warn),
+        modes(Verdict::NotRepresented),
+    );
+    let verdict = if failed > 0 {
+        Verdict::Failed
+    } else if warn + mwarn > 0 {
+        Verdict::Warn
+    } else {
+        Verdict::Pass
+    };
+    let thresholds = format!(
+        "tip error at most {:.0} % up to {:.0} % of the free length, {:.0} % beyond; free-flight \
+         frequencies within {:.0} % of the full model",
+        100.0 * TIP_ERROR_BANDS[0].1,
+        100.0 * TIP_ERROR_BANDS[0].0,
+        100.0 * TIP_ERROR_BANDS[1].1,
+        100.0 * FREE_FLIGHT_THRESHOLD
+    );
+    let mut text = format!(
+        "{}: {pass} of {} cases within the thresholds",
+        verdict.label(),
+        cases.len()
+    );
+    if warn > 0 {
+        text += &format!(", {warn} beyond");
+    }
+    if failed > 0 {
+        text += &format!(", {failed} failed");
+    }
+    if !ff.modes.is_empty() {
+        text += &format!("; free flight: {mpass} of {} modes within", mpass + mwarn);
+        if mnot > 0 {
+            text += &format!(", {mnot} above the retained band (not represented)");
+        }
+    }
+    ValidationSummary {
+        verdict,
+        cases: cases.len(),
+        cases_pass: pass,
+        cases_warn: warn,
+        cases_failed: failed,
+        free_flight_modes_pass: mpass,
+        free_flight_modes_warn: mwarn,
+        free_flight_modes_not_represented: mnot,
+        thresholds,
+        text,
+    }
+}
 
 /// A solution in the shape of `flexrom solve --json`.
 #[derive(Debug, Clone, Serialize)]
@@ -39,6 +159,12 @@ pub struct CaseReport {
     pub rom: Option<SolveOut>,
     pub error: Option<ErrorMeasures>,
     pub failure: Option<String>,
+    /// The series of the case in the plot (see [`ValidationCase::family`]).
+    pub family: String,
+    /// The largest relative tip error allowed at this deflection ([`tip_error_threshold`]).
+    pub tip_error_threshold: f64,
+    /// The tip error against the threshold.
+    pub verdict: Verdict,
     /// Wall time of the full solve (s).
     pub full_seconds: f64,
     /// Wall time of the ROM solve (s).
@@ -70,6 +196,9 @@ pub fn compare(
         rom: None,
         error: None,
         failure: None,
+        family: case.family.clone(),
+        tip_error_threshold: 0.0,
+        verdict: Verdict::Failed,
         full_seconds,
         rom_seconds,
     };
@@ -101,12 +230,14 @@ pub fn compare(
         converged: true,
         grids: grid_states(s.model, &rt, &rr),
     });
-    rep.error = Some(error_measures(
-        &full.translations,
-        &rt,
-        tip,
-        rep.tip_deflection_m,
-    ));
+    let error = error_measures(&full.translations, &rt, tip, rep.tip_deflection_m);
+    rep.tip_error_threshold = tip_error_threshold(rep.tip_deflection_fraction);
+    rep.verdict = if error.tip_relative <= rep.tip_error_threshold {
+        Verdict::Pass
+    } else {
+        Verdict::Warn
+    };
+    rep.error = Some(error);
     rep
 }
 
@@ -137,4 +268,16 @@ pub fn validate(
         .zip(fulls)
         .map(|(c, (f, t))| compare(s, rom, c, f, t, length, &tips))
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thresholds_follow_the_deflection_bands() {
+        assert_eq!(tip_error_threshold(0.1), 0.01);
+        assert_eq!(tip_error_threshold(0.15), 0.01);
+        assert_eq!(tip_error_threshold(0.3), 0.03);
+    }
 }

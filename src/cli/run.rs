@@ -64,11 +64,10 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         spc: None,
         steps: 8,
     })?;
-    eprintln!("[4/6] validation against held-out nonlinear solutions");
-    let mut files = deck.clone();
-    files.push(rom_for_validation);
+    println!("[4/6] validation against held-out nonlinear solutions");
     super::validate::run(&super::validate::ValidateArgs {
-        files,
+        decks: deck.clone(),
+        rom: rom_for_validation,
         json: false,
         subcase: None,
         scale: 1.0,

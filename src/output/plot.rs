@@ -36,8 +36,37 @@ fn register_font() {
     });
 }
 
-/// Plot series as lines with markers; `log_y` for a logarithmic y axis (non-positive values
-/// are left out). The file is written atomically.
+/// Series with more points than this are drawn as lines alone (markers would merge into a band).
+const MARKERS_UP_TO: usize = 40;
+
+/// Tick labels on a linear axis (about 10 ticks) and on a logarithmic one.
+const TICKS: usize = 10;
+
+/// The label of tick value `v` on an axis whose ticks are about `step` apart: the fewest decimals that
+/// give back `v` to a millionth of the step, so `10`, not `10.000`, and `0.25` stays `0.25`; `0`, never
+/// `-0`. On a logarithmic axis pass `step = v`.
+pub fn tick_label(v: f64, step: f64) -> String {
+    let tol = 1e-6 * step.abs();
+    for d in 0..=12 {
+        let s = format!("{v:.d$}");
+        if s.parse::<f64>().is_ok_and(|p| (p - v).abs() <= tol) {
+            return if s
+                .trim_start_matches('-')
+                .bytes()
+                .all(|b| b == b'0' || b == b'.')
+            {
+                "0".into()
+            } else {
+                s
+            };
+        }
+    }
+    format!("{v:e}")
+}
+
+/// Plot series as lines, with markers when a series has few points (a single point is a marker
+/// alone); `log_y` for a logarithmic y axis (non-positive values are left out). Tick labels by
+/// [`tick_label`]. The file is written atomically.
 pub fn plot_series(
     path: &Path,
     title: &str,
@@ -118,6 +147,10 @@ where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE)?;
+    let (x_step, y_step) = (
+        (x1 - x0 + 2.0 * pad) / TICKS as f64,
+        (y1 - y0) / TICKS as f64,
+    );
     let colors = [
         BLUE,
         RED,
@@ -140,8 +173,10 @@ where
                 .configure_mesh()
                 .x_desc(x_label)
                 .y_desc(y_label)
-                .x_label_formatter(&|v| format!("{v:.3}"))
-                .y_label_formatter(&|v| format!("{v:.3}"))
+                .x_labels(TICKS)
+                .y_labels(TICKS)
+                .x_label_formatter(&|v| tick_label(*v, x_step))
+                .y_label_formatter(&|v| tick_label(*v, if log_y { *v } else { y_step }))
                 .draw()?;
             for (k, s) in series.iter().enumerate() {
                 let c = colors[k % colors.len()];
@@ -158,7 +193,10 @@ where
                     .legend(move |(x, y)| {
                         PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
                     });
-                chart.draw_series(p.iter().map(|&(x, y)| Circle::new((x, y), 3, c.filled())))?;
+                if p.len() <= MARKERS_UP_TO {
+                    chart
+                        .draw_series(p.iter().map(|&(x, y)| Circle::new((x, y), 3, c.filled())))?;
+                }
             }
             chart
                 .configure_series_labels()
@@ -174,4 +212,46 @@ where
     }
     root.present()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_have_the_decimals_the_step_needs() {
+        assert_eq!(tick_label(10.0, 5.0), "10");
+        assert_eq!(tick_label(0.25, 0.25), "0.25");
+        assert_eq!(tick_label(0.30000000000000004, 0.1), "0.3");
+        assert_eq!(tick_label(-1e-17, 0.1), "0");
+        assert_eq!(tick_label(0.05, 0.05), "0.05");
+        assert_eq!(tick_label(1.0, 1.0), "1");
+        assert_eq!(tick_label(1.5, 1.5), "1.5");
+    }
+
+    #[test]
+    fn a_plot_is_written_as_svg_and_png() {
+        let dir = std::env::temp_dir().join(format!("flexrom-plot-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let pts = [(0.0, 0.1), (10.0, 1.0), (30.0, 2.0)];
+        let one = [(15.0, 0.5)];
+        let series = [
+            Series {
+                name: "a",
+                points: &pts,
+            },
+            Series {
+                name: "b",
+                points: &one,
+            },
+        ];
+        for ext in ["svg", "png"] {
+            let p = dir.join(format!("p.{ext}"));
+            plot_series(&p, "t", "x", "y", &series, true).unwrap();
+            assert!(std::fs::metadata(&p).unwrap().len() > 100);
+        }
+        let svg = std::fs::read_to_string(dir.join("p.svg")).unwrap();
+        assert!(!svg.contains(".000<"), "no padded tick labels");
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

@@ -34,6 +34,9 @@ pub enum ValidateError {
 pub struct ValidationCase {
     pub name: String,
     pub kind: &'static str,
+    /// The series the case belongs to: cases of one family differ only in amplitude (e.g. "mode 1",
+    /// "tip force").
+    pub family: String,
     pub load: LoadCase,
 }
 
@@ -112,6 +115,7 @@ pub fn held_out_cases(
             out.push(ValidationCase {
                 name: format!("mode {} at {lev}", r.columns[p] + 1),
                 kind: "mode amplitude",
+                family: format!("mode {}", r.columns[p] + 1),
                 load: modal_load(s, sys, &r, &c),
             });
         }
@@ -123,6 +127,7 @@ pub fn held_out_cases(
         out.push(ValidationCase {
             name: "modes 1-4 together".into(),
             kind: "mode combination",
+            family: "modes 1-4 together".into(),
             load: modal_load(s, sys, &r, &c),
         });
     }
@@ -135,6 +140,7 @@ pub fn held_out_cases(
             out.push(ValidationCase {
                 name: format!("{name} at {lev} of the free length"),
                 kind,
+                family: name.to_string(),
                 load: base.scaled(lev * length / lin),
             });
         }
@@ -158,6 +164,7 @@ pub fn held_out_cases(
     out.push(ValidationCase {
         name: "gravity 1 g".into(),
         kind: "gravity",
+        family: "gravity".into(),
         load: LoadCase {
             nodal: vec![],
             gravity: Vec3::new(0.0, 0.0, -9.80665),
