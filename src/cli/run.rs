@@ -36,12 +36,12 @@ pub struct RunArgs {
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&args.out)?;
     let deck = vec![args.deck.clone()];
-    eprintln!("[1/6] reading {}", args.deck.display());
+    println!("[1/6] reading {}", args.deck.display());
     super::inspect::run(&super::inspect::InspectArgs {
         decks: deck.clone(),
         json: false,
     })?;
-    eprintln!("[2/6] clamped normal modes");
+    println!("[2/6] clamped normal modes");
     super::modes::run(&super::modes::ModesArgs {
         decks: deck.clone(),
         count: Some(args.modes),
@@ -52,7 +52,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         out: Some(args.out.join("modes.json")),
         vtk: Some(args.out.join("modes_vtk")),
     })?;
-    eprintln!("[3/6] reduced-order model: load cases, corotational solves, fit");
+    println!("[3/6] reduced-order model: load cases, corotational solves, fit");
     let rom = args.out.join("rom.json");
     let rom_for_validation = rom.clone();
     super::fit::run(&super::fit::FitArgs {
@@ -74,12 +74,12 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         out: Some(args.out.join("validation")),
         levels: vec![0.1, 0.2, 0.3],
     })?;
-    eprintln!("[5/6] steady aerodynamics of the rigid aircraft");
+    println!("[5/6] steady aerodynamics of the rigid aircraft");
     super::aero::run(&super::aero::AeroArgs {
         case: args.aero.clone(),
         out: Some(args.out.join("aero_steady")),
     })?;
-    eprintln!("[6/6] trim of the flexible aircraft at 16 m/s and over 10-19 m/s");
+    println!("[6/6] trim of the flexible aircraft at 16 m/s and over 10-19 m/s");
     super::trim::run(&super::trim::TrimArgs {
         case: args.trim.clone(),
         rom: Some(rom),
@@ -87,6 +87,6 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         speed: None,
         json: false,
     })?;
-    eprintln!("results in {}", args.out.display());
+    println!("results in {}", args.out.display());
     Ok(())
 }
