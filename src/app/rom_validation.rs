@@ -119,11 +119,13 @@ pub fn summary(cases: &[CaseReport], ff: &FreeFlight) -> ValidationSummary {
     if failed > 0 {
         text += &format!(", {failed} failed");
     }
-    if !ff.modes.is_empty() {
+    if mpass + mwarn > 0 {
         text += &format!("; free flight: {mpass} of {} modes within", mpass + mwarn);
-        if mnot > 0 {
-            text += &format!(", {mnot} above the retained band (not represented)");
-        }
+    } else if mnot > 0 {
+        text += "; free flight: no mode within the retained band";
+    }
+    if mnot > 0 {
+        text += &format!(", {mnot} above it (not represented, not judged)");
     }
     ValidationSummary {
         verdict,

@@ -100,6 +100,10 @@ pub fn plot_series(
     } else if y1 <= y0 {
         y0 -= 0.5;
         y1 += 0.5;
+    } else {
+        let ypad = 0.05 * (y1 - y0);
+        y0 -= ypad;
+        y1 += ypad;
     }
     let pad = 0.05 * (x1 - x0);
     let tmp = path.with_extension(format!(
