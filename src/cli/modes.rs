@@ -33,16 +33,22 @@ pub struct ModesArgs {
     /// Print one JSON document (frequencies, generalized and effective masses, shapes) on stdout.
     #[arg(long)]
     pub json: bool,
-    /// Write the JSON document to this file as well.
-    #[arg(long)]
+    /// Write the JSON document to this file as well (a missing folder is created).
+    #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
     /// Write one legacy VTK file per mode (shape as point vectors) into this folder.
-    #[arg(long)]
+    #[arg(long, value_name = "DIR")]
     pub vtk: Option<PathBuf>,
 }
 
 /// Run `flexrom modes`.
 pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
+    if args.count == Some(0) {
+        anyhow::bail!("--count 0: ask for at least one mode");
+    }
+    if let Some(out) = &args.out {
+        super::create_output_folder("--out", out)?;
+    }
     let model = load_model(&args.decks)?;
     let spc = choose_spc(&model, args.spc, args.subcase)?;
     let count = mode_count(&model, args.count, args.subcase);
@@ -62,10 +68,15 @@ pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
     let t = std::time::Instant::now();
     let modes = lowest_modes(&sys.stiffness, &sys.mass, count.min(structure.n_free()))
         .map_err(|e| match unsupported_dofs(&structure, &sys) {
-            Some(names) => anyhow::anyhow!(e).context(format!(
-                "normal modes: degrees of freedom with neither stiffness nor mass: {names} (constrain them or connect the grids)"
-            )),
-            None => anyhow::anyhow!(e).context("normal modes"),
+            Some(names) => {
+                let cause = super::deck::unmodelled_cause(&model)
+                    .map(|c| format!("; {c}"))
+                    .unwrap_or_default();
+                anyhow::anyhow!(e).context(format!(
+                    "normal modes: degrees of freedom with neither stiffness nor mass: {names} (constrain them or connect the grids{cause})"
+                ))
+            }
+            None => super::deck::name_unmodelled(&model, anyhow::anyhow!(e).context("normal modes")),
         })?;
     eprintln!(
         "{} modes of {} free DOFs in {:.3} s",

@@ -16,13 +16,13 @@ use std::path::PathBuf;
 /// Arguments of `flexrom run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// The structural deck (default: the bundled X-HALE deck).
+    /// The structural deck.
     #[arg(long, default_value = "bdf-examples/xhale.bdf")]
     pub deck: PathBuf,
-    /// The aerodynamic case (default: the bundled X-HALE case).
+    /// The aerodynamic case of the rigid aircraft.
     #[arg(long, default_value = "bdf-examples/aero/xhale_steady.toml")]
     pub aero: PathBuf,
-    /// The aeroelastic trim case (default: the bundled X-HALE case; the ROM fitted here replaces its `rom`).
+    /// The aeroelastic trim case (the ROM fitted here replaces its `rom`).
     #[arg(long, default_value = "bdf-examples/flight/xhale_trim.toml")]
     pub trim: PathBuf,
     /// Output folder.
@@ -67,7 +67,8 @@ fn input(path: &std::path::Path) -> PathBuf {
     }
 }
 
-/// Run the pipeline.
+/// Run the pipeline. The step headings go to stdout with the tables they title (a redirected run keeps
+/// both); progress bars and diagnostics stay on stderr.
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let resolved = RunArgs {
         deck: input(&args.deck),
@@ -84,12 +85,12 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&args.out)?;
     let deck = vec![args.deck.clone()];
     let steps = if args.no_flight { 6 } else { 7 };
-    eprintln!("[1/{steps}] reading {}", args.deck.display());
+    println!("[1/{steps}] reading {}", args.deck.display());
     super::inspect::run(&super::inspect::InspectArgs {
         decks: deck.clone(),
         json: false,
     })?;
-    eprintln!("[2/{steps}] clamped normal modes");
+    println!("[2/{steps}] clamped normal modes");
     super::modes::run(&super::modes::ModesArgs {
         decks: deck.clone(),
         count: Some(args.modes),
@@ -100,7 +101,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         out: Some(args.out.join("modes.json")),
         vtk: Some(args.out.join("modes_vtk")),
     })?;
-    eprintln!("[3/{steps}] reduced-order model: load cases, corotational solves, fit");
+    println!("[3/{steps}] reduced-order model: load cases, corotational solves, fit");
     let rom = args.out.join("rom.json");
     let rom_for_validation = rom.clone();
     super::fit::run(&super::fit::FitArgs {
@@ -112,23 +113,22 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         spc: None,
         steps: 8,
     })?;
-    eprintln!("[4/{steps}] validation against held-out nonlinear solutions");
-    let mut files = deck.clone();
-    files.push(rom_for_validation);
+    println!("[4/{steps}] validation against held-out nonlinear solutions");
     super::validate::run(&super::validate::ValidateArgs {
-        files,
+        decks: deck.clone(),
+        rom: rom_for_validation,
         json: false,
         subcase: None,
         scale: 1.0,
         out: Some(args.out.join("validation")),
         levels: vec![0.1, 0.2, 0.3],
     })?;
-    eprintln!("[5/{steps}] steady aerodynamics of the rigid aircraft");
+    println!("[5/{steps}] steady aerodynamics of the rigid aircraft");
     super::aero::run(&super::aero::AeroArgs {
         case: args.aero.clone(),
         out: Some(args.out.join("aero_steady")),
     })?;
-    eprintln!("[6/{steps}] trim of the flexible aircraft at 16 m/s and over 10-19 m/s");
+    println!("[6/{steps}] trim of the flexible aircraft at 16 m/s and over 10-19 m/s");
     super::trim::run(&super::trim::TrimArgs {
         case: args.trim.clone(),
         rom: Some(rom.clone()),
@@ -143,7 +143,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| format!("maneuver_{}", k + 1));
-            eprintln!(
+            println!(
                 "[7/{steps}] free flight {}/{}: {}",
                 k + 1,
                 args.maneuvers.len(),

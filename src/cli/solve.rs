@@ -22,8 +22,8 @@ pub struct SolveArgs {
     /// Subcase whose LOAD set (and SPC set) is solved; default: the first subcase.
     #[arg(long)]
     pub subcase: Option<u32>,
-    /// Multiply the load set by this factor.
-    #[arg(long, default_value_t = 1.0)]
+    /// Multiply the load set by this factor (negative reverses it).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub scale: f64,
     /// Nodal forces and moments turn with their grid (follower loads); gravity stays dead.
     #[arg(long)]
@@ -38,7 +38,7 @@ pub struct SolveArgs {
     #[arg(long)]
     pub json: bool,
     /// Write the deformed shape as a legacy VTK file into this folder.
-    #[arg(long)]
+    #[arg(long, value_name = "DIR")]
     pub vtk: Option<PathBuf>,
 }
 
@@ -110,15 +110,16 @@ pub fn run(args: &SolveArgs) -> anyhow::Result<()> {
     };
     let started = std::time::Instant::now();
     let solution: StaticSolution = if args.linear {
-        solve_linear(&structure, &load)?
+        solve_linear(&structure, &load)
     } else {
         let options = SolverOptions {
             steps: args.steps,
             behaviour,
             ..Default::default()
         };
-        solve(&structure, &load, &options)?
-    };
+        solve(&structure, &load, &options)
+    }
+    .map_err(|e| super::deck::name_unmodelled(&model, e.into()))?;
     let elapsed = started.elapsed();
     let rotvec = solution.rotation_vectors();
     let positions: Vec<Vec3> = model
