@@ -8,9 +8,9 @@
 //!    deflection by less than 2 % and the pitch history by less than 0.1 deg; over each run the change of kinetic,
 //!    strain and gravitational energy equals the work of the aerodynamic loads, thrust and damping to 1 % of the
 //!    aerodynamic work (seen: about 1e-10, rounding), the residual no larger at dt/2 (or at that rounding floor);
-//! 2. against the seed paper's gust histories (sec. 5.3): the dynamic tip deflection of the 0.5 m/s gust, about
+//! 2. against the reference study's gust histories (sec. 5.3): the dynamic tip deflection of the 0.5 m/s gust, about
 //!    0.22 m, and the total tip deflection of the 2 m/s gust, about 30 % of the half span, each within 25 % (the
-//!    seed's numbers are read off its text and figures; its structural damping, DARPA sign and spanwise form are
+//!    study's numbers are read off its text and figures; its structural damping, DARPA sign and spanwise form are
 //!    not stated: see the README);
 //! 3. rigid-aircraft dynamics: the aircraft held rigid in its trimmed shape, a one-period 1 deg pulse of the four
 //!    outer tails excites a phugoid and a short-period motion, both identified from the history (period from the
@@ -111,7 +111,7 @@ fn dynamic_tip(rows: &[HistoryRow]) -> f64 {
 }
 
 #[test]
-fn gust_response_converges_in_the_time_step_and_matches_the_seed() {
+fn gust_response_converges_in_the_time_step_and_matches_the_reference_study() {
     let dt = 0.00625;
     let coarse = fly(&case("xhale_darpa_0p5.toml", 2.0, dt));
     let fine = fly(&case("xhale_darpa_0p5.toml", 2.0, 0.5 * dt));
@@ -147,8 +147,8 @@ fn gust_response_converges_in_the_time_step_and_matches_the_seed() {
     );
     let dynamic = dynamic_tip(&fine.rows);
     println!(
-        "DARPA 0.5 m/s: trim tips {:?} m, dynamic tip deflection {dynamic:.4} m (seed: about 0.22 m), total {:.1} % \
-         of the half span (seed: 12 %)",
+        "DARPA 0.5 m/s: trim tips {:?} m, dynamic tip deflection {dynamic:.4} m (reference study: about 0.22 m), total {:.1} % \
+         of the half span (reference study: 12 %)",
         fine.rows[0].tip_m,
         100.0 * p2 / 3.0
     );
@@ -159,11 +159,11 @@ fn gust_response_converges_in_the_time_step_and_matches_the_seed() {
 }
 
 #[test]
-fn two_metre_per_second_gust_against_the_seed() {
+fn two_metre_per_second_gust_against_the_reference_study() {
     let rec = fly(&case("xhale_darpa_2.toml", 2.0, 0.00625));
     let total = peak_tip(&rec.rows) / 3.0;
     println!(
-        "DARPA 2 m/s: total tip deflection {:.1} % of the half span (seed: about 30 %), dynamic {:.4} m",
+        "DARPA 2 m/s: total tip deflection {:.1} % of the half span (reference study: about 30 %), dynamic {:.4} m",
         100.0 * total,
         dynamic_tip(&rec.rows)
     );
@@ -246,7 +246,7 @@ fn quasi_steady_longitudinal(c: &AeroelasticCase) -> Vec<(f64, f64)> {
 
 #[test]
 fn rigid_aircraft_phugoid_and_short_period() {
-    let dt = 0.0125;
+    let dt = 0.025;
     let mut c = case("xhale_tails_symmetric.toml", 16.0, dt);
     c.rigid = true;
     for ci in &mut c.controls {
@@ -349,4 +349,55 @@ fn rigid_aircraft_phugoid_and_short_period() {
         after < 0.1 * during,
         "the short-period motion is not damped"
     );
+}
+
+/// A flight that leaves the ROM's range stops at the step where it does, names the quantity, keeps the history so
+/// far and exits 1 (`flexrom fly` on the 6-mode ROM with a range factor far below any motion).
+#[test]
+fn a_diverging_flight_stops_with_its_history() {
+    let dir = std::env::temp_dir().join(format!("flexrom_fly_stop_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let flight = root().join("bdf-examples/flight");
+    let text = std::fs::read_to_string(flight.join("xhale_darpa_2.toml")).unwrap();
+    // the 6-mode ROM of these tests as a file (a fresh clone has no `flexrom run` ROM)
+    let rom_file = dir.join("rom.json");
+    std::fs::write(&rom_file, serde_json::to_string(rom()).unwrap()).unwrap();
+    let text = text
+        .replace(
+            "rom = \"../../outputs/xhale/rom.json\"",
+            &format!("rom = {rom_file:?}"),
+        )
+        .replace(
+            "aero = \"../aero/xhale_flight.toml\"",
+            &format!(
+                "aero = {:?}",
+                root().join("bdf-examples/aero/xhale_flight.toml")
+            ),
+        )
+        .replace(
+            "duration_s = 10.0",
+            "duration_s = 0.25\nrange_factor = 1e-3",
+        );
+    let case = dir.join("diverging.toml");
+    std::fs::write(&case, text).unwrap();
+    let out = dir.join("out");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_flexrom"))
+        .args([
+            "fly",
+            case.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("modal coordinate q") && err.contains("step"),
+        "{err}"
+    );
+    assert!(err.contains("history so far"), "{err}");
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    assert!(history.lines().count() >= 2, "the history so far is kept");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -83,7 +83,8 @@ pub enum Command {
     /// The X-HALE pipeline on the bundled deck, results into outputs/xhale/.
     ///
     /// Deck summary, clamped modes (JSON, VTK), the reduced-order model, its validation against
-    /// held-out nonlinear solves, the steady aerodynamics of the rigid aircraft and its trim.
+    /// held-out nonlinear solves, the steady aerodynamics of the rigid aircraft, its trim, and the four
+    /// free-flight maneuvers (tail inputs, DARPA gusts) with a summary.md to open first.
     Run(run::RunArgs),
 }
 

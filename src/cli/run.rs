@@ -48,7 +48,7 @@ pub struct RunArgs {
         ]
     )]
     pub maneuvers: Vec<PathBuf>,
-    /// Stop after the trim (no maneuvers: about 3 of the pipeline's minutes instead of 12).
+    /// Stop after the trim (no maneuvers: about 4 of the pipeline's 14 minutes).
     #[arg(long)]
     pub no_flight: bool,
     /// Print the summary as JSON on standard output.
@@ -189,13 +189,15 @@ pub struct Summary {
     pub rom_modes: usize,
     /// Trim at the case's speed: angle of attack, elevator [deg], thrust per unit share [N], tips [m].
     pub trim: Option<serde_json::Value>,
-    /// The tip deflection of the seed paper's lattice trim at 16 m/s [m] (about).
+    /// The tip deflection of the reference study's lattice trim at 16 m/s [m] (about).
     pub reference_trim_tip_m: f64,
     /// Validation: worst relative tip error of the held-out static solves, the case it occurs in, and the
     /// number of cases.
     pub validation_worst_tip_relative: Option<f64>,
     pub validation_worst_case: Option<String>,
     pub validation_cases: usize,
+    /// The validation's verdict line (pass/warn against its stated thresholds).
+    pub validation_summary: Option<String>,
     /// Free-flight frequencies [Hz] of the ROM and of the full model (first elastic ones).
     pub free_flight_rom_hz: Vec<f64>,
     pub free_flight_full_hz: Vec<f64>,
@@ -223,11 +225,11 @@ fn summary(args: &RunArgs, flights: &[(String, FlightSummary)]) -> anyhow::Resul
         })
         .max_by(|a, b| a.0.total_cmp(&b.0));
     let hz = |key: &str| -> Vec<f64> {
-        val["free_flight"][key]
+        val["free_flight"]["modes"]
             .as_array()
             .map(|a| {
                 a.iter()
-                    .filter_map(|v| v.as_f64())
+                    .filter_map(|m| m[key].as_f64())
                     .filter(|f| *f > 0.01)
                     .collect()
             })
@@ -241,14 +243,15 @@ fn summary(args: &RunArgs, flights: &[(String, FlightSummary)]) -> anyhow::Resul
         validation_worst_tip_relative: worst.as_ref().map(|w| w.0),
         validation_worst_case: worst.map(|w| w.1),
         validation_cases: cases.len(),
+        validation_summary: val["summary"]["text"].as_str().map(str::to_string),
         free_flight_rom_hz: hz("rom_hz"),
         free_flight_full_hz: hz("full_model_hz"),
         maneuvers: flights.to_vec(),
     })
 }
 
-/// The seed paper's figures for a maneuver, by case name (what its text states).
-fn seed_note(name: &str) -> &'static str {
+/// The reference study's figures for a maneuver, by case name (what its text states).
+fn study_note(name: &str) -> &'static str {
     match name {
         "xhale_darpa_0p5" => {
             "dynamic tip deflection about 0.22 m (12 % of the half span with the trim's 0.16 m)"
@@ -305,7 +308,13 @@ fn summary_markdown(s: &Summary) -> String {
             f(&t["speed_m_s"]),
             f(&t["alpha_deg"]),
             f(&t["elevator_deg"]),
-            f(&t["thrust_n"]),
+            t["thrust_n"]
+                .as_array()
+                .map(|m| {
+                    let v: Vec<f64> = m.iter().filter_map(|x| x[1].as_f64()).collect();
+                    v.iter().sum::<f64>() / v.len().max(1) as f64
+                })
+                .unwrap_or(f64::NAN),
             tips.join(", "),
             f(&c["cl"]),
             f(&c["cd"]),
@@ -313,7 +322,7 @@ fn summary_markdown(s: &Summary) -> String {
         );
         let _ = writeln!(
             md,
-            "Reference: the seed paper's lattice trim deflects the tips about {:.2} m at 16 m/s (UM/NAST's strip \
+            "Reference: the reference study's lattice trim deflects the tips about {:.2} m at 16 m/s (UM/NAST's strip \
              theory 0.25 m; see the README's trim table).\n",
             s.reference_trim_tip_m
         );
@@ -330,6 +339,9 @@ fn summary_markdown(s: &Summary) -> String {
             100.0 * w
         );
     }
+    if let Some(t) = &s.validation_summary {
+        let _ = writeln!(md, "\n{t}");
+    }
     let pairs: Vec<String> = s
         .free_flight_rom_hz
         .iter()
@@ -342,12 +354,25 @@ fn summary_markdown(s: &Summary) -> String {
         "First free-flight elastic frequencies, ROM / full model [Hz]: {}.\n",
         pairs.join(", ")
     );
-    if !s.maneuvers.is_empty() {
+    if let Some((_, f)) = s.maneuvers.first() {
         let _ = writeln!(md, "## Maneuvers, each from the trim\n");
         let _ = writeln!(
             md,
+            "Each maneuver starts from its own trim on the flight lattice (`bdf-examples/aero/xhale_flight.toml`, \
+             coarser than the trim above): alpha {:.2} deg, elevator {:.2} deg, tips {} m. Dynamic tip: the largest \
+             excursion of a tip from that trim deflection.\n",
+            f.trim_alpha_deg,
+            f.trim_elevator_deg,
+            f.trim_tip_m
+                .iter()
+                .map(|x| format!("{x:.3}"))
+                .collect::<Vec<_>>()
+                .join(" / ")
+        );
+        let _ = writeln!(
+            md,
             "| case | flight [s] | peak tip [m] (% half span) | dynamic tip [m] | pitch [deg] | max roll, yaw [deg] | \
-             energy residual / aero work | unconverged steps | wall [s] | seed paper |"
+             energy residual / aero work | unconverged steps | wall [s] | reference study |"
         );
         let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
         for (name, f) in &s.maneuvers {
@@ -371,7 +396,7 @@ fn summary_markdown(s: &Summary) -> String {
                 f.energy_residual_j / f.work_aero_j.abs().max(1e-300),
                 f.unconverged_steps,
                 f.wall_time_s,
-                seed_note(name)
+                study_note(name)
             );
         }
         let _ = writeln!(md);
