@@ -18,8 +18,7 @@ use flexrom::aeroelastic::steady::{evaluate, level_flight, new_solver};
 use flexrom::app::aeroelastic_case::AeroelasticCase;
 use flexrom::app::aeroelastic_run::{clamped, trim_at, trim_report};
 use flexrom::math::Vec3;
-use flexrom::model::Model;
-use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
+use flexrom::rom::model::ReducedModel;
 use std::path::PathBuf;
 
 mod rom_common;
@@ -29,13 +28,7 @@ fn root() -> PathBuf {
 }
 
 fn rom() -> ReducedModel {
-    let deck = flexrom::bdf::parse_files(&[root().join("bdf-examples/xhale.bdf")]).unwrap();
-    let model = Model::from_deck(&deck).unwrap();
-    let c = rom_common::clamped(&model, 1, 6);
-    let prov = Provenance::new(vec!["xhale.bdf".into()], Some(1), 2.98, 1130);
-    let (rom, summary) = rom_common::fit(&c, prov, StiffnessForm::Energy);
-    assert!(summary.failures.is_empty(), "{:?}", summary.failures);
-    rom
+    rom_common::xhale(6)
 }
 
 fn case() -> AeroelasticCase {

@@ -27,9 +27,8 @@
 use flexrom::aeroelastic::controls::Schedule;
 use flexrom::app::aeroelastic_case::AeroelasticCase;
 use flexrom::app::aeroelastic_run::{HistoryRow, TimeRecord, time_run, trim_at};
-use flexrom::model::Model;
 use flexrom::progress::Silent;
-use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
+use flexrom::rom::model::ReducedModel;
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
@@ -42,15 +41,7 @@ fn root() -> PathBuf {
 /// The 6-mode X-HALE ROM, fitted once for the tests of this binary.
 fn rom() -> &'static ReducedModel {
     static ROM: OnceLock<ReducedModel> = OnceLock::new();
-    ROM.get_or_init(|| {
-        let deck = flexrom::bdf::parse_files(&[root().join("bdf-examples/xhale.bdf")]).unwrap();
-        let model = Model::from_deck(&deck).unwrap();
-        let c = rom_common::clamped(&model, 1, 6);
-        let prov = Provenance::new(vec!["xhale.bdf".into()], Some(1), 2.98, 1130);
-        let (rom, summary) = rom_common::fit(&c, prov, StiffnessForm::Energy);
-        assert!(summary.failures.is_empty(), "{:?}", summary.failures);
-        rom
-    })
+    ROM.get_or_init(|| rom_common::xhale(6))
 }
 
 /// A bundled flight case, with its duration and time step (the wake kept 12 m long).

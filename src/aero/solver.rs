@@ -313,12 +313,13 @@ impl UvlmSolver {
 
     /// The air velocity at the first, middle and last wake points at `t`.
     fn fingerprint(&self, air: &dyn AirField, t: f64) -> [Vec3; 3] {
-        let pts: Vec<&Vec3> = self.wakes.iter().flat_map(|w| w.points.iter()).collect();
-        let n = pts.len();
+        let n: usize = self.wakes.iter().map(|w| w.points.len()).sum();
         if n == 0 {
             return [Vec3::zeros(); 3];
         }
-        [pts[0], pts[n / 2], pts[n - 1]].map(|p| air.velocity(p, t))
+        let point = |k: usize| self.wakes.iter().flat_map(|w| w.points.iter()).nth(k);
+        [point(0), point(n / 2), point(n - 1)]
+            .map(|p| p.map_or(Vec3::zeros(), |p| air.velocity(p, t)))
     }
 
     /// The wake points moved over `dt` with the air velocity at `t_old` (plus the lattice's own in a free wake),
