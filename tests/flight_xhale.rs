@@ -22,7 +22,9 @@
 //!    three zero crossings fix the period to a few percent: the identified period must be within 5 % of the
 //!    model's, and the short period must be damped to a tenth within 2.5 s. Lanchester's sqrt(2) pi U / g
 //!    (7.25 s at 16 m/s) is printed beside them: it holds for a large static margin, and the X-HALE's small one
-//!    (a pitch stiffness comparable to its pitch damping) lengthens the phugoid, which the linear model shows.
+//!    (a pitch stiffness comparable to its pitch damping) lengthens the phugoid, which the linear model shows;
+//! 4. symmetry, on `bdf-examples/xhale_mirrored.bdf` (its own 6-mode ROM) and a lattice without the off-centre
+//!    centre fin: symmetric tails and gust against the asymmetric tail input (see the test for the limit).
 
 use flexrom::aeroelastic::controls::Schedule;
 use flexrom::app::aeroelastic_case::AeroelasticCase;
@@ -59,7 +61,11 @@ fn case(name: &str, duration_s: f64, dt_s: f64) -> AeroelasticCase {
 }
 
 fn fly(case: &AeroelasticCase) -> TimeRecord {
-    let rom = rom();
+    fly_on(case, rom())
+}
+
+/// [`fly`] with another ROM.
+fn fly_on(case: &AeroelasticCase, rom: &ReducedModel) -> TimeRecord {
     let ac = case.aircraft(rom).unwrap();
     let guess = case.trim.as_ref().unwrap().guess;
     let (sol, solver) = trim_at(case, &ac, case.speed_m_s, guess, &Silent).unwrap();
@@ -344,6 +350,93 @@ fn rigid_aircraft_phugoid_and_short_period() {
 
 /// A flight that leaves the ROM's range stops at the step where it does, names the quantity, keeps the history so
 /// far and exits 1 (`flexrom fly` on the 6-mode ROM with a range factor far below any motion).
+/// The largest lateral excursions of a flight from its start: roll and yaw [deg], side position [m] and the
+/// difference of the left and right tip deflections [m].
+fn lateral(rec: &TimeRecord) -> [f64; 4] {
+    let at = |r: &HistoryRow| [r.euler_deg[0], r.euler_deg[2], r.position_m[1], r.tip_m[0] - r.tip_m[1]];
+    let start = at(&rec.rows[0]);
+    let mut out = [0.0f64; 4];
+    for r in &rec.rows {
+        for ((o, x), x0) in out.iter_mut().zip(at(r)).zip(start) {
+            *o = o.max((x - x0).abs());
+        }
+    }
+    out
+}
+
+fn sci(x: &[f64]) -> String {
+    x.iter().map(|v| format!("{v:.2e}")).collect::<Vec<_>>().join(", ")
+}
+
+/// The largest lateral excursion of a symmetric flight of the mirrored aircraft, as a fraction of the asymmetric
+/// flight's: seen up to 1.5e-4 (over 1.5 s), with a margin of 3. Exact symmetry would give rounding (1e-12); the
+/// 1e-6 aimed at is not reached: the trim itself comes out with its left and right modal coordinates differing by
+/// 4e-6, for a reason not yet found (the ROM's elastic forces are mirror-symmetric to 1e-10, and summing the wake
+/// exactly instead of through its far-field tree halves the excursions but leaves the trim as it is).
+const SYMMETRY_LIMIT: f64 = 5e-4;
+
+const LATERAL: [&str; 4] = ["roll [deg]", "yaw [deg]", "side position [m]", "tip difference [m]"];
+
+/// A bundled flight case on the mirror-symmetric aircraft: without the lattice's centre fin, which the published
+/// geometry puts 1 cm right of the centreline (the other surfaces are mirror images already). On the centreline it
+/// would lie in the plane of the centre pod's and of its own wake sheets, whose vortex lines then pass by the
+/// collocation points of the fin and of the lower centre tail.
+fn mirrored_case(name: &str, duration_s: f64, dt_s: f64) -> AeroelasticCase {
+    let mut c = case(name, duration_s, dt_s);
+    let i = c.aero.surfaces.iter().position(|s| s.name == "fin_centre").expect("the centre fin");
+    c.aero.surfaces.remove(i);
+    for list in [&mut c.aero.deflections as &mut dyn Removable, &mut c.aero.polars] {
+        list.remove_at(i);
+    }
+    for (surfaces, _) in c.rides.iter_mut() {
+        surfaces.retain(|s| s != "fin_centre");
+    }
+    c
+}
+
+trait Removable {
+    fn remove_at(&mut self, i: usize);
+}
+impl<T> Removable for Vec<T> {
+    fn remove_at(&mut self, i: usize) {
+        if i < self.len() {
+            self.remove(i);
+        }
+    }
+}
+
+/// Symmetry: on the mirror-symmetric deck and lattice, a symmetric tail input or gust leaves roll, yaw, side
+/// position and the left-right tip difference below [`SYMMETRY_LIMIT`] of their excursions under the asymmetric
+/// tail input; on the project's deck, whose pods are not mirrored and whose centre fin is off the centreline as
+/// published, the same measure is printed and must be at least ten times larger.
+#[test]
+fn symmetric_inputs_keep_a_mirror_symmetric_aircraft_level() {
+    // bdf-examples/xhale_mirrored.bdf: the left half the mirror image of the right one; its ROM fitted here
+    let mirrored = rom_common::xhale_deck("xhale_mirrored.bdf", 6);
+    let (t, dt) = (1.0, 0.00625);
+    let scale = lateral(&fly_on(&mirrored_case("xhale_tails_asymmetric.toml", t, dt), &mirrored));
+    println!("mirrored deck, asymmetric tails (2 deg right, 1 deg left), {t} s: {:?}", scale);
+    let ratios = |x: [f64; 4]| -> [f64; 4] { std::array::from_fn(|i| x[i] / scale[i]) };
+    let worst = |r: &[f64; 4]| r.iter().fold(0.0f64, |a, b| a.max(*b));
+    let mut mirrored_worst = 0.0f64;
+    for name in ["xhale_tails_symmetric.toml", "xhale_darpa_0p5.toml"] {
+        let r = ratios(lateral(&fly_on(&mirrored_case(name, t, dt), &mirrored)));
+        println!("mirrored deck, {name}: lateral excursions / the asymmetric case's: {}", sci(&r));
+        mirrored_worst = mirrored_worst.max(worst(&r));
+    }
+    // the project's deck, whose pods are not mirrored (as published): the same measure sees its asymmetry
+    let r = ratios(lateral(&fly(&case("xhale_tails_symmetric.toml", t, dt))));
+    println!("xhale.bdf, symmetric tails: lateral excursions / the mirrored deck's asymmetric case: {}", sci(&r));
+    assert!(
+        mirrored_worst < SYMMETRY_LIMIT,
+        "lateral excursions on the mirrored deck up to {mirrored_worst:.3e} of the asymmetric case's"
+    );
+    assert!(
+        worst(&r) > 10.0 * mirrored_worst,
+        "the real deck's asymmetry should show: {r:?}"
+    );
+}
+
 #[test]
 fn a_diverging_flight_stops_with_its_history() {
     let dir = std::env::temp_dir().join(format!("flexrom_fly_stop_{}", std::process::id()));
@@ -392,3 +485,4 @@ fn a_diverging_flight_stops_with_its_history() {
     assert!(history.lines().count() >= 2, "the history so far is kept");
     let _ = std::fs::remove_dir_all(&dir);
 }
+

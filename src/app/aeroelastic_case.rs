@@ -533,6 +533,7 @@ impl AeroelasticCase {
             density_kg_m3: self.air.density_kg_m3,
             wake: WakeModel::Prescribed,
             max_wake_rows: self.wake_rows,
+            far_field_theta: self.aero.far_field_theta,
             solve_tolerance: 1e-13,
             ..Default::default()
         };

@@ -59,11 +59,16 @@ pub fn fit(
 /// The X-HALE ROM of the project's deck (`bdf-examples/xhale.bdf`, clamped by SPC 1) with its lowest `nmodes`
 /// modes, conservative (strain-energy) form; the fit must have no failed load case.
 pub fn xhale(nmodes: usize) -> ReducedModel {
+    xhale_deck("xhale.bdf", nmodes)
+}
+
+/// [`xhale`] for another X-HALE deck of `bdf-examples/` (e.g. `xhale_mirrored.bdf`), clamped by its SPC 1.
+pub fn xhale_deck(file: &str, nmodes: usize) -> ReducedModel {
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let deck = flexrom::bdf::parse_files(&[root.join("bdf-examples/xhale.bdf")]).unwrap();
+    let deck = flexrom::bdf::parse_files(&[root.join("bdf-examples").join(file)]).unwrap();
     let model = Model::from_deck(&deck).unwrap();
     let c = clamped(&model, 1, nmodes);
-    let prov = Provenance::new(vec!["xhale.bdf".into()], Some(1), 2.98, 1130);
+    let prov = Provenance::new(vec![file.into()], Some(1), 2.98, 1130);
     let (rom, summary) = fit(&c, prov, StiffnessForm::Energy);
     assert!(summary.failures.is_empty(), "{:?}", summary.failures);
     rom
