@@ -369,10 +369,13 @@ fn sci(x: &[f64]) -> String {
 }
 
 /// The largest lateral excursion of a symmetric flight of the mirrored aircraft, as a fraction of the asymmetric
-/// flight's: seen up to 1.5e-4 (over 1.5 s), with a margin of 3. Exact symmetry would give rounding (1e-12); the
-/// 1e-6 aimed at is not reached: the trim itself comes out with its left and right modal coordinates differing by
-/// 4e-6, for a reason not yet found (the ROM's elastic forces are mirror-symmetric to 1e-10, and summing the wake
-/// exactly instead of through its far-field tree halves the excursions but leaves the trim as it is).
+/// flight's: seen up to 1.5e-4, with a margin of 3. Exact symmetry would give rounding; the 1e-6 aimed at is not
+/// reached, for two reasons found: (1) the trim stops at its tolerance (1e-6 of each residual's scale, a decade
+/// above the rounding floor of the lattice loads), where its left and right modal coordinates differ by 4e-6 and a
+/// roll moment of 4e-5 N m is left; (2) the far-field tree groups the target points without regard to the mirror
+/// plane, so its approximation (theta = 0.25) differs between mirror-image points. From an exactly symmetrized
+/// trim the excursions are still 4e-5 to 8e-5; with exact wake sums from the trim as it is, 1e-6 to 9e-5. The
+/// ROM's elastic forces are mirror-symmetric to 1e-10.
 const SYMMETRY_LIMIT: f64 = 5e-4;
 
 const LATERAL: [&str; 4] = ["roll [deg]", "yaw [deg]", "side position [m]", "tip difference [m]"];
@@ -485,4 +488,5 @@ fn a_diverging_flight_stops_with_its_history() {
     assert!(history.lines().count() >= 2, "the history so far is kept");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
 
