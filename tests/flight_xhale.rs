@@ -418,7 +418,11 @@ fn symmetric_inputs_keep_a_mirror_symmetric_aircraft_level() {
     let mirrored = rom_common::xhale_deck("xhale_mirrored.bdf", 6);
     let (t, dt) = (1.0, 0.00625);
     let scale = lateral(&fly_on(&mirrored_case("xhale_tails_asymmetric.toml", t, dt), &mirrored));
-    println!("mirrored deck, asymmetric tails (2 deg right, 1 deg left), {t} s: {:?}", scale);
+    println!(
+        "mirrored deck, asymmetric tails (2 deg right, 1 deg left), {t} s: {} ({})",
+        sci(&scale),
+        LATERAL.join(", ")
+    );
     let ratios = |x: [f64; 4]| -> [f64; 4] { std::array::from_fn(|i| x[i] / scale[i]) };
     let worst = |r: &[f64; 4]| r.iter().fold(0.0f64, |a, b| a.max(*b));
     let mut mirrored_worst = 0.0f64;
