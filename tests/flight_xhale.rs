@@ -369,22 +369,21 @@ fn sci(x: &[f64]) -> String {
 }
 
 /// The largest lateral excursion of a symmetric flight of the mirrored aircraft, as a fraction of the asymmetric
-/// flight's: seen up to 1.5e-4, with a margin of 3. Exact symmetry would give rounding; the 1e-6 aimed at is not
-/// reached, for two reasons found: (1) the trim stops at its tolerance (1e-6 of each residual's scale, a decade
-/// above the rounding floor of the lattice loads), where its left and right modal coordinates differ by 4e-6 and a
-/// roll moment of 4e-5 N m is left; (2) the far-field tree groups the target points without regard to the mirror
-/// plane, so its approximation (theta = 0.25) differs between mirror-image points. From an exactly symmetrized
-/// trim the excursions are still 4e-5 to 8e-5; with exact wake sums from the trim as it is, 1e-6 to 9e-5. The
-/// ROM's elastic forces are mirror-symmetric to 1e-10.
-const SYMMETRY_LIMIT: f64 = 5e-4;
+/// flight's (the figure). Seen: 2e-10 to 8e-9, rounding carried through the trim (converged to 1e-10)
+/// and the time steps. With the wake's far-field tree (theta = 0.25) instead of exact sums it is 4e-5 to 2e-4: the
+/// tree groups target points without regard to the mirror plane, so its approximation (of order theta^3 of the far
+/// field) differs between mirror-image points; with the trim's default tolerance of 1e-6 (before the own-midpoint
+/// rounding of the lattice loads was removed) it was 1e-4.
+const SYMMETRY_LIMIT: f64 = 1e-6;
 
 const LATERAL: [&str; 4] = ["roll [deg]", "yaw [deg]", "side position [m]", "tip difference [m]"];
 
 /// A bundled flight case on the mirror-symmetric aircraft: without the lattice's centre fin, which the published
 /// geometry puts 1 cm right of the centreline (the other surfaces are mirror images already). On the centreline it
 /// would lie in the plane of the centre pod's and of its own wake sheets, whose vortex lines then pass by the
-/// collocation points of the fin and of the lower centre tail.
-fn mirrored_case(name: &str, duration_s: f64, dt_s: f64) -> AeroelasticCase {
+/// collocation points of the fin and of the lower centre tail. The trim is converged to 1e-10, and with `exact`
+/// the wake is summed exactly (no far-field tree) and kept 4.8 m long, which keeps the cost of exact sums down.
+fn mirrored_case(name: &str, duration_s: f64, dt_s: f64, exact: bool) -> AeroelasticCase {
     let mut c = case(name, duration_s, dt_s);
     let i = c.aero.surfaces.iter().position(|s| s.name == "fin_centre").expect("the centre fin");
     c.aero.surfaces.remove(i);
@@ -393,6 +392,11 @@ fn mirrored_case(name: &str, duration_s: f64, dt_s: f64) -> AeroelasticCase {
     }
     for (surfaces, _) in c.rides.iter_mut() {
         surfaces.retain(|s| s != "fin_centre");
+    }
+    c.trim.as_mut().expect("a trim table").tolerance = 1e-10;
+    if exact {
+        c.aero.far_field_theta = 0.0;
+        c.wake_rows = (4.8 / (c.speed_m_s * dt_s)).round() as usize;
     }
     c
 }
@@ -410,14 +414,14 @@ impl<T> Removable for Vec<T> {
 
 /// Symmetry: on the mirror-symmetric deck and lattice, a symmetric tail input or gust leaves roll, yaw, side
 /// position and the left-right tip difference below [`SYMMETRY_LIMIT`] of their excursions under the asymmetric
-/// tail input; on the project's deck, whose pods are not mirrored and whose centre fin is off the centreline as
-/// published, the same measure is printed and must be at least ten times larger.
+/// tail input (the symmetric flights with exact wake sums, see [`mirrored_case`]); on the project's deck, whose pods are not mirrored and whose centre fin is off the centreline as
+/// published, the same measure is printed and must be above 1e-3.
 #[test]
 fn symmetric_inputs_keep_a_mirror_symmetric_aircraft_level() {
     // bdf-examples/xhale_mirrored.bdf: the left half the mirror image of the right one; its ROM fitted here
     let mirrored = rom_common::xhale_deck("xhale_mirrored.bdf", 6);
-    let (t, dt) = (1.0, 0.00625);
-    let scale = lateral(&fly_on(&mirrored_case("xhale_tails_asymmetric.toml", t, dt), &mirrored));
+    let (t, dt) = (0.5, 0.00625);
+    let scale = lateral(&fly_on(&mirrored_case("xhale_tails_asymmetric.toml", t, dt, false), &mirrored));
     println!(
         "mirrored deck, asymmetric tails (2 deg right, 1 deg left), {t} s: {} ({})",
         sci(&scale),
@@ -427,7 +431,7 @@ fn symmetric_inputs_keep_a_mirror_symmetric_aircraft_level() {
     let worst = |r: &[f64; 4]| r.iter().fold(0.0f64, |a, b| a.max(*b));
     let mut mirrored_worst = 0.0f64;
     for name in ["xhale_tails_symmetric.toml", "xhale_darpa_0p5.toml"] {
-        let r = ratios(lateral(&fly_on(&mirrored_case(name, t, dt), &mirrored)));
+        let r = ratios(lateral(&fly_on(&mirrored_case(name, t, dt, true), &mirrored)));
         println!("mirrored deck, {name}: lateral excursions / the asymmetric case's: {}", sci(&r));
         mirrored_worst = mirrored_worst.max(worst(&r));
     }
@@ -439,7 +443,7 @@ fn symmetric_inputs_keep_a_mirror_symmetric_aircraft_level() {
         "lateral excursions on the mirrored deck up to {mirrored_worst:.3e} of the asymmetric case's"
     );
     assert!(
-        worst(&r) > 10.0 * mirrored_worst,
+        worst(&r) > 1e3 * SYMMETRY_LIMIT,
         "the real deck's asymmetry should show: {r:?}"
     );
 }
@@ -492,5 +496,6 @@ fn a_diverging_flight_stops_with_its_history() {
     assert!(history.lines().count() >= 2, "the history so far is kept");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
 
 

@@ -65,8 +65,17 @@ pub(crate) fn segment_term<const FMA: bool>(
     let d2 = d1 - r0sq;
     let c2 = m(cx, cx, m(cy, cy, m(cz, cz, core)));
     let denom = m(n1 * n2, c2, 1e-300);
-    ([cx, cy, cz], m(d1, n2, -d2 * n1) / denom)
+    let k = m(d1, n2, -d2 * n1) / denom;
+    // A point on the segment's line induces nothing. Rounding puts a point meant to be on it (a bound segment's own
+    // midpoint) some 1e-16 of its coordinates off, where the cored kernel would return noise of order 1e-5 gamma;
+    // closer than ON_LINE times the segment's length counts as on it.
+    let on_line = c2 - core < ON_LINE * ON_LINE * r0sq * r0sq;
+    ([cx, cy, cz], if on_line { 0.0 } else { k })
 }
+
+/// Distance from a segment's line, as a fraction of the segment's length, below which a point counts as on the line
+/// (see [`segment_term`]): far below any core radius in use, far above rounding.
+const ON_LINE: f64 = 1e-10;
 
 /// Velocity [m/s] induced at `p` by a closed polygon of vertices `v` (in order) with circulation `gamma`.
 /// Positive `gamma` circulates in the vertex order (right-hand rule gives the induced velocity inside).
@@ -376,6 +385,26 @@ mod tests {
         }
         let v = segment_velocity(&a, &a, &a, 1.0, 0.0);
         assert!(v.norm() == 0.0);
+    }
+
+    /// Skew segments away from the origin, at their own rounded midpoints with a tiny core: exactly nothing (the
+    /// cored kernel would return rounding noise up to 1.7e-5 gamma here); a point 1e-8 of the length off the line
+    /// still sees the line vortex, gamma / (2 pi h) at the middle of a segment much longer than h.
+    #[test]
+    fn own_midpoint_induces_nothing_and_near_points_are_kept() {
+        for i in 0..1000 {
+            let t = i as f64 * 0.7137;
+            let a = Vec3::new(0.1419 + 0.01 * t.sin(), 2.0 + 0.9 * (0.3 * t).cos(), 0.16143 * t.cos());
+            let b = a + Vec3::new(0.05 * (1.3 * t).sin(), 0.123 + 0.01 * t.cos(), 0.0171 * (0.7 * t).sin());
+            let mid = 0.5 * (a + b);
+            assert_eq!(segment_velocity(&mid, &a, &b, 1.0, 1e-6).norm(), 0.0, "segment {i}");
+            let len = (b - a).norm();
+            let normal = (b - a).cross(&Vec3::new(1.0, 0.0, 0.0)).normalize();
+            let h = 1e-8 * len;
+            let v = segment_velocity(&(mid + h * normal), &a, &b, 1.0, 0.0).norm();
+            let line = 1.0 / (2.0 * std::f64::consts::PI * h);
+            assert!((v / line - 1.0).abs() < 1e-6, "segment {i}: {v:e} vs {line:e}");
+        }
     }
 
     /// The core radius smooths the swirl near the line: v(h) = gamma h / (2 pi (h^2 + rc^2)) for a long segment.

@@ -27,9 +27,10 @@ pub struct Residual {
     pub scale: f64,
 }
 
-/// Options of the Newton solve. The default tolerance, 1e-6 of each residual's scale, sits a decade above the
-/// rounding noise of the lattice loads on a deformed geometry (about 1e-7: the velocity at a bound segment's
-/// midpoint carries its own segment's rounding through the 1e-6 m core): tighter tolerances stall there.
+/// Options of the Newton solve. The default tolerance, 1e-9 of each residual's scale, sits two decades above the
+/// rounding floor of the lattice loads on a deformed geometry (trims of the X-HALE converge to 1e-10 and stall
+/// below): a tighter trim keeps, for example, a mirror-symmetric aircraft's left and right deflections equal to
+/// 1e-10 instead of to the tolerance.
 #[derive(Debug, Clone, Copy)]
 pub struct NewtonOptions {
     /// Largest scaled residual accepted.
@@ -41,7 +42,7 @@ pub struct NewtonOptions {
 impl Default for NewtonOptions {
     fn default() -> Self {
         Self {
-            tolerance: 1e-6,
+            tolerance: 1e-9,
             max_iterations: 20,
         }
     }

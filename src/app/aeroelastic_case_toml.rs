@@ -116,7 +116,7 @@ pub(crate) struct RawTrim {
     pub(crate) sweep_speeds_m_s: Vec<f64>,
 }
 fn trim_tol() -> f64 {
-    1e-6
+    crate::aeroelastic::newton::NewtonOptions::default().tolerance
 }
 fn trim_iter() -> usize {
     20
