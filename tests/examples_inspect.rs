@@ -193,16 +193,7 @@ fn expectations() -> Vec<Expect> {
         },
         Expect {
             files: &["xhale.bdf"],
-            cards: &[
-                ("CBEAM", 60),
-                ("CONM2", 89),
-                ("GRID", 185),
-                ("MAT1", 1),
-                ("PBEAM", 1),
-                ("RBAR1", 64),
-                ("RBE2", 10),
-                ("SPC1", 1),
-            ],
+            cards: XHALE_CARDS,
             mass_kg: 10.861_922,
             cg_m: [0.008_650_885, -0.000_946_060_5, 0.001_180_824],
             inertia: Some([
@@ -214,16 +205,7 @@ fn expectations() -> Vec<Expect> {
         },
         Expect {
             files: &["xhale_mirrored.bdf"],
-            cards: &[
-                ("CBEAM", 60),
-                ("CONM2", 89),
-                ("GRID", 185),
-                ("MAT1", 1),
-                ("PBEAM", 1),
-                ("RBAR1", 64),
-                ("RBE2", 10),
-                ("SPC1", 1),
-            ],
+            cards: XHALE_CARDS,
             mass_kg: 10.861_922,
             cg_m: [0.008_650_885, 0.0, 0.001_180_824],
             inertia: Some([
@@ -236,6 +218,17 @@ fn expectations() -> Vec<Expect> {
     ]
 }
 
+/// The card counts of `xhale.bdf` and of its mirror-symmetric variant.
+const XHALE_CARDS: &[(&str, usize)] = &[
+    ("CBEAM", 60),
+    ("CONM2", 89),
+    ("GRID", 185),
+    ("MAT1", 1),
+    ("PBEAM", 1),
+    ("RBAR1", 64),
+    ("RBE2", 10),
+    ("SPC1", 1),
+];
 const SKEW_INERTIA: [[f64; 3]; 3] = [
     [15.7, -3.925, -3.925],
     [-3.925, 9.8125, -7.85],
