@@ -15,7 +15,7 @@
 //! sequentially (the parallelism is passed to each faer call, faer's process-wide setting is left
 //! alone), so a fit is bit-for-bit reproducible whatever the thread count.
 
-use super::lstsq::{Lstsq, LstsqError, lstsq, residual};
+use super::lstsq::{Lstsq, LstsqError, lstsq_rows};
 use super::model::*;
 use super::monomials::Monomials;
 use super::retained::RetainedModes;
@@ -24,7 +24,7 @@ use crate::fe::structure::Structure;
 use crate::math::{Mat3, Vec3};
 use crate::model::loads::LoadCase;
 use crate::statics::StaticSolution;
-use faer::{Mat, Par};
+use faer::{MatMut, Par};
 
 /// The parallelism of every faer call of the fit: sequential, so that the fit is reproducible
 /// bit for bit whatever the thread count.
@@ -179,9 +179,17 @@ pub fn rom_load(lc: &LoadCase) -> RomLoad {
     }
 }
 
-/// Least squares of one part of the fit (`what` names it in the errors).
-fn solve_part(a: &Mat<f64>, b: &Mat<f64>, what: &'static str) -> Result<Lstsq, FitError> {
-    lstsq(a, b, FIT_PAR).map_err(|e| match e {
+/// Least squares of one part of the fit (`what` names it in the errors): `groups` groups of
+/// `group_rows` equations in `cols` unknowns with `rhs` right-hand sides, each group's rows
+/// written by `fill` (see [`lstsq_rows`]).
+fn solve_part(
+    groups: usize,
+    group_rows: usize,
+    (cols, rhs): (usize, usize),
+    fill: impl FnMut(usize, MatMut<'_, f64>),
+    what: &'static str,
+) -> Result<Lstsq, FitError> {
+    lstsq_rows(groups, group_rows, cols, rhs, fill, FIT_PAR).map_err(|e| match e {
         LstsqError::Underdetermined { rows, cols } => FitError::TooFewCases {
             cases: rows,
             unknowns: cols,
@@ -346,31 +354,27 @@ fn fit_mode_components(
     let (n, rows) = (pr.qs.len(), phi.rows);
     let (qs, us, weights) = (&pr.qs, &pr.us, &pr.weights);
     let nf = field_monomials.len();
-    let vals: Vec<Vec<f64>> = qs
-        .iter()
-        .map(|q| field_monomials.values(&pr.scaled(q)))
-        .collect();
-    let a = Mat::<f64>::from_fn(n, nf, |k, a| weights[k] * vals[k][a]);
-    let lin: Vec<Vec<f64>> = (0..n)
-        .map(|k| {
-            (0..rows)
-                .map(|r| {
-                    phi.row(r)
-                        .iter()
-                        .zip(&qs[k])
-                        .map(|(x, y)| x * y)
-                        .sum::<f64>()
-                })
-                .collect()
-        })
-        .collect();
-    let b = Mat::<f64>::from_fn(n, rows, |k, r| weights[k] * (us[k][r] - lin[k][r]));
+    // Row k: w_k [monomials of q_k / s | u_k - Phi q_k].
+    let fill = |k: usize, mut row: MatMut<'_, f64>| {
+        let w = weights[k];
+        for (a, v) in field_monomials
+            .values(&pr.scaled(&qs[k]))
+            .iter()
+            .enumerate()
+        {
+            row[(0, a)] = w * v;
+        }
+        for (r, lin) in phi.mul_vec(&qs[k]).iter().enumerate() {
+            row[(0, nf + r)] = w * (us[k][r] - lin);
+        }
+    };
     let Lstsq {
         x,
         condition,
         dropped,
+        residual_squared,
         ..
-    } = solve_part(&a, &b, "mode-component")?;
+    } = solve_part(n, 1, (nf, rows), fill, "mode-component")?;
     report.displacement_condition = condition;
     note_dropped(report, dropped, |d| {
         format!(
@@ -384,7 +388,6 @@ fn fit_mode_components(
             phi_higher.set(r, al, x[(al, r)] / fscale[al]);
         }
     }
-    let resid = residual(a.as_ref(), x.as_ref(), b.as_ref(), FIT_PAR);
     let u_rms = (us
         .iter()
         .zip(weights)
@@ -393,7 +396,7 @@ fn fit_mode_components(
         / (n * rows) as f64)
         .sqrt();
     report.displacement_residual_relative = if u_rms > 0.0 {
-        (resid.squared_norm_l2() / (n * rows) as f64).sqrt() / u_rms
+        (residual_squared / (n * rows) as f64).sqrt() / u_rms
     } else {
         0.0
     };
@@ -426,14 +429,18 @@ fn fit_stiffness_tensors(
     let (n, m) = (pr.qs.len(), rom.m());
     let weights = &pr.weights;
     let ns = rom.stiffness_monomials.len();
-    let vals: Vec<Vec<f64>> = pr
-        .qs
-        .iter()
-        .map(|q| rom.stiffness_monomials.values(&pr.scaled(q)))
-        .collect();
-    let a = Mat::<f64>::from_fn(n, ns, |k, al| weights[k] * vals[k][al]);
-    let b = Mat::<f64>::from_fn(n, m, |k, p| weights[k] * rhs[k][p]);
-    let ls = solve_part(&a, &b, "stiffness")?;
+    let monomials = &rom.stiffness_monomials;
+    // Row k: w_k [monomials of q_k / s | rhs_k].
+    let fill = |k: usize, mut row: MatMut<'_, f64>| {
+        let w = weights[k];
+        for (al, v) in monomials.values(&pr.scaled(&pr.qs[k])).iter().enumerate() {
+            row[(0, al)] = w * v;
+        }
+        for p in 0..m {
+            row[(0, ns + p)] = w * rhs[k][p];
+        }
+    };
+    let ls = solve_part(n, 1, (ns, m), fill, "stiffness")?;
     report.stiffness_condition = ls.condition;
     report.stiffness_residual_relative = ls.relative_residual;
     note_dropped(report, ls.dropped, |d| {
@@ -459,18 +466,19 @@ fn fit_strain_energy(
     let (n, m) = (pr.qs.len(), rom.m());
     let (weights, scale) = (&pr.weights, &pr.scale);
     let ne = rom.energy_monomials.len();
-    let jacs: Vec<Vec<f64>> = pr
-        .qs
-        .iter()
-        .map(|q| rom.energy_monomials.jacobian(&pr.scaled(q)))
-        .collect();
-    let a = Mat::<f64>::from_fn(n * m, ne, |row, be| {
-        weights[row / m] * jacs[row / m][be * m + row % m]
-    });
-    let b = Mat::<f64>::from_fn(n * m, 1, |row, _| {
-        weights[row / m] * rhs[row / m][row % m] * scale[row % m]
-    });
-    let ls = solve_part(&a, &b, "strain-energy")?;
+    let monomials = &rom.energy_monomials;
+    // Rows of case k, one per mode p: w_k [d(qh^b)/dqh_p at qh = q_k / s | s_p rhs_kp].
+    let fill = |k: usize, mut rows: MatMut<'_, f64>| {
+        let w = weights[k];
+        let jac = monomials.jacobian(&pr.scaled(&pr.qs[k]));
+        for p in 0..m {
+            for be in 0..ne {
+                rows[(p, be)] = w * jac[be * m + p];
+            }
+            rows[(p, ne)] = w * rhs[k][p] * scale[p];
+        }
+    };
+    let ls = solve_part(n, m, (ne, 1), fill, "strain-energy")?;
     report.energy_condition = ls.condition;
     report.energy_residual_relative = ls.relative_residual;
     note_dropped(report, ls.dropped, |d| {
