@@ -352,7 +352,7 @@ fn a_diverging_flight_stops_with_its_history() {
     let text = std::fs::read_to_string(flight.join("xhale_darpa_2.toml")).unwrap();
     // the 6-mode ROM of these tests as a file (a fresh clone has no `flexrom run` ROM)
     let rom_file = dir.join("rom.json");
-    std::fs::write(&rom_file, serde_json::to_string(rom()).unwrap()).unwrap();
+    flexrom::app::rom_file::write_rom(&rom_file, rom()).unwrap();
     let text = text
         .replace(
             "rom = \"../../outputs/xhale/rom.json\"",

@@ -1,13 +1,15 @@
 //! The enhanced-modal ROM of a uniform cantilever against the exact elastica (reference A1,
 //! `../shared/reference/README.md`: computed exactly, so these values are written here) and
 //! against the full corotational solution; the quadratic mode components against the
-//! foreshortening u/L = k^2/15; bit-for-bit reproducibility of the fit across thread counts.
+//! foreshortening u/L = k^2/15; bit-for-bit reproducibility of the fit across thread counts; the ROM files
+//! (header and tensor file) read back exactly, and a whole-model JSON file of schema version 1 is still read.
 //!
 //! Beam: L = 1 m along x, flap bending EI = 1 N m^2 about the element y axis (tip load along
 //! +z), chordwise, torsion and axial stiffness 10^5 times larger and shear-rigid, so the four
 //! lowest modes are the first four flap bending modes and the beam is, to 1e-5, the
 //! inextensible elastica. 20 elements.
 
+use flexrom::app::rom_file::{read_rom, tensor_path, write_rom};
 use flexrom::fe::structure::{Structure, StructureOptions};
 use flexrom::math::Vec3;
 use flexrom::model::loads::{LoadCase, NodalLoad};
@@ -214,4 +216,67 @@ fn rom_file_consistency_is_checked() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("monomial 0"), "{e}");
+}
+
+/// A model written as its JSON header and MessagePack tensor file reads back equal, every number exactly; a
+/// schema-version-1 file (the whole model as one JSON document, what earlier versions wrote) reads back equal too;
+/// a tensor file that is not the header's, or missing, is an error naming it.
+#[test]
+fn rom_files_round_trip_exactly_and_old_json_is_read() {
+    let f = fixture();
+    let rom = fit_rom(&f.model, 3);
+    let dir = std::env::temp_dir().join(format!("flexrom-rom-files-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let header = dir.join("cantilever.rom.json");
+    let tensors = write_rom(&header, &rom).unwrap();
+    assert_eq!(tensors, tensor_path(&header));
+    assert_eq!(tensors, dir.join("cantilever.rom.tensors.msgpack"));
+    let back = read_rom(&header).unwrap();
+    assert_eq!(back, rom);
+    let bits = |m: &ReducedModel| -> Vec<u64> {
+        let mats = [&m.phi, &m.phi_higher, &m.stiffness];
+        mats.iter()
+            .flat_map(|a| a.data.iter())
+            .chain(&m.energy)
+            .map(|v| v.to_bits())
+            .collect()
+    };
+    assert_eq!(bits(&back), bits(&rom), "every number bit for bit");
+    let text: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&header).unwrap()).unwrap();
+    assert_eq!(text["schema_version"], 2);
+    assert_eq!(text["tensors"]["file"], "cantilever.rom.tensors.msgpack");
+    assert_eq!(text["sizes"]["modes"], 3);
+    assert!(
+        text.get("phi_higher").is_none(),
+        "the header holds no tensors"
+    );
+
+    // the layout of schema version 1: the whole model in one JSON document
+    let mut old = rom.clone();
+    old.schema_version = 1;
+    let old_path = dir.join("old.json");
+    std::fs::write(&old_path, serde_json::to_string_pretty(&old).unwrap()).unwrap();
+    let back = read_rom(&old_path).unwrap();
+    assert_eq!(back, old);
+    assert_eq!(bits(&back), bits(&rom));
+
+    // a tensor file from elsewhere (one byte changed), then none
+    let mut bytes = std::fs::read(&tensors).unwrap();
+    let last = bytes.len() - 1;
+    bytes[last] ^= 1;
+    std::fs::write(&tensors, &bytes).unwrap();
+    let e = read_rom(&header).unwrap_err().to_string();
+    assert!(
+        e.contains("cantilever.rom.tensors.msgpack") && e.contains("checksum"),
+        "{e}"
+    );
+    std::fs::remove_file(&tensors).unwrap();
+    let e = read_rom(&header).unwrap_err().to_string();
+    assert!(e.contains("cantilever.rom.tensors.msgpack"), "{e}");
+    // the tensor file given instead of the header
+    write_rom(&header, &rom).unwrap();
+    let e = read_rom(&tensors).unwrap_err().to_string();
+    assert!(e.contains("not a JSON ROM file"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -1,7 +1,8 @@
 //! `flexrom fit` then `flexrom validate --json` end to end on bdf-examples/cantilever.bdf (4 modes): the ROM file
 //! is written, the held-out cases come back with errors, and the free-flight check of the ROM's mass model is
 //! in the report (its first elastic free-flight frequency within 1 % of the full model's free-free one, from
-//! above). A damaged ROM file exits with status 1 and says what is wrong.
+//! above). The ROM is a small JSON header beside its tensor file; a whole-model JSON file of schema version 1
+//! validates the same. A damaged ROM file exits with status 1 and says what is wrong.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -42,12 +43,29 @@ fn fit_then_validate_json() {
         fe_hz[6]
     );
 
-    // a damaged file: a matrix cut short
-    let mut bad: serde_json::Value =
+    // the header is small and names the tensor file beside it
+    let header: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&rom).unwrap()).unwrap();
-    bad["phi"]["data"].as_array_mut().unwrap().pop();
+    assert!(std::fs::metadata(&rom).unwrap().len() < 20_000);
+    assert_eq!(header["tensors"]["file"], "rom.tensors.msgpack");
+    assert!(tmp.join("rom.tensors.msgpack").is_file());
+
+    // the same model as one JSON document (schema version 1, as earlier versions wrote it) validates the same
+    let mut model = flexrom::app::rom_file::read_rom(&rom).unwrap();
+    model.schema_version = 1;
+    let mut old = serde_json::to_value(&model).unwrap();
+    let old_path = tmp.join("old.json");
+    std::fs::write(&old_path, old.to_string()).unwrap();
+    let o = flexrom(&["validate", d, old_path.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let w: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(w["summary"], v["summary"]);
+    assert_eq!(w["free_flight"], v["free_flight"]);
+
+    // a damaged file: a matrix cut short
+    old["phi"]["data"].as_array_mut().unwrap().pop();
     let bad_path = tmp.join("bad.json");
-    std::fs::write(&bad_path, bad.to_string()).unwrap();
+    std::fs::write(&bad_path, old.to_string()).unwrap();
     let o = flexrom(&["validate", d, bad_path.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");

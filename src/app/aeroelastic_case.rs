@@ -16,6 +16,7 @@ use crate::aeroelastic::{
     AeroSurfaces, AeroelasticError, Aircraft, CarriedSurface, Carrier, Motor, Motors,
 };
 use crate::app::aeroelastic_case_toml::{RawCase, RawForm, RawSchedule};
+use crate::app::rom_file::{RomFileError, read_rom};
 use crate::flight::FreeFlexibleBody;
 use crate::math::Vec3;
 use crate::rom::model::{ReducedModel, StiffnessForm};
@@ -50,14 +51,9 @@ pub enum CaseError {
         /// What is wrong.
         message: String,
     },
-    /// The ROM file is unreadable or inconsistent.
-    #[error("{path}: {message}")]
-    Rom {
-        /// The ROM file.
-        path: PathBuf,
-        /// What is wrong.
-        message: String,
-    },
+    /// The ROM file is unreadable or inconsistent (the error names it).
+    #[error(transparent)]
+    Rom(#[from] RomFileError),
     /// The aero case named by the case failed.
     #[error("{path}: in its aero case")]
     Aero {
@@ -451,7 +447,7 @@ impl AeroelasticCase {
 
     /// Read the case's ROM file (checked for consistency).
     pub fn read_rom(&self) -> Result<ReducedModel, CaseError> {
-        read_rom(&self.rom_path)
+        Ok(read_rom(&self.rom_path)?)
     }
 
     /// Build the aeroelastic model on `rom`.
@@ -574,31 +570,4 @@ impl AeroelasticCase {
     pub fn thrust_shares(&self) -> Vec<f64> {
         self.motors.iter().map(|m| m.4).collect()
     }
-}
-
-/// Read a ROM file and check its consistency.
-pub fn read_rom(path: &Path) -> Result<ReducedModel, CaseError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CaseError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let rom: ReducedModel = serde_json::from_str(&text).map_err(|e| CaseError::Rom {
-        path: path.to_path_buf(),
-        message: format!("not a flexrom ROM file: {e}"),
-    })?;
-    if rom.schema_version != crate::rom::model::SCHEMA_VERSION {
-        return Err(CaseError::Rom {
-            path: path.to_path_buf(),
-            message: format!(
-                "ROM schema version {} (this flexrom reads {})",
-                rom.schema_version,
-                crate::rom::model::SCHEMA_VERSION
-            ),
-        });
-    }
-    rom.check().map_err(|e| CaseError::Rom {
-        path: path.to_path_buf(),
-        message: format!("inconsistent ROM file: {e}"),
-    })?;
-    Ok(rom)
 }

@@ -10,4 +10,5 @@ pub mod free_flight_check;
 pub mod modes_report;
 pub mod progress;
 pub mod rom_build;
+pub mod rom_file;
 pub mod rom_validation;

@@ -1,8 +1,9 @@
 //! `flexrom fit`: load cases, corotational solves and the least-squares fit of the reduced-order
-//! model, written as JSON.
+//! model, written as a JSON header and a MessagePack tensor file.
 
 use super::deck::{choose_spc, load_model};
 use crate::app::rom_build::build;
+use crate::app::rom_file::write_rom;
 use crate::fe::assembly::assemble;
 use crate::fe::modes::lowest_modes;
 use crate::fe::structure::{Structure, StructureOptions};
@@ -23,7 +24,8 @@ pub struct FitArgs {
     /// Number of retained clamped modes (the lowest N).
     #[arg(long, default_value_t = 6)]
     pub modes: usize,
-    /// Output ROM file (JSON); a missing folder is created (and said so on stderr).
+    /// Output ROM file: a JSON header, with the tensors beside it in <name>.tensors.msgpack; a missing folder
+    /// is created (and said so on stderr).
     #[arg(long, value_name = "ROM")]
     pub out: PathBuf,
     /// Largest deflection of the fit cases: a fraction of the largest free length (0.4) or
@@ -110,10 +112,14 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         summary.solve_seconds,
         summary.fit_seconds,
     );
-    crate::output::write_json(&args.out, &rom)
-        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    let tensors = write_rom(&args.out, &rom)?;
     let f = &rom.fit;
-    println!("ROM written to {}", args.out.display());
+    println!(
+        "ROM written to {} (header) and {} (tensors, {:.1} MB)",
+        args.out.display(),
+        tensors.display(),
+        std::fs::metadata(&tensors).map_or(0.0, |m| m.len() as f64 / 1e6)
+    );
     println!(
         "  modes {}, field rows {}, mode-component monomials {}, load cases {} used of {}",
         rom.m(),

@@ -3,6 +3,7 @@
 
 use super::deck::load_model;
 use crate::app::free_flight_check::{FreeFlight, free_flight};
+use crate::app::rom_file::read_rom;
 use crate::app::rom_validation::{
     CaseReport, TIP_ERROR_BANDS, ValidationSummary, summary, validate,
 };
@@ -10,7 +11,6 @@ use crate::fe::assembly::assemble;
 use crate::fe::modes::lowest_modes;
 use crate::fe::structure::{Structure, StructureOptions};
 use crate::output::plot::{Series, plot_series};
-use crate::rom::ReducedModel;
 use crate::rom::retained::RetainedModesOwned;
 use crate::rom::validate::{ValidationCase, held_out_cases};
 use crate::statics::SolverOptions;
@@ -68,20 +68,7 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
         bail!("--scale {}: must be a finite number", args.scale);
     }
     let (rom_path, decks) = (&args.rom, &args.decks);
-    let text = std::fs::read_to_string(rom_path)
-        .with_context(|| format!("cannot read {}", rom_path.display()))?;
-    let rom: ReducedModel = serde_json::from_str(&text)
-        .with_context(|| format!("{}: not a flexrom ROM file", rom_path.display()))?;
-    if rom.schema_version != crate::rom::model::SCHEMA_VERSION {
-        bail!(
-            "{}: ROM schema version {} (this flexrom reads {})",
-            rom_path.display(),
-            rom.schema_version,
-            crate::rom::model::SCHEMA_VERSION
-        );
-    }
-    rom.check()
-        .map_err(|e| anyhow::anyhow!("{}: inconsistent ROM file: {e}", rom_path.display()))?;
+    let rom = read_rom(rom_path)?;
     let model = load_model(decks)?;
     if model.grids.len() != rom.grids.len()
         || model

@@ -4,11 +4,12 @@
 //! Pipeline: retained clamped modes -> [`design`] (load cases shaped like the modes) ->
 //! corotational solves -> [`fit`] (projection `q = Phi^T M u`, least squares of the
 //! higher-order mode components and of the stiffness tensors or a strain-energy polynomial)
-//! -> [`ReducedModel`] (serde JSON) -> [`solve`] (ROM statics) -> [`validate`] (held-out cases).
+//! -> [`ReducedModel`] ([`file`]: a JSON header and a MessagePack tensor file) -> [`solve`] (ROM statics) -> [`validate`] (held-out cases).
 //! References: the enhanced modal approach of Ritter et al. (the implicit-condensation fit of
 //! the stiffness extended with higher-order mode components).
 
 pub mod design;
+pub mod file;
 pub mod fit;
 mod lstsq;
 pub mod model;

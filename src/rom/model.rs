@@ -19,8 +19,9 @@ use crate::math::Vec3;
 use crate::math::rotation::tangent;
 use serde::{Deserialize, Serialize};
 
-/// Version of the ROM file layout.
-pub const SCHEMA_VERSION: u32 = 1;
+/// Version of the ROM file layout that this build writes: 2, a JSON header and a MessagePack tensor file (see
+/// [`super::file`]); version 1 files, the whole model as one JSON document, are still read.
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// A dense row-major matrix.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -180,9 +181,10 @@ pub enum StiffnessForm {
     Energy,
 }
 
-/// The reduced-order model file.
+/// The reduced-order model: what a ROM file holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReducedModel {
+    /// The file layout the model was read from or is written as ([`SCHEMA_VERSION`] for a new fit).
     pub schema_version: u32,
     pub provenance: Provenance,
     pub modes: Vec<RetainedMode>,
