@@ -8,6 +8,7 @@ use crate::fe::modes::Modes;
 use crate::fe::structure::Structure;
 use crate::math::Vec3;
 use crate::model::{Model, NodeIndex};
+use crate::output::shapes::{ModeShape, plot_mode_shapes};
 use crate::output::vtk::{PointVectors, write_structure};
 use anyhow::Context;
 use faer::Mat;
@@ -209,4 +210,47 @@ pub fn write_mode_vtk(
         .with_context(|| format!("cannot write {}", path.display()))?;
     }
     Ok(())
+}
+
+/// Modes drawn by [`write_mode_plot`]: the first six (the X-HALE's three bending pairs).
+pub const PLOTTED_MODES: usize = 6;
+
+/// The first [`PLOTTED_MODES`] mode shapes of `name` (the deck, in the title) in a 3-D view, as `path` with the
+/// extensions `.svg` and `.png` (an extension given is replaced); returns the two files.
+pub fn write_mode_plot(
+    path: &Path,
+    name: &str,
+    model: &Model,
+    freqs: &[f64],
+    shapes_basic: &[Vec<[Vec3; 2]>],
+) -> anyhow::Result<[std::path::PathBuf; 2]> {
+    let translations: Vec<Vec<Vec3>> = shapes_basic
+        .iter()
+        .take(PLOTTED_MODES)
+        .map(|basic| basic.iter().map(|x| x[0]).collect())
+        .collect();
+    let modes: Vec<ModeShape> = translations
+        .iter()
+        .zip(freqs)
+        .enumerate()
+        .map(|(j, (t, f))| ModeShape {
+            title: format!("mode {}: {f:.3} Hz", j + 1),
+            translations: t,
+        })
+        .collect();
+    let files = [path.with_extension("svg"), path.with_extension("png")];
+    for file in &files {
+        plot_mode_shapes(
+            file,
+            &format!(
+                "{name}: the first {} mode shapes (largest translation drawn at {:.0} % of the structure's size)",
+                modes.len(),
+                100.0 * crate::output::shapes::DISPLAY_FRACTION
+            ),
+            model,
+            &modes,
+        )
+        .with_context(|| format!("cannot write {}", file.display()))?;
+    }
+    Ok(files)
 }

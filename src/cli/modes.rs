@@ -2,7 +2,8 @@
 
 use super::deck::{choose_spc, load_model};
 use crate::app::modes_report::{
-    ModesReport, mode_count, modes_report, unsupported_dofs, write_mode_vtk,
+    ModesReport, PLOTTED_MODES, mode_count, modes_report, unsupported_dofs, write_mode_plot,
+    write_mode_vtk,
 };
 use crate::fe::assembly::assemble;
 use crate::fe::beam::MassKind;
@@ -39,6 +40,9 @@ pub struct ModesArgs {
     /// Write one legacy VTK file per mode (shape as point vectors) into this folder.
     #[arg(long, value_name = "DIR")]
     pub vtk: Option<PathBuf>,
+    /// Draw the first six mode shapes in a 3-D view as PATH.svg and PATH.png.
+    #[arg(long, value_name = "PATH")]
+    pub plot: Option<PathBuf>,
 }
 
 /// Run `flexrom modes`.
@@ -48,6 +52,9 @@ pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
     }
     if let Some(out) = &args.out {
         super::create_output_folder("--out", out)?;
+    }
+    if let Some(plot) = &args.plot {
+        super::create_output_folder("--plot", plot)?;
     }
     let model = load_model(&args.decks)?;
     let spc = choose_spc(&model, args.spc, args.subcase)?;
@@ -92,6 +99,22 @@ pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
             "wrote {} VTK files to {}",
             shapes_basic.len(),
             dir.display()
+        );
+    }
+    if let Some(path) = &args.plot {
+        let name = args
+            .decks
+            .iter()
+            .map(|d| d.file_name().unwrap_or(d.as_os_str()).to_string_lossy())
+            .collect::<Vec<_>>()
+            .join(" + ");
+        let [svg, png] =
+            write_mode_plot(path, &name, &model, &report.frequencies_hz, &shapes_basic)?;
+        eprintln!(
+            "drew the first {} mode shapes in {} and {}",
+            shapes_basic.len().min(PLOTTED_MODES),
+            svg.display(),
+            png.display()
         );
     }
     if let Some(path) = &args.out {

@@ -3,6 +3,7 @@
 
 pub mod panels;
 pub mod plot;
+pub mod shapes;
 pub mod solution;
 pub mod vtk;
 

@@ -13,6 +13,22 @@ pub struct PointVectors<'a> {
     pub values: &'a [Vec3],
 }
 
+/// The lines that draw the structure, as pairs of grid indices: each beam, then each rigid link's independent
+/// grid to each of its dependent grids.
+pub fn structure_lines(model: &Model) -> Vec<(usize, usize)> {
+    let mut lines: Vec<(usize, usize)> = model
+        .beams
+        .iter()
+        .map(|b| (b.nodes[0].0, b.nodes[1].0))
+        .collect();
+    for r in &model.rigid {
+        for (d, _) in &r.dependent {
+            lines.push((r.independent.0, d.0));
+        }
+    }
+    lines
+}
+
 /// Write the model's grids, beams and rigid links with the given point vectors. `positions`
 /// overrides the grid positions (e.g. a deformed shape); `None` uses the reference positions.
 pub fn write_structure(
@@ -34,16 +50,7 @@ pub fn write_structure(
         let x = positions.map(|p| p[i]).unwrap_or(g.x);
         let _ = writeln!(s, "{:.9e} {:.9e} {:.9e}", x.x, x.y, x.z);
     }
-    let mut lines: Vec<(usize, usize)> = model
-        .beams
-        .iter()
-        .map(|b| (b.nodes[0].0, b.nodes[1].0))
-        .collect();
-    for r in &model.rigid {
-        for (d, _) in &r.dependent {
-            lines.push((r.independent.0, d.0));
-        }
-    }
+    let lines = structure_lines(model);
     let _ = writeln!(s, "LINES {} {}", lines.len(), 3 * lines.len());
     for (a, b) in &lines {
         let _ = writeln!(s, "2 {a} {b}");
