@@ -87,7 +87,8 @@ pub struct TrimReport {
     pub evaluations: usize,
     /// Largest scaled residual per iteration.
     pub residual_history: Vec<f64>,
-    /// Wall time [s].
+    /// Wall time [s]: printed, not written to the JSON (a rerun must not change the file).
+    #[serde(skip)]
     pub wall_time_s: f64,
 }
 
@@ -112,7 +113,8 @@ pub struct StaticReport {
     pub q: Vec<f64>,
     /// Newton iterations.
     pub iterations: usize,
-    /// Wall time [s].
+    /// Wall time [s]: printed, not written to the JSON (a rerun must not change the file).
+    #[serde(skip)]
     pub wall_time_s: f64,
 }
 

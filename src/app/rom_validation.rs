@@ -167,9 +167,12 @@ pub struct CaseReport {
     pub tip_error_threshold: f64,
     /// The tip error against the threshold.
     pub verdict: Verdict,
-    /// Wall time of the full solve (s).
+    /// Wall time of the full solve (s); printed as the speed-up, not written to the JSON (a rerun must not
+    /// change the file).
+    #[serde(skip)]
     pub full_seconds: f64,
-    /// Wall time of the ROM solve (s).
+    /// Wall time of the ROM solve (s), likewise.
+    #[serde(skip)]
     pub rom_seconds: f64,
 }
 

@@ -34,8 +34,10 @@ pub struct FlightSummary {
     pub title: String,
     /// Output folder.
     pub out: PathBuf,
-    /// Flight time simulated [s] and the wall time it took [s].
+    /// Flight time simulated [s] and the wall time it took [s] (the wall times are printed and kept in
+    /// `flexrom run`'s `timings.json`, not in the summary: a rerun must not change it).
     pub flight_s: f64,
+    #[serde(skip)]
     pub wall_time_s: f64,
     /// Time steps taken and the time step [s].
     pub steps: usize,
@@ -63,6 +65,7 @@ pub struct FlightSummary {
     pub work_damping_j: f64,
     pub energy_residual_j: f64,
     /// Wall time [s] by part: lattice, structure (ROM, inertia, integration), coupling.
+    #[serde(skip)]
     pub timing_s: [f64; 3],
     /// Mean sub-iterations per step, and the steps taken with sub-iterations that did not converge.
     pub mean_subiterations: f64,

@@ -5,6 +5,9 @@
 //! (16 m/s and a 10-19 m/s sweep), and the free flight of the four maneuvers (symmetric and asymmetric tail
 //! inputs, DARPA gusts of 0.5 and 2 m/s), each from the 16 m/s trim. `summary.md` (and `summary.json`; `--json`
 //! prints it) collects what a reader looks at first.
+//!
+//! Every file written holds only what the inputs determine, so a rerun leaves the committed outputs as they
+//! were; the wall times go to the terminal and to `timings.json` (not stored in the repository).
 
 use super::fly::FlightSummary;
 use crate::app::aeroelastic_case::AeroelasticCase;
@@ -51,6 +54,9 @@ pub struct RunArgs {
     /// Stop after the trim (no maneuvers: about 4 of the pipeline's 14 minutes).
     #[arg(long)]
     pub no_flight: bool,
+    /// Trim at 16 m/s only, without the 10-19 m/s sweep (about 20 s less).
+    #[arg(long)]
+    pub no_sweep: bool,
     /// Print the summary as JSON on standard output.
     #[arg(long)]
     pub json: bool,
@@ -79,17 +85,21 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         rom_modes: args.rom_modes,
         maneuvers: args.maneuvers.iter().map(|p| input(p)).collect(),
         no_flight: args.no_flight,
+        no_sweep: args.no_sweep,
         json: args.json,
     };
     let args = &resolved;
     std::fs::create_dir_all(&args.out)?;
+    let mut timings = Timings::default();
     let deck = vec![args.deck.clone()];
     let steps = if args.no_flight { 6 } else { 7 };
     println!("[1/{steps}] reading {}", args.deck.display());
+    timings.start();
     super::inspect::run(&super::inspect::InspectArgs {
         decks: deck.clone(),
         json: false,
     })?;
+    timings.step("inspect");
     println!("[2/{steps}] clamped normal modes");
     super::modes::run(&super::modes::ModesArgs {
         decks: deck.clone(),
@@ -100,7 +110,9 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         json: false,
         out: Some(args.out.join("modes.json")),
         vtk: Some(args.out.join("modes_vtk")),
+        plot: Some(args.out.join("mode_shapes")),
     })?;
+    timings.step("modes");
     println!("[3/{steps}] reduced-order model: load cases, corotational solves, fit");
     let rom = args.out.join("rom.json");
     let rom_for_validation = rom.clone();
@@ -113,6 +125,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         spc: None,
         steps: 8,
     })?;
+    timings.step("fit");
     println!("[4/{steps}] validation against held-out nonlinear solutions");
     super::validate::run(&super::validate::ValidateArgs {
         decks: deck.clone(),
@@ -123,19 +136,27 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         out: Some(args.out.join("validation")),
         levels: vec![0.1, 0.2, 0.3],
     })?;
+    timings.step("validate");
     println!("[5/{steps}] steady aerodynamics of the rigid aircraft");
     super::aero::run(&super::aero::AeroArgs {
         case: args.aero.clone(),
         out: Some(args.out.join("aero_steady")),
     })?;
-    println!("[6/{steps}] trim of the flexible aircraft at 16 m/s and over 10-19 m/s");
+    timings.step("aero");
+    if args.no_sweep {
+        println!("[6/{steps}] trim of the flexible aircraft at 16 m/s");
+    } else {
+        println!("[6/{steps}] trim of the flexible aircraft at 16 m/s and over 10-19 m/s");
+    }
     super::trim::run(&super::trim::TrimArgs {
         case: args.trim.clone(),
         rom: Some(rom.clone()),
         out: Some(args.out.join("trim")),
         speed: None,
         json: false,
+        no_sweep: args.no_sweep,
     })?;
+    timings.step("trim");
     let mut flights = Vec::new();
     if !args.no_flight {
         for (k, path) in args.maneuvers.iter().enumerate() {
@@ -156,6 +177,14 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             if let Some(why) = &f.stopped {
                 eprintln!("  stopped early: {why}");
             }
+            timings.step(&name);
+            timings.maneuvers.push(ManeuverTiming {
+                name: name.clone(),
+                flight_s: f.wall_time_s,
+                lattice_s: f.timing_s[0],
+                structure_s: f.timing_s[1],
+                coupling_s: f.timing_s[2],
+            });
             flights.push((name, f));
         }
     }
@@ -165,8 +194,12 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         &args.out.join("summary.md"),
         summary_markdown(&summary).as_bytes(),
     )?;
+    timings.step("summary");
+    write_json(&args.out.join("timings.json"), &timings)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        println!("{}", timings.table());
     }
     eprintln!(
         "results in {} (start with {})",
@@ -180,6 +213,76 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// The wall times of a run (`timings.json`, beside the results and not stored in the repository: they change
+/// from run to run and machine to machine).
+#[derive(Debug, Default, serde::Serialize)]
+pub struct Timings {
+    /// Each step and its wall time, in order.
+    pub steps: Vec<StepTiming>,
+    /// The whole run [s].
+    pub total_s: f64,
+    /// Each maneuver's flight split into its parts.
+    pub maneuvers: Vec<ManeuverTiming>,
+    #[serde(skip)]
+    started: Option<std::time::Instant>,
+    #[serde(skip)]
+    last: Option<std::time::Instant>,
+}
+
+/// A step of the run and its wall time [s].
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct StepTiming {
+    pub step: String,
+    pub wall_s: f64,
+}
+
+/// A maneuver's wall times [s]: the flight (without its trim) and its lattice, structure and coupling parts.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ManeuverTiming {
+    pub name: String,
+    pub flight_s: f64,
+    pub lattice_s: f64,
+    pub structure_s: f64,
+    pub coupling_s: f64,
+}
+
+impl Timings {
+    /// Start the clock.
+    fn start(&mut self) {
+        let now = std::time::Instant::now();
+        self.started = Some(now);
+        self.last = Some(now);
+    }
+
+    /// Record the step that ends now.
+    fn step(&mut self, name: &str) {
+        let now = std::time::Instant::now();
+        if let (Some(last), Some(started)) = (self.last, self.started) {
+            self.steps.push(StepTiming {
+                step: name.to_string(),
+                wall_s: (now - last).as_secs_f64(),
+            });
+            self.total_s = (now - started).as_secs_f64();
+        }
+        self.last = Some(now);
+    }
+
+    /// The wall times as a terminal table.
+    fn table(&self) -> String {
+        use std::fmt::Write as _;
+        let mut t = String::from(
+            "
+wall time by step:
+",
+        );
+        for st in &self.steps {
+            let _ = writeln!(t, "  {:<28} {:>9.1} s", st.step, st.wall_s);
+        }
+        let _ = write!(t, "  {:<28} {:>9.1} s", "total", self.total_s);
+        t
+    }
 }
 
 /// The pipeline's summary: the trim against the references, the ROM validation, and each maneuver's figures.
@@ -278,6 +381,11 @@ fn summary_markdown(s: &Summary) -> String {
         s.deck.display(),
         s.rom_modes
     );
+    let _ = writeln!(md, "## Clamped modes (`modes.json`)\n");
+    let _ = writeln!(
+        md,
+        "![the first clamped mode shapes](mode_shapes.png)\n\n`mode_shapes.svg` as well; `modes_vtk/` for ParaView.\n"
+    );
     let _ = writeln!(md, "## Trim (`trim/trim.json`)\n");
     if let Some(t) = &s.trim {
         let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
@@ -372,13 +480,13 @@ fn summary_markdown(s: &Summary) -> String {
         let _ = writeln!(
             md,
             "| case | flight [s] | peak tip [m] (% half span) | dynamic tip [m] | pitch [deg] | max roll, yaw [deg] | \
-             energy residual / aero work | unconverged steps | wall [s] | reference study |"
+             energy residual / aero work | unconverged steps | reference study |"
         );
-        let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
         for (name, f) in &s.maneuvers {
             let _ = writeln!(
                 md,
-                "| {} | {:.1}{} | {:.3} ({:.1} %) | {:.3} | {:.2} .. {:.2} | {:.3}, {:.3} | {:.1e} | {} | {:.0} | {} |",
+                "| {} | {:.1}{} | {:.3} ({:.1} %) | {:.3} | {:.2} .. {:.2} | {:.3}, {:.3} | {:.1e} | {} | {} |",
                 f.title,
                 f.flight_s,
                 if f.stopped.is_some() {
@@ -395,7 +503,6 @@ fn summary_markdown(s: &Summary) -> String {
                 f.yaw_max_deg,
                 f.energy_residual_j / f.work_aero_j.abs().max(1e-300),
                 f.unconverged_steps,
-                f.wall_time_s,
                 study_note(name)
             );
         }

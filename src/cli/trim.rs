@@ -1,4 +1,4 @@
-//! `flexrom trim CASE.toml [--rom FILE] [--out DIR] [--json]`: the steady aeroelastic solution of a case. A free
+//! `flexrom trim CASE.toml [--rom FILE] [--out DIR] [--speed U] [--json] [--no-sweep]`: the steady aeroelastic solution of a case. A free
 //! aircraft is trimmed in level flight (and over the case's speed sweep); a clamped wing gets its static
 //! aeroelastic equilibrium and, with a `[time]` table, its time response from a perturbation.
 
@@ -29,6 +29,9 @@ pub struct TrimArgs {
     /// Print the report as JSON on stdout (and nothing else there).
     #[arg(long)]
     pub json: bool,
+    /// Trim at the case's speed only, without its speed sweep.
+    #[arg(long)]
+    pub no_sweep: bool,
 }
 
 fn out_dir(case: &Path, out: &Option<PathBuf>) -> PathBuf {
@@ -170,7 +173,7 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
         print_trim(&rep);
     }
     let mut sweep = Vec::new();
-    if !t.sweep_speeds_m_s.is_empty() {
+    if !args.no_sweep && !t.sweep_speeds_m_s.is_empty() {
         let pb = bar("trim sweep {bar:30} {pos}/{len} {elapsed_precise}");
         pb.set_length(t.sweep_speeds_m_s.len() as u64);
         let mut guess = [sol.alpha_rad, sol.elevator_rad, sol.thrust_n];
@@ -224,7 +227,7 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
 /// `trim_sweep.csv` and plots of alpha, elevator, thrust and tip deflection against speed.
 fn write_sweep(out: &Path, sweep: &[TrimReport]) -> anyhow::Result<()> {
     let mut csv = String::from(
-        "speed_m_s,alpha_deg,elevator_deg,thrust_total_n,tip_left_z_m,tip_right_z_m,tip_left_pct,tip_right_pct,cl,cd,l_over_d,iterations,wall_time_s\n",
+        "speed_m_s,alpha_deg,elevator_deg,thrust_total_n,tip_left_z_m,tip_right_z_m,tip_left_pct,tip_right_pct,cl,cd,l_over_d,iterations\n",
     );
     for r in sweep {
         let tip = |k: usize| {
@@ -233,7 +236,7 @@ fn write_sweep(out: &Path, sweep: &[TrimReport]) -> anyhow::Result<()> {
             })
         };
         csv.push_str(&format!(
-            "{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.6},{:.6},{:.4},{},{:.3}\n",
+            "{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.6},{:.6},{:.4},{}\n",
             r.speed_m_s,
             r.alpha_deg,
             r.elevator_deg,
@@ -245,8 +248,7 @@ fn write_sweep(out: &Path, sweep: &[TrimReport]) -> anyhow::Result<()> {
             r.coefficients.cl,
             r.coefficients.cd,
             r.coefficients.l_over_d,
-            r.iterations,
-            r.wall_time_s
+            r.iterations
         ));
     }
     write_atomic(&out.join("trim_sweep.csv"), csv.as_bytes())?;

@@ -1,0 +1,101 @@
+//! `flexrom run` from a folder outside the repository: the bundled deck and cases are found through the source
+//! tree, every result lands in the chosen output folder and nothing else is written. Kept short: 2 clamped
+//! modes, a 2-mode ROM, the trim at 16 m/s without its sweep, no maneuvers (`--no-flight`); every step of the
+//! pipeline up to the trim still runs on the bundled X-HALE inputs.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Every file under `dir`, relative to it.
+fn files_under(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.push(p.strip_prefix(dir).unwrap().to_path_buf());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn run_works_from_another_directory() {
+    let cwd = std::env::temp_dir().join(format!("flexrom-run-elsewhere-{}", std::process::id()));
+    std::fs::create_dir_all(&cwd).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_flexrom"))
+        .current_dir(&cwd)
+        .args([
+            "run",
+            "--no-flight",
+            "--no-sweep",
+            "--modes",
+            "2",
+            "--rom-modes",
+            "2",
+            "--out",
+            "results",
+        ])
+        .output()
+        .expect("run flexrom");
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr),
+    );
+    assert!(o.status.success(), "{stdout}\n{stderr}");
+    let out = cwd.join("results");
+    let files = files_under(&out);
+    for f in [
+        "modes.json",
+        "modes_vtk/mode_001.vtk",
+        "modes_vtk/mode_002.vtk",
+        "mode_shapes.svg",
+        "mode_shapes.png",
+        "rom.json",
+        "rom.tensors.msgpack",
+        "validation/validation.json",
+        "validation/validation.svg",
+        "validation/validation.png",
+        "aero_steady/steady.csv",
+        "aero_steady/steady.png",
+        "trim/trim.json",
+        "trim/trim_lattice.vtk",
+        "summary.md",
+        "summary.json",
+        "timings.json",
+    ] {
+        assert!(files.contains(&PathBuf::from(f)), "{f} missing: {files:?}");
+    }
+    assert!(
+        !files.iter().any(|f| f.starts_with("trim/trim_sweep")),
+        "--no-sweep: {files:?}"
+    );
+    // nothing written beside the output folder
+    let top: Vec<_> = std::fs::read_dir(&cwd)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(top, vec![std::ffi::OsString::from("results")]);
+    // the bundled deck was read, and the trim and validation reached the summary
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let deck = PathBuf::from(summary["deck"].as_str().unwrap());
+    assert_eq!(
+        deck,
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("bdf-examples/xhale.bdf")
+    );
+    assert_eq!(summary["rom_modes"], 2);
+    assert!(summary["trim"]["alpha_deg"].as_f64().is_some(), "{summary}");
+    assert!(summary["validation_cases"].as_u64().unwrap() > 0);
+    // wall times only in timings.json
+    let trim = std::fs::read_to_string(out.join("trim/trim.json")).unwrap();
+    assert!(!trim.contains("wall_time"), "{trim}");
+    let md = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    assert!(md.contains("(mode_shapes.png)"), "{md}");
+    std::fs::remove_dir_all(&cwd).ok();
+}
