@@ -385,7 +385,7 @@ fn formats_deck_is_the_same_model_as_its_plain_twin() {
         "blank G = E/(2(1+NU)), found {}",
         p.material.g
     );
-    let tip = a.grid_index[&GridId(5)];
+    let tip = a.node(GridId(5)).unwrap();
     assert_eq!(a.grids[tip.0].x.x, 7.0, "'7.'");
     let force = &a.loads.nodal_sets[&1];
     assert_eq!(force[0].force.z, -1000.0, "'1.E3'");
@@ -396,7 +396,7 @@ fn formats_deck_is_the_same_model_as_its_plain_twin() {
 #[test]
 fn cantilever_load_combination_and_subcases() {
     let m = model_of(&["cantilever.bdf"]);
-    let tip = m.grid_index[&GridId(21)];
+    let tip = m.node(GridId(21)).unwrap();
     let lc = m.loads.load_case(30).expect("LOAD 30");
     // LOAD 30 = 1.0 (2.0 x FORCE 10 + 0.5 x MOMENT 20 + 1.0 x GRAV 40)
     let f: f64 = lc
@@ -436,7 +436,7 @@ fn coordinate_systems_resolve_to_the_stated_basic_positions() {
         (7, [2.0, s2, 0.0]),
     ];
     for (id, x) in want {
-        let g = &m.grids[m.grid_index[&GridId(id)].0];
+        let g = &m.grids[m.node(GridId(id)).unwrap().0];
         for k in 0..3 {
             assert!(
                 (g.x[k] - x[k]).abs() < 1e-12,

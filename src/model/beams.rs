@@ -5,12 +5,12 @@
 use super::dof_set::DofSet;
 use super::error::ModelError;
 use super::grids::{GridPoint, lookup};
-use super::ids::{GridId, NodeIndex};
+use super::ids::NodeIndex;
 use super::property::BeamProperty;
 use crate::bdf::Deck;
 use crate::bdf::cards::{BeamCard, OffsetFrame, Orientation};
 use crate::math::Vec3;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// Which kind of two-node beam an element is (the card it came from).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -60,9 +60,9 @@ pub struct BeamElement {
 pub(super) fn resolve(
     deck: &Deck,
     grids: &[GridPoint],
-    grid_index: &HashMap<GridId, NodeIndex>,
+    grid_index: &crate::model::IdIndex,
     beam_properties: &[BeamProperty],
-    prop_index: &HashMap<u32, usize>,
+    prop_index: &FxHashMap<u32, usize>,
 ) -> Result<Vec<BeamElement>, ModelError> {
     let frame_vec = |f: OffsetFrame, v: &[f64; 3], g: NodeIndex| -> Vec3 {
         let v = Vec3::new(v[0], v[1], v[2]);
@@ -71,19 +71,20 @@ pub(super) fn resolve(
             _ => grids[g.0].cd_basis * v,
         }
     };
-    let mut beams = Vec::with_capacity(deck.beams.len());
-    for b in &deck.beams {
+    super::resolve_all(&deck.beams, |b| {
         let kind = BeamKind::from(b.card);
         let card_name = kind.card_name();
         let na = lookup(grid_index, card_name, b.id, "grid (GA)", b.ga, &b.loc)?;
         let nb = lookup(grid_index, card_name, b.id, "grid (GB)", b.gb, &b.loc)?;
-        let property = *prop_index.get(&b.pid).ok_or(ModelError::MissingReference {
-            card: card_name,
-            id: b.id,
-            what: "property",
-            target: b.pid,
-            loc: b.loc.clone(),
-        })?;
+        let property = *prop_index
+            .get(&b.pid)
+            .ok_or_else(|| ModelError::MissingReference {
+                card: card_name,
+                id: b.id,
+                what: "property",
+                target: b.pid,
+                loc: b.loc.clone(),
+            })?;
         let pcard = beam_properties[property].card;
         if (kind == BeamKind::Cbar) != matches!(pcard, "PBAR" | "PBARL") {
             return Err(ModelError::Invalid {
@@ -131,7 +132,7 @@ pub(super) fn resolve(
                 "offsets in the element system (OFFT with 'O') are not supported".into(),
             ));
         }
-        beams.push(BeamElement {
+        Ok(BeamElement {
             id: b.id,
             kind,
             nodes: [na, nb],
@@ -141,7 +142,6 @@ pub(super) fn resolve(
             pin_a: b.pa.into(),
             pin_b: b.pb.into(),
             property,
-        });
-    }
-    Ok(beams)
+        })
+    })
 }

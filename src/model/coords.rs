@@ -6,7 +6,7 @@ use super::error::ModelError;
 use crate::bdf::cards::{CoordKind, Cord1, Cord2};
 use crate::bdf::{Deck, Location};
 use crate::math::{Mat3, Vec3};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// A coordinate system in the basic frame. Angles of cylindrical and spherical systems are in
 /// degrees in the BDF, as Nastran has them.
@@ -106,10 +106,13 @@ impl CoordSystem {
 
 /// Resolve every coordinate system and every grid position. Returns the systems by id and the
 /// basic positions of the grids in deck order.
-pub(crate) fn resolve(deck: &Deck) -> Result<(HashMap<u32, CoordSystem>, Vec<Vec3>), ModelError> {
-    let mut systems: HashMap<u32, CoordSystem> = HashMap::new();
+pub(crate) fn resolve(
+    deck: &Deck,
+    grid_index: &crate::model::IdIndex,
+) -> Result<(FxHashMap<u32, CoordSystem>, Vec<Vec3>), ModelError> {
+    let mut systems: FxHashMap<u32, CoordSystem> = FxHashMap::default();
     systems.insert(0, CoordSystem::basic());
-    let mut defined: HashMap<u32, Location> = HashMap::new();
+    let mut defined: FxHashMap<u32, Location> = FxHashMap::default();
     for (id, loc) in deck
         .cord2
         .iter()
@@ -133,12 +136,6 @@ pub(crate) fn resolve(deck: &Deck) -> Result<(HashMap<u32, CoordSystem>, Vec<Vec
             });
         }
     }
-    let grid_pos_index: HashMap<u32, usize> = deck
-        .grids
-        .iter()
-        .enumerate()
-        .map(|(i, g)| (g.id, i))
-        .collect();
     let mut pos: Vec<Option<Vec3>> = vec![None; deck.grids.len()];
     let mut pending2: Vec<&Cord2> = deck.cord2.iter().collect();
     let mut pending1: Vec<&Cord1> = deck.cord1.iter().collect();
@@ -176,9 +173,9 @@ pub(crate) fn resolve(deck: &Deck) -> Result<(HashMap<u32, CoordSystem>, Vec<Vec
             let mut p = [Vec3::zeros(); 3];
             let mut ok = true;
             for k in 0..3 {
-                let gi = *grid_pos_index
-                    .get(&c.g[k])
-                    .ok_or(ModelError::MissingReference {
+                let gi = grid_index
+                    .get(c.g[k])
+                    .ok_or_else(|| ModelError::MissingReference {
                         card: "CORD1",
                         id: c.id,
                         what: "grid",

@@ -4,10 +4,10 @@
 use super::coords::CoordSystem;
 use super::dof_set::DofSet;
 use super::error::ModelError;
-use super::ids::{GridId, NodeIndex};
+use super::ids::{GridId, IdIndex, NodeIndex};
 use crate::bdf::{Deck, Location};
 use crate::math::{Mat3, Vec3};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// A grid point.
 #[derive(Debug, Clone)]
@@ -23,39 +23,43 @@ pub struct GridPoint {
     pub ps: DofSet,
 }
 
-/// The grids of `deck` at their basic-frame `positions` (same order), each with its CD basis,
-/// and the index of every grid id.
+/// The position of every grid id of `deck` among its GRID cards (= its [`NodeIndex`]), or the
+/// error naming a grid id given twice.
+pub(super) fn index(deck: &Deck) -> Result<IdIndex, ModelError> {
+    super::check_unique("GRID", deck.grids.iter().map(|g| (g.id, &g.loc)))
+}
+
+/// The grids of `deck` at their basic-frame `positions` (same order), each with its CD basis.
 pub(super) fn resolve(
     deck: &Deck,
-    coords: &HashMap<u32, CoordSystem>,
+    coords: &FxHashMap<u32, CoordSystem>,
     positions: &[Vec3],
-) -> Result<(Vec<GridPoint>, HashMap<GridId, NodeIndex>), ModelError> {
-    let mut grids = Vec::with_capacity(deck.grids.len());
-    let mut grid_index = HashMap::with_capacity(deck.grids.len());
-    for (i, g) in deck.grids.iter().enumerate() {
-        let cs = coords.get(&g.cd).ok_or(ModelError::MissingReference {
-            card: "GRID",
-            id: g.id,
-            what: "coordinate system (CD)",
-            target: g.cd,
-            loc: g.loc.clone(),
-        })?;
-        let x = positions[i];
-        grids.push(GridPoint {
+) -> Result<Vec<GridPoint>, ModelError> {
+    let with_position: Vec<(&crate::bdf::cards::Grid, &Vec3)> =
+        deck.grids.iter().zip(positions).collect();
+    super::resolve_all(&with_position, |&(g, x)| {
+        let cs = coords
+            .get(&g.cd)
+            .ok_or_else(|| ModelError::MissingReference {
+                card: "GRID",
+                id: g.id,
+                what: "coordinate system (CD)",
+                target: g.cd,
+                loc: g.loc.clone(),
+            })?;
+        Ok(GridPoint {
             id: GridId(g.id),
-            x,
-            cd_basis: cs.basis_at(&x),
+            x: *x,
+            cd_basis: cs.basis_at(x),
             cd: g.cd,
             ps: g.ps.into(),
-        });
-        grid_index.insert(GridId(g.id), NodeIndex(i));
-    }
-    Ok((grids, grid_index))
+        })
+    })
 }
 
 /// The index of grid `g` that `card` `id` references as `what`, or the missing-reference error.
 pub(super) fn lookup(
-    grid_index: &HashMap<GridId, NodeIndex>,
+    grid_index: &IdIndex,
     card: &'static str,
     id: u32,
     what: &'static str,
@@ -63,9 +67,9 @@ pub(super) fn lookup(
     loc: &Location,
 ) -> Result<NodeIndex, ModelError> {
     grid_index
-        .get(&GridId(g))
-        .copied()
-        .ok_or(ModelError::MissingReference {
+        .get(g)
+        .map(NodeIndex)
+        .ok_or_else(|| ModelError::MissingReference {
             card,
             id,
             what,

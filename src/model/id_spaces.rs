@@ -7,9 +7,6 @@
 
 use super::{ModelError, check_unique};
 use crate::bdf::{Deck, Issue, Location, RawCard, Scope};
-use crate::model::GridId;
-use crate::model::NodeIndex;
-use std::collections::HashMap;
 
 /// Element ids: unique among beams and rigid elements, unique among masses; a mass with the id
 /// of an element is an [`Issue`] of scope [`Scope::Reading`].
@@ -35,7 +32,7 @@ pub(crate) fn check_elements(deck: &Deck, issues: &mut Vec<Issue>) -> Result<(),
         }
     };
     for m in &deck.conm2s {
-        if let Some(&i) = elements.get(&m.id) {
+        if let Some(i) = elements.get(m.id) {
             issues.push(Issue::at(
                 m.loc.clone(),
                 Some("CONM2"),
@@ -76,7 +73,7 @@ fn grid_fields(card: &str) -> &'static [usize] {
 /// [`Scope::Analysis`] issue per card (Nastran would refuse the deck).
 pub(crate) fn check_unsupported_grids(
     unsupported: &[RawCard],
-    grid_index: &HashMap<GridId, NodeIndex>,
+    grid_index: &crate::model::IdIndex,
     issues: &mut Vec<Issue>,
 ) {
     for c in unsupported {
@@ -84,7 +81,7 @@ pub(crate) fn check_unsupported_grids(
             .iter()
             .filter_map(|&i| c.fields.get(i - 1))
             .filter_map(|t| t.parse::<u32>().ok())
-            .filter(|&g| g != 0 && !grid_index.contains_key(&GridId(g)))
+            .filter(|&g| g != 0 && !grid_index.contains(g))
             .collect();
         if !missing.is_empty() {
             issues.push(Issue::at(

@@ -5,7 +5,7 @@ use super::GridPoint;
 use super::coords::CoordSystem;
 use super::dof_set::DofSet;
 use super::error::ModelError;
-use super::ids::{GridId, NodeIndex};
+use super::ids::NodeIndex;
 use crate::bdf::Deck;
 use crate::bdf::cards::NodalLoadKind;
 use crate::math::Vec3;
@@ -66,8 +66,8 @@ pub struct LoadData {
 impl LoadData {
     pub(crate) fn from_deck(
         deck: &Deck,
-        grid_index: &HashMap<GridId, NodeIndex>,
-        coords: &HashMap<u32, CoordSystem>,
+        grid_index: &crate::model::IdIndex,
+        coords: &rustc_hash::FxHashMap<u32, CoordSystem>,
         grids: &[GridPoint],
     ) -> Result<Self, ModelError> {
         let mut d = LoadData::default();
@@ -76,22 +76,24 @@ impl LoadData {
                 NodalLoadKind::Force => "FORCE",
                 NodalLoadKind::Moment => "MOMENT",
             };
-            let node = *grid_index
-                .get(&GridId(l.grid))
-                .ok_or(ModelError::MissingReference {
+            let node = grid_index.get(l.grid).map(NodeIndex).ok_or_else(|| {
+                ModelError::MissingReference {
                     card,
                     id: l.sid,
                     what: "grid",
                     target: l.grid,
                     loc: l.loc.clone(),
-                })?;
-            let cs = coords.get(&l.cid).ok_or(ModelError::MissingReference {
-                card,
-                id: l.sid,
-                what: "coordinate system",
-                target: l.cid,
-                loc: l.loc.clone(),
+                }
             })?;
+            let cs = coords
+                .get(&l.cid)
+                .ok_or_else(|| ModelError::MissingReference {
+                    card,
+                    id: l.sid,
+                    what: "coordinate system",
+                    target: l.cid,
+                    loc: l.loc.clone(),
+                })?;
             let v = cs.basis_at(&grids[node.0].x) * Vec3::new(l.n[0], l.n[1], l.n[2]) * l.scale;
             let (force, moment) = match l.kind {
                 NodalLoadKind::Force => (v, Vec3::zeros()),
@@ -104,13 +106,15 @@ impl LoadData {
             });
         }
         for g in &deck.gravs {
-            let cs = coords.get(&g.cid).ok_or(ModelError::MissingReference {
-                card: "GRAV",
-                id: g.sid,
-                what: "coordinate system",
-                target: g.cid,
-                loc: g.loc.clone(),
-            })?;
+            let cs = coords
+                .get(&g.cid)
+                .ok_or_else(|| ModelError::MissingReference {
+                    card: "GRAV",
+                    id: g.sid,
+                    what: "coordinate system",
+                    target: g.cid,
+                    loc: g.loc.clone(),
+                })?;
             let a = cs.axes * Vec3::new(g.n[0], g.n[1], g.n[2]) * g.a;
             *d.grav_sets.entry(g.sid).or_insert_with(Vec3::zeros) += a;
         }
@@ -139,16 +143,15 @@ impl LoadData {
         }
         for s in &deck.spcs {
             for e in &s.entries {
-                let node =
-                    *grid_index
-                        .get(&GridId(e.grid))
-                        .ok_or(ModelError::MissingReference {
-                            card: "SPC",
-                            id: s.sid,
-                            what: "grid",
-                            target: e.grid,
-                            loc: s.loc.clone(),
-                        })?;
+                let node = grid_index.get(e.grid).map(NodeIndex).ok_or_else(|| {
+                    ModelError::MissingReference {
+                        card: "SPC",
+                        id: s.sid,
+                        what: "grid",
+                        target: e.grid,
+                        loc: s.loc.clone(),
+                    }
+                })?;
                 d.spc_sets.entry(s.sid).or_default().push(SpcItem {
                     node,
                     components: e.components.into(),

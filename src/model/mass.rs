@@ -19,46 +19,98 @@ pub struct MassProperties {
     pub beam_mass_kg: f64,
 }
 
-pub(super) fn mass_properties(model: &Model) -> MassProperties {
-    // Collect (mass, position, own inertia about its centre) items.
-    let mut items: Vec<(f64, Vec3, Mat3)> = Vec::new();
-    let mut point_mass = 0.0;
-    for m in &model.masses {
-        items.push((m.mass, model.grids[m.node.0].x + m.offset, m.inertia));
-        point_mass += m.mass;
-    }
-    let mut beam_mass = 0.0;
-    let gauss3 = crate::math::quadrature::gauss_legendre_unit(3);
-    for b in &model.beams {
-        let p = &model.beam_properties[b.property];
-        let (xa, xb) = model.beam_ends(b);
-        let len = (xb - xa).norm();
-        for k in 0..p.stations.len() - 1 {
-            let (s0, s1) = (p.stations[k].xb, p.stations[k + 1].xb);
-            // Three Gauss points: exact for the cubic integrands of a linearly varying mass.
-            for &(g, w) in &gauss3 {
-                let s = s0 + g * (s1 - s0);
-                let dm = p.mass_per_length_at(s) * len * (s1 - s0) * w;
-                if dm != 0.0 {
-                    items.push((dm, xa + (xb - xa) * s, Mat3::zeros()));
-                    beam_mass += dm;
-                }
+/// Items per chunk of the partial sums: fixed, so the sums do not depend on the thread count.
+const CHUNK: usize = 4096;
+
+/// `f` of consecutive chunks of `items`, summed in order (the chunks in parallel).
+fn sum_chunks<T: Sync, S: Send + std::iter::Sum<S>>(
+    items: &[T],
+    f: impl Fn(&[T]) -> S + Sync + Send,
+) -> S {
+    use rayon::prelude::*;
+    let parts: Vec<S> = items.par_chunks(CHUNK).map(f).collect();
+    parts.into_iter().sum()
+}
+
+/// The mass items of one beam: `visit(dm, x)` at three Gauss points per station segment (exact
+/// for the cubic integrands of a linearly varying mass per length).
+fn beam_items(
+    model: &Model,
+    b: &super::BeamElement,
+    gauss3: &[(f64, f64)],
+    mut visit: impl FnMut(f64, Vec3),
+) {
+    let p = &model.beam_properties[b.property];
+    let (xa, xb) = model.beam_ends(b);
+    let len = (xb - xa).norm();
+    for k in 0..p.stations.len() - 1 {
+        let (s0, s1) = (p.stations[k].xb, p.stations[k + 1].xb);
+        for &(g, w) in gauss3 {
+            let s = s0 + g * (s1 - s0);
+            let dm = p.mass_per_length_at(s) * len * (s1 - s0) * w;
+            if dm != 0.0 {
+                visit(dm, xa + (xb - xa) * s);
             }
         }
     }
-    // The beam integrands (linear mass per length times a quadratic in s) are cubic, so the
-    // three Gauss points per segment give the line's CG and second moments exactly.
-    let total: f64 = items.iter().map(|(m, _, _)| m).sum();
+}
+
+/// Mass, first moment.
+#[derive(Clone, Copy)]
+struct Moments(f64, Vec3);
+
+impl std::iter::Sum for Moments {
+    fn sum<I: Iterator<Item = Moments>>(it: I) -> Self {
+        it.fold(Moments(0.0, Vec3::zeros()), |a, b| {
+            Moments(a.0 + b.0, a.1 + b.1)
+        })
+    }
+}
+
+/// Inertia about the point `c` of a mass `m` at `x` with its own inertia `own`.
+fn about(c: &Vec3, m: f64, x: &Vec3, own: &Mat3) -> Mat3 {
+    let r = x - c;
+    own + (Mat3::identity() * r.norm_squared() - r * r.transpose()) * m
+}
+
+pub(super) fn mass_properties(model: &Model) -> MassProperties {
+    let gauss3 = crate::math::quadrature::gauss_legendre_unit(3);
+    let point_x = |m: &super::PointMass| model.grids[m.node.0].x + m.offset;
+    // First pass: mass and first moment, point masses and beams apart.
+    let points: Moments = sum_chunks(&model.masses, |ms| {
+        ms.iter()
+            .map(|m| Moments(m.mass, point_x(m) * m.mass))
+            .sum()
+    });
+    let beams: Moments = sum_chunks(&model.beams, |bs| {
+        let mut acc = Moments(0.0, Vec3::zeros());
+        for b in bs {
+            beam_items(model, b, &gauss3, |dm, x| {
+                acc.0 += dm;
+                acc.1 += x * dm;
+            });
+        }
+        acc
+    });
+    let total = points.0 + beams.0;
     let cg = if total > 0.0 {
-        items.iter().fold(Vec3::zeros(), |a, (m, x, _)| a + x * *m) / total
+        (points.1 + beams.1) / total
     } else {
         Vec3::zeros()
     };
-    let mut inertia = Mat3::zeros();
-    for (m, x, own) in &items {
-        let r = x - cg;
-        inertia += own + (Mat3::identity() * r.norm_squared() - r * r.transpose()) * *m;
-    }
+    // Second pass: the inertia about the CG (no cancellation of large moments about the origin).
+    let inertia = sum_chunks(&model.masses, |ms| {
+        ms.iter()
+            .map(|m| about(&cg, m.mass, &point_x(m), &m.inertia))
+            .sum::<Mat3>()
+    }) + sum_chunks(&model.beams, |bs| {
+        let mut acc = Mat3::zeros();
+        let zero = Mat3::zeros();
+        for b in bs {
+            beam_items(model, b, &gauss3, |dm, x| acc += about(&cg, dm, &x, &zero));
+        }
+        acc
+    });
     let to_arr = |v: &Mat3| {
         [
             [v[(0, 0)], v[(0, 1)], v[(0, 2)]],
@@ -70,7 +122,7 @@ pub(super) fn mass_properties(model: &Model) -> MassProperties {
         total_kg: total,
         cg_m: [cg.x, cg.y, cg.z],
         inertia_cg_kgm2: to_arr(&inertia),
-        point_mass_kg: point_mass,
-        beam_mass_kg: beam_mass,
+        point_mass_kg: points.0,
+        beam_mass_kg: beams.0,
     }
 }

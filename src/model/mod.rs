@@ -30,7 +30,7 @@ pub use coords::CoordSystem;
 pub use dof_set::DofSet;
 pub use error::ModelError;
 pub use grids::GridPoint;
-pub use ids::{GridId, NodeIndex};
+pub use ids::{GridId, IdIndex, NodeIndex};
 pub use mass::MassProperties;
 pub use point_masses::PointMass;
 pub use property::{BeamProperty, Material, Section, Station};
@@ -38,14 +38,17 @@ pub use rigid::RigidLink;
 
 use crate::bdf::{Deck, Issue, Location, Subcase};
 use crate::math::Vec3;
+use rayon::prelude::*;
+use rustc_hash::FxHashMap;
 use std::collections::{BTreeMap, HashMap};
 
 /// The cross-referenced structural model.
 #[derive(Debug, Clone)]
 pub struct Model {
     pub grids: Vec<GridPoint>,
-    pub grid_index: HashMap<GridId, NodeIndex>,
-    pub coords: HashMap<u32, CoordSystem>,
+    /// Position of every grid id in [`Model::grids`] (see [`Model::node`]).
+    pub grid_index: IdIndex,
+    pub coords: FxHashMap<u32, CoordSystem>,
     pub beams: Vec<BeamElement>,
     pub beam_properties: Vec<BeamProperty>,
     pub masses: Vec<PointMass>,
@@ -65,25 +68,47 @@ pub struct Model {
     pub unmodelled_structure: BTreeMap<String, usize>,
 }
 
+/// The position of every id in `items`, or the error naming the first id given twice (and
+/// where it was given first).
 fn check_unique<'a>(
     card: &'static str,
-    items: impl Iterator<Item = (u32, &'a Location)>,
-) -> Result<HashMap<u32, usize>, ModelError> {
-    let mut seen: HashMap<u32, usize> = HashMap::new();
-    let mut locs: Vec<&Location> = Vec::new();
-    for (i, (id, loc)) in items.enumerate() {
-        if let Some(&j) = seen.get(&id) {
+    items: impl Iterator<Item = (u32, &'a Location)> + Clone,
+) -> Result<IdIndex, ModelError> {
+    let (count, max_id) = items
+        .clone()
+        .fold((0usize, 0u32), |(n, m), (id, _)| (n + 1, m.max(id)));
+    let mut seen = IdIndex::for_ids(count, max_id);
+    for (i, (id, loc)) in items.clone().enumerate() {
+        if let Some(j) = seen.insert(id, i) {
+            let first = items.clone().nth(j).map(|(_, l)| l.clone());
             return Err(ModelError::Duplicate {
                 card,
                 id,
                 loc: loc.clone(),
-                first: locs[j].clone(),
+                first: first.unwrap_or_else(|| loc.clone()),
             });
         }
-        seen.insert(id, i);
-        locs.push(loc);
     }
     Ok(seen)
+}
+
+/// Items at or above this count are resolved in parallel.
+const PARALLEL_ITEMS: usize = 8192;
+
+/// `f` of every item, in order, in parallel for long lists; the error is the one of the first
+/// item that fails, as a sequential loop would report it.
+fn resolve_all<T: Sync, U: Send>(
+    items: &[T],
+    f: impl Fn(&T) -> Result<U, ModelError> + Sync,
+) -> Result<Vec<U>, ModelError> {
+    if items.len() < PARALLEL_ITEMS {
+        return items.iter().map(&f).collect();
+    }
+    match items.par_iter().map(&f).collect() {
+        Ok(v) => Ok(v),
+        // Some item failed: find the first one in order.
+        Err(_) => items.iter().map(&f).collect(),
+    }
 }
 
 impl Model {
@@ -92,9 +117,9 @@ impl Model {
         let wtmass = deck.wtmass();
         let mut warnings = deck.warnings.clone();
         let mut issues = deck.issues.clone();
-        check_unique("GRID", deck.grids.iter().map(|g| (g.id, &g.loc)))?;
-        let (coords, positions) = coords::resolve(deck)?;
-        let (grids, grid_index) = grids::resolve(deck, &coords, &positions)?;
+        let grid_index = grids::index(deck)?;
+        let (coords, positions) = coords::resolve(deck, &grid_index)?;
+        let grids = grids::resolve(deck, &coords, &positions)?;
 
         id_spaces::check_elements(deck, &mut issues)?;
         id_spaces::check_unsupported_grids(&deck.unsupported, &grid_index, &mut issues);
@@ -151,7 +176,7 @@ impl Model {
 
     /// Dense index of a grid id.
     pub fn node(&self, id: GridId) -> Option<NodeIndex> {
-        self.grid_index.get(&id).copied()
+        self.grid_index.get(id.0).map(NodeIndex)
     }
 
     /// Mass properties of the whole model (basic frame).

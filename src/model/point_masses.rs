@@ -5,10 +5,10 @@
 use super::coords::CoordSystem;
 use super::error::ModelError;
 use super::grids::{GridPoint, lookup};
-use super::ids::{GridId, NodeIndex};
+use super::ids::NodeIndex;
 use crate::bdf::Deck;
 use crate::math::{Mat3, Vec3};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// A concentrated mass (CONM2), in the basic frame, kg and kg m^2.
 #[derive(Debug, Clone)]
@@ -26,12 +26,11 @@ pub struct PointMass {
 pub(super) fn resolve(
     deck: &Deck,
     grids: &[GridPoint],
-    grid_index: &HashMap<GridId, NodeIndex>,
-    coords: &HashMap<u32, CoordSystem>,
+    grid_index: &crate::model::IdIndex,
+    coords: &FxHashMap<u32, CoordSystem>,
     wtmass: f64,
 ) -> Result<Vec<PointMass>, ModelError> {
-    let mut masses = Vec::with_capacity(deck.conm2s.len());
-    for m in &deck.conm2s {
+    super::resolve_all(&deck.conm2s, |m| {
         let n = lookup(grid_index, "CONM2", m.id, "grid", m.g, &m.loc)?;
         let gx = grids[n.0].x;
         let x = Vec3::new(m.x[0], m.x[1], m.x[2]);
@@ -42,7 +41,7 @@ pub(super) fn resolve(
             cid => {
                 let cs = coords
                     .get(&(cid as u32))
-                    .ok_or(ModelError::MissingReference {
+                    .ok_or_else(|| ModelError::MissingReference {
                         card: "CONM2",
                         id: m.id,
                         what: "coordinate system",
@@ -61,13 +60,12 @@ pub(super) fn resolve(
                 loc: m.loc.clone(),
             });
         }
-        masses.push(PointMass {
+        Ok(PointMass {
             id: m.id,
             node: n,
             mass: m.mass * wtmass,
             offset,
             inertia: inertia * wtmass,
-        });
-    }
-    Ok(masses)
+        })
+    })
 }

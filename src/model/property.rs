@@ -8,7 +8,7 @@
 use super::error::ModelError;
 use super::sections;
 use crate::bdf::{Deck, Location};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// Material of a beam (MAT1): moduli in Pa, density in kg/m^3 (after WTMASS).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -131,13 +131,13 @@ impl BeamProperty {
 /// PBEAM offsets.
 pub(super) fn resolve(
     deck: &Deck,
-    mats: &HashMap<u32, usize>,
+    mats: &crate::model::IdIndex,
     wtmass: f64,
     warnings: &mut Vec<String>,
-) -> Result<(Vec<BeamProperty>, HashMap<u32, usize>), ModelError> {
+) -> Result<(Vec<BeamProperty>, FxHashMap<u32, usize>), ModelError> {
     let material =
         |card: &'static str, pid: u32, mid: u32, loc: &Location| -> Result<Material, ModelError> {
-            let m = &deck.mat1s[*mats.get(&mid).ok_or(ModelError::MissingReference {
+            let m = &deck.mat1s[mats.get(mid).ok_or_else(|| ModelError::MissingReference {
                 card,
                 id: pid,
                 what: "material",
@@ -172,7 +172,7 @@ pub(super) fn resolve(
             .collect()
     };
     let mut beam_properties = Vec::new();
-    let mut prop_index: HashMap<u32, usize> = HashMap::new();
+    let mut prop_index: FxHashMap<u32, usize> = FxHashMap::default();
     for p in &deck.pbeams {
         let k = |v: f64| (v > 0.0).then_some(v);
         prop_index.insert(p.id, beam_properties.len());

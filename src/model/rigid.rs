@@ -5,9 +5,8 @@
 use super::dof_set::DofSet;
 use super::error::ModelError;
 use super::grids::lookup;
-use super::ids::{GridId, NodeIndex};
+use super::ids::NodeIndex;
 use crate::bdf::{Components, Deck};
-use std::collections::HashMap;
 
 /// A rigid element: the listed components of the dependent grids follow the independent grid
 /// rigidly (RBE2, RBAR, RBAR1).
@@ -25,7 +24,7 @@ pub struct RigidLink {
 /// The rigid elements of `deck`: RBE2s, then RBARs and RBAR1s.
 pub(super) fn resolve(
     deck: &Deck,
-    grid_index: &HashMap<GridId, NodeIndex>,
+    grid_index: &crate::model::IdIndex,
 ) -> Result<Vec<RigidLink>, ModelError> {
     let mut rigid = Vec::new();
     for r in &deck.rbe2s {
