@@ -66,6 +66,15 @@ pub struct Part {
     pub loc: Location,
 }
 
+/// Append `src` to `dst`; an empty `dst` takes `src`'s buffer (no copy).
+fn join<T>(dst: &mut Vec<T>, src: Vec<T>) {
+    if dst.is_empty() {
+        *dst = src;
+    } else {
+        dst.extend(src);
+    }
+}
+
 fn bump(map: &mut BTreeMap<String, usize>, name: &str) {
     match map.get_mut(name) {
         Some(n) => *n += 1,
@@ -227,34 +236,34 @@ impl Deck {
             issues,
             parts,
         } = other;
-        self.files.extend(files);
-        self.grids.extend(grids);
-        self.cord2.extend(cord2);
-        self.cord1.extend(cord1);
-        self.beams.extend(beams);
-        self.pbeams.extend(pbeams);
-        self.pbars.extend(pbars);
-        self.pshapes.extend(pshapes);
-        self.mat1s.extend(mat1s);
-        self.conm2s.extend(conm2s);
-        self.rbe2s.extend(rbe2s);
-        self.rbars.extend(rbars);
-        self.spcs.extend(spcs);
-        self.nodal_loads.extend(nodal_loads);
-        self.load_combinations.extend(load_combinations);
-        self.gravs.extend(gravs);
-        self.params.extend(params);
-        self.eigrls.extend(eigrls);
-        self.unsupported.extend(unsupported);
+        join(&mut self.files, files);
+        join(&mut self.grids, grids);
+        join(&mut self.cord2, cord2);
+        join(&mut self.cord1, cord1);
+        join(&mut self.beams, beams);
+        join(&mut self.pbeams, pbeams);
+        join(&mut self.pbars, pbars);
+        join(&mut self.pshapes, pshapes);
+        join(&mut self.mat1s, mat1s);
+        join(&mut self.conm2s, conm2s);
+        join(&mut self.rbe2s, rbe2s);
+        join(&mut self.rbars, rbars);
+        join(&mut self.spcs, spcs);
+        join(&mut self.nodal_loads, nodal_loads);
+        join(&mut self.load_combinations, load_combinations);
+        join(&mut self.gravs, gravs);
+        join(&mut self.params, params);
+        join(&mut self.eigrls, eigrls);
+        join(&mut self.unsupported, unsupported);
         for (k, v) in card_counts {
             *self.card_counts.entry(k).or_insert(0) += v;
         }
         for (k, v) in unsupported_counts {
             *self.unsupported_counts.entry(k).or_insert(0) += v;
         }
-        self.warnings.extend(warnings);
-        self.issues.extend(issues);
-        self.parts.extend(parts);
+        join(&mut self.warnings, warnings);
+        join(&mut self.issues, issues);
+        join(&mut self.parts, parts);
     }
 
     /// Total number of bulk cards read.

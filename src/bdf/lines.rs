@@ -46,13 +46,47 @@ impl CardBuffer {
         self.active = true;
     }
 
-    fn push_field(&mut self, text: &str, line: u32, column_field: u8) {
-        let t = trim_spaces(text);
-        let start = self.buf.len() as u32;
-        self.buf.push_str(t);
+    /// Copy a physical line's data into the buffer (one copy per line, not per field) and
+    /// return where it starts: its fields are then pushed as ranges of it.
+    fn push_line(&mut self, data: &str) -> usize {
+        let base = self.buf.len();
+        self.buf.push_str(data);
+        base
+    }
+
+    /// Push the field `data[a..b]` (clipped to the data, blanks trimmed) of the line copied at
+    /// `base` by [`Self::push_line`].
+    fn push_range(
+        &mut self,
+        base: usize,
+        data: &str,
+        a: usize,
+        b: usize,
+        line: u32,
+        column_field: u8,
+    ) {
+        let bytes = data.as_bytes();
+        let (mut i, mut j) = (a.min(bytes.len()), b.min(bytes.len()));
+        while i < j && bytes[i] == b' ' {
+            i += 1;
+        }
+        while j > i && bytes[j - 1] == b' ' {
+            j -= 1;
+        }
         self.spans.push(Span {
-            start,
-            end: self.buf.len() as u32,
+            start: (base + i) as u32,
+            end: (base + j) as u32,
+            line,
+            column_field,
+        });
+    }
+
+    /// Push a blank field.
+    fn push_blank(&mut self, line: u32, column_field: u8) {
+        let at = self.buf.len() as u32;
+        self.spans.push(Span {
+            start: at,
+            end: at,
             line,
             column_field,
         });
@@ -63,7 +97,7 @@ impl CardBuffer {
     fn close_large_half(&mut self, line: u32) {
         if self.large_half {
             for k in 0..4 {
-                self.push_field("", line, 6 + k);
+                self.push_blank(line, 6 + k);
             }
             self.large_half = false;
         }
@@ -76,20 +110,6 @@ impl CardBuffer {
             None => "",
         }
     }
-}
-
-/// Trim blanks (the text is ASCII: byte positions are char boundaries).
-fn trim_spaces(t: &str) -> &str {
-    let b = t.as_bytes();
-    let mut i = 0;
-    let mut j = b.len();
-    while i < j && b[i] == b' ' {
-        i += 1;
-    }
-    while j > i && b[j - 1] == b' ' {
-        j -= 1;
-    }
-    &t[i..j]
 }
 
 /// How a physical bulk-data line starts.
@@ -124,7 +144,7 @@ impl<'a> Iterator for LineIter<'a> {
             return None;
         }
         let rest = &self.text[self.pos..];
-        let (line, adv) = match rest.find('\n') {
+        let (line, adv) = match memchr::memchr(b'\n', rest.as_bytes()) {
             Some(e) => (&rest[..e], e + 1),
             None => (rest, rest.len()),
         };
@@ -148,37 +168,30 @@ pub(crate) struct LineScan {
     pub bad: Option<usize>,
 }
 
-/// Scan a line once: comment start, commas, tabs, blank, invalid characters.
+/// Scan a line: comment start, commas, tabs, blank, invalid characters. The data part is
+/// checked without branches per byte (a loop the compiler turns into vector code).
 pub(crate) fn scan_line(b: &[u8]) -> LineScan {
-    let mut s = LineScan {
-        data_end: b.len(),
-        has_comma: false,
-        has_tab: false,
-        blank: true,
-        bad: None,
-    };
-    for (i, &c) in b.iter().enumerate() {
-        match c {
-            b'$' => {
-                s.data_end = i;
-                break;
-            }
-            b' ' => {}
-            b',' => {
-                s.has_comma = true;
-                s.blank = false;
-            }
-            b'\t' => s.has_tab = true,
-            0x21..=0x7e => s.blank = false,
-            _ => {
-                if s.bad.is_none() {
-                    s.bad = Some(i);
-                }
-                s.blank = false;
-            }
-        }
+    let data_end = memchr::memchr(b'$', b).unwrap_or(b.len());
+    let data = &b[..data_end];
+    let (mut comma, mut tab, mut filled, mut bad) = (false, false, false, false);
+    for &c in data {
+        comma |= c == b',';
+        tab |= c == b'\t';
+        filled |= c != b' ' && c != b'\t';
+        bad |= !(0x20..=0x7e).contains(&c) && c != b'\t';
     }
-    s
+    LineScan {
+        data_end,
+        has_comma: comma,
+        has_tab: tab,
+        blank: !filled,
+        bad: if bad {
+            data.iter()
+                .position(|&c| !(0x20..=0x7e).contains(&c) && c != b'\t')
+        } else {
+            None
+        },
+    }
 }
 
 /// Remove a `$` comment (if any) from a line.
@@ -190,7 +203,7 @@ pub(crate) fn strip_comment(line: &str) -> &str {
 }
 
 fn memchr_dollar(b: &[u8]) -> Option<usize> {
-    b.iter().position(|&c| c == b'$')
+    memchr::memchr(b'$', b)
 }
 
 /// Expand tabs to the next multiple of 8 columns into `out`.
@@ -212,8 +225,20 @@ pub(crate) fn expand_tabs(line: &str, out: &mut String) {
 }
 
 fn is_marker(first: &str) -> bool {
-    let t = first.trim();
+    let t = first.trim_ascii();
     t.is_empty() || t.starts_with('+') || t.starts_with('*')
+}
+
+/// A first field marking a large-field line: `GRID*`, `*name`.
+fn is_large(first: &str) -> bool {
+    let b = first.trim_ascii().as_bytes();
+    b.first() == Some(&b'*') || b.last() == Some(&b'*')
+}
+
+/// The card name in a first field, without blanks and the large-field `*`.
+fn card_name(first: &str) -> &str {
+    let name = first.trim_ascii();
+    name.strip_suffix('*').unwrap_or(name).trim_ascii()
 }
 
 /// Append the fields of one physical bulk line (comment stripped, tabs expanded, ASCII) to
@@ -238,21 +263,20 @@ where
     }
     let bytes = line.as_bytes();
     let len = bytes.len();
-    if len > 80 && !line[80..].trim().is_empty() {
+    if len > 80 && !line[80..].trim_ascii().is_empty() {
         warnings.push(format!(
             "{}:{lineno}: text past column 80 ignored ('{}')",
             file.display(),
-            line[80..].trim()
+            line[80..].trim_ascii()
         ));
     }
     let col = |a: usize, b: usize| -> &str { if a >= len { "" } else { &line[a..b.min(len)] } };
     let first = col(0, 8);
-    let large = first.trim_end().ends_with('*') || first.trim_start().starts_with('*');
+    let large = is_large(first);
     let kind = if is_marker(first) {
         LineKind::Continuation
     } else {
-        let name = first.trim();
-        LineKind::Card(name.strip_suffix('*').unwrap_or(name).trim())
+        LineKind::Card(card_name(first))
     };
     match kind {
         LineKind::Card(name) => {
@@ -267,17 +291,21 @@ where
             }
         }
     }
+    // Fields 2-9 (or 2-5 of large field) end at column 72; field 10 is a marker.
+    let data = &line[..len.min(72)];
     if large {
+        let base = card.push_line(data);
         for k in 0..4 {
             let a = 8 + 16 * k;
-            card.push_field(col(a, a + 16), lineno, 2 + k as u8);
+            card.push_range(base, data, a, a + 16, lineno, 2 + k as u8);
         }
         card.large_half = !card.large_half;
     } else {
         card.close_large_half(lineno);
+        let base = card.push_line(data);
         for k in 0..8 {
             let a = 8 + 8 * k;
-            card.push_field(col(a, a + 8), lineno, 2 + k as u8);
+            card.push_range(base, data, a, a + 8, lineno, 2 + k as u8);
         }
     }
     Ok(())
@@ -306,7 +334,7 @@ where
 {
     let mut tokens = line.split(',');
     let first = tokens.next().unwrap_or("");
-    let large = first.trim_end().ends_with('*') || first.trim_start().starts_with('*');
+    let large = is_large(first);
     if is_marker(first) {
         if !card.active {
             return Err(orphan_continuation(file, lineno, line).into());
@@ -315,14 +343,14 @@ where
         if card.active {
             on_new(card)?;
         }
-        let name = first.trim();
-        card.start(name.strip_suffix('*').unwrap_or(name).trim(), lineno);
+        card.start(card_name(first), lineno);
     }
     // A free-field line holds one logical line (8 data fields, 4 for large field) and then an
     // optional field-10 marker; a longer line carries further logical lines, each introduced by
     // its field-1 marker.
     let per_line = if large { 4 } else { 8 };
     let rest: Vec<&str> = tokens.collect();
+    let base = card.push_line(line);
     let mut k = 0usize;
     let mut group = 0usize;
     while k < rest.len() {
@@ -344,10 +372,12 @@ where
         }
         let end = (k + per_line).min(rest.len());
         for (j, t) in rest[k..end].iter().enumerate() {
-            card.push_field(t, lineno, 2 + j as u8);
+            // The token's place in the line (it is a slice of it).
+            let a = t.as_ptr() as usize - line.as_ptr() as usize;
+            card.push_range(base, line, a, a + t.len(), lineno, 2 + j as u8);
         }
         for j in end - k..per_line {
-            card.push_field("", lineno, 2 + j as u8);
+            card.push_blank(lineno, 2 + j as u8);
         }
         if large {
             card.large_half = !card.large_half;
@@ -357,7 +387,7 @@ where
     }
     if rest.is_empty() {
         for j in 0..per_line {
-            card.push_field("", lineno, 2 + j as u8);
+            card.push_blank(lineno, 2 + j as u8);
         }
         if large {
             card.large_half = !card.large_half;

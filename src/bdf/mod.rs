@@ -91,10 +91,11 @@ fn read_text(path: &Path) -> Result<String, BdfError> {
 }
 
 fn bytes_to_text(bytes: Vec<u8>, path: &Path) -> Result<String, BdfError> {
-    if let Some(offset) = bytes.iter().position(|&b| b == 0) {
+    // `contains` is a memchr: the common case (no NUL) without a byte loop.
+    if bytes.contains(&0) {
         return Err(BdfError::NotText {
             path: path.to_path_buf(),
-            offset,
+            offset: bytes.iter().position(|&b| b == 0).unwrap_or(0),
         });
     }
     String::from_utf8(bytes).map_err(|e| BdfError::NotText {
@@ -111,11 +112,45 @@ fn starts_with_word(line: &str, word: &str) -> bool {
         && t.get(word.len()).is_none_or(|c| !c.is_ascii_alphanumeric())
 }
 
-/// Where a top-level file starts: in the executive section if it has `CEND`, in case control if
-/// it has `BEGIN BULK` but no `CEND`, otherwise in the bulk data.
+/// Where a top-level file starts: in the executive section if it has `CEND` (before its first
+/// `BEGIN` line), in case control if it has `BEGIN BULK` but no `CEND` before it, otherwise in
+/// the bulk data (a part section's `BEGIN` first means the residual's bulk data came first).
+/// Long texts are scanned in pieces in parallel.
 fn initial_section(text: &str) -> Section {
-    let mut cend = false;
-    for line in text.lines() {
+    use rayon::prelude::*;
+    let pieces = line_pieces(text, PARALLEL_BYTES);
+    let found: Vec<SectionKeys> = pieces
+        .par_iter()
+        .map(|&(offset, piece)| section_keys(piece, offset))
+        .collect();
+    let begin = found.iter().find_map(|k| k.begin);
+    let cend = found
+        .iter()
+        .filter_map(|k| k.cend)
+        .any(|c| begin.is_none_or(|(b, _)| c < b));
+    match (begin, cend) {
+        (_, true) => Section::Executive,
+        (Some((_, true)), false) => Section::CaseControl,
+        _ => Section::Bulk,
+    }
+}
+
+/// The first `CEND` line and the first `BEGIN` line (is it `BEGIN BULK`?) of a piece of text,
+/// as byte offsets in the whole text.
+struct SectionKeys {
+    cend: Option<usize>,
+    begin: Option<(usize, bool)>,
+}
+
+fn section_keys(piece: &str, offset: usize) -> SectionKeys {
+    let mut keys = SectionKeys {
+        cend: None,
+        begin: None,
+    };
+    let mut pos = offset;
+    for line in piece.split_inclusive('\n') {
+        let at = pos;
+        pos += line.len();
         let first = line
             .trim_start()
             .as_bytes()
@@ -126,24 +161,32 @@ fn initial_section(text: &str) -> Section {
             continue;
         }
         let l = lines::strip_comment(line);
-        if starts_with_word(l, "CEND") {
-            cend = true;
+        if keys.cend.is_none() && starts_with_word(l, "CEND") {
+            keys.cend = Some(at);
         } else if starts_with_word(l, "BEGIN") {
-            if !syntax::begin_qualifier(l).is_empty() {
-                break; // a part section: the residual's bulk data came first
-            }
-            return if cend {
-                Section::Executive
-            } else {
-                Section::CaseControl
-            };
+            keys.begin = Some((at, syntax::begin_qualifier(l).is_empty()));
+            break;
         }
     }
-    if cend {
-        Section::Executive
-    } else {
-        Section::Bulk
+    keys
+}
+
+/// `text` cut at line ends into pieces of about `size` bytes (at least one piece), each with
+/// its byte offset.
+fn line_pieces(text: &str, size: usize) -> Vec<(usize, &str)> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    while start < text.len() || out.is_empty() {
+        let mut end = (start + size).min(text.len());
+        if let Some(nl) = text.as_bytes()[end..].iter().position(|&b| b == b'\n') {
+            end += nl + 1;
+        } else {
+            end = text.len();
+        }
+        out.push((start, &text[start..end]));
+        start = end;
     }
+    out
 }
 
 impl Reader {
@@ -419,13 +462,16 @@ impl Reader {
             }
         }
         bounds.push(text.len());
+        let newlines: Vec<u32> = bounds
+            .par_windows(2)
+            .map(|w| bytecount_newlines(&bytes[w[0]..w[1]]))
+            .collect();
         let pieces: Vec<(&str, u32)> = {
             let mut line = first_line;
             let mut v = Vec::with_capacity(bounds.len() - 1);
-            for w in bounds.windows(2) {
-                let piece = &text[w[0]..w[1]];
-                v.push((piece, line));
-                line += bytecount_newlines(piece.as_bytes());
+            for (w, n) in bounds.windows(2).zip(&newlines) {
+                v.push((&text[w[0]..w[1]], line));
+                line += n;
             }
             v
         };
