@@ -8,7 +8,6 @@
 //! rigid-body modes come out as modes with frequencies near zero.
 
 use super::assembly::SparseMatrix;
-use super::components::{dof_components, submatrix};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::matmul::matmul;
 use faer::matrix_free::LinOp;
@@ -50,7 +49,7 @@ pub struct Modes {
     pub eigenvalues: Vec<f64>,
     /// Columns: mode shapes over the free DOFs, `phi^T M phi = I`.
     pub shapes: Mat<f64>,
-    /// Shift used (rad^2/s^2); the lowest of the substructures' shifts when they were solved apart.
+    /// Shift used (rad^2/s^2).
     pub shift: f64,
 }
 
@@ -398,10 +397,6 @@ fn modes_with_shift(
 }
 
 /// The lowest `count` modes of `K phi = lambda M phi`.
-///
-/// Independent substructures (see [`super::components`]) are solved one at a time and their modes merged in
-/// ascending order, each zero outside its substructure: mirror-image substructures then give mirror-image modes
-/// rather than an arbitrary mix of the pair. Substructures without mass have no finite mode and are left out.
 pub fn lowest_modes(k: &SparseMatrix, m: &SparseMatrix, count: usize) -> Result<Modes, ModesError> {
     let n = k.nrows();
     if count > n || count == 0 {
@@ -410,56 +405,6 @@ pub fn lowest_modes(k: &SparseMatrix, m: &SparseMatrix, count: usize) -> Result<
             ndof: n,
         });
     }
-    let parts = dof_components(&[k, m]);
-    if parts.len() <= 1 {
-        return lowest_modes_connected(k, m, count);
-    }
-    // (eigenvalue, part, column) of every part's lowest modes
-    let mut found: Vec<(f64, usize, usize)> = Vec::new();
-    let mut solved: Vec<Option<Modes>> = Vec::with_capacity(parts.len());
-    for (p, dofs) in parts.iter().enumerate() {
-        let mp = submatrix(m, dofs);
-        if mp.as_ref().val().iter().all(|v| *v == 0.0) {
-            solved.push(None);
-            continue;
-        }
-        let kp = submatrix(k, dofs);
-        let modes = lowest_modes_connected(&kp, &mp, count.min(dofs.len()))?;
-        found.extend(modes.eigenvalues.iter().enumerate().map(|(c, l)| (*l, p, c)));
-        solved.push(Some(modes));
-    }
-    found.sort_by(|a, b| a.0.total_cmp(&b.0));
-    if found.len() < count {
-        return Err(ModesError::TooManyModes {
-            asked: count,
-            ndof: found.len(),
-        });
-    }
-    let mut shapes = Mat::<f64>::zeros(n, count);
-    let mut eigenvalues = Vec::with_capacity(count);
-    let mut shift = 0.0f64;
-    for (c, &(lambda, p, col)) in found[..count].iter().enumerate() {
-        let modes = solved[p].as_ref().expect("a part with modes");
-        for (l, &g) in parts[p].iter().enumerate() {
-            shapes[(g, c)] = modes.shapes[(l, col)];
-        }
-        eigenvalues.push(lambda);
-        shift = shift.min(modes.shift);
-    }
-    Ok(Modes {
-        eigenvalues,
-        shapes,
-        shift,
-    })
-}
-
-/// [`lowest_modes`] of a pencil whose DOFs form one connected piece.
-fn lowest_modes_connected(
-    k: &SparseMatrix,
-    m: &SparseMatrix,
-    count: usize,
-) -> Result<Modes, ModesError> {
-    let n = k.nrows();
     if let Some(modes) = modes_with_shift(k, m, count, 0.0)? {
         return Ok(modes);
     }
