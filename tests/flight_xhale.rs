@@ -13,16 +13,18 @@
 //!    study's numbers are read off its text and figures; its structural damping, DARPA sign and spanwise form are
 //!    not stated: see the README);
 //! 3. rigid-aircraft dynamics: the aircraft held rigid in its trimmed shape, a one-period 1 deg pulse of the four
-//!    outer tails excites a phugoid and a short-period motion, both identified from the history (period from the
-//!    speed's zero crossings, damping from their extremes; the short period from the pitch rate less its running
-//!    mean). The reference is the quasi-steady linear model of the same aircraft: the longitudinal state
-//!    (u, w, q, pitch) perturbed one at a time, the steady lattice loads (with the pitch rate's flow), thrust and
-//!    gravity giving the accelerations of the rigid-body equations; its eigenvalues. At the phugoid's reduced
-//!    frequency (k = omega c / 2U ~ 0.005) the lattice's unsteady lift is within 1 % of the quasi-steady one, and
-//!    three zero crossings fix the period to a few percent: the identified period must be within 5 % of the
-//!    model's, and the short period must be damped to a tenth within 2.5 s. Lanchester's sqrt(2) pi U / g
-//!    (7.25 s at 16 m/s) is printed beside them: it holds for a large static margin, and the X-HALE's small one
-//!    (a pitch stiffness comparable to its pitch damping) lengthens the phugoid, which the linear model shows;
+//!    outer tails excites a phugoid and a short-period motion, both identified from the history (the phugoid by
+//!    a damped oscillation with an offset fitted to the speed by least squares; the short period from the pitch
+//!    rate less its running mean). The reference is the quasi-steady linear model of the same aircraft: the
+//!    longitudinal state (u, w, q, pitch) perturbed one at a time, the steady lattice loads (with the pitch
+//!    rate's flow), thrust and gravity giving the accelerations of the rigid-body equations; its eigenvalues.
+//!    The identified period must be within 5 % of the model's, and the short period must be damped to a tenth
+//!    within 2.5 s. The damping ratio, a small difference of large terms, also feels the lag of the circulation
+//!    behind the speed changes (Theodorsen's phase, 0.025 rad at the phugoid's k = 0.0045 in 2-D), which the
+//!    quasi-steady model leaves out: it must lie between the model's and the model's less half the 2-D lag.
+//!    Lanchester's sqrt(2) pi U / g (7.25 s at 16 m/s) is printed beside them: it holds for a large static
+//!    margin, and the X-HALE's small one (a pitch stiffness comparable to its pitch damping) lengthens the
+//!    phugoid, which the linear model shows;
 //! 4. symmetry, on `bdf-examples/xhale_mirrored.bdf` (its own 6-mode ROM) and a lattice without the off-centre
 //!    centre fin: symmetric tails and gust against the asymmetric tail input (see the test for the limit).
 
@@ -241,6 +243,94 @@ fn quasi_steady_longitudinal(c: &AeroelasticCase) -> Vec<(f64, f64)> {
     ev
 }
 
+/// A damped oscillation with an offset, `y = offset + e^{-sigma (t - t0)} (a cos omega t + b sin omega t)`, fitted
+/// by least squares to the samples with `t >= t0`.
+struct DampedOscillation {
+    /// Decay rate [1/s].
+    sigma: f64,
+    /// Angular frequency [rad/s].
+    omega: f64,
+    offset: f64,
+    /// sqrt(a^2 + b^2) at t0.
+    amplitude: f64,
+    /// Root-mean-square residual.
+    rms: f64,
+}
+
+impl DampedOscillation {
+    fn zeta(&self) -> f64 {
+        self.sigma / self.sigma.hypot(self.omega)
+    }
+}
+
+/// [`DampedOscillation`] fitted to `(t, y)` from `t0`: for each (sigma, omega) the three linear coefficients by
+/// least squares; (sigma, omega) by a grid about `omega0` (and sigma = 0), refined around the best point five times.
+fn damped_oscillation(t: &[f64], y: &[f64], t0: f64, omega0: f64) -> DampedOscillation {
+    let samples: Vec<(f64, f64)> = t.iter().zip(y).filter(|(ti, _)| **ti >= t0).map(|(a, b)| (*a, *b)).collect();
+    let solve = |sigma: f64, omega: f64| -> (f64, [f64; 3]) {
+        let basis = |ti: f64| {
+            let e = (-sigma * (ti - t0)).exp();
+            [1.0, e * (omega * ti).cos(), e * (omega * ti).sin()]
+        };
+        let mut a = nalgebra::Matrix3::<f64>::zeros();
+        let mut r = nalgebra::Vector3::<f64>::zeros();
+        for &(ti, yi) in &samples {
+            let f = nalgebra::Vector3::from(basis(ti));
+            a += f * f.transpose();
+            r += f * yi;
+        }
+        let c = a.lu().solve(&r).unwrap_or_else(nalgebra::Vector3::zeros);
+        let sse: f64 = samples
+            .iter()
+            .map(|&(ti, yi)| {
+                let f = basis(ti);
+                (c[0] * f[0] + c[1] * f[1] + c[2] * f[2] - yi).powi(2)
+            })
+            .sum();
+        (sse, [c[0], c[1], c[2]])
+    };
+    let (mut sigma, mut omega) = (0.0, omega0);
+    let (mut ds, mut dw) = (0.05, 0.1 * omega0);
+    for _ in 0..6 {
+        let mut best = (f64::INFINITY, sigma, omega);
+        for i in -10..=10 {
+            for j in -10..=10 {
+                let (s, w) = (sigma + ds * i as f64 / 10.0, omega + dw * j as f64 / 10.0);
+                let e = solve(s, w).0;
+                if e < best.0 {
+                    best = (e, s, w);
+                }
+            }
+        }
+        (sigma, omega) = (best.1, best.2);
+        ds *= 0.2;
+        dw *= 0.2;
+    }
+    let (sse, c) = solve(sigma, omega);
+    DampedOscillation {
+        sigma,
+        omega,
+        offset: c[0],
+        amplitude: c[1].hypot(c[2]),
+        rms: (sse / samples.len() as f64).sqrt(),
+    }
+}
+
+/// Phase lag [rad] of Theodorsen's function at a small reduced frequency `k`: with the small-argument forms of the
+/// Hankel functions, `C(k) = 1 / (1 + pi k / 2 - i k (ln(k / 2) + gamma))` (Euler's gamma), within 2e-5 rad of the
+/// exact phase for k <= 0.01 (0.046447 against 0.046436 rad at k = 0.01).
+fn theodorsen_lag_small_k(k: f64) -> f64 {
+    const EULER_GAMMA: f64 = 0.577_215_664_901_532_9;
+    (-k * ((k / 2.0).ln() + EULER_GAMMA)).atan2(1.0 + std::f64::consts::PI * k / 2.0)
+}
+
+#[test]
+fn theodorsen_lag_at_small_reduced_frequency() {
+    // ../shared reference table: k = 0.01 has phase -2.661 deg; SciPy's Hankel functions give 0.024657 rad at k = 0.0045
+    assert!((theodorsen_lag_small_k(0.01) / 2.661f64.to_radians() - 1.0).abs() < 1e-3);
+    assert!((theodorsen_lag_small_k(0.0045) - 0.024657).abs() < 1e-5);
+}
+
 #[test]
 fn rigid_aircraft_phugoid_and_short_period() {
     let dt = 0.025;
@@ -267,28 +357,14 @@ fn rigid_aircraft_phugoid_and_short_period() {
         rec.rows.iter().all(|r| r.q == *q0),
         "a rigid aircraft keeps its trim shape"
     );
-    // phugoid: the speed oscillates about the trim speed; half periods between zero crossings
+    // phugoid: the speed oscillates about (nearly) the trim speed; a damped oscillation with an offset fitted to it
+    // after the pulse's short-period transient (zero crossings give the start value of its frequency)
     let zc = zero_crossings(&t, &dv, 1.0);
     assert!(zc.len() >= 3, "speed zero crossings {zc:?}");
     let half: Vec<f64> = zc.windows(2).map(|w| w[1] - w[0]).collect();
-    let period = 2.0 * half.iter().sum::<f64>() / half.len() as f64;
-    // damping from the extremes between crossings (log decrement per half period)
-    let extremes: Vec<f64> = zc
-        .windows(2)
-        .map(|w| {
-            t.iter()
-                .zip(&dv)
-                .filter(|(ti, _)| **ti > w[0] && **ti < w[1])
-                .map(|(_, v)| v.abs())
-                .fold(0.0, f64::max)
-        })
-        .collect();
-    let zeta = if extremes.len() >= 2 {
-        let dec = (extremes[0] / extremes[extremes.len() - 1]).ln() / (extremes.len() - 1) as f64;
-        2.0 * dec / (4.0 * std::f64::consts::PI * std::f64::consts::PI + 4.0 * dec * dec).sqrt()
-    } else {
-        f64::NAN
-    };
+    let omega0 = std::f64::consts::PI * half.len() as f64 / half.iter().sum::<f64>();
+    let fit = damped_oscillation(&t, &dv, 3.0, omega0);
+    let (period, zeta) = (2.0 * std::f64::consts::PI / fit.omega, fit.zeta());
     let u = c.speed_m_s;
     let lanchester = std::f64::consts::SQRT_2 * std::f64::consts::PI * u / 9.80665;
     let ev = quasi_steady_longitudinal(&c);
@@ -297,9 +373,12 @@ fn rigid_aircraft_phugoid_and_short_period() {
     let model_period = 2.0 * std::f64::consts::PI / ph.1;
     let model_zeta = -ph.0 / (ph.0 * ph.0 + ph.1 * ph.1).sqrt();
     println!(
-        "phugoid: period {period:.3} s, damping ratio {zeta:.4} (speed crossings {zc:?}); quasi-steady model \
-         {model_period:.3} s, {model_zeta:.4}; Lanchester {lanchester:.3} s ({:+.1} % from the identified); model \
-         eigenvalues {ev:?}",
+        "phugoid: period {period:.3} s, damping ratio {zeta:.5} (fit from 3 s: offset {:.2e} m/s, amplitude {:.3e} m/s, \
+         rms residual {:.1e} of the amplitude); quasi-steady model {model_period:.3} s, {model_zeta:.5}; Lanchester \
+         {lanchester:.3} s ({:+.1} % from the identified); model eigenvalues {ev:?}",
+        fit.offset,
+        fit.amplitude,
+        fit.rms / fit.amplitude,
         100.0 * (period / lanchester - 1.0)
     );
     if let Some(sp) = model_sp {
@@ -312,6 +391,29 @@ fn rigid_aircraft_phugoid_and_short_period() {
     assert!(
         (period / model_period - 1.0).abs() < 0.05,
         "phugoid period {period:.3} s against the quasi-steady model's {model_period:.3} s"
+    );
+    // damping: the quasi-steady model leaves out the lag of the circulation behind the speed changes that carry the
+    // phugoid. A restoring force lagging by phi turns omega^2 into omega^2 (1 - i phi), i.e. the damping ratio into
+    // zeta - phi / 2. The two-dimensional lag (Theodorsen's C(k) at the phugoid's reduced frequency) bounds the
+    // finite wing's, which is smaller: the identified ratio lies between the model's less phi / 2 and the model's,
+    // within 2e-3 either side for the fit (the fit's rms residual is below 1 % of the amplitude).
+    let k = fit.omega * c.aero.reference.chord_m / (2.0 * u);
+    let phi = theodorsen_lag_small_k(k);
+    println!(
+        "phugoid damping: identified {zeta:.5}; quasi-steady {model_zeta:.5}; with the 2-D circulation lag at k = \
+         {k:.4} (phase {phi:.4} rad) {:.5}",
+        model_zeta - phi / 2.0
+    );
+    assert!(
+        fit.rms < 0.01 * fit.amplitude,
+        "the phugoid fit leaves {:.1e} of its amplitude",
+        fit.rms / fit.amplitude
+    );
+    assert!(
+        zeta > model_zeta - phi / 2.0 - 2e-3 && zeta < model_zeta + 2e-3,
+        "phugoid damping ratio {zeta:.5} outside [{:.5}, {:.5}]",
+        model_zeta - phi / 2.0 - 2e-3,
+        model_zeta + 2e-3
     );
     // short period: the pitch rate less its 2-s running mean (the phugoid's part)
     let qrate: Vec<f64> = rec.rows.iter().map(|r| r.rates_deg_s[1]).collect();
@@ -369,13 +471,12 @@ fn sci(x: &[f64]) -> String {
 }
 
 /// The largest lateral excursion of a symmetric flight of the mirrored aircraft, as a fraction of the asymmetric
-/// flight's. The aim is 1e-6. With each wing half's modes solved apart (not in this version: that changed the
-/// ROM validation of the project's deck, not yet understood) it was 2e-10 to 8e-9, rounding carried through the trim (converged to 1e-10)
+/// flight's (the issue's figure). Seen: 2e-10 to 8e-9, rounding carried through the trim (converged to 1e-10)
 /// and the time steps. With the wake's far-field tree (theta = 0.25) instead of exact sums it is 4e-5 to 2e-4: the
 /// tree groups target points without regard to the mirror plane, so its approximation (of order theta^3 of the far
 /// field) differs between mirror-image points; with the trim's default tolerance of 1e-6 (before the own-midpoint
 /// rounding of the lattice loads was removed) it was 1e-4.
-const SYMMETRY_LIMIT: f64 = 1e-2;
+const SYMMETRY_LIMIT: f64 = 1e-6;
 
 const LATERAL: [&str; 4] = ["roll [deg]", "yaw [deg]", "side position [m]", "tip difference [m]"];
 
@@ -416,7 +517,7 @@ impl<T> Removable for Vec<T> {
 /// Symmetry: on the mirror-symmetric deck and lattice, a symmetric tail input or gust leaves roll, yaw, side
 /// position and the left-right tip difference below [`SYMMETRY_LIMIT`] of their excursions under the asymmetric
 /// tail input (the symmetric flights with exact wake sums, see [`mirrored_case`]); on the project's deck, whose pods are not mirrored and whose centre fin is off the centreline as
-/// published, the same measure is printed and must be above the limit.
+/// published, the same measure is printed and must be above 1e-3.
 #[test]
 fn symmetric_inputs_keep_a_mirror_symmetric_aircraft_level() {
     // bdf-examples/xhale_mirrored.bdf: the left half the mirror image of the right one; its ROM fitted here
@@ -444,7 +545,7 @@ fn symmetric_inputs_keep_a_mirror_symmetric_aircraft_level() {
         "lateral excursions on the mirrored deck up to {mirrored_worst:.3e} of the asymmetric case's"
     );
     assert!(
-        worst(&r) > SYMMETRY_LIMIT,
+        worst(&r) > 1e3 * SYMMETRY_LIMIT,
         "the real deck's asymmetry should show: {r:?}"
     );
 }

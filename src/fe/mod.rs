@@ -11,11 +11,12 @@
 //! [`beam`] (linear element matrices in the element frame), [`pins`] (pin flags), [`rigid_link`] (offset kinematics),
 //! [`frame`] (element frame, offsets,
 //! basic-frame matrices), [`corotational`] (nonlinear internal force and consistent tangent); over the whole
-//! structure [`structure`] and [`dof_map`] (grids to free DOFs), [`assembly`] (K and M),
-//! and [`modes`] (normal modes).
+//! structure [`structure`] and [`dof_map`] (grids to free DOFs), [`assembly`] (K and M), [`components`]
+//! (independent substructures) and [`modes`] (normal modes).
 
 pub mod assembly;
 pub mod beam;
+pub mod components;
 pub mod corotational;
 pub mod dof_map;
 pub mod frame;

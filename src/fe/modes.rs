@@ -8,6 +8,7 @@
 //! rigid-body modes come out as modes with frequencies near zero.
 
 use super::assembly::SparseMatrix;
+use super::components::{dof_components, submatrix};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::matmul::matmul;
 use faer::matrix_free::LinOp;
@@ -49,7 +50,7 @@ pub struct Modes {
     pub eigenvalues: Vec<f64>,
     /// Columns: mode shapes over the free DOFs, `phi^T M phi = I`.
     pub shapes: Mat<f64>,
-    /// Shift used (rad^2/s^2).
+    /// Shift used (rad^2/s^2); the lowest of the substructures' shifts when they were solved apart.
     pub shift: f64,
 }
 
@@ -290,6 +291,34 @@ fn shifted(k: &SparseMatrix, m: &SparseMatrix, sigma: f64) -> SparseMatrix {
     SparseColMat::try_new_from_triplets(k.nrows(), k.ncols(), &t).expect("same shape")
 }
 
+/// The simplicial sparse Cholesky factorization `A = P^T L L^T P` (AMD ordering): the symbolic
+/// structure and the values of `L`, or `None` when `A` is not positive definite.
+fn simplicial_cholesky(
+    a: &SparseMatrix,
+    par: Par,
+) -> Option<(faer::sparse::linalg::cholesky::SymbolicCholesky<usize>, Vec<f64>)> {
+    let params = CholeskySymbolicParams {
+        supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
+        ..Default::default()
+    };
+    let sym =
+        factorize_symbolic_cholesky(a.symbolic(), Side::Lower, SymmetricOrdering::Amd, params)
+            .expect("square matrix");
+    let mut lval = vec![0.0f64; sym.len_val()];
+    let mut mem = MemBuffer::new(sym.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
+    sym.factorize_numeric_llt::<f64>(
+        &mut lval,
+        a.as_ref(),
+        Side::Lower,
+        Default::default(),
+        par,
+        MemStack::new(&mut mem),
+        Default::default(),
+    )
+    .ok()?;
+    Some((sym, lval))
+}
+
 /// The lowest `count` modes with shift `sigma` (rad^2/s^2), or `None` when `K - sigma M` is
 /// not positive definite.
 fn modes_with_shift(
@@ -301,29 +330,9 @@ fn modes_with_shift(
     let n = k.nrows();
     let par = Par::rayon(0);
     let a = shifted(k, m, sigma);
-    let params = CholeskySymbolicParams {
-        supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
-        ..Default::default()
-    };
-    let sym =
-        factorize_symbolic_cholesky(a.symbolic(), Side::Lower, SymmetricOrdering::Amd, params)
-            .expect("square matrix");
-    let mut lval = vec![0.0f64; sym.len_val()];
-    let mut mem = MemBuffer::new(sym.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
-    if sym
-        .factorize_numeric_llt::<f64>(
-            &mut lval,
-            a.as_ref(),
-            Side::Lower,
-            Default::default(),
-            par,
-            MemStack::new(&mut mem),
-            Default::default(),
-        )
-        .is_err()
-    {
+    let Some((sym, lval)) = simplicial_cholesky(&a, par) else {
         return Ok(None);
-    }
+    };
     let SymbolicCholeskyRaw::Simplicial(s) = sym.raw() else {
         unreachable!("simplicial factorization was forced")
     };
@@ -397,6 +406,15 @@ fn modes_with_shift(
 }
 
 /// The lowest `count` modes of `K phi = lambda M phi`.
+///
+/// Independent substructures (see [`super::components`]) are solved one at a time and their modes merged in
+/// ascending order, each zero outside its substructure: mirror-image substructures then give mirror-image modes
+/// rather than an arbitrary mix of the pair. Substructures without mass have no finite mode and are left out;
+/// such a substructure must be stiff on its own (`K` positive definite on it), else it is a mechanism without
+/// mass and the solution is refused ([`ModesError::NotPositiveDefinite`]).
+///
+/// Sign convention: each mode's component of largest magnitude is positive (the first of equal ones), so a
+/// mode's sign depends on the structure alone, not on the solver's path to it.
 pub fn lowest_modes(k: &SparseMatrix, m: &SparseMatrix, count: usize) -> Result<Modes, ModesError> {
     let n = k.nrows();
     if count > n || count == 0 {
@@ -405,6 +423,89 @@ pub fn lowest_modes(k: &SparseMatrix, m: &SparseMatrix, count: usize) -> Result<
             ndof: n,
         });
     }
+    let mut modes = lowest_modes_of_parts(k, m, count)?;
+    orient(&mut modes.shapes);
+    Ok(modes)
+}
+
+/// Flips each column so that its component of largest magnitude (the first of equal ones) is positive.
+fn orient(shapes: &mut Mat<f64>) {
+    for c in 0..shapes.ncols() {
+        let mut largest = 0.0f64;
+        for i in 0..shapes.nrows() {
+            if shapes[(i, c)].abs() > largest.abs() {
+                largest = shapes[(i, c)];
+            }
+        }
+        if largest < 0.0 {
+            for i in 0..shapes.nrows() {
+                shapes[(i, c)] = -shapes[(i, c)];
+            }
+        }
+    }
+}
+
+/// [`lowest_modes`] before the sign convention: each independent substructure solved apart.
+fn lowest_modes_of_parts(
+    k: &SparseMatrix,
+    m: &SparseMatrix,
+    count: usize,
+) -> Result<Modes, ModesError> {
+    let n = k.nrows();
+    let parts = dof_components(&[k, m]);
+    if parts.len() <= 1 {
+        return lowest_modes_connected(k, m, count);
+    }
+    // (eigenvalue, part, column) of every part's lowest modes
+    let mut found: Vec<(f64, usize, usize)> = Vec::new();
+    let mut solved: Vec<Option<Modes>> = Vec::with_capacity(parts.len());
+    for (p, dofs) in parts.iter().enumerate() {
+        let mp = submatrix(m, dofs);
+        let kp = submatrix(k, dofs);
+        if mp.as_ref().val().iter().all(|v| *v == 0.0) {
+            // no mass: no finite mode, but it must be stiff on its own
+            if simplicial_cholesky(&kp, Par::Seq).is_none() {
+                return Err(ModesError::NotPositiveDefinite { sigma: 0.0 });
+            }
+            solved.push(None);
+            continue;
+        }
+        let modes = lowest_modes_connected(&kp, &mp, count.min(dofs.len()))?;
+        found.extend(modes.eigenvalues.iter().enumerate().map(|(c, l)| (*l, p, c)));
+        solved.push(Some(modes));
+    }
+    found.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if found.len() < count {
+        return Err(ModesError::TooManyModes {
+            asked: count,
+            ndof: found.len(),
+        });
+    }
+    let mut shapes = Mat::<f64>::zeros(n, count);
+    let mut eigenvalues = Vec::with_capacity(count);
+    let mut shift = 0.0f64;
+    for (c, &(lambda, p, col)) in found[..count].iter().enumerate() {
+        let modes = solved[p].as_ref().expect("a part with modes");
+        for (l, &g) in parts[p].iter().enumerate() {
+            shapes[(g, c)] = modes.shapes[(l, col)];
+        }
+        eigenvalues.push(lambda);
+        shift = shift.min(modes.shift);
+    }
+    Ok(Modes {
+        eigenvalues,
+        shapes,
+        shift,
+    })
+}
+
+/// [`lowest_modes`] of a pencil whose DOFs form one connected piece.
+fn lowest_modes_connected(
+    k: &SparseMatrix,
+    m: &SparseMatrix,
+    count: usize,
+) -> Result<Modes, ModesError> {
+    let n = k.nrows();
     if let Some(modes) = modes_with_shift(k, m, count, 0.0)? {
         return Ok(modes);
     }
@@ -437,4 +538,66 @@ pub fn lowest_modes(k: &SparseMatrix, m: &SparseMatrix, count: usize) -> Result<
         }
     }
     modes_with_shift(k, m, count, sigma)?.ok_or(ModesError::NotPositiveDefinite { sigma })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn matrix(n: usize, entries: &[(usize, usize, f64)]) -> SparseMatrix {
+        let t: Vec<_> = entries
+            .iter()
+            .map(|&(i, j, v)| Triplet::new(i, j, v))
+            .collect();
+        SparseColMat::try_new_from_triplets(n, n, &t).unwrap()
+    }
+
+    /// Two equal spring-mass chains (DOFs 0-1 and 2-3, grounded at one end) plus `extra`: each chain's
+    /// `k = [[2, -1], [-1, 1]]`, unit masses.
+    fn two_chains(extra_k: &[(usize, usize, f64)], extra_m: &[(usize, usize, f64)], n: usize) -> (SparseMatrix, SparseMatrix) {
+        let mut k = vec![];
+        let mut m = vec![];
+        for o in [0, 2] {
+            k.extend([(o, o, 2.0), (o, o + 1, -1.0), (o + 1, o, -1.0), (o + 1, o + 1, 1.0)]);
+            m.extend([(o, o, 1.0), (o + 1, o + 1, 1.0)]);
+        }
+        k.extend_from_slice(extra_k);
+        m.extend_from_slice(extra_m);
+        (matrix(n, &k), matrix(n, &m))
+    }
+
+    #[test]
+    fn equal_pieces_give_one_mode_each_with_the_largest_component_positive() {
+        let (k, m) = two_chains(&[], &[], 4);
+        let modes = lowest_modes(&k, &m, 4).unwrap();
+        // chain eigenvalues (3 -+ sqrt 5) / 2, each twice
+        let lo = (3.0 - 5f64.sqrt()) / 2.0;
+        let hi = (3.0 + 5f64.sqrt()) / 2.0;
+        for (l, want) in modes.eigenvalues.iter().zip([lo, lo, hi, hi]) {
+            assert!((l - want).abs() < 1e-12, "{l} against {want}");
+        }
+        for c in 0..4 {
+            let on_first = modes.shapes[(0, c)].abs() + modes.shapes[(1, c)].abs();
+            let on_second = modes.shapes[(2, c)].abs() + modes.shapes[(3, c)].abs();
+            assert!(on_first.min(on_second) == 0.0, "mode {c} mixes the pieces");
+            let largest = (0..4)
+                .map(|i| modes.shapes[(i, c)])
+                .fold(0.0f64, |a, v| if v.abs() > a.abs() { v } else { a });
+            assert!(largest > 0.0, "mode {c}: largest component {largest}");
+        }
+    }
+
+    #[test]
+    fn a_massless_piece_is_accepted_when_stiff_and_refused_when_a_mechanism() {
+        // DOF 4: a grounded spring without mass
+        let (k, m) = two_chains(&[(4, 4, 5.0)], &[], 5);
+        let modes = lowest_modes(&k, &m, 4).unwrap();
+        assert!((0..4).all(|c| modes.shapes[(4, c)] == 0.0));
+        // DOF 4: neither stiffness nor mass (a grid no element touches)
+        let (k, m) = two_chains(&[], &[], 5);
+        assert!(matches!(
+            lowest_modes(&k, &m, 2),
+            Err(ModesError::NotPositiveDefinite { .. })
+        ));
+    }
 }

@@ -34,7 +34,7 @@ pub enum ValidateError {
 pub struct ValidationCase {
     pub name: String,
     pub kind: &'static str,
-    /// The series the case belongs to: cases of one family differ only in amplitude (e.g. "mode 1",
+    /// The series the case belongs to: cases of one family differ only in amplitude (e.g. "mode 1, +q",
     /// "tip force").
     pub family: String,
     pub load: LoadCase,
@@ -108,16 +108,22 @@ pub fn held_out_cases(
     let m = r.columns.len();
     let mut out = Vec::new();
     let amp = mode_amplitudes(s, &r, 0.4 * length, 0.6);
+    // both signs: the response to a mode-shaped load is not odd in the load (a wing bent up is not the mirror
+    // image of one bent down once its pods, dihedral and offsets count)
     for p in 0..m.min(2) {
-        for lev in [0.6, 0.9] {
-            let mut c = vec![0.0; m];
-            c[p] = lev * amp[p];
-            out.push(ValidationCase {
-                name: format!("mode {} at {lev}", r.columns[p] + 1),
-                kind: "mode amplitude",
-                family: format!("mode {}", r.columns[p] + 1),
-                load: modal_load(s, sys, &r, &c),
-            });
+        for sign in [1.0, -1.0] {
+            for lev in [0.6, 0.9] {
+                let mut c = vec![0.0; m];
+                c[p] = sign * lev * amp[p];
+                let mode = r.columns[p] + 1;
+                let signed = if sign > 0.0 { "+" } else { "-" };
+                out.push(ValidationCase {
+                    name: format!("mode {mode} at {signed}{lev}"),
+                    kind: "mode amplitude",
+                    family: format!("mode {mode}, {signed}q"),
+                    load: modal_load(s, sys, &r, &c),
+                });
+            }
         }
     }
     if m >= 4 {
