@@ -471,7 +471,7 @@ fn sci(x: &[f64]) -> String {
 }
 
 /// The largest lateral excursion of a symmetric flight of the mirrored aircraft, as a fraction of the asymmetric
-/// flight's (the figure). Seen: 2e-10 to 8e-9, rounding carried through the trim (converged to 1e-10)
+/// flight's. Seen: 6e-10 to 7e-9, rounding carried through the trim (converged to 1e-10)
 /// and the time steps. With the wake's far-field tree (theta = 0.25) instead of exact sums it is 4e-5 to 2e-4: the
 /// tree groups target points without regard to the mirror plane, so its approximation (of order theta^3 of the far
 /// field) differs between mirror-image points; with the trim's default tolerance of 1e-6 (before the own-midpoint
