@@ -41,7 +41,8 @@ pub enum Command {
     /// Frequencies (Hz), generalized and effective masses, mode shapes per grid (basic frame);
     /// `--json` for all of it, `--vtk DIR` for ParaView files. Shift-invert Lanczos on the sparse
     /// stiffness and mass; pieces of the structure that share no element (the two halves of a wing
-    /// clamped at its centre) are solved apart, so each mode lives on one piece.
+    /// clamped at its centre) are solved apart, so each mode lives on one piece. Each mode's component of
+    /// largest magnitude is positive.
     Modes(modes::ModesArgs),
     /// Static solution of a subcase's load, geometrically nonlinear or linear.
     ///
