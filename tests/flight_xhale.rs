@@ -24,7 +24,7 @@
 //!    quasi-steady model leaves out: it must lie between the model's and the model's less half the 2-D lag.
 //!    Lanchester's sqrt(2) pi U / g (7.25 s at 16 m/s) is printed beside them: it holds for a large static
 //!    margin, and the X-HALE's small one (a pitch stiffness comparable to its pitch damping) lengthens the
-//!    phugoid, which the linear model shows;
+//!    phugoid: the linear model with 100 times its pitch stiffness must come within 5 % of Lanchester's;
 //! 4. symmetry, on `bdf-examples/xhale_mirrored.bdf` (its own 6-mode ROM) and a lattice without the off-centre
 //!    centre fin: symmetric tails and gust against the asymmetric tail input (see the test for the limit).
 
@@ -182,9 +182,9 @@ fn zero_crossings(t: &[f64], y: &[f64], t_min: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Eigenvalues of the quasi-steady longitudinal model of the rigid aircraft about its trim (see the module docs),
-/// sorted by frequency: (rate [1/s], angular frequency [rad/s]).
-fn quasi_steady_longitudinal(c: &AeroelasticCase) -> Vec<(f64, f64)> {
+/// The quasi-steady longitudinal model of the rigid aircraft about its trim (see the module docs): the system
+/// matrix of x = [V_x, V_z, Omega_y, pitch angle] (body frame `b`, SI units).
+fn quasi_steady_longitudinal(c: &AeroelasticCase) -> nalgebra::Matrix4<f64> {
     use flexrom::aeroelastic::steady::evaluate;
     use flexrom::math::{UnitQuaternion, Vec3};
     let rom = rom();
@@ -234,6 +234,11 @@ fn quasi_steady_longitudinal(c: &AeroelasticCase) -> Vec<(f64, f64)> {
             a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h[j]);
         }
     }
+    a
+}
+
+/// Eigenvalues of a system matrix sorted by frequency: (rate [1/s], angular frequency [rad/s]).
+fn eigenvalues_by_frequency(a: &nalgebra::Matrix4<f64>) -> Vec<(f64, f64)> {
     let mut ev: Vec<(f64, f64)> = a
         .complex_eigenvalues()
         .iter()
@@ -367,7 +372,15 @@ fn rigid_aircraft_phugoid_and_short_period() {
     let (period, zeta) = (2.0 * std::f64::consts::PI / fit.omega, fit.zeta());
     let u = c.speed_m_s;
     let lanchester = std::f64::consts::SQRT_2 * std::f64::consts::PI * u / 9.80665;
-    let ev = quasi_steady_longitudinal(&c);
+    let a = quasi_steady_longitudinal(&c);
+    let ev = eigenvalues_by_frequency(&a);
+    // Lanchester's phugoid assumes the pitch settles on every speed change at once: the same model with its pitch
+    // stiffness (the pitching acceleration per unit V_z, that is per angle of attack) made 100 times larger must
+    // come to within 5 % of Lanchester's period (the remaining difference: the lift's own slope and the drag)
+    let mut stiff = a;
+    stiff[(2, 1)] *= 100.0;
+    let stiff_ev = eigenvalues_by_frequency(&stiff);
+    let stiff_period = 2.0 * std::f64::consts::PI / stiff_ev.iter().find(|e| e.1 > 1e-6).unwrap().1;
     let osc: Vec<&(f64, f64)> = ev.iter().filter(|e| e.1 > 1e-6).collect();
     let (ph, model_sp) = (osc[0], osc.get(2).copied());
     let model_period = 2.0 * std::f64::consts::PI / ph.1;
@@ -391,6 +404,14 @@ fn rigid_aircraft_phugoid_and_short_period() {
     assert!(
         (period / model_period - 1.0).abs() < 0.05,
         "phugoid period {period:.3} s against the quasi-steady model's {model_period:.3} s"
+    );
+    println!(
+        "the model with 100 times its pitch stiffness: phugoid {stiff_period:.3} s ({:+.1} % from Lanchester's)",
+        100.0 * (stiff_period / lanchester - 1.0)
+    );
+    assert!(
+        (stiff_period / lanchester - 1.0).abs() < 0.05,
+        "a stiff-in-pitch phugoid of {stiff_period:.3} s against Lanchester's {lanchester:.3} s"
     );
     // damping: the quasi-steady model leaves out the lag of the circulation behind the speed changes that carry the
     // phugoid. A restoring force lagging by phi turns omega^2 into omega^2 (1 - i phi), i.e. the damping ratio into
