@@ -7,6 +7,7 @@ use super::error::ModelError;
 use super::grids::{GridPoint, lookup};
 use super::ids::NodeIndex;
 use super::property::BeamProperty;
+use super::references::referenced;
 use crate::bdf::Deck;
 use crate::bdf::cards::{BeamCard, OffsetFrame, Orientation};
 use crate::math::Vec3;
@@ -76,15 +77,14 @@ pub(super) fn resolve(
         let card_name = kind.card_name();
         let na = lookup(grid_index, card_name, b.id, "grid (GA)", b.ga, &b.loc)?;
         let nb = lookup(grid_index, card_name, b.id, "grid (GB)", b.gb, &b.loc)?;
-        let property = *prop_index
-            .get(&b.pid)
-            .ok_or_else(|| ModelError::MissingReference {
-                card: card_name,
-                id: b.id,
-                what: "property",
-                target: b.pid,
-                loc: b.loc.clone(),
-            })?;
+        let property = *referenced(
+            prop_index.get(&b.pid),
+            card_name,
+            b.id,
+            "property",
+            b.pid,
+            &b.loc,
+        )?;
         let pcard = beam_properties[property].card;
         if (kind == BeamKind::Cbar) != matches!(pcard, "PBAR" | "PBARL") {
             return Err(ModelError::Invalid {

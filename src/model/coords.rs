@@ -3,6 +3,7 @@
 //! together by repeated passes; a system that never resolves is a cycle or a missing reference.
 
 use super::error::ModelError;
+use super::references::referenced;
 use crate::bdf::cards::{CoordKind, Cord1, Cord2};
 use crate::bdf::{Deck, Location};
 use crate::math::{Mat3, Vec3};
@@ -18,6 +19,19 @@ pub struct CoordSystem {
     pub origin: Vec3,
     /// Columns: the system's unit x, y, z axes in basic components.
     pub axes: Mat3,
+}
+
+/// Coordinate system `cid` that `card` `id` (at `loc`) references as `what`, or the
+/// missing-reference error.
+pub(super) fn coord_lookup<'a>(
+    coords: &'a FxHashMap<u32, CoordSystem>,
+    card: &'static str,
+    id: u32,
+    what: &'static str,
+    cid: u32,
+    loc: &Location,
+) -> Result<&'a CoordSystem, ModelError> {
+    referenced(coords.get(&cid), card, id, what, cid, loc)
 }
 
 impl CoordSystem {
@@ -173,15 +187,14 @@ pub(crate) fn resolve(
             let mut p = [Vec3::zeros(); 3];
             let mut ok = true;
             for k in 0..3 {
-                let gi = grid_index
-                    .get(c.g[k])
-                    .ok_or_else(|| ModelError::MissingReference {
-                        card: "CORD1",
-                        id: c.id,
-                        what: "grid",
-                        target: c.g[k],
-                        loc: c.loc.clone(),
-                    })?;
+                let gi = referenced(
+                    grid_index.get(c.g[k]),
+                    "CORD1",
+                    c.id,
+                    "grid",
+                    c.g[k],
+                    &c.loc,
+                )?;
                 match pos[gi] {
                     Some(x) => p[k] = x,
                     None => ok = false,

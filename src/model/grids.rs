@@ -1,10 +1,11 @@
 //! GRID resolution: positions in the basic frame, displacement bases, the dense index of every
 //! grid id, and the lookup of a referenced grid that every element resolver shares.
 
-use super::coords::CoordSystem;
+use super::coords::{CoordSystem, coord_lookup};
 use super::dof_set::DofSet;
 use super::error::ModelError;
 use super::ids::{GridId, IdIndex, NodeIndex};
+use super::references::referenced;
 use crate::bdf::{Deck, Location};
 use crate::math::{Mat3, Vec3};
 use rustc_hash::FxHashMap;
@@ -38,15 +39,7 @@ pub(super) fn resolve(
     let with_position: Vec<(&crate::bdf::cards::Grid, &Vec3)> =
         deck.grids.iter().zip(positions).collect();
     super::resolve_all(&with_position, |&(g, x)| {
-        let cs = coords
-            .get(&g.cd)
-            .ok_or_else(|| ModelError::MissingReference {
-                card: "GRID",
-                id: g.id,
-                what: "coordinate system (CD)",
-                target: g.cd,
-                loc: g.loc.clone(),
-            })?;
+        let cs = coord_lookup(coords, "GRID", g.id, "coordinate system (CD)", g.cd, &g.loc)?;
         Ok(GridPoint {
             id: GridId(g.id),
             x: *x,
@@ -66,14 +59,5 @@ pub(super) fn lookup(
     g: u32,
     loc: &Location,
 ) -> Result<NodeIndex, ModelError> {
-    grid_index
-        .get(g)
-        .map(NodeIndex)
-        .ok_or_else(|| ModelError::MissingReference {
-            card,
-            id,
-            what,
-            target: g,
-            loc: loc.clone(),
-        })
+    referenced(grid_index.get(g).map(NodeIndex), card, id, what, g, loc)
 }

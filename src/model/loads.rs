@@ -2,9 +2,10 @@
 //! in the basic frame), LOAD combinations, SPC/SPC1 sets (components in each grid's CD frame).
 
 use super::GridPoint;
-use super::coords::CoordSystem;
+use super::coords::{CoordSystem, coord_lookup};
 use super::dof_set::DofSet;
 use super::error::ModelError;
+use super::grids::lookup;
 use super::ids::NodeIndex;
 use crate::bdf::Deck;
 use crate::bdf::cards::NodalLoadKind;
@@ -76,24 +77,8 @@ impl LoadData {
                 NodalLoadKind::Force => "FORCE",
                 NodalLoadKind::Moment => "MOMENT",
             };
-            let node = grid_index.get(l.grid).map(NodeIndex).ok_or_else(|| {
-                ModelError::MissingReference {
-                    card,
-                    id: l.sid,
-                    what: "grid",
-                    target: l.grid,
-                    loc: l.loc.clone(),
-                }
-            })?;
-            let cs = coords
-                .get(&l.cid)
-                .ok_or_else(|| ModelError::MissingReference {
-                    card,
-                    id: l.sid,
-                    what: "coordinate system",
-                    target: l.cid,
-                    loc: l.loc.clone(),
-                })?;
+            let node = lookup(grid_index, card, l.sid, "grid", l.grid, &l.loc)?;
+            let cs = coord_lookup(coords, card, l.sid, "coordinate system", l.cid, &l.loc)?;
             let v = cs.basis_at(&grids[node.0].x) * Vec3::new(l.n[0], l.n[1], l.n[2]) * l.scale;
             let (force, moment) = match l.kind {
                 NodalLoadKind::Force => (v, Vec3::zeros()),
@@ -106,15 +91,7 @@ impl LoadData {
             });
         }
         for g in &deck.gravs {
-            let cs = coords
-                .get(&g.cid)
-                .ok_or_else(|| ModelError::MissingReference {
-                    card: "GRAV",
-                    id: g.sid,
-                    what: "coordinate system",
-                    target: g.cid,
-                    loc: g.loc.clone(),
-                })?;
+            let cs = coord_lookup(coords, "GRAV", g.sid, "coordinate system", g.cid, &g.loc)?;
             let a = cs.axes * Vec3::new(g.n[0], g.n[1], g.n[2]) * g.a;
             *d.grav_sets.entry(g.sid).or_insert_with(Vec3::zeros) += a;
         }
@@ -143,15 +120,7 @@ impl LoadData {
         }
         for s in &deck.spcs {
             for e in &s.entries {
-                let node = grid_index.get(e.grid).map(NodeIndex).ok_or_else(|| {
-                    ModelError::MissingReference {
-                        card: "SPC",
-                        id: s.sid,
-                        what: "grid",
-                        target: e.grid,
-                        loc: s.loc.clone(),
-                    }
-                })?;
+                let node = lookup(grid_index, "SPC", s.sid, "grid", e.grid, &s.loc)?;
                 d.spc_sets.entry(s.sid).or_default().push(SpcItem {
                     node,
                     components: e.components.into(),

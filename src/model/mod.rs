@@ -20,6 +20,7 @@ pub mod loads;
 mod mass;
 mod point_masses;
 mod property;
+mod references;
 mod rigid;
 pub mod sections;
 pub mod unmodelled;

@@ -2,7 +2,7 @@
 //! basic components (from the card's CID system, or the basic-frame position with CID = -1), all
 //! scaled by WTMASS.
 
-use super::coords::CoordSystem;
+use super::coords::{CoordSystem, coord_lookup};
 use super::error::ModelError;
 use super::grids::{GridPoint, lookup};
 use super::ids::NodeIndex;
@@ -39,15 +39,14 @@ pub(super) fn resolve(
         let (offset, inertia) = match m.cid {
             -1 => (x - gx, local),
             cid => {
-                let cs = coords
-                    .get(&(cid as u32))
-                    .ok_or_else(|| ModelError::MissingReference {
-                        card: "CONM2",
-                        id: m.id,
-                        what: "coordinate system",
-                        target: cid as u32,
-                        loc: m.loc.clone(),
-                    })?;
+                let cs = coord_lookup(
+                    coords,
+                    "CONM2",
+                    m.id,
+                    "coordinate system",
+                    cid as u32,
+                    &m.loc,
+                )?;
                 let q = cs.basis_at(&gx);
                 (q * x, q * local * q.transpose())
             }

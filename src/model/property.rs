@@ -6,6 +6,7 @@
 //! bending in plane 2), `I12 = ∫ y z dA`, `J` the torsion constant.
 
 use super::error::ModelError;
+use super::references::referenced;
 use super::sections;
 use crate::bdf::{Deck, Location};
 use rustc_hash::FxHashMap;
@@ -137,13 +138,7 @@ pub(super) fn resolve(
 ) -> Result<(Vec<BeamProperty>, FxHashMap<u32, usize>), ModelError> {
     let material =
         |card: &'static str, pid: u32, mid: u32, loc: &Location| -> Result<Material, ModelError> {
-            let m = &deck.mat1s[mats.get(mid).ok_or_else(|| ModelError::MissingReference {
-                card,
-                id: pid,
-                what: "material",
-                target: mid,
-                loc: loc.clone(),
-            })?];
+            let m = &deck.mat1s[referenced(mats.get(mid), card, pid, "material", mid, loc)?];
             Ok(Material {
                 id: m.id,
                 e: m.e,

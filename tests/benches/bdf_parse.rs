@@ -21,6 +21,17 @@ impl Lcg {
     }
 }
 
+/// The continuation line of a CONM2 (I11, I22 and I33; the products of inertia blank), after
+/// the continuation marker `marker` in field 1.
+fn conm2_inertia_line(s: &mut String, marker: &str) {
+    writeln!(
+        s,
+        "{marker:<8}{:>8}{:>8}{:>8}{:>8}{:>8}{:>8}",
+        "1.0-4", "", "2.0-4", "", "", "3.0-4"
+    )
+    .unwrap();
+}
+
 /// Write a deck of `n` cards: grids in three formats, beams with continuations, masses with
 /// continuation lines, comments every few cards.
 fn generate(path: &Path, n: usize) -> std::io::Result<u64> {
@@ -74,18 +85,7 @@ fn generate(path: &Path, n: usize) -> std::io::Result<u64> {
                     id % 100000
                 )
                 .unwrap();
-                writeln!(
-                    s,
-                    "+M{:<6}{:>8}{:>8}{:>8}{:>8}{:>8}{:>8}",
-                    id % 100000,
-                    "1.0-4",
-                    "",
-                    "2.0-4",
-                    "",
-                    "",
-                    "3.0-4"
-                )
-                .unwrap();
+                conm2_inertia_line(&mut s, &format!("+M{}", id % 100000));
             }
             _ => writeln!(
                 s,
@@ -142,17 +142,12 @@ fn generate_beam_deck(path: &Path, n: usize) -> std::io::Result<u64> {
     for (k, g) in (1..=n).step_by(7).enumerate() {
         writeln!(
             s,
-            "CONM2   {:>8}{g:>8}        {:>8.5}  .01     .02     .03\n        {:>8}{:>8}{:>8}{:>8}{:>8}{:>8}",
+            "CONM2   {:>8}{g:>8}        {:>8.5}  .01     .02     .03",
             1_000_000 + k,
-            r.next(),
-            "1.0-4",
-            "",
-            "2.0-4",
-            "",
-            "",
-            "3.0-4"
+            r.next()
         )
         .unwrap();
+        conm2_inertia_line(&mut s, "");
     }
     s.push_str("$ rigid elements\n");
     for (k, g) in (1..n.saturating_sub(2)).step_by(50).enumerate() {
