@@ -67,11 +67,23 @@ impl CardBuffer {
     ) {
         let bytes = data.as_bytes();
         let (mut i, mut j) = (a.min(bytes.len()), b.min(bytes.len()));
-        while i < j && bytes[i] == b' ' {
-            i += 1;
-        }
-        while j > i && bytes[j - 1] == b' ' {
-            j -= 1;
+        if let Some(word) = bytes.get(i..j).and_then(|f| <[u8; 8]>::try_from(f).ok()) {
+            // A whole 8-column field: the blanks at both ends counted in one word (byte k of the
+            // field is byte k of the little-endian word; a blank becomes a zero byte).
+            let w = u64::from_le_bytes(word) ^ 0x2020_2020_2020_2020;
+            if w == 0 {
+                j = i;
+            } else {
+                i += (w.trailing_zeros() / 8) as usize;
+                j -= (w.leading_zeros() / 8) as usize;
+            }
+        } else {
+            while i < j && bytes[i] == b' ' {
+                i += 1;
+            }
+            while j > i && bytes[j - 1] == b' ' {
+                j -= 1;
+            }
         }
         self.spans.push(Span {
             start: (base + i) as u32,
@@ -162,6 +174,8 @@ pub(crate) struct LineScan {
     pub data_end: usize,
     pub has_comma: bool,
     pub has_tab: bool,
+    /// The data part holds a `=` (only then can it be an assignment such as `PART = ALL`).
+    pub has_equals: bool,
     /// Data part is empty or blank.
     pub blank: bool,
     /// Position of the first byte that is not printable ASCII (or a tab) before the comment.
@@ -171,19 +185,43 @@ pub(crate) struct LineScan {
 /// Scan a line: comment start, commas, tabs, blank, invalid characters. The data part is
 /// checked without branches per byte (a loop the compiler turns into vector code).
 pub(crate) fn scan_line(b: &[u8]) -> LineScan {
-    let data_end = memchr::memchr(b'$', b).unwrap_or(b.len());
-    let data = &b[..data_end];
-    let (mut comma, mut tab, mut filled, mut bad) = (false, false, false, false);
-    for &c in data {
-        comma |= c == b',';
-        tab |= c == b'\t';
-        filled |= c != b' ' && c != b'\t';
-        bad |= !(0x20..=0x7e).contains(&c) && c != b'\t';
+    // Comment lines are told by their first byte; other lines are scanned whole in one pass,
+    // and again up to the `$` only when they hold one (comments after data are rare).
+    if b.first() == Some(&b'$') {
+        return LineScan {
+            data_end: 0,
+            has_comma: false,
+            has_tab: false,
+            has_equals: false,
+            blank: true,
+            bad: None,
+        };
     }
+    let flags = |data: &[u8]| {
+        let (mut comma, mut tab, mut equals, mut filled, mut bad, mut dollar) =
+            (false, false, false, false, false, false);
+        for &c in data {
+            comma |= c == b',';
+            tab |= c == b'\t';
+            equals |= c == b'=';
+            filled |= c != b' ' && c != b'\t';
+            bad |= !(0x20..=0x7e).contains(&c) && c != b'\t';
+            dollar |= c == b'$';
+        }
+        (comma, tab, equals, filled, bad, dollar)
+    };
+    let (mut comma, mut tab, mut equals, mut filled, mut bad, dollar) = flags(b);
+    let mut data_end = b.len();
+    if dollar {
+        data_end = memchr::memchr(b'$', b).unwrap_or(b.len());
+        (comma, tab, equals, filled, bad, _) = flags(&b[..data_end]);
+    }
+    let data = &b[..data_end];
     LineScan {
         data_end,
         has_comma: comma,
         has_tab: tab,
+        has_equals: equals,
         blank: !filled,
         bad: if bad {
             data.iter()

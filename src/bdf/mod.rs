@@ -91,11 +91,11 @@ fn read_text(path: &Path) -> Result<String, BdfError> {
 }
 
 fn bytes_to_text(bytes: Vec<u8>, path: &Path) -> Result<String, BdfError> {
-    // `contains` is a memchr: the common case (no NUL) without a byte loop.
-    if bytes.contains(&0) {
+    // A vectorised search: the common case (no NUL) without a byte loop.
+    if let Some(offset) = memchr::memchr(0, &bytes) {
         return Err(BdfError::NotText {
             path: path.to_path_buf(),
-            offset: bytes.iter().position(|&b| b == 0).unwrap_or(0),
+            offset,
         });
     }
     String::from_utf8(bytes).map_err(|e| BdfError::NotText {
@@ -106,7 +106,18 @@ fn bytes_to_text(bytes: Vec<u8>, path: &Path) -> Result<String, BdfError> {
 
 /// Upper-cased first word of a line (for section keywords), cheaply.
 fn starts_with_word(line: &str, word: &str) -> bool {
-    let t = line.trim_start().as_bytes();
+    let b = line.as_bytes();
+    // Most lines start with a visible ASCII character: nothing to trim, and the first letter
+    // decides.
+    let t = match b.first() {
+        Some(&c) if c.is_ascii_graphic() => {
+            if !c.eq_ignore_ascii_case(&word.as_bytes()[0]) {
+                return false;
+            }
+            b
+        }
+        _ => line.trim_start().as_bytes(),
+    };
     t.len() >= word.len()
         && t[..word.len()].eq_ignore_ascii_case(word.as_bytes())
         && t.get(word.len()).is_none_or(|c| !c.is_ascii_alphanumeric())
@@ -147,10 +158,17 @@ fn section_keys(piece: &str, offset: usize) -> SectionKeys {
         cend: None,
         begin: None,
     };
-    let mut pos = offset;
-    for line in piece.split_inclusive('\n') {
-        let at = pos;
-        pos += line.len();
+    let bytes = piece.as_bytes();
+    let starts = std::iter::once(0).chain(memchr::memchr_iter(b'\n', bytes).map(|e| e + 1));
+    for start in starts.take_while(|&s| s < bytes.len()) {
+        // Only lines whose first visible character is B or C matter: most lines are told apart
+        // by their first byte.
+        let c = bytes[start];
+        if c.is_ascii_graphic() && !matches!(c, b'B' | b'b' | b'C' | b'c') {
+            continue;
+        }
+        let end = memchr::memchr(b'\n', &bytes[start..]).map_or(bytes.len(), |e| start + e + 1);
+        let line = &piece[start..end];
         let first = line
             .trim_start()
             .as_bytes()
@@ -160,6 +178,7 @@ fn section_keys(piece: &str, offset: usize) -> SectionKeys {
         if !matches!(first, b'B' | b'b' | b'C' | b'c') {
             continue;
         }
+        let at = offset + start;
         let l = lines::strip_comment(line);
         if keys.cend.is_none() && starts_with_word(l, "CEND") {
             keys.cend = Some(at);
@@ -246,7 +265,14 @@ impl Reader {
                 && text.len() - line_start > PARALLEL_BYTES
                 && !self.card.active
                 && !self.text_card
-                && *splittable.get_or_insert_with(|| !syntax::may_have_begin(&text[line_start..]))
+                && *splittable.get_or_insert_with(|| {
+                    let rest = &text[line_start..];
+                    let pieces: Vec<&str> = line_pieces(rest, PARALLEL_BYTES)
+                        .into_iter()
+                        .map(|(_, p)| p)
+                        .collect();
+                    !syntax::may_have_begin(&pieces)
+                })
             {
                 return self.read_bulk_parallel(
                     &text[line_start..],
@@ -334,7 +360,7 @@ impl Reader {
                         self.section = Section::Done;
                         break;
                     }
-                    if self.special_bulk_line(line, scan.has_tab, loc, path)? {
+                    if self.special_bulk_line(line, &scan, loc, path)? {
                         continue;
                     }
                     let Reader {
@@ -391,7 +417,7 @@ impl Reader {
     fn special_bulk_line(
         &mut self,
         line: &str,
-        has_tab: bool,
+        scan: &lines::LineScan,
         loc: impl Fn() -> Location,
         path: &Arc<Path>,
     ) -> Result<bool, BdfError> {
@@ -416,9 +442,9 @@ impl Reader {
             self.text_card = true;
             return Ok(true);
         }
-        if syntax::is_assignment(line) {
+        if scan.has_equals && syntax::is_assignment(line) {
             self.flush(path)?;
-            let shown = if has_tab {
+            let shown = if scan.has_tab {
                 line.replace('\t', " ")
             } else {
                 line.to_string()

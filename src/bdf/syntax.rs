@@ -53,10 +53,14 @@ pub(crate) fn begin_qualifier(line: &str) -> String {
 }
 
 /// True when `text` may hold a `BEGIN` line (checked before splitting bulk data into chunks
-/// that are read independently). Conservative: any `BEGIN`/`begin` counts.
-pub(crate) fn may_have_begin(text: &str) -> bool {
-    let b = text.as_bytes();
-    memchr::memmem::find(b, b"EGIN").is_some() || memchr::memmem::find(b, b"egin").is_some()
+/// that are read independently). Conservative: any `BEGIN`/`begin` counts. `pieces` are `text`
+/// cut at line ends (no word spans two of them), searched in parallel.
+pub(crate) fn may_have_begin(pieces: &[&str]) -> bool {
+    use rayon::prelude::*;
+    pieces.par_iter().any(|p| {
+        let b = p.as_bytes();
+        memchr::memmem::find(b, b"EGIN").is_some() || memchr::memmem::find(b, b"egin").is_some()
+    })
 }
 
 /// The file an INCLUDE names, as Nastran finds it: relative to the including file, then to the

@@ -105,11 +105,11 @@ fn resolve_all<T: Sync, U: Send>(
     if items.len() < PARALLEL_ITEMS {
         return items.iter().map(&f).collect();
     }
-    match items.par_iter().map(&f).collect() {
-        Ok(v) => Ok(v),
-        // Some item failed: find the first one in order.
-        Err(_) => items.iter().map(&f).collect(),
-    }
+    // Written in place, in order (an indexed collect: no per-thread lists joined afterwards);
+    // the results then become the items in the same allocation, or the first error in order.
+    let mut results = Vec::new();
+    items.par_iter().map(&f).collect_into_vec(&mut results);
+    results.into_iter().collect()
 }
 
 impl Model {
