@@ -105,54 +105,44 @@ const POW10: [f64; 23] = [
 ];
 
 /// The same grammar as [`real_parts`] for the common case, converted by Clinger's exact fast
-/// path: at most 15 significant digits and a decimal exponent within ±22, where `m * 10^e` (or
-/// `m / 10^-e`) is one correctly rounded IEEE operation on exact operands. `None` sends the
-/// text to the general path (which also rejects what is not a real).
+/// path: a mantissa of at most 19 digits whose value is at most 2^53 (exact in a double) and a
+/// decimal exponent within ±22, where `m * 10^e` (or `m / 10^-e`) is one correctly rounded IEEE
+/// operation on exact operands, so the result is the correctly rounded value, as the general
+/// path gives. `None` sends the text to the general path (which also rejects what is not a
+/// real).
 fn fast_real(b: &[u8]) -> Option<f64> {
-    let mut i = 0;
-    let neg = match b.first()? {
-        b'-' => {
-            i = 1;
-            true
-        }
-        b'+' => {
-            i = 1;
-            false
-        }
-        _ => false,
+    let n = b.len();
+    let (neg, mut i) = match b.first()? {
+        b'-' => (true, 1),
+        b'+' => (false, 1),
+        _ => (false, 0),
     };
+    // Mantissa: digits, an optional point, digits; at most 19 digits cannot overflow.
     let mut m: u64 = 0;
-    let mut ndig = 0u32;
-    let mut frac = 0i32;
-    let mut any_digit = false;
-    let mut dot = false;
-    while i < b.len() {
-        match b[i] {
-            c @ b'0'..=b'9' => {
-                any_digit = true;
-                if m == 0 && c == b'0' {
-                    // leading zeros carry no significant digit
-                } else {
-                    ndig += 1;
-                    if ndig > 15 {
-                        return None;
-                    }
-                    m = m * 10 + (c - b'0') as u64;
-                }
-                if dot {
-                    frac += 1;
-                }
-            }
-            b'.' if !dot => dot = true,
-            _ => break,
-        }
+    let int_start = i;
+    while i < n && b[i].is_ascii_digit() {
+        m = m.wrapping_mul(10).wrapping_add((b[i] - b'0') as u64);
         i += 1;
     }
-    if !any_digit {
+    let mut digits = i - int_start;
+    let dot = i < n && b[i] == b'.';
+    let mut frac = 0usize;
+    if dot {
+        i += 1;
+        let frac_start = i;
+        while i < n && b[i].is_ascii_digit() {
+            m = m.wrapping_mul(10).wrapping_add((b[i] - b'0') as u64);
+            i += 1;
+        }
+        frac = i - frac_start;
+        digits += frac;
+    }
+    if digits == 0 || digits > 19 || m > 1u64 << 53 {
         return None;
     }
+    // Exponent: `E`/`D` and an optional sign, or a bare sign; at most 4 digits here.
     let mut exp = 0i32;
-    let has_exp = i < b.len();
+    let has_exp = i < n;
     if has_exp {
         let c = b[i];
         if matches!(c, b'e' | b'E' | b'd' | b'D') {
@@ -171,22 +161,21 @@ fn fast_real(b: &[u8]) -> Option<f64> {
             }
             _ => false,
         };
-        let start = i;
-        while i < b.len() && b[i].is_ascii_digit() {
-            exp = exp.saturating_mul(10).saturating_add((b[i] - b'0') as i32);
+        let exp_start = i;
+        while i < n && i - exp_start < 4 && b[i].is_ascii_digit() {
+            exp = exp * 10 + (b[i] - b'0') as i32;
             i += 1;
         }
-        if i == start || i != b.len() {
+        if i == exp_start || i != n {
             return None;
         }
         if eneg {
             exp = -exp;
         }
-    }
-    if !dot && !has_exp {
+    } else if !dot {
         return None; // an integer, not a real
     }
-    let e = exp - frac;
+    let e = exp - frac as i32;
     let v = m as f64;
     let r = if m == 0 {
         0.0
@@ -297,6 +286,58 @@ mod tests {
                 proptest::prop_assert_eq!(Some(f), slow, "{}", s);
             }
             proptest::prop_assert_eq!(parse_real(&s), slow, "{}", s);
+        }
+    }
+
+    /// The standard spelling (`<mantissa>e<exponent>`) of the Nastran real built from these
+    /// parts, and the Nastran spelling itself: `1.5-3` for `1.5e-3`, `.5D2`, `7.`, ...
+    fn spellings(
+        sign: &str,
+        int: &str,
+        frac: Option<&str>,
+        exp: Option<(&str, &str, &str)>,
+    ) -> (String, String) {
+        let mantissa = match frac {
+            Some(f) => format!("{sign}{int}.{f}"),
+            None => format!("{sign}{int}"),
+        };
+        match exp {
+            Some((letter, esign, digits)) => (
+                format!("{mantissa}e{}{digits}", if esign == "-" { "-" } else { "" }),
+                format!("{mantissa}{letter}{esign}{digits}"),
+            ),
+            None => (mantissa.clone(), mantissa),
+        }
+    }
+
+    proptest::proptest! {
+        /// Every Nastran real, long mantissas (around 2^53 and past 19 digits) and large
+        /// exponents included, converts to exactly what `f64::from_str` gives for its standard
+        /// spelling, and to what the grammar alone gives.
+        #[test]
+        fn reals_match_std_parse(
+            sign in "[-+]?",
+            int in "[0-9]{0,20}",
+            frac in proptest::option::of("[0-9]{0,20}"),
+            exp in proptest::option::of(("[eEdD]?", "[-+]?", "[0-9]{1,4}")),
+        ) {
+            let exp = exp.as_ref().map(|(l, s, d)| {
+                // A bare exponent needs its sign.
+                let s = if l.is_empty() && s.is_empty() { "+" } else { s.as_str() };
+                (l.as_str(), s, d.as_str())
+            });
+            let (std_text, nastran) = spellings(&sign, &int, frac.as_deref(), exp);
+            let is_real = (frac.is_some() || exp.is_some())
+                && (!int.is_empty() || frac.as_deref().is_some_and(|f| !f.is_empty()));
+            let expected = if is_real { std_text.parse::<f64>().ok() } else { None };
+            let got = parse_real(&nastran);
+            proptest::prop_assert_eq!(got.map(f64::to_bits), expected.map(f64::to_bits), "{}", nastran);
+            proptest::prop_assert_eq!(
+                grammar_only(&nastran).map(f64::to_bits),
+                expected.map(f64::to_bits),
+                "{}",
+                nastran
+            );
         }
     }
 
