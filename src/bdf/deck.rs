@@ -207,6 +207,26 @@ impl Deck {
         }
     }
 
+    /// Append the cards of `others`, in order (read after this deck's cards). The grids and
+    /// the beams, the long lists of large decks, are joined on two threads at once.
+    pub(crate) fn append_all(&mut self, mut others: Vec<Deck>) {
+        let grids: Vec<Vec<Grid>> = others
+            .iter_mut()
+            .map(|d| std::mem::take(&mut d.grids))
+            .collect();
+        let beams: Vec<Vec<Beam>> = others
+            .iter_mut()
+            .map(|d| std::mem::take(&mut d.beams))
+            .collect();
+        rayon::join(
+            || grids.into_iter().for_each(|g| join(&mut self.grids, g)),
+            || beams.into_iter().for_each(|b| join(&mut self.beams, b)),
+        );
+        for d in others {
+            self.append(d);
+        }
+    }
+
     /// Append the cards of `other` (read after this deck's cards).
     pub(crate) fn append(&mut self, other: Deck) {
         let Deck {

@@ -56,6 +56,7 @@ impl CardBuffer {
 
     /// Push the field `data[a..b]` (clipped to the data, blanks trimmed) of the line copied at
     /// `base` by [`Self::push_line`].
+    #[inline]
     fn push_range(
         &mut self,
         base: usize,

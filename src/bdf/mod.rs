@@ -161,10 +161,13 @@ fn section_keys(piece: &str, offset: usize) -> SectionKeys {
     let bytes = piece.as_bytes();
     let starts = std::iter::once(0).chain(memchr::memchr_iter(b'\n', bytes).map(|e| e + 1));
     for start in starts.take_while(|&s| s < bytes.len()) {
-        // Only lines whose first visible character is B or C matter: most lines are told apart
-        // by their first byte.
+        // Only lines whose first visible character is B or C, followed by E (BEGIN, CEND),
+        // matter: most lines are told apart by their first two bytes.
         let c = bytes[start];
-        if c.is_ascii_graphic() && !matches!(c, b'B' | b'b' | b'C' | b'c') {
+        if c.is_ascii_graphic()
+            && (!matches!(c, b'B' | b'b' | b'C' | b'c')
+                || !matches!(bytes.get(start + 1), Some(b'E' | b'e')))
+        {
             continue;
         }
         let end = memchr::memchr(b'\n', &bytes[start..]).map_or(bytes.len(), |e| start + e + 1);
@@ -513,20 +516,23 @@ impl Reader {
                 Ok((rd.deck, done))
             })
             .collect();
+        let mut decks = Vec::with_capacity(results.len());
         for r in results {
             let (deck, done) = r?;
-            self.deck.append(deck);
+            decks.push(deck);
             if done {
                 self.section = Section::Done;
                 break;
             }
         }
+        self.deck.append_all(decks);
         Ok(())
     }
 }
 
 fn bytecount_newlines(b: &[u8]) -> u32 {
-    b.iter().filter(|&&c| c == b'\n').count() as u32
+    // memchr's count is vectorised.
+    memchr::memchr_iter(b'\n', b).count() as u32
 }
 
 /// The byte offset of the first line at or after `from` that starts a new card (a name in
