@@ -11,6 +11,8 @@
 //! has it, chosen at run time).
 
 use crate::math::Vec3;
+use crate::math::simd::{Kernel, dispatch, madd};
+use crate::math::xyz::{Xyz, XyzBlock, XyzMut};
 use rayon::prelude::*;
 
 pub(crate) const FOUR_PI_INV: f64 = 1.0 / (4.0 * std::f64::consts::PI);
@@ -24,13 +26,6 @@ pub fn segment_velocity(p: &Vec3, a: &Vec3, b: &Vec3, gamma: f64, rc: f64) -> Ve
     let (n1, n2) = (distance::<false>(r1), distance::<false>((p - b).into()));
     let (c, k) = segment_term::<false>(r0, r0sq, r1, n1, n2, rc * rc * r0sq);
     Vec3::from(c) * (gamma * FOUR_PI_INV * k)
-}
-
-/// a * b + c; one fused multiply-add when `FMA` (callers set it inside functions compiled with the FMA target
-/// feature, where it is one instruction; elsewhere `mul_add` may be a slow library call).
-#[inline(always)]
-pub(crate) fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
-    if FMA { a.mul_add(b, c) } else { a * b + c }
 }
 
 /// |r| [m], kept away from zero (`TINY2`) so that a point on a segment end gives 0 and not 0/0.
@@ -166,104 +161,54 @@ pub fn add_induced_velocities(points: &[Vec3], sets: &[&Segments], rc: f64, out:
 }
 
 fn add_block(pts: &[Vec3], sets: &[&Segments], rc2: f64, res: &mut [Vec3]) {
-    let n = pts.len();
-    let mut px = [0.0; BLOCK];
-    let mut py = [0.0; BLOCK];
-    let mut pz = [0.0; BLOCK];
-    for (i, p) in pts.iter().enumerate() {
-        px[i] = p.x;
-        py[i] = p.y;
-        pz[i] = p.z;
-    }
-    let mut vx = [0.0; BLOCK];
-    let mut vy = [0.0; BLOCK];
-    let mut vz = [0.0; BLOCK];
+    let p = XyzBlock::<BLOCK>::from_vecs(pts.iter().copied());
+    let mut v = XyzBlock::<BLOCK>::zeros(pts.len());
     for s in sets {
-        block_kernel(
-            &px[..n],
-            &py[..n],
-            &pz[..n],
+        dispatch(SegmentSum {
+            p: p.view(),
             s,
             rc2,
-            &mut vx[..n],
-            &mut vy[..n],
-            &mut vz[..n],
-        );
+            v: v.view_mut(),
+        });
     }
     for (i, r) in res.iter_mut().enumerate() {
-        *r += Vec3::new(vx[i], vy[i], vz[i]);
+        *r += v.get(i);
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn block_kernel(
-    px: &[f64],
-    py: &[f64],
-    pz: &[f64],
-    s: &Segments,
+/// Adds to `v[i]` the velocity [m/s] that the segments `s` induce at `p[i]` [m], core radius squared `rc2` [m^2].
+struct SegmentSum<'a> {
+    p: Xyz<'a>,
+    s: &'a Segments,
     rc2: f64,
-    vx: &mut [f64],
-    vy: &mut [f64],
-    vz: &mut [f64],
-) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the CPU supports AVX2 and FMA (checked just above).
-            unsafe { block_kernel_avx2(px, py, pz, s, rc2, vx, vy, vz) };
-            return;
-        }
-    }
-    block_kernel_generic::<false>(px, py, pz, s, rc2, vx, vy, vz);
+    v: XyzMut<'a>,
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-#[allow(clippy::too_many_arguments)]
-unsafe fn block_kernel_avx2(
-    px: &[f64],
-    py: &[f64],
-    pz: &[f64],
-    s: &Segments,
-    rc2: f64,
-    vx: &mut [f64],
-    vy: &mut [f64],
-    vz: &mut [f64],
-) {
-    block_kernel_generic::<true>(px, py, pz, s, rc2, vx, vy, vz);
-}
-
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn block_kernel_generic<const FMA: bool>(
-    px: &[f64],
-    py: &[f64],
-    pz: &[f64],
-    s: &Segments,
-    rc2: f64,
-    vx: &mut [f64],
-    vy: &mut [f64],
-    vz: &mut [f64],
-) {
-    let n = px.len();
-    let (py, pz, vx, vy, vz) = (&py[..n], &pz[..n], &mut vx[..n], &mut vy[..n], &mut vz[..n]);
-    for k in 0..s.len() {
-        let (ax, ay, az) = (s.ax[k], s.ay[k], s.az[k]);
-        let (bx, by, bz) = (s.bx[k], s.by[k], s.bz[k]);
-        let (r0x, r0y, r0z) = (bx - ax, by - ay, bz - az);
-        let r0sq = r0x * r0x + r0y * r0y + r0z * r0z;
-        let core = rc2 * r0sq;
-        let g = s.g[k] * FOUR_PI_INV;
-        for i in 0..n {
-            let r1 = [px[i] - ax, py[i] - ay, pz[i] - az];
-            let n2 = distance::<FMA>([px[i] - bx, py[i] - by, pz[i] - bz]);
-            let ([cx, cy, cz], k) =
-                segment_term::<FMA>([r0x, r0y, r0z], r0sq, r1, distance::<FMA>(r1), n2, core);
-            let gk = g * k;
-            vx[i] = madd::<FMA>(gk, cx, vx[i]);
-            vy[i] = madd::<FMA>(gk, cy, vy[i]);
-            vz[i] = madd::<FMA>(gk, cz, vz[i]);
+impl Kernel for SegmentSum<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run<const FMA: bool>(self) {
+        let Self { p, s, rc2, v } = self;
+        let n = p.len();
+        let (px, py, pz) = (&p.x[..n], &p.y[..n], &p.z[..n]);
+        let (vx, vy, vz) = (&mut v.x[..n], &mut v.y[..n], &mut v.z[..n]);
+        for k in 0..s.len() {
+            let (ax, ay, az) = (s.ax[k], s.ay[k], s.az[k]);
+            let (bx, by, bz) = (s.bx[k], s.by[k], s.bz[k]);
+            let (r0x, r0y, r0z) = (bx - ax, by - ay, bz - az);
+            let r0sq = r0x * r0x + r0y * r0y + r0z * r0z;
+            let core = rc2 * r0sq;
+            let g = s.g[k] * FOUR_PI_INV;
+            for i in 0..n {
+                let r1 = [px[i] - ax, py[i] - ay, pz[i] - az];
+                let n2 = distance::<FMA>([px[i] - bx, py[i] - by, pz[i] - bz]);
+                let ([cx, cy, cz], k) =
+                    segment_term::<FMA>([r0x, r0y, r0z], r0sq, r1, distance::<FMA>(r1), n2, core);
+                let gk = g * k;
+                vx[i] = madd::<FMA>(gk, cx, vx[i]);
+                vy[i] = madd::<FMA>(gk, cy, vy[i]);
+                vz[i] = madd::<FMA>(gk, cz, vz[i]);
+            }
         }
     }
 }
@@ -272,50 +217,54 @@ fn block_kernel_generic<const FMA: bool>(
 /// circulation ignored) induces at `p`, projected on `n`. One row of an influence matrix, before rings are summed.
 pub fn unit_normalwash(p: &Vec3, n: &Vec3, segs: &Segments, rc: f64, out: &mut [f64]) {
     assert_eq!(out.len(), segs.len(), "one output per segment");
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the CPU supports AVX2 and FMA (checked just above).
-            unsafe { unit_normalwash_avx2(p, n, segs, rc * rc, out) };
-            return;
-        }
-    }
-    unit_normalwash_generic::<false>(p, n, segs, rc * rc, out);
+    dispatch(UnitNormalwash {
+        p,
+        nrm: n,
+        s: segs,
+        rc2: rc * rc,
+        out,
+    });
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn unit_normalwash_avx2(p: &Vec3, n: &Vec3, segs: &Segments, rc2: f64, out: &mut [f64]) {
-    unit_normalwash_generic::<true>(p, n, segs, rc2, out);
-}
-
-#[inline(always)]
-fn unit_normalwash_generic<const FMA: bool>(
-    p: &Vec3,
-    nrm: &Vec3,
-    s: &Segments,
+/// Sets `out[k]` to `nrm . v_k(p)` for every segment `k` of `s` at unit circulation, core radius squared `rc2`.
+struct UnitNormalwash<'a> {
+    p: &'a Vec3,
+    nrm: &'a Vec3,
+    s: &'a Segments,
     rc2: f64,
-    out: &mut [f64],
-) {
-    let m = s.len();
-    let (ax, ay, az) = (&s.ax[..m], &s.ay[..m], &s.az[..m]);
-    let (bx, by, bz) = (&s.bx[..m], &s.by[..m], &s.bz[..m]);
-    let out = &mut out[..m];
-    let (px, py, pz) = (p.x, p.y, p.z);
-    let (nx, ny, nz) = (
-        nrm.x * FOUR_PI_INV,
-        nrm.y * FOUR_PI_INV,
-        nrm.z * FOUR_PI_INV,
-    );
-    for k in 0..m {
-        let r0 = [bx[k] - ax[k], by[k] - ay[k], bz[k] - az[k]];
-        let r0sq = r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2];
-        let r1 = [px - ax[k], py - ay[k], pz - az[k]];
-        let n2 = distance::<FMA>([px - bx[k], py - by[k], pz - bz[k]]);
-        let ([cx, cy, cz], f) =
-            segment_term::<FMA>(r0, r0sq, r1, distance::<FMA>(r1), n2, rc2 * r0sq);
-        out[k] = f * (nx * cx + ny * cy + nz * cz);
+    out: &'a mut [f64],
+}
+
+impl Kernel for UnitNormalwash<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run<const FMA: bool>(self) {
+        let Self {
+            p,
+            nrm,
+            s,
+            rc2,
+            out,
+        } = self;
+        let m = s.len();
+        let (ax, ay, az) = (&s.ax[..m], &s.ay[..m], &s.az[..m]);
+        let (bx, by, bz) = (&s.bx[..m], &s.by[..m], &s.bz[..m]);
+        let out = &mut out[..m];
+        let (px, py, pz) = (p.x, p.y, p.z);
+        let (nx, ny, nz) = (
+            nrm.x * FOUR_PI_INV,
+            nrm.y * FOUR_PI_INV,
+            nrm.z * FOUR_PI_INV,
+        );
+        for k in 0..m {
+            let r0 = [bx[k] - ax[k], by[k] - ay[k], bz[k] - az[k]];
+            let r0sq = r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2];
+            let r1 = [px - ax[k], py - ay[k], pz - az[k]];
+            let n2 = distance::<FMA>([px - bx[k], py - by[k], pz - bz[k]]);
+            let ([cx, cy, cz], f) =
+                segment_term::<FMA>(r0, r0sq, r1, distance::<FMA>(r1), n2, rc2 * r0sq);
+            out[k] = f * (nx * cx + ny * cy + nz * cz);
+        }
     }
 }
 
@@ -394,16 +343,31 @@ mod tests {
     fn own_midpoint_induces_nothing_and_near_points_are_kept() {
         for i in 0..1000 {
             let t = i as f64 * 0.7137;
-            let a = Vec3::new(0.1419 + 0.01 * t.sin(), 2.0 + 0.9 * (0.3 * t).cos(), 0.16143 * t.cos());
-            let b = a + Vec3::new(0.05 * (1.3 * t).sin(), 0.123 + 0.01 * t.cos(), 0.0171 * (0.7 * t).sin());
+            let a = Vec3::new(
+                0.1419 + 0.01 * t.sin(),
+                2.0 + 0.9 * (0.3 * t).cos(),
+                0.16143 * t.cos(),
+            );
+            let b = a + Vec3::new(
+                0.05 * (1.3 * t).sin(),
+                0.123 + 0.01 * t.cos(),
+                0.0171 * (0.7 * t).sin(),
+            );
             let mid = 0.5 * (a + b);
-            assert_eq!(segment_velocity(&mid, &a, &b, 1.0, 1e-6).norm(), 0.0, "segment {i}");
+            assert_eq!(
+                segment_velocity(&mid, &a, &b, 1.0, 1e-6).norm(),
+                0.0,
+                "segment {i}"
+            );
             let len = (b - a).norm();
             let normal = (b - a).cross(&Vec3::new(1.0, 0.0, 0.0)).normalize();
             let h = 1e-8 * len;
             let v = segment_velocity(&(mid + h * normal), &a, &b, 1.0, 0.0).norm();
             let line = 1.0 / (2.0 * std::f64::consts::PI * h);
-            assert!((v / line - 1.0).abs() < 1e-6, "segment {i}: {v:e} vs {line:e}");
+            assert!(
+                (v / line - 1.0).abs() < 1e-6,
+                "segment {i}: {v:e} vs {line:e}"
+            );
         }
     }
 

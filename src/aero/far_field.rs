@@ -15,6 +15,7 @@ use crate::aero::multipole::{Expansion, RECORD, add_far_velocities, ring_doublet
 use crate::aero::patches::{MAX_POINTS, MAX_SIDE, Patches, RingLattice};
 use crate::aero::wake::SurfaceWake;
 use crate::math::Vec3;
+use crate::math::xyz::XyzBlock;
 use rayon::prelude::*;
 
 /// One quadtree node: a rectangle of rings of one lattice.
@@ -282,11 +283,7 @@ impl Scratch {
         let n = idx.len();
         // padded to whole SIMD vectors with copies of the last point (results discarded): no scalar tail loops
         let n_pad = n.next_multiple_of(PAD).min(MAX_POINTS);
-        let (mut px, mut py, mut pz) = ([0.0; MAX_POINTS], [0.0; MAX_POINTS], [0.0; MAX_POINTS]);
-        for l in 0..n_pad {
-            let p = points[idx[l.min(n - 1)]];
-            (px[l], py[l], pz[l]) = (p.x, p.y, p.z);
-        }
+        let p = XyzBlock::<MAX_POINTS>::from_vecs((0..n_pad).map(|l| points[idx[l.min(n - 1)]]));
         let ct = idx.iter().map(|&i| points[i]).sum::<Vec3>() / n as f64;
         let rt = idx
             .iter()
@@ -315,24 +312,14 @@ impl Scratch {
                 self.stack.extend(kids.iter().map(|&c| (t, c)));
             }
         }
-        let (mut vx, mut vy, mut vz) = ([0.0; MAX_POINTS], [0.0; MAX_POINTS], [0.0; MAX_POINTS]);
-        let (px, py, pz) = (&px[..n_pad], &py[..n_pad], &pz[..n_pad]);
+        let mut v = XyzBlock::<MAX_POINTS>::zeros(n_pad);
         for (tree, near) in trees.iter().zip(&self.near) {
-            let v = (&mut vx[..n_pad], &mut vy[..n_pad], &mut vz[..n_pad]);
             tree.patches
-                .add_velocities(near, px, py, pz, rc2, v.0, v.1, v.2);
+                .add_velocities(near, p.view(), rc2, v.view_mut());
         }
-        add_far_velocities(
-            &self.far,
-            px,
-            py,
-            pz,
-            &mut vx[..n_pad],
-            &mut vy[..n_pad],
-            &mut vz[..n_pad],
-        );
+        add_far_velocities(&self.far, p.view(), v.view_mut());
         for (l, r) in res.iter_mut().enumerate() {
-            *r = Vec3::new(vx[l], vy[l], vz[l]);
+            *r = v.get(l);
         }
     }
 }

@@ -13,7 +13,9 @@
 //! (R / |r|) when the centre is not the moment centroid). Moments of a parent are those of its children shifted to
 //! the parent centre (exact). Positions in m, moments in m^2 * m^2/s (circulation times area), velocities in m/s.
 
-use crate::aero::biot_savart::{FOUR_PI_INV, madd};
+use crate::aero::biot_savart::FOUR_PI_INV;
+use crate::math::simd::{Kernel, dispatch, madd};
+use crate::math::xyz::{Xyz, XyzMut};
 use crate::math::{Mat3, Vec3};
 
 /// Moments of a cluster of doublets about `centre`.
@@ -115,41 +117,16 @@ impl Expansion {
     }
 }
 
-/// Add to `(vx, vy, vz)[i]` the velocity [m/s] of every far cluster `records` (see [`Expansion::record`]) at
-/// `(px, py, pz)[i]`.
-pub fn add_far_velocities(
-    records: &[[f64; RECORD]],
-    px: &[f64],
-    py: &[f64],
-    pz: &[f64],
-    vx: &mut [f64],
-    vy: &mut [f64],
-    vz: &mut [f64],
-) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the CPU supports AVX2 and FMA (checked just above).
-            unsafe { add_far_velocities_avx2(records, px, py, pz, vx, vy, vz) };
-            return;
-        }
-    }
-    add_far_velocities_generic::<false>(records, px, py, pz, vx, vy, vz);
+/// Add to `v[i]` the velocity [m/s] of every far cluster `records` (see [`Expansion::record`]) at `p[i]` [m].
+pub fn add_far_velocities(records: &[[f64; RECORD]], p: Xyz<'_>, v: XyzMut<'_>) {
+    dispatch(FarSum { records, p, v });
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn add_far_velocities_avx2(
-    records: &[[f64; RECORD]],
-    px: &[f64],
-    py: &[f64],
-    pz: &[f64],
-    vx: &mut [f64],
-    vy: &mut [f64],
-    vz: &mut [f64],
-) {
-    add_far_velocities_generic::<true>(records, px, py, pz, vx, vy, vz);
+/// The kernel of [`add_far_velocities`].
+struct FarSum<'a> {
+    records: &'a [[f64; RECORD]],
+    p: Xyz<'a>,
+    v: XyzMut<'a>,
 }
 
 /// The three orders of the module formula with r = p - c:
@@ -157,86 +134,83 @@ unsafe fn add_far_velocities_avx2(
 ///   -Q_ab d_abc psi = 15 (r . Q r) r / r^7 - 3 (tr Q r + Q r + Q^T r) / r^5,
 ///   T_abd d_abdc psi = 105 tau r / r^9 - 15 (((2u + w) . r) r + y + 2 z) / r^7 + 3 (2u + w) / r^5,
 /// with y_c = r . T_c r, z = sum_a r_a T_a r, tau = r . y.
-#[inline(always)]
-fn add_far_velocities_generic<const FMA: bool>(
-    records: &[[f64; RECORD]],
-    px: &[f64],
-    py: &[f64],
-    pz: &[f64],
-    vx: &mut [f64],
-    vy: &mut [f64],
-    vz: &mut [f64],
-) {
-    let n = px.len();
-    let (py, pz, vx, vy, vz) = (&py[..n], &pz[..n], &mut vx[..n], &mut vy[..n], &mut vz[..n]);
-    let m = madd::<FMA>;
-    // a . (x, y, z)
-    let dot = |a: f64, b: f64, c: f64, x: f64, y: f64, z: f64| m(a, x, m(b, y, c * z));
-    for c in records {
-        let sym = |o: usize, x: f64, y: f64, z: f64| {
-            [
-                dot(c[o], c[o + 3], c[o + 4], x, y, z),
-                dot(c[o + 3], c[o + 1], c[o + 5], x, y, z),
-                dot(c[o + 4], c[o + 5], c[o + 2], x, y, z),
-            ]
-        };
-        for i in 0..n {
-            let (x, y, z) = (px[i] - c[0], py[i] - c[1], pz[i] - c[2]);
-            let r2 = dot(x, y, z, x, y, z);
-            let ir = 1.0 / r2.sqrt();
-            let ir2 = ir * ir;
-            let ir5 = ir2 * ir2 * ir;
-            let ir7 = ir5 * ir2;
-            // order 0
-            let mr3 = 3.0 * dot(c[3], c[4], c[5], x, y, z);
-            let mut ox = m(mr3, x, -r2 * c[3]);
-            let mut oy = m(mr3, y, -r2 * c[4]);
-            let mut oz = m(mr3, z, -r2 * c[5]);
-            // order 1
-            let qr = [
-                dot(c[6], c[7], c[8], x, y, z),
-                dot(c[9], c[10], c[11], x, y, z),
-                dot(c[12], c[13], c[14], x, y, z),
-            ];
-            let qtr = [
-                dot(c[6], c[9], c[12], x, y, z),
-                dot(c[7], c[10], c[13], x, y, z),
-                dot(c[8], c[11], c[14], x, y, z),
-            ];
-            let rqr = dot(qr[0], qr[1], qr[2], x, y, z);
-            ox -= 3.0 * m(c[15], x, qr[0] + qtr[0]);
-            oy -= 3.0 * m(c[15], y, qr[1] + qtr[1]);
-            oz -= 3.0 * m(c[15], z, qr[2] + qtr[2]);
-            // order 2 (halved)
-            let t0 = sym(16, x, y, z);
-            let t1 = sym(22, x, y, z);
-            let t2 = sym(28, x, y, z);
-            let yv = [
-                dot(t0[0], t0[1], t0[2], x, y, z),
-                dot(t1[0], t1[1], t1[2], x, y, z),
-                dot(t2[0], t2[1], t2[2], x, y, z),
-            ];
-            let zv = [
-                dot(t0[0], t1[0], t2[0], x, y, z),
-                dot(t0[1], t1[1], t2[1], x, y, z),
-                dot(t0[2], t1[2], t2[2], x, y, z),
-            ];
-            let tau = dot(yv[0], yv[1], yv[2], x, y, z);
-            ox = m(1.5, c[34], ox);
-            oy = m(1.5, c[35], oy);
-            oz = m(1.5, c[36], oz);
-            // coefficient of r / r^7: 15 r . Q r - 7.5 (2u + w) . r + 52.5 tau / r^2
-            let o7 = m(
-                52.5 * tau,
-                ir2,
-                m(15.0, rqr, -7.5 * dot(c[34], c[35], c[36], x, y, z)),
-            );
-            let sx = m(o7, x, -7.5 * m(2.0, zv[0], yv[0]));
-            let sy = m(o7, y, -7.5 * m(2.0, zv[1], yv[1]));
-            let sz = m(o7, z, -7.5 * m(2.0, zv[2], yv[2]));
-            vx[i] += m(ox, ir5, sx * ir7);
-            vy[i] += m(oy, ir5, sy * ir7);
-            vz[i] += m(oz, ir5, sz * ir7);
+impl Kernel for FarSum<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run<const FMA: bool>(self) {
+        let Self { records, p, v } = self;
+        let n = p.len();
+        let (px, py, pz) = (&p.x[..n], &p.y[..n], &p.z[..n]);
+        let (vx, vy, vz) = (&mut v.x[..n], &mut v.y[..n], &mut v.z[..n]);
+        let m = madd::<FMA>;
+        // a . (x, y, z)
+        let dot = |a: f64, b: f64, c: f64, x: f64, y: f64, z: f64| m(a, x, m(b, y, c * z));
+        for c in records {
+            let sym = |o: usize, x: f64, y: f64, z: f64| {
+                [
+                    dot(c[o], c[o + 3], c[o + 4], x, y, z),
+                    dot(c[o + 3], c[o + 1], c[o + 5], x, y, z),
+                    dot(c[o + 4], c[o + 5], c[o + 2], x, y, z),
+                ]
+            };
+            for i in 0..n {
+                let (x, y, z) = (px[i] - c[0], py[i] - c[1], pz[i] - c[2]);
+                let r2 = dot(x, y, z, x, y, z);
+                let ir = 1.0 / r2.sqrt();
+                let ir2 = ir * ir;
+                let ir5 = ir2 * ir2 * ir;
+                let ir7 = ir5 * ir2;
+                // order 0
+                let mr3 = 3.0 * dot(c[3], c[4], c[5], x, y, z);
+                let mut ox = m(mr3, x, -r2 * c[3]);
+                let mut oy = m(mr3, y, -r2 * c[4]);
+                let mut oz = m(mr3, z, -r2 * c[5]);
+                // order 1
+                let qr = [
+                    dot(c[6], c[7], c[8], x, y, z),
+                    dot(c[9], c[10], c[11], x, y, z),
+                    dot(c[12], c[13], c[14], x, y, z),
+                ];
+                let qtr = [
+                    dot(c[6], c[9], c[12], x, y, z),
+                    dot(c[7], c[10], c[13], x, y, z),
+                    dot(c[8], c[11], c[14], x, y, z),
+                ];
+                let rqr = dot(qr[0], qr[1], qr[2], x, y, z);
+                ox -= 3.0 * m(c[15], x, qr[0] + qtr[0]);
+                oy -= 3.0 * m(c[15], y, qr[1] + qtr[1]);
+                oz -= 3.0 * m(c[15], z, qr[2] + qtr[2]);
+                // order 2 (halved)
+                let t0 = sym(16, x, y, z);
+                let t1 = sym(22, x, y, z);
+                let t2 = sym(28, x, y, z);
+                let yv = [
+                    dot(t0[0], t0[1], t0[2], x, y, z),
+                    dot(t1[0], t1[1], t1[2], x, y, z),
+                    dot(t2[0], t2[1], t2[2], x, y, z),
+                ];
+                let zv = [
+                    dot(t0[0], t1[0], t2[0], x, y, z),
+                    dot(t0[1], t1[1], t2[1], x, y, z),
+                    dot(t0[2], t1[2], t2[2], x, y, z),
+                ];
+                let tau = dot(yv[0], yv[1], yv[2], x, y, z);
+                ox = m(1.5, c[34], ox);
+                oy = m(1.5, c[35], oy);
+                oz = m(1.5, c[36], oz);
+                // coefficient of r / r^7: 15 r . Q r - 7.5 (2u + w) . r + 52.5 tau / r^2
+                let o7 = m(
+                    52.5 * tau,
+                    ir2,
+                    m(15.0, rqr, -7.5 * dot(c[34], c[35], c[36], x, y, z)),
+                );
+                let sx = m(o7, x, -7.5 * m(2.0, zv[0], yv[0]));
+                let sy = m(o7, y, -7.5 * m(2.0, zv[1], yv[1]));
+                let sz = m(o7, z, -7.5 * m(2.0, zv[2], yv[2]));
+                vx[i] += m(ox, ir5, sx * ir7);
+                vy[i] += m(oy, ir5, sy * ir7);
+                vz[i] += m(oz, ir5, sz * ir7);
+            }
         }
     }
 }
@@ -245,19 +219,16 @@ fn add_far_velocities_generic<const FMA: bool>(
 mod tests {
     use super::*;
     use crate::aero::biot_savart::ring_velocity;
+    use crate::math::xyz::XyzBlock;
 
     fn far(e: &Expansion, p: &Vec3) -> Vec3 {
-        let (mut vx, mut vy, mut vz) = ([0.0], [0.0], [0.0]);
+        let mut v = XyzBlock::<1>::zeros(1);
         add_far_velocities(
             &[e.record()],
-            &[p.x],
-            &[p.y],
-            &[p.z],
-            &mut vx,
-            &mut vy,
-            &mut vz,
+            XyzBlock::<1>::from_vecs([*p].into_iter()).view(),
+            v.view_mut(),
         );
-        Vec3::new(vx[0], vy[0], vz[0])
+        v.get(0)
     }
 
     /// A curved, non-uniform 3 x 3 ring cluster (radius about 0.2 m) seen from 1, 2 and 4 m: the expansion

@@ -10,8 +10,10 @@
 //! (a segment on a patch border appears in both patches with each side's circulation). Positions in m,
 //! circulations in m^2/s, velocities in m/s, the frame of the inputs.
 
-use crate::aero::biot_savart::{FOUR_PI_INV, distance, madd, segment_term};
+use crate::aero::biot_savart::{FOUR_PI_INV, distance, segment_term};
 use crate::math::Vec3;
+use crate::math::simd::{Kernel, dispatch, madd};
+use crate::math::xyz::{Xyz, XyzMut};
 
 /// Rings per patch side at most.
 pub const MAX_SIDE: usize = 4;
@@ -180,86 +182,63 @@ impl Patches {
         self.len() - 1
     }
 
-    /// Add to `(vx, vy, vz)[i]` the velocity [m/s] that the patches `ids` induce at point
-    /// `(px, py, pz)[i]` (at most [`MAX_POINTS`] points), core radius squared `rc2` [m^2].
-    #[allow(clippy::too_many_arguments)]
-    pub fn add_velocities(
-        &self,
-        ids: &[u32],
-        px: &[f64],
-        py: &[f64],
-        pz: &[f64],
-        rc2: f64,
-        vx: &mut [f64],
-        vy: &mut [f64],
-        vz: &mut [f64],
-    ) {
-        assert!(px.len() <= MAX_POINTS, "too many points");
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx2")
-                && std::arch::is_x86_feature_detected!("fma")
-            {
-                // SAFETY: the CPU supports AVX2 and FMA (checked just above).
-                unsafe { self.add_velocities_avx2(ids, px, py, pz, rc2, vx, vy, vz) };
-                return;
-            }
-        }
-        self.add_velocities_generic::<false>(ids, px, py, pz, rc2, vx, vy, vz);
+    /// Add to `v[i]` the velocity [m/s] that the patches `ids` induce at point `p[i]` [m] (at most
+    /// [`MAX_POINTS`] points), core radius squared `rc2` [m^2].
+    pub fn add_velocities(&self, ids: &[u32], p: Xyz<'_>, rc2: f64, v: XyzMut<'_>) {
+        assert!(p.len() <= MAX_POINTS, "too many points");
+        dispatch(PatchSum {
+            patches: self,
+            ids,
+            p,
+            rc2,
+            v,
+        });
     }
+}
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    #[allow(clippy::too_many_arguments)]
-    unsafe fn add_velocities_avx2(
-        &self,
-        ids: &[u32],
-        px: &[f64],
-        py: &[f64],
-        pz: &[f64],
-        rc2: f64,
-        vx: &mut [f64],
-        vy: &mut [f64],
-        vz: &mut [f64],
-    ) {
-        self.add_velocities_generic::<true>(ids, px, py, pz, rc2, vx, vy, vz);
-    }
+/// The kernel of [`Patches::add_velocities`].
+struct PatchSum<'a> {
+    patches: &'a Patches,
+    ids: &'a [u32],
+    p: Xyz<'a>,
+    rc2: f64,
+    v: XyzMut<'a>,
+}
 
+impl Kernel for PatchSum<'_> {
+    type Output = ();
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn add_velocities_generic<const FMA: bool>(
-        &self,
-        ids: &[u32],
-        px: &[f64],
-        py: &[f64],
-        pz: &[f64],
-        rc2: f64,
-        vx: &mut [f64],
-        vy: &mut [f64],
-        vz: &mut [f64],
-    ) {
-        let n = px.len();
-        let (py, pz, vx, vy, vz) = (&py[..n], &pz[..n], &mut vx[..n], &mut vy[..n], &mut vz[..n]);
+    fn run<const FMA: bool>(self) {
+        let Self {
+            patches: this,
+            ids,
+            p,
+            rc2,
+            v,
+        } = self;
+        let n = p.len();
+        let (px, py, pz) = (&p.x[..n], &p.y[..n], &p.z[..n]);
+        let (vx, vy, vz) = (&mut v.x[..n], &mut v.y[..n], &mut v.z[..n]);
         // dist[v * MAX_POINTS + i] = |p_i - vertex v| of the current patch
         let mut dist = [0.0; MAX_VERTS * MAX_POINTS];
         for &p in ids {
             let p = p as usize;
-            let v0 = self.vstart[p];
-            for (l, v) in (v0..self.vstart[p + 1]).enumerate() {
-                let (ax, ay, az) = (self.vx[v], self.vy[v], self.vz[v]);
+            let v0 = this.vstart[p];
+            for (l, v) in (v0..this.vstart[p + 1]).enumerate() {
+                let (ax, ay, az) = (this.vx[v], this.vy[v], this.vz[v]);
                 let d = &mut dist[l * MAX_POINTS..][..n];
                 for i in 0..n {
                     d[i] = distance::<FMA>([px[i] - ax, py[i] - ay, pz[i] - az]);
                 }
             }
-            for s in self.sstart[p]..self.sstart[p + 1] {
-                let (ia, ib) = (self.seg_a[s] as usize, self.seg_b[s] as usize);
-                let (ax, ay, az) = (self.vx[v0 + ia], self.vy[v0 + ia], self.vz[v0 + ia]);
-                let (bx, by, bz) = (self.vx[v0 + ib], self.vy[v0 + ib], self.vz[v0 + ib]);
+            for s in this.sstart[p]..this.sstart[p + 1] {
+                let (ia, ib) = (this.seg_a[s] as usize, this.seg_b[s] as usize);
+                let (ax, ay, az) = (this.vx[v0 + ia], this.vy[v0 + ia], this.vz[v0 + ia]);
+                let (bx, by, bz) = (this.vx[v0 + ib], this.vy[v0 + ib], this.vz[v0 + ib]);
                 let r0 = [bx - ax, by - ay, bz - az];
                 let r0sq = r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2];
                 let core = rc2 * r0sq;
-                let g = self.seg_g[s] * FOUR_PI_INV;
+                let g = this.seg_g[s] * FOUR_PI_INV;
                 let n1 = &dist[ia * MAX_POINTS..][..n];
                 let n2 = &dist[ib * MAX_POINTS..][..n];
                 for i in 0..n {
@@ -279,6 +258,7 @@ impl Patches {
 mod tests {
     use super::*;
     use crate::aero::biot_savart::ring_velocity;
+    use crate::math::xyz::XyzBlock;
     use approx::assert_relative_eq;
 
     /// A 7 x 6 ring lattice (skewed, non-planar, first row absent) cut into patches of at most 4 x 4 rings:
@@ -325,18 +305,10 @@ mod tests {
                 Vec3::new(0.09 * t, 0.08 * t, 0.3 * (0.4 * t).sin())
             })
             .collect();
-        let (px, py, pz): (Vec<f64>, Vec<f64>, Vec<f64>) = (
-            targets.iter().map(|p| p.x).collect(),
-            targets.iter().map(|p| p.y).collect(),
-            targets.iter().map(|p| p.z).collect(),
-        );
-        let (mut vx, mut vy, mut vz) = (
-            vec![0.0; MAX_POINTS],
-            vec![0.0; MAX_POINTS],
-            vec![0.0; MAX_POINTS],
-        );
+        let p = XyzBlock::<MAX_POINTS>::from_vecs(targets.iter().copied());
+        let mut v = XyzBlock::<MAX_POINTS>::zeros(MAX_POINTS);
         let ids: Vec<u32> = (0..patches.len() as u32).collect();
-        patches.add_velocities(&ids, &px, &py, &pz, RC * RC, &mut vx, &mut vy, &mut vz);
+        patches.add_velocities(&ids, p.view(), RC * RC, v.view_mut());
         let want: Vec<Vec3> = targets
             .iter()
             .map(|p| {
@@ -351,7 +323,7 @@ mod tests {
             .collect();
         let vmax = want.iter().map(|v| v.norm()).fold(0.0, f64::max);
         for (i, w) in want.iter().enumerate() {
-            assert_relative_eq!(Vec3::new(vx[i], vy[i], vz[i]), *w, epsilon = 1e-13 * vmax);
+            assert_relative_eq!(v.get(i), *w, epsilon = 1e-13 * vmax);
         }
     }
 }

@@ -3,6 +3,7 @@
 //! aerodynamic coupling points both use. Rows as in [`ReducedModel`] (grid translations [m] and rotation vectors
 //! [rad], mass-point translations; basic frame `b`).
 
+use crate::math::simd::{Kernel, dispatch, madd};
 use crate::rom::model::ReducedModel;
 use crate::rom::monomials::{MonomialDerivatives, Monomials};
 use faer::Mat;
@@ -38,45 +39,31 @@ const WIDTH: usize = 14;
 /// Row blocks per parallel task (fewer rows run on the calling thread).
 const BLOCKS_PER_TASK: usize = 16;
 
-/// `acc[c] += sum_a x_a rhs[a][c]` over one block: `phi` the block's `monomials x LANES` entries, `rhs` row-major
-/// `monomials x WIDTH`.
-#[inline(always)]
-fn block_product<const FMA: bool>(phi: &[f64], rhs: &[f64], acc: &mut [[f64; LANES]; WIDTH]) {
-    let mut sum = *acc;
-    for (x, r) in phi.chunks_exact(LANES).zip(rhs.chunks_exact(WIDTH)) {
-        let x: &[f64; LANES] = x.try_into().expect("a block row");
-        let r: &[f64; WIDTH] = r.try_into().expect("a right-hand-side row");
-        for c in 0..WIDTH {
-            for l in 0..LANES {
-                sum[c][l] = if FMA {
-                    x[l].mul_add(r[c], sum[c][l])
-                } else {
-                    sum[c][l] + x[l] * r[c]
-                };
+/// Adds `sum_a x_a rhs[a][c]` to `acc[c]` over one block: `phi` the block's `monomials x LANES` entries, `rhs`
+/// row-major `monomials x WIDTH`.
+struct BlockProduct<'a> {
+    phi: &'a [f64],
+    rhs: &'a [f64],
+    acc: &'a mut [[f64; LANES]; WIDTH],
+}
+
+impl Kernel for BlockProduct<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run<const FMA: bool>(self) {
+        let Self { phi, rhs, acc } = self;
+        let mut sum = *acc;
+        for (x, r) in phi.chunks_exact(LANES).zip(rhs.chunks_exact(WIDTH)) {
+            let x: &[f64; LANES] = x.try_into().expect("a block row");
+            let r: &[f64; WIDTH] = r.try_into().expect("a right-hand-side row");
+            for c in 0..WIDTH {
+                for l in 0..LANES {
+                    sum[c][l] = madd::<FMA>(x[l], r[c], sum[c][l]);
+                }
             }
         }
+        *acc = sum;
     }
-    *acc = sum;
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn block_product_avx2(phi: &[f64], rhs: &[f64], acc: &mut [[f64; LANES]; WIDTH]) {
-    block_product::<true>(phi, rhs, acc);
-}
-
-/// [`block_product`] with the CPU's vector instructions.
-fn block_product_dispatch(phi: &[f64], rhs: &[f64], acc: &mut [[f64; LANES]; WIDTH]) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the CPU supports AVX2 and FMA (checked just above).
-            unsafe { block_product_avx2(phi, rhs, acc) };
-            return;
-        }
-    }
-    block_product::<false>(phi, rhs, acc);
 }
 
 impl FieldRows {
@@ -139,7 +126,11 @@ impl FieldRows {
             let phi = &self.phi_higher[b * block_len..(b + 1) * block_len];
             for k in 0..passes {
                 let mut acc = [[0.0; LANES]; WIDTH];
-                block_product_dispatch(phi, &rhs[k * nh * WIDTH..(k + 1) * nh * WIDTH], &mut acc);
+                dispatch(BlockProduct {
+                    phi,
+                    rhs: &rhs[k * nh * WIDTH..(k + 1) * nh * WIDTH],
+                    acc: &mut acc,
+                });
                 for (c, col) in acc.iter().enumerate() {
                     o[(k * WIDTH + c) * LANES..(k * WIDTH + c + 1) * LANES].copy_from_slice(col);
                 }

@@ -1,9 +1,12 @@
 //! Small fixed-size math shared by every stage: 3-vectors, 3x3 matrices and rotations
-//! (nalgebra). Big sparse and dense linear algebra uses faer.
+//! (nalgebra), many 3-vectors as structure-of-arrays ([`xyz`]) and the kernels compiled for the CPU's vector
+//! instructions ([`simd`]). Big sparse and dense linear algebra uses faer.
 
 pub mod gmres;
 pub mod quadrature;
 pub mod rotation;
+pub mod simd;
+pub mod xyz;
 
 pub use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
