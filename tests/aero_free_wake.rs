@@ -14,7 +14,7 @@ fn free_wake_settles_to_prescribed_lift() {
     let n = free.len();
     let cl_free = free[n - 1].cl;
     let drift = (free[n - 1].cl - free[n - 11].cl).abs() / cl_free;
-    case.mode = RunMode::Steady;
+    case.schedule.mode = RunMode::Steady;
     let cl_steady = case.run(false).unwrap().rows[0].cl;
     println!(
         "CL free wake (t = {:.2} s) {cl_free:.5}, steady prescribed {cl_steady:.5}, last-10-step drift {:.3} %",

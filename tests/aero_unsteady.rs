@@ -17,7 +17,7 @@ fn case(name: &str) -> AeroCase {
 
 /// Reduced time s = U t / b for a row.
 fn s_of(c: &AeroCase, r: &Row) -> f64 {
-    c.motion.speed_m_s * r.t_s / (0.5 * c.reference.chord_m)
+    c.flow.motion.speed_m_s * r.t_s / (0.5 * c.reference.chord_m)
 }
 
 /// (s, exact Wagner phi, exact Kussner psi), reference B1c.
@@ -46,10 +46,12 @@ fn at_s(c: &AeroCase, rows: &[Row], s: f64) -> Option<f64> {
 fn wagner_errors() -> Vec<(f64, f64)> {
     let mut c = case("wagner_2d.toml");
     let rows = c.run(false).unwrap().rows;
-    c.mode = RunMode::Steady;
+    c.schedule.mode = RunMode::Steady;
     let cl_steady = c.run(false).unwrap().rows[0].cl;
     // the 2-D limit of the discretised plate: 2 pi per radian to 0.1 %
-    assert!((cl_steady / c.motion.alpha_rad / (2.0 * std::f64::consts::PI) - 1.0).abs() < 1e-3);
+    assert!(
+        (cl_steady / c.flow.motion.alpha_rad / (2.0 * std::f64::consts::PI) - 1.0).abs() < 1e-3
+    );
     INDICIAL
         .iter()
         .filter_map(|&(s, phi, _)| at_s(&c, &rows, s).map(|cl| (s, cl / cl_steady / phi - 1.0)))
@@ -72,10 +74,12 @@ fn wagner_within_2_percent_from_s1() {
 /// chordwise panels (a multiple of its 16), U dt = c / n_chord (wake rows as long as the panels). Returns (s, ratio, exact psi).
 fn kussner_ratios(n_chord: usize, s_max: f64) -> Vec<(f64, f64, f64)> {
     let mut c = refined("kussner_2d.toml", n_chord / 16);
-    c.steps = (s_max * 0.5 * c.reference.chord_m / (c.motion.speed_m_s * c.dt_s)).round() as usize;
+    c.schedule.steps = (s_max * 0.5 * c.reference.chord_m
+        / (c.flow.motion.speed_m_s * c.schedule.dt_s))
+        .round() as usize;
     let rows = c.run(false).unwrap().rows;
-    let w0 = c.gusts[0].amplitude_m_s;
-    let cl_qs = 2.0 * std::f64::consts::PI * w0 / c.motion.speed_m_s;
+    let w0 = c.flow.gusts[0].amplitude_m_s;
+    let cl_qs = 2.0 * std::f64::consts::PI * w0 / c.flow.motion.speed_m_s;
     INDICIAL
         .iter()
         .filter(|&&(s, _, _)| s <= s_max)
@@ -149,11 +153,11 @@ fn kussner_converges_to_exact_from_s1() {
 /// by it (U dt stays one panel chord, the simulated time stays the same).
 fn refined(name: &str, factor: usize) -> AeroCase {
     let mut c = case(name);
-    c.surfaces[0].panels_chord *= factor;
-    c.dt_s /= factor as f64;
-    c.steps *= factor;
-    c.max_wake_rows *= factor;
-    c.vtk_steps.clear();
+    c.geometry.surfaces[0].panels_chord *= factor;
+    c.schedule.dt_s /= factor as f64;
+    c.schedule.steps *= factor;
+    c.numerics.max_wake_rows *= factor;
+    c.output.vtk_steps.clear();
     c
 }
 
@@ -161,7 +165,7 @@ fn refined(name: &str, factor: usize) -> AeroCase {
 /// CL = Im[(a + i b) e^{i w t}] for a motion Im[x0 e^{i w t}], and k = w b / U.
 fn harmonic_cl(c: &AeroCase) -> ((f64, f64), f64) {
     let rows = c.run(false).unwrap().rows;
-    let w = c.motion.omega_rad_s;
+    let w = c.flow.motion.omega_rad_s;
     let period = 2.0 * std::f64::consts::PI / w;
     let t_end = rows.last().unwrap().t_s;
     let (mut ss, mut sc, mut cc, mut ys, mut yc) = (0.0, 0.0, 0.0, 0.0, 0.0);
@@ -176,7 +180,10 @@ fn harmonic_cl(c: &AeroCase) -> ((f64, f64), f64) {
     let det = ss * cc - sc * sc;
     let a = (ys * cc - yc * sc) / det;
     let b = (yc * ss - ys * sc) / det;
-    ((a, b), w * 0.5 * c.reference.chord_m / c.motion.speed_m_s)
+    (
+        (a, b),
+        w * 0.5 * c.reference.chord_m / c.flow.motion.speed_m_s,
+    )
 }
 
 /// Theodorsen's complex CL for the case's motion: plunge h = h0 sin(w t) (h up) gives
@@ -185,10 +192,10 @@ fn harmonic_cl(c: &AeroCase) -> ((f64, f64), f64) {
 fn theodorsen_cl(c: &AeroCase, k: f64, (f, g): (f64, f64)) -> (f64, f64) {
     let pi = std::f64::consts::PI;
     let half = 0.5 * c.reference.chord_m;
-    let h_b = c.motion.plunge_amplitude_m / half;
+    let h_b = c.flow.motion.plunge_amplitude_m / half;
     let plunge = (pi * h_b * (k * k + 2.0 * k * g), -2.0 * pi * h_b * k * f);
-    let a = (c.motion.axis_point_m.x - half) / half;
-    let th = c.motion.pitch_amplitude_rad;
+    let a = (c.flow.motion.axis_point_m.x - half) / half;
+    let th = c.flow.motion.pitch_amplitude_rad;
     let q = k * (0.5 - a);
     let pitch = (
         th * (pi * a * k * k + 2.0 * pi * (f - g * q)),

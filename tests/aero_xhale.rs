@@ -21,7 +21,7 @@ fn xhale_lift_curve_and_trim_lift() {
     let (a, b) = (rows.first().unwrap(), rows.last().unwrap());
     let slope = (b.cl - a.cl) / (b.alpha_deg - a.alpha_deg).to_radians();
     // trim: interpolate the angle where the lift equals the weight
-    let q = 0.5 * case.density_kg_m3 * case.motion.speed_m_s.powi(2);
+    let q = 0.5 * case.flow.density_kg_m3 * case.flow.motion.speed_m_s.powi(2);
     let weight = 10.862 * 9.80665;
     let cl_trim = weight / (q * case.reference.area_m2);
     let k = rows

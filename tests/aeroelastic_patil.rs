@@ -154,7 +154,7 @@ fn damping(t: &[f64], x: &[f64], t_start: f64) -> (f64, f64) {
 /// one panel, the wake keeps 20 chords) from runs at `speeds`: the zero of the growth rate, linearly interpolated.
 fn flutter(rom: &ReducedModel, nc: usize, speeds: &[f64]) -> (f64, f64) {
     let mut base = case("patil_flutter.toml");
-    base.aero.surfaces[0].panels_chord = nc;
+    base.aero.geometry.surfaces[0].panels_chord = nc;
     base.wake_rows = 20 * nc;
     // the runs are independent (and mostly serial inside): one thread each
     let rates: Vec<(f64, f64, f64)> = std::thread::scope(|scope| {

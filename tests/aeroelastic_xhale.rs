@@ -145,15 +145,15 @@ fn rigid_loads(
     wake_m: f64,
 ) -> (Vec3, Vec3) {
     let mut aero: AeroCase = case.aero.clone();
-    aero.motion.alpha_rad = alpha;
-    aero.motion.speed_m_s = case.speed_m_s;
-    aero.density_kg_m3 = case.air.density_kg_m3;
-    aero.viscosity_pa_s = case.air.viscosity_pa_s;
-    aero.alpha_sweep_rad.clear();
-    aero.steady_wake_length_m = wake_m;
+    aero.flow.motion.alpha_rad = alpha;
+    aero.flow.motion.speed_m_s = case.speed_m_s;
+    aero.flow.density_kg_m3 = case.air.density_kg_m3;
+    aero.flow.viscosity_pa_s = case.air.viscosity_pa_s;
+    aero.schedule.alpha_sweep_rad.clear();
+    aero.schedule.steady_wake_length_m = wake_m;
     aero.reference.point_m = Vec3::zeros();
     for &k in elevator {
-        aero.deflections[k] = Some(DeflectionSchedule::constant(de));
+        aero.geometry.deflections[k] = Some(DeflectionSchedule::constant(de));
     }
     let r = aero.run(false).unwrap();
     let row = r.rows[0];

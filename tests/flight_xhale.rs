@@ -386,9 +386,9 @@ const LATERAL: [&str; 4] = ["roll [deg]", "yaw [deg]", "side position [m]", "tip
 /// the wake is summed exactly (no far-field tree) and kept 4.8 m long, which keeps the cost of exact sums down.
 fn mirrored_case(name: &str, duration_s: f64, dt_s: f64, exact: bool) -> AeroelasticCase {
     let mut c = case(name, duration_s, dt_s);
-    let i = c.aero.surfaces.iter().position(|s| s.name == "fin_centre").expect("the centre fin");
-    c.aero.surfaces.remove(i);
-    for list in [&mut c.aero.deflections as &mut dyn Removable, &mut c.aero.polars] {
+    let i = c.aero.geometry.surfaces.iter().position(|s| s.name == "fin_centre").expect("the centre fin");
+    c.aero.geometry.surfaces.remove(i);
+    for list in [&mut c.aero.geometry.deflections as &mut dyn Removable, &mut c.aero.geometry.polars] {
         list.remove_at(i);
     }
     for (surfaces, _) in c.rides.iter_mut() {
@@ -396,7 +396,7 @@ fn mirrored_case(name: &str, duration_s: f64, dt_s: f64, exact: bool) -> Aeroela
     }
     c.trim.as_mut().expect("a trim table").tolerance = 1e-10;
     if exact {
-        c.aero.far_field_theta = 0.0;
+        c.aero.numerics.far_field_theta = 0.0;
         c.wake_rows = (4.8 / (c.speed_m_s * dt_s)).round() as usize;
     }
     c

@@ -8,12 +8,15 @@
 
 use crate::aero::AeroError;
 use crate::aero::airfoil::CamberLine;
-use crate::aero::case_toml::{Counts, Mode, RawCase, RawGust, RawProfile};
+use crate::aero::case_toml::{
+    Counts, Mode, RawCase, RawFlow, RawGust, RawHinge, RawMotion, RawProfile, RawReference, RawRun,
+    RawSurface,
+};
 use crate::aero::flow::{Gust, GustProfile, RigidMotion, SpanwiseShape};
 use crate::aero::geometry::{Hinge, SurfaceSpec};
 use crate::aero::lattice::{Lattice, SurfaceState};
 use crate::aero::polar::Polar;
-use crate::aero::solver::WakeModel;
+use crate::aero::solver::SolverSettings;
 use crate::math::Vec3;
 use std::path::{Path, PathBuf};
 
@@ -76,17 +79,40 @@ pub struct Reference {
     pub point_m: Vec3,
 }
 
-/// A validated case, ready to run.
+/// A validated case, ready to run: one part per consumer.
 #[derive(Debug, Clone)]
 pub struct AeroCase {
     /// Title (defaults to the file stem).
     pub title: String,
-    /// Surfaces.
+    /// The lifting surfaces, their hinge schedules and polars (`[[surface]]`).
+    pub geometry: CaseGeometry,
+    /// Reference quantities of the coefficients (`[reference]`).
+    pub reference: Reference,
+    /// The air and the body's rigid motion through it (`[flow]`, `[motion]`, `[[gust]]`).
+    pub flow: FlowCondition,
+    /// What is solved and when (`[run]`: mode, time step, steps, angle sweep, steady wake length).
+    pub schedule: RunSchedule,
+    /// The solver's numerics (`[run]`: wake model and length, shed fraction, core radius, far field), used as
+    /// they are; their `density_kg_m3` is the flow's (`flow.density_kg_m3` when the case runs).
+    pub numerics: SolverSettings,
+    /// Output files (`[run]`: VTK steps).
+    pub output: OutputOptions,
+}
+
+/// The lifting surfaces of a case, one entry per surface in each list.
+#[derive(Debug, Clone)]
+pub struct CaseGeometry {
+    /// Surfaces (body frame, m).
     pub surfaces: Vec<SurfaceSpec>,
     /// Hinge deflection schedule per surface (`None` without a hinge).
     pub deflections: Vec<Option<DeflectionSchedule>>,
     /// Polar per surface (no viscous drag without one).
     pub polars: Vec<Option<Polar>>,
+}
+
+/// The air and the rigid motion of the body through it (body frame `b`).
+#[derive(Debug, Clone)]
+pub struct FlowCondition {
     /// Air density [kg/m^3].
     pub density_kg_m3: f64,
     /// Dynamic viscosity [Pa s].
@@ -95,28 +121,26 @@ pub struct AeroCase {
     pub motion: RigidMotion,
     /// Gusts.
     pub gusts: Vec<Gust>,
-    /// Reference quantities.
-    pub reference: Reference,
+}
+
+/// What a run solves: steady angles or time steps.
+#[derive(Debug, Clone)]
+pub struct RunSchedule {
     /// Run mode.
     pub mode: RunMode,
     /// Time step [s] (unsteady).
     pub dt_s: f64,
     /// Steps (unsteady).
     pub steps: usize,
-    /// Wake model.
-    pub wake: WakeModel,
-    /// Ring rows kept per surface.
-    pub max_wake_rows: usize,
-    /// See [`crate::aero::SolverSettings::shed_fraction`].
-    pub shed_fraction: f64,
-    /// Free-wake core radius [m].
-    pub wake_core_radius_m: f64,
-    /// Far-field opening angle of the ring blocks (see `far_field`; 0: exact sums).
-    pub far_field_theta: f64,
-    /// Length [m] of the steady wake.
-    pub steady_wake_length_m: f64,
     /// Angles of attack [rad] of a steady sweep (the flow angle alone when empty).
     pub alpha_sweep_rad: Vec<f64>,
+    /// Length [m] of the steady wake.
+    pub steady_wake_length_m: f64,
+}
+
+/// Output files of a run.
+#[derive(Debug, Clone, Default)]
+pub struct OutputOptions {
     /// Steps at which VTK files are written (unsteady).
     pub vtk_steps: Vec<usize>,
 }
@@ -201,264 +225,328 @@ impl AeroCase {
             path: PathBuf::from("<case>"),
             message: e.to_string(),
         })?;
-        let speed = positive("flow.speed_m_s", raw.flow.speed_m_s)?;
-        let density = positive("flow.density_kg_m3", raw.flow.density_kg_m3)?;
-        let mu = positive("flow.viscosity_pa_s", raw.flow.viscosity_pa_s)?;
-        let reference = Reference {
-            area_m2: positive("reference.area_m2", raw.reference.area_m2)?,
-            chord_m: positive("reference.chord_m", raw.reference.chord_m)?,
-            span_m: positive("reference.span_m", raw.reference.span_m)?,
-            point_m: vec3(raw.reference.point_m),
-        };
-        let mut motion = RigidMotion::steady(speed, raw.flow.alpha_deg.to_radians());
-        if let Some(m) = &raw.motion {
-            motion.pitch_amplitude_rad = m.pitch_amplitude_deg.to_radians();
-            motion.pitch_phase_rad = m.pitch_phase_deg.to_radians();
-            motion.plunge_amplitude_m = m.plunge_amplitude_m;
-            motion.omega_rad_s =
-                2.0 * std::f64::consts::PI * positive("motion.frequency_hz", m.frequency_hz)?;
-            motion.axis_point_m = vec3(m.axis_point_m);
-        }
-        let gusts = raw
-            .gust
-            .iter()
-            .enumerate()
-            .map(|(k, g)| gust_from_raw(&format!("gust[{k}]"), g))
-            .collect::<Result<Vec<_>, _>>()?;
-        if raw.surface.is_empty() {
-            return Err(AeroError::config(
-                "surface",
-                "at least one [[surface]] is needed",
-            ));
-        }
-        let mut surfaces = Vec::new();
-        let mut deflections = Vec::new();
-        let mut polars = Vec::new();
-        let mut total_panels = 0usize;
-        for s in &raw.surface {
-            let key = |f: &str| format!("surface.{}.{f}", s.name);
-            let n = s.leading_edge_m.len();
-            if n < 2 {
-                return Err(AeroError::config(
-                    key("leading_edge_m"),
-                    "needs at least two points",
-                ));
-            }
-            if s.trailing_edge_m.len() != n {
-                return Err(AeroError::config(
-                    key("trailing_edge_m"),
-                    format!("needs {n} points like leading_edge_m"),
-                ));
-            }
-            let panels_span = match &s.panels_span {
-                Counts::One(c) if n == 2 => vec![*c],
-                Counts::One(_) => {
-                    return Err(AeroError::config(
-                        key("panels_span"),
-                        format!("give one count per segment ({})", n - 1),
-                    ));
-                }
-                Counts::Many(v) if v.len() == n - 1 => v.clone(),
-                Counts::Many(v) => {
-                    return Err(AeroError::config(
-                        key("panels_span"),
-                        format!("{} counts for {} segments", v.len(), n - 1),
-                    ));
-                }
-            };
-            if panels_span.contains(&0) {
-                return Err(AeroError::config(
-                    key("panels_span"),
-                    "counts must be positive",
-                ));
-            }
-            if s.panels_chord == 0 {
-                return Err(AeroError::config(key("panels_chord"), "must be positive"));
-            }
-            let panels: usize = panels_span
+        let (speed, density_kg_m3, viscosity_pa_s) = air_from_raw(&raw.flow)?;
+        let reference = reference_from_raw(&raw.reference)?;
+        let flow = FlowCondition {
+            density_kg_m3,
+            viscosity_pa_s,
+            motion: motion_from_raw(speed, raw.flow.alpha_deg, raw.motion.as_ref())?,
+            gusts: raw
+                .gust
                 .iter()
-                .sum::<usize>()
-                .saturating_mul(s.panels_chord);
-            total_panels = total_panels.saturating_add(panels);
-            if total_panels > MAX_PANELS {
-                return Err(AeroError::config(
-                    key("panels_span"),
-                    format!(
-                        "{total_panels} panels so far: the dense influence matrix of more than {MAX_PANELS} \
-                         panels would not fit in memory ({:.0} GB at {MAX_PANELS})",
-                        16.0 * (MAX_PANELS as f64).powi(2) / 1e9
-                    ),
-                ));
-            }
-            for k in 0..n {
-                let chord = vec3(s.trailing_edge_m[k]) - vec3(s.leading_edge_m[k]);
-                if !(chord.norm() > 0.0) {
-                    return Err(AeroError::config(
-                        key("trailing_edge_m"),
-                        format!("point {k} coincides with leading-edge point {k} (zero chord)"),
-                    ));
-                }
-                if k + 1 < n {
-                    let le = vec3(s.leading_edge_m[k + 1]) - vec3(s.leading_edge_m[k]);
-                    let te = vec3(s.trailing_edge_m[k + 1]) - vec3(s.trailing_edge_m[k]);
-                    if !(le.norm() > 0.0 && te.norm() > 0.0) {
-                        return Err(AeroError::config(
-                            key("leading_edge_m"),
-                            format!("segment {k} (points {k} and {}) has zero span", k + 1),
-                        ));
-                    }
-                }
-            }
-            let camber = match &s.camber_file {
-                Some(p) => Some(
-                    CamberLine::from_selig_file(&dir.join(p))
-                        .map_err(|e| AeroError::config(key("camber_file"), e.to_string()))?,
-                ),
-                None => None,
-            };
-            let polar = match &s.polar_file {
-                Some(p) => Some(
-                    Polar::from_csv_file(&dir.join(p))
-                        .map_err(|e| AeroError::config(key("polar_file"), e.to_string()))?,
-                ),
-                None => None,
-            };
-            let (hinge, sched) = match &s.hinge {
-                Some(h) => {
-                    let (a, b) = (vec3(h.axis_a_m), vec3(h.axis_b_m));
-                    if !((b - a).norm() > 0.0) {
-                        return Err(AeroError::config(
-                            key("hinge.axis_b_m"),
-                            "must differ from axis_a_m",
-                        ));
-                    }
-                    let sched = if h.history_t_s.is_empty() && h.history_deflection_deg.is_empty() {
-                        DeflectionSchedule {
-                            t_s: vec![0.0],
-                            rad: vec![h.deflection_deg.to_radians()],
-                        }
-                    } else {
-                        if h.history_t_s.len() != h.history_deflection_deg.len()
-                            || h.history_t_s.is_empty()
-                        {
-                            return Err(AeroError::config(
-                                key("hinge.history_deflection_deg"),
-                                "needs one value per history_t_s entry",
-                            ));
-                        }
-                        if h.history_t_s.windows(2).any(|w| !(w[1] > w[0])) {
-                            return Err(AeroError::config(
-                                key("hinge.history_t_s"),
-                                "times must increase",
-                            ));
-                        }
-                        DeflectionSchedule {
-                            t_s: h.history_t_s.clone(),
-                            rad: h
-                                .history_deflection_deg
-                                .iter()
-                                .map(|d| d.to_radians())
-                                .collect(),
-                        }
-                    };
-                    (Some(Hinge { a, b }), Some(sched))
-                }
-                None => (None, None),
-            };
-            let spec = SurfaceSpec {
-                name: s.name.clone(),
-                leading_edge: s.leading_edge_m.iter().map(|p| vec3(*p)).collect(),
-                trailing_edge: s.trailing_edge_m.iter().map(|p| vec3(*p)).collect(),
-                panels_span,
-                panels_chord: s.panels_chord,
-                spacing_span: s.spacing_span,
-                spacing_chord: s.spacing_chord,
-                camber,
-                hinge,
-            };
-            if !(spec.area() > 0.0) {
-                return Err(AeroError::config(
-                    key("leading_edge_m"),
-                    "the surface has zero area",
-                ));
-            }
-            // the panels themselves (camber and spacing applied) must be proper quadrilaterals
-            Lattice::new(&SurfaceState {
-                surfaces: vec![spec.grid(0.0)],
-            })
-            .map_err(|e| AeroError::config(key("leading_edge_m"), e.to_string()))?;
-            surfaces.push(spec);
-            deflections.push(sched);
-            polars.push(polar);
-        }
-        let mode = match raw.run.mode {
-            Mode::Steady => RunMode::Steady,
-            Mode::Unsteady => RunMode::Unsteady,
+                .enumerate()
+                .map(|(k, g)| gust_from_raw(&format!("gust[{k}]"), g))
+                .collect::<Result<Vec<_>, _>>()?,
         };
-        let (dt_s, steps) = match mode {
-            RunMode::Unsteady => (
-                positive(
-                    "run.dt_s",
-                    raw.run.dt_s.ok_or_else(|| {
-                        AeroError::config("run.dt_s", "required for mode = \"unsteady\"")
-                    })?,
-                )?,
-                raw.run.steps.filter(|&s| s > 0).ok_or_else(|| {
-                    AeroError::config(
-                        "run.steps",
-                        "a positive step count is required for mode = \"unsteady\"",
-                    )
-                })?,
-            ),
-            RunMode::Steady => (0.0, 0),
-        };
-        if raw.run.max_wake_rows == 0 {
-            return Err(AeroError::config("run.max_wake_rows", "must be positive"));
-        }
-        if !(raw.run.shed_fraction >= 0.0 && raw.run.shed_fraction <= 1.0) {
-            return Err(AeroError::config("run.shed_fraction", "must be in [0, 1]"));
-        }
-        let steady_wake_length_m = match raw.run.steady_wake_length_m {
-            Some(l) => positive("run.steady_wake_length_m", l)?,
-            None => 1000.0 * reference.span_m,
-        };
+        let geometry = geometry_from_raw(&raw.surface, dir)?;
+        let schedule = schedule_from_raw(&raw.run, &reference)?;
+        let numerics = numerics_from_raw(&raw.run, &flow)?;
         Ok(Self {
             title: raw.title.unwrap_or_else(|| default_title.to_string()),
-            surfaces,
-            deflections,
-            polars,
-            density_kg_m3: density,
-            viscosity_pa_s: mu,
-            motion,
-            gusts,
+            geometry,
             reference,
-            mode,
-            dt_s,
-            steps,
-            wake: raw.run.wake,
-            max_wake_rows: raw.run.max_wake_rows,
-            shed_fraction: raw.run.shed_fraction,
-            wake_core_radius_m: positive("run.wake_core_radius_m", raw.run.wake_core_radius_m)?,
-            far_field_theta: {
-                let th = raw.run.far_field_theta;
-                if !(0.0..=0.5).contains(&th) {
-                    return Err(AeroError::config(
-                        "run.far_field_theta",
-                        "must be in [0, 0.5]",
-                    ));
-                }
-                th
+            flow,
+            schedule,
+            numerics,
+            output: OutputOptions {
+                vtk_steps: raw.run.vtk_steps,
             },
-            steady_wake_length_m,
-            alpha_sweep_rad: raw
-                .run
-                .alpha_sweep_deg
-                .iter()
-                .map(|a| a.to_radians())
-                .collect(),
-            vtk_steps: raw.run.vtk_steps,
         })
     }
+}
+
+/// `[flow]` checked: speed [m/s], density [kg/m^3] and viscosity [Pa s].
+fn air_from_raw(f: &RawFlow) -> Result<(f64, f64, f64), AeroError> {
+    Ok((
+        positive("flow.speed_m_s", f.speed_m_s)?,
+        positive("flow.density_kg_m3", f.density_kg_m3)?,
+        positive("flow.viscosity_pa_s", f.viscosity_pa_s)?,
+    ))
+}
+
+/// The rigid motion at `speed` [m/s] and angle of attack `alpha_deg` [deg], oscillating as `[motion]` says.
+fn motion_from_raw(
+    speed: f64,
+    alpha_deg: f64,
+    m: Option<&RawMotion>,
+) -> Result<RigidMotion, AeroError> {
+    let mut motion = RigidMotion::steady(speed, alpha_deg.to_radians());
+    if let Some(m) = m {
+        motion.pitch_amplitude_rad = m.pitch_amplitude_deg.to_radians();
+        motion.pitch_phase_rad = m.pitch_phase_deg.to_radians();
+        motion.plunge_amplitude_m = m.plunge_amplitude_m;
+        motion.omega_rad_s =
+            2.0 * std::f64::consts::PI * positive("motion.frequency_hz", m.frequency_hz)?;
+        motion.axis_point_m = vec3(m.axis_point_m);
+    }
+    Ok(motion)
+}
+
+/// `[reference]` checked.
+fn reference_from_raw(r: &RawReference) -> Result<Reference, AeroError> {
+    Ok(Reference {
+        area_m2: positive("reference.area_m2", r.area_m2)?,
+        chord_m: positive("reference.chord_m", r.chord_m)?,
+        span_m: positive("reference.span_m", r.span_m)?,
+        point_m: vec3(r.point_m),
+    })
+}
+
+/// Every `[[surface]]` checked and built, within [`MAX_PANELS`] in all.
+fn geometry_from_raw(raw: &[RawSurface], dir: &Path) -> Result<CaseGeometry, AeroError> {
+    if raw.is_empty() {
+        return Err(AeroError::config(
+            "surface",
+            "at least one [[surface]] is needed",
+        ));
+    }
+    let mut geometry = CaseGeometry {
+        surfaces: Vec::new(),
+        deflections: Vec::new(),
+        polars: Vec::new(),
+    };
+    let mut total_panels = 0usize;
+    for s in raw {
+        let key = |f: &str| format!("surface.{}.{f}", s.name);
+        let panels_span = panels_span_of(s)?;
+        if s.panels_chord == 0 {
+            return Err(AeroError::config(key("panels_chord"), "must be positive"));
+        }
+        let panels: usize = panels_span
+            .iter()
+            .sum::<usize>()
+            .saturating_mul(s.panels_chord);
+        total_panels = total_panels.saturating_add(panels);
+        if total_panels > MAX_PANELS {
+            return Err(AeroError::config(
+                key("panels_span"),
+                format!(
+                    "{total_panels} panels so far: the dense influence matrix of more than {MAX_PANELS} \
+                     panels would not fit in memory ({:.0} GB at {MAX_PANELS})",
+                    16.0 * (MAX_PANELS as f64).powi(2) / 1e9
+                ),
+            ));
+        }
+        check_outline(s)?;
+        let camber = match &s.camber_file {
+            Some(p) => Some(
+                CamberLine::from_selig_file(&dir.join(p))
+                    .map_err(|e| AeroError::config(key("camber_file"), e.to_string()))?,
+            ),
+            None => None,
+        };
+        let polar = match &s.polar_file {
+            Some(p) => Some(
+                Polar::from_csv_file(&dir.join(p))
+                    .map_err(|e| AeroError::config(key("polar_file"), e.to_string()))?,
+            ),
+            None => None,
+        };
+        let (hinge, sched) = match &s.hinge {
+            Some(h) => {
+                let (hinge, sched) = hinge_from_raw(&key, h)?;
+                (Some(hinge), Some(sched))
+            }
+            None => (None, None),
+        };
+        let spec = SurfaceSpec {
+            name: s.name.clone(),
+            leading_edge: s.leading_edge_m.iter().map(|p| vec3(*p)).collect(),
+            trailing_edge: s.trailing_edge_m.iter().map(|p| vec3(*p)).collect(),
+            panels_span,
+            panels_chord: s.panels_chord,
+            spacing_span: s.spacing_span,
+            spacing_chord: s.spacing_chord,
+            camber,
+            hinge,
+        };
+        if !(spec.area() > 0.0) {
+            return Err(AeroError::config(
+                key("leading_edge_m"),
+                "the surface has zero area",
+            ));
+        }
+        // the panels themselves (camber and spacing applied) must be proper quadrilaterals
+        Lattice::new(&SurfaceState {
+            surfaces: vec![spec.grid(0.0)],
+        })
+        .map_err(|e| AeroError::config(key("leading_edge_m"), e.to_string()))?;
+        geometry.surfaces.push(spec);
+        geometry.deflections.push(sched);
+        geometry.polars.push(polar);
+    }
+    Ok(geometry)
+}
+
+/// The spanwise panel counts of a surface, one per outline segment (all positive).
+fn panels_span_of(s: &RawSurface) -> Result<Vec<usize>, AeroError> {
+    let key = |f: &str| format!("surface.{}.{f}", s.name);
+    let n = s.leading_edge_m.len();
+    if n < 2 {
+        return Err(AeroError::config(
+            key("leading_edge_m"),
+            "needs at least two points",
+        ));
+    }
+    if s.trailing_edge_m.len() != n {
+        return Err(AeroError::config(
+            key("trailing_edge_m"),
+            format!("needs {n} points like leading_edge_m"),
+        ));
+    }
+    let panels_span = match &s.panels_span {
+        Counts::One(c) if n == 2 => vec![*c],
+        Counts::One(_) => {
+            return Err(AeroError::config(
+                key("panels_span"),
+                format!("give one count per segment ({})", n - 1),
+            ));
+        }
+        Counts::Many(v) if v.len() == n - 1 => v.clone(),
+        Counts::Many(v) => {
+            return Err(AeroError::config(
+                key("panels_span"),
+                format!("{} counts for {} segments", v.len(), n - 1),
+            ));
+        }
+    };
+    if panels_span.contains(&0) {
+        return Err(AeroError::config(
+            key("panels_span"),
+            "counts must be positive",
+        ));
+    }
+    Ok(panels_span)
+}
+
+/// The outline of a surface has a chord at every point and a span in every segment.
+fn check_outline(s: &RawSurface) -> Result<(), AeroError> {
+    let key = |f: &str| format!("surface.{}.{f}", s.name);
+    let n = s.leading_edge_m.len();
+    for k in 0..n {
+        let chord = vec3(s.trailing_edge_m[k]) - vec3(s.leading_edge_m[k]);
+        if !(chord.norm() > 0.0) {
+            return Err(AeroError::config(
+                key("trailing_edge_m"),
+                format!("point {k} coincides with leading-edge point {k} (zero chord)"),
+            ));
+        }
+        if k + 1 < n {
+            let le = vec3(s.leading_edge_m[k + 1]) - vec3(s.leading_edge_m[k]);
+            let te = vec3(s.trailing_edge_m[k + 1]) - vec3(s.trailing_edge_m[k]);
+            if !(le.norm() > 0.0 && te.norm() > 0.0) {
+                return Err(AeroError::config(
+                    key("leading_edge_m"),
+                    format!("segment {k} (points {k} and {}) has zero span", k + 1),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A surface's `hinge` table checked: the hinge axis and its deflection schedule (`key` names the surface's keys).
+fn hinge_from_raw(
+    key: &dyn Fn(&str) -> String,
+    h: &RawHinge,
+) -> Result<(Hinge, DeflectionSchedule), AeroError> {
+    let (a, b) = (vec3(h.axis_a_m), vec3(h.axis_b_m));
+    if !((b - a).norm() > 0.0) {
+        return Err(AeroError::config(
+            key("hinge.axis_b_m"),
+            "must differ from axis_a_m",
+        ));
+    }
+    let sched = if h.history_t_s.is_empty() && h.history_deflection_deg.is_empty() {
+        DeflectionSchedule {
+            t_s: vec![0.0],
+            rad: vec![h.deflection_deg.to_radians()],
+        }
+    } else {
+        if h.history_t_s.len() != h.history_deflection_deg.len() || h.history_t_s.is_empty() {
+            return Err(AeroError::config(
+                key("hinge.history_deflection_deg"),
+                "needs one value per history_t_s entry",
+            ));
+        }
+        if h.history_t_s.windows(2).any(|w| !(w[1] > w[0])) {
+            return Err(AeroError::config(
+                key("hinge.history_t_s"),
+                "times must increase",
+            ));
+        }
+        DeflectionSchedule {
+            t_s: h.history_t_s.clone(),
+            rad: h
+                .history_deflection_deg
+                .iter()
+                .map(|d| d.to_radians())
+                .collect(),
+        }
+    };
+    Ok((Hinge { a, b }, sched))
+}
+
+/// The schedule keys of `[run]` checked (the steady wake defaults to 1000 reference spans).
+fn schedule_from_raw(run: &RawRun, reference: &Reference) -> Result<RunSchedule, AeroError> {
+    let mode = match run.mode {
+        Mode::Steady => RunMode::Steady,
+        Mode::Unsteady => RunMode::Unsteady,
+    };
+    let (dt_s, steps) = match mode {
+        RunMode::Unsteady => (
+            positive(
+                "run.dt_s",
+                run.dt_s.ok_or_else(|| {
+                    AeroError::config("run.dt_s", "required for mode = \"unsteady\"")
+                })?,
+            )?,
+            run.steps.filter(|&s| s > 0).ok_or_else(|| {
+                AeroError::config(
+                    "run.steps",
+                    "a positive step count is required for mode = \"unsteady\"",
+                )
+            })?,
+        ),
+        RunMode::Steady => (0.0, 0),
+    };
+    let steady_wake_length_m = match run.steady_wake_length_m {
+        Some(l) => positive("run.steady_wake_length_m", l)?,
+        None => 1000.0 * reference.span_m,
+    };
+    Ok(RunSchedule {
+        mode,
+        dt_s,
+        steps,
+        alpha_sweep_rad: run.alpha_sweep_deg.iter().map(|a| a.to_radians()).collect(),
+        steady_wake_length_m,
+    })
+}
+
+/// The numerics keys of `[run]` checked, as the solver's settings (in the air of `flow`).
+fn numerics_from_raw(run: &RawRun, flow: &FlowCondition) -> Result<SolverSettings, AeroError> {
+    if run.max_wake_rows == 0 {
+        return Err(AeroError::config("run.max_wake_rows", "must be positive"));
+    }
+    if !(run.shed_fraction >= 0.0 && run.shed_fraction <= 1.0) {
+        return Err(AeroError::config("run.shed_fraction", "must be in [0, 1]"));
+    }
+    let wake_core_radius_m = positive("run.wake_core_radius_m", run.wake_core_radius_m)?;
+    if !(0.0..=0.5).contains(&run.far_field_theta) {
+        return Err(AeroError::config(
+            "run.far_field_theta",
+            "must be in [0, 0.5]",
+        ));
+    }
+    Ok(SolverSettings {
+        density_kg_m3: flow.density_kg_m3,
+        wake: run.wake,
+        max_wake_rows: run.max_wake_rows,
+        shed_fraction: run.shed_fraction,
+        wake_core_radius_m,
+        far_field_theta: run.far_field_theta,
+        ..SolverSettings::default()
+    })
 }
 
 #[cfg(test)]
@@ -486,8 +574,8 @@ panels_chord = 2
     #[test]
     fn minimal_case_parses() {
         let c = AeroCase::from_toml(BASE, Path::new("."), "t").unwrap();
-        assert_eq!(c.surfaces[0].n_span(), 8);
-        assert_eq!(c.mode, RunMode::Steady);
+        assert_eq!(c.geometry.surfaces[0].n_span(), 8);
+        assert_eq!(c.schedule.mode, RunMode::Steady);
     }
 
     #[test]

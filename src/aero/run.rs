@@ -67,9 +67,10 @@ impl AeroCase {
     /// Surface state at time `t` [s] (hinge deflections; velocities by central difference of the schedule).
     pub fn state_at(&self, t: f64, dt: f64) -> SurfaceState {
         let surfaces = self
+            .geometry
             .surfaces
             .iter()
-            .zip(&self.deflections)
+            .zip(&self.geometry.deflections)
             .map(|(s, d)| match d {
                 Some(sched) if sched.varies() => {
                     let h = 1e-3 * dt.max(1e-9);
@@ -90,15 +91,11 @@ impl AeroCase {
         SurfaceState { surfaces }
     }
 
+    /// The solver settings of the case: its numerics in its air.
     fn settings(&self) -> SolverSettings {
         SolverSettings {
-            density_kg_m3: self.density_kg_m3,
-            wake: self.wake,
-            max_wake_rows: self.max_wake_rows,
-            shed_fraction: self.shed_fraction,
-            wake_core_radius_m: self.wake_core_radius_m,
-            far_field_theta: self.far_field_theta,
-            ..SolverSettings::default()
+            density_kg_m3: self.flow.density_kg_m3,
+            ..self.numerics.clone()
         }
     }
 
@@ -114,7 +111,7 @@ impl AeroCase {
         vtk: bool,
         progress: &dyn crate::progress::Progress,
     ) -> Result<CaseResult, AeroError> {
-        match self.mode {
+        match self.schedule.mode {
             RunMode::Steady => self.run_steady(vtk, progress),
             RunMode::Unsteady => self.run_unsteady(vtk, progress),
         }
@@ -125,10 +122,10 @@ impl AeroCase {
         vtk: bool,
         progress: &dyn crate::progress::Progress,
     ) -> Result<CaseResult, AeroError> {
-        let alphas = if self.alpha_sweep_rad.is_empty() {
-            vec![self.motion.alpha_rad]
+        let alphas = if self.schedule.alpha_sweep_rad.is_empty() {
+            vec![self.flow.motion.alpha_rad]
         } else {
-            self.alpha_sweep_rad.clone()
+            self.schedule.alpha_sweep_rad.clone()
         };
         let state = self.state_at(0.0, 1.0);
         let mut solver = UvlmSolver::new(&state, self.settings(), 0.0)?;
@@ -138,10 +135,10 @@ impl AeroCase {
         for (k, &alpha) in alphas.iter().enumerate() {
             progress.inc(1);
             let air = BodyFrameAir {
-                motion: RigidMotion::steady(self.motion.speed_m_s, alpha),
+                motion: RigidMotion::steady(self.flow.motion.speed_m_s, alpha),
                 gusts: vec![],
             };
-            let loads = solver.solve_steady(&state, &air, self.steady_wake_length_m)?;
+            let loads = solver.solve_steady(&state, &air, self.schedule.steady_wake_length_m)?;
             let mut row = self.row(solver.lattice(), &loads, &air, alpha, 0.0);
             let ar = self.reference.span_m.powi(2) / self.reference.area_m2;
             row.span_efficiency = row.cl.powi(2) / (std::f64::consts::PI * ar * row.cd_induced);
@@ -169,21 +166,27 @@ impl AeroCase {
         progress: &dyn crate::progress::Progress,
     ) -> Result<CaseResult, AeroError> {
         let air = BodyFrameAir {
-            motion: self.motion,
-            gusts: self.gusts.clone(),
+            motion: self.flow.motion,
+            gusts: self.flow.gusts.clone(),
         };
-        let dt = self.dt_s;
+        let dt = self.schedule.dt_s;
         let mut solver = UvlmSolver::new(&self.state_at(0.0, dt), self.settings(), 0.0)?;
-        let mut rows = Vec::with_capacity(self.steps);
+        let mut rows = Vec::with_capacity(self.schedule.steps);
         let mut snapshots = Vec::new();
-        progress.set_length(self.steps as u64);
-        for n in 1..=self.steps {
+        progress.set_length(self.schedule.steps as u64);
+        for n in 1..=self.schedule.steps {
             progress.inc(1);
             let t = n as f64 * dt;
             let state = self.state_at(t, dt);
             let loads = solver.step(&state, &air, dt)?;
-            rows.push(self.row(solver.lattice(), &loads, &air, self.motion.alpha_rad, t));
-            if vtk && self.vtk_steps.contains(&n) {
+            rows.push(self.row(
+                solver.lattice(),
+                &loads,
+                &air,
+                self.flow.motion.alpha_rad,
+                t,
+            ));
+            if vtk && self.output.vtk_steps.contains(&n) {
                 snapshots.push(Snapshot {
                     step: n,
                     surfaces: state.surfaces.clone(),
@@ -210,7 +213,7 @@ impl AeroCase {
         alpha: f64,
         t: f64,
     ) -> Row {
-        let q = 0.5 * self.density_kg_m3 * self.motion.speed_m_s.powi(2);
+        let q = 0.5 * self.flow.density_kg_m3 * self.flow.motion.speed_m_s.powi(2);
         let (s, c) = (self.reference.area_m2, self.reference.chord_m);
         let d = Vec3::new(alpha.cos(), 0.0, alpha.sin());
         let l = Vec3::new(-alpha.sin(), 0.0, alpha.cos());
@@ -241,10 +244,10 @@ impl AeroCase {
         t: f64,
     ) -> (Vec3, Vec3) {
         let props = ViscousAir {
-            density_kg_m3: self.density_kg_m3,
-            viscosity_pa_s: self.viscosity_pa_s,
+            density_kg_m3: self.flow.density_kg_m3,
+            viscosity_pa_s: self.flow.viscosity_pa_s,
         };
-        let drag = strip_drag(lat, loads, &self.polars, props, air, t);
+        let drag = strip_drag(lat, loads, &self.geometry.polars, props, air, t);
         totals(&drag, &self.reference.point_m)
     }
 }

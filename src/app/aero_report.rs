@@ -55,7 +55,7 @@ pub fn write_outputs(
     result: &CaseResult,
     dir: &Path,
 ) -> anyhow::Result<Vec<PathBuf>> {
-    let steady = case.mode == RunMode::Steady;
+    let steady = case.schedule.mode == RunMode::Steady;
     let mut written = Vec::new();
     let csv = dir.join(if steady { "steady.csv" } else { "history.csv" });
     write_atomic(&csv, rows_csv(&result.rows, steady).as_bytes())?;

@@ -193,7 +193,12 @@ impl AeroelasticCase {
             path: path.to_path_buf(),
             source,
         })?;
-        let names: Vec<String> = aero.surfaces.iter().map(|s| s.name.clone()).collect();
+        let names: Vec<String> = aero
+            .geometry
+            .surfaces
+            .iter()
+            .map(|s| s.name.clone())
+            .collect();
         let index = |key: &str, n: &str| {
             names.iter().position(|s| s == n).ok_or_else(|| {
                 cfg(
@@ -278,7 +283,7 @@ impl AeroelasticCase {
                     .map(|n| index("trim.elevator", n))
                     .collect::<Result<Vec<_>, _>>()?;
                 for (&k, n) in elevator.iter().zip(&t.elevator) {
-                    if aero.surfaces[k].hinge.is_none() {
+                    if aero.geometry.surfaces[k].hinge.is_none() {
                         return Err(cfg(
                             "trim.elevator",
                             format!("surface `{n}` has no [surface.hinge]"),
@@ -302,7 +307,7 @@ impl AeroelasticCase {
             }
         };
         let chord_panel = {
-            let s = &aero.surfaces[0];
+            let s = &aero.geometry.surfaces[0];
             let c: f64 = s
                 .leading_edge
                 .iter()
@@ -348,7 +353,7 @@ impl AeroelasticCase {
             let mut surfaces = Vec::new();
             for (i, n) in c.surfaces.iter().enumerate() {
                 let s = index(&key("surfaces"), n)?;
-                if aero.surfaces[s].hinge.is_none() {
+                if aero.geometry.surfaces[s].hinge.is_none() {
                     return Err(cfg(
                         &key("surfaces"),
                         format!("surface `{n}` has no [surface.hinge]"),
@@ -464,7 +469,7 @@ impl AeroelasticCase {
                 )))
             })
         };
-        let mut carriers = vec![Carrier::Body; self.aero.surfaces.len()];
+        let mut carriers = vec![Carrier::Body; self.aero.geometry.surfaces.len()];
         for (names, ids) in &self.rides {
             let grids: Vec<usize> = ids
                 .iter()
@@ -476,13 +481,20 @@ impl AeroelasticCase {
                 ))));
             }
             for n in names {
-                if let Some(k) = self.aero.surfaces.iter().position(|s| &s.name == n) {
+                if let Some(k) = self
+                    .aero
+                    .geometry
+                    .surfaces
+                    .iter()
+                    .position(|s| &s.name == n)
+                {
                     carriers[k] = Carrier::Grids(grids.clone());
                 }
             }
         }
         let surfaces = self
             .aero
+            .geometry
             .surfaces
             .iter()
             .zip(carriers)
@@ -529,7 +541,7 @@ impl AeroelasticCase {
             density_kg_m3: self.air.density_kg_m3,
             wake: WakeModel::Prescribed,
             max_wake_rows: self.wake_rows,
-            far_field_theta: self.aero.far_field_theta,
+            far_field_theta: self.aero.numerics.far_field_theta,
             solve_tolerance: 1e-13,
             ..Default::default()
         };
@@ -537,7 +549,7 @@ impl AeroelasticCase {
             rom,
             body,
             surfaces,
-            polars: self.aero.polars.clone(),
+            polars: self.aero.geometry.polars.clone(),
             motors,
             damping_ratio,
             air: self.air,

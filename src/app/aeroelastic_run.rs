@@ -508,6 +508,7 @@ pub fn time_run(
     let wind = case.wind_g();
     let nose_b = case
         .aero
+        .geometry
         .surfaces
         .iter()
         .flat_map(|s| s.leading_edge.iter().copied())

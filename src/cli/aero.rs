@@ -29,7 +29,7 @@ pub fn run(args: &AeroArgs) -> anyhow::Result<()> {
     let t0 = std::time::Instant::now();
     let pb = indicatif::ProgressBar::new(0);
     pb.set_style(
-        indicatif::ProgressStyle::with_template(if case.mode == RunMode::Steady {
+        indicatif::ProgressStyle::with_template(if case.schedule.mode == RunMode::Steady {
             "steady solves {bar:40} {pos}/{len} {elapsed_precise}"
         } else {
             "time steps {bar:40} {pos}/{len} {elapsed_precise} eta {eta}"
@@ -47,7 +47,7 @@ pub fn run(args: &AeroArgs) -> anyhow::Result<()> {
         result.wake_rings,
         t0.elapsed().as_secs_f64()
     );
-    if case.mode == RunMode::Steady {
+    if case.schedule.mode == RunMode::Steady {
         println!(
             "{:>10} {:>10} {:>11} {:>11} {:>10} {:>8}",
             "alpha_deg", "CL", "CD_induced", "CD_viscous", "CM", "e"
