@@ -21,7 +21,7 @@ fn every_case_file_parses() {
     for e in std::fs::read_dir(examples()).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "toml") {
-            flexrom::aero::case::AeroCase::from_file(&p)
+            flexrom::app::aero_case::AeroCase::from_file(&p)
                 .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             n += 1;
         }

@@ -3,7 +3,7 @@
 //! (the required tolerance; the free wake's roll-up changes the lift only slightly at this angle, and the
 //! remaining start-up transient after 60 chord-halves is below 0.3 %, checked below).
 
-use flexrom::aero::case::{AeroCase, RunMode};
+use flexrom::app::aero_case::{AeroCase, RunMode};
 use std::path::PathBuf;
 
 #[test]

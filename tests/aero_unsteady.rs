@@ -4,8 +4,8 @@
 //! inverse transforms), copied here as constants. Grid: 16 chordwise panels, U dt = c/16 (wake panels as long
 //! as the bound ones), the case files in bdf-examples/aero/; the Kussner case is also refined to 128 panels.
 
-use flexrom::aero::case::{AeroCase, RunMode};
-use flexrom::aero::run::Row;
+use flexrom::app::aero_case::{AeroCase, RunMode};
+use flexrom::app::aero_run::Row;
 use std::path::PathBuf;
 
 fn case(name: &str) -> AeroCase {

@@ -3,7 +3,7 @@
 //! CL_trim = 106.5 / (q S) ~ 0.57 at about 0.5 deg body angle with a 3-D slope near 5.5 /rad). The case reads
 //! the EMX-07 camber line and polars from bdf-examples/aero/xhale/.
 
-use flexrom::aero::case::AeroCase;
+use flexrom::app::aero_case::AeroCase;
 use std::path::PathBuf;
 
 #[test]

@@ -13,8 +13,8 @@
 //! 3. trim converges from the rigid, undeformed guess at every speed from 10 to 19 m/s in at most 8 Newton
 //!    iterations, with lift equal to weight, thrust equal to drag and the pitching moment balanced.
 
-use flexrom::aero::case::{AeroCase, DeflectionSchedule};
 use flexrom::aeroelastic::steady::{evaluate, level_flight, new_solver};
+use flexrom::app::aero_case::{AeroCase, DeflectionSchedule};
 use flexrom::app::aeroelastic_case::AeroelasticCase;
 use flexrom::app::aeroelastic_run::{clamped, trim_at, trim_report};
 use flexrom::math::Vec3;

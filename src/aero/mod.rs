@@ -1,7 +1,8 @@
 //! Unsteady vortex-lattice aerodynamics (UVLM) for rigid or deforming lifting surfaces.
 //!
-//! Surfaces (TOML case -> [`geometry`]) become panel-corner grids ([`SurfaceGrid`], row 0 at the leading edge,
-//! columns spanwise); the solver lays vortex rings on them (leading segment at the panel quarter chord,
+//! This is the engine; the `flexrom aero` case file, its runs, reports and VTK snapshots are the application
+//! layer's (`app::aero_case`, `app::aero_run`, `app::aero_vtk`). Surfaces ([`geometry`]) become panel-corner
+//! grids ([`SurfaceGrid`], row 0 at the leading edge, columns spanwise); the solver lays vortex rings on them (leading segment at the panel quarter chord,
 //! collocation at three-quarter chord), sheds a wake every step and returns the loads of every panel
 //! ([`UvlmSolver::step`] -> [`PanelLoads`]). Frames: the solver works in any frame the caller chooses, given the
 //! corner positions and velocities in it and the air velocity field seen in it ([`AirField`]); the CLI uses the
@@ -11,8 +12,6 @@
 
 pub mod airfoil;
 pub mod biot_savart;
-pub mod case;
-pub mod case_toml;
 pub mod error;
 pub mod far_field;
 pub mod flow;
@@ -23,10 +22,8 @@ pub mod loads;
 pub mod multipole;
 pub mod patches;
 pub mod polar;
-pub mod run;
 pub mod solver;
 pub mod viscous;
-pub mod vtk;
 pub mod wake;
 
 pub use error::AeroError;

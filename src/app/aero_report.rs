@@ -1,9 +1,9 @@
 //! Output of a case: history CSV (SI units in the column names), the plot as SVG and PNG and the VTK
 //! snapshots, each written atomically.
 
-use crate::aero::case::{AeroCase, RunMode};
-use crate::aero::run::{CaseResult, Row};
-use crate::aero::vtk::snapshot_vtk;
+use crate::app::aero_case::{AeroCase, RunMode};
+use crate::app::aero_run::{CaseResult, Row};
+use crate::app::aero_vtk::snapshot_vtk;
 use crate::output::plot::{Series, plot_series};
 use crate::output::write_atomic;
 use std::path::{Path, PathBuf};

@@ -7,7 +7,6 @@
 // `!(x > 0.0)` is meant: NaN must fail these checks too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::aero::case::{AeroCase, gust_from_raw};
 use crate::aero::flow::Gust;
 use crate::aero::viscous::ViscousAir;
 use crate::aero::{AeroError, WakeModel};
@@ -15,7 +14,11 @@ use crate::aeroelastic::controls::{ControlInput, Schedule};
 use crate::aeroelastic::{
     AeroSurfaces, AeroelasticError, Aircraft, CarriedSurface, Carrier, Motor, Motors,
 };
-use crate::app::aeroelastic_case_toml::{RawCase, RawForm, RawSchedule};
+use crate::app::aero_case::{AeroCase, gust_from_raw};
+use crate::app::aero_case_toml::RawGust;
+use crate::app::aeroelastic_case_toml::{
+    RawCase, RawControl, RawDamping, RawForm, RawMotor, RawRide, RawSchedule, RawTime, RawTrim,
+};
 use crate::app::rom_file::{RomFileError, read_rom};
 use crate::flight::FreeFlexibleBody;
 use crate::math::Vec3;
@@ -165,6 +168,258 @@ fn vec3(a: [f64; 3]) -> Vec3 {
     Vec3::new(a[0], a[1], a[2])
 }
 
+/// The checks of one case file: errors name the file and the dotted key; surfaces are looked up by name in the
+/// case's aero case.
+struct Checks<'a> {
+    path: &'a Path,
+    aero: &'a AeroCase,
+}
+
+impl Checks<'_> {
+    /// A config error at `key`.
+    fn cfg(&self, key: &str, message: String) -> CaseError {
+        CaseError::Config {
+            path: self.path.to_path_buf(),
+            key: key.to_string(),
+            message,
+        }
+    }
+    /// `v` if positive and finite.
+    fn positive(&self, key: &str, v: f64) -> Result<f64, CaseError> {
+        if v > 0.0 && v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.cfg(key, format!("must be positive and finite, got {v}")))
+        }
+    }
+    /// The index of the aero case's surface `name` (given at `key`).
+    fn surface(&self, key: &str, name: &str) -> Result<usize, CaseError> {
+        let surfaces = &self.aero.geometry.surfaces;
+        surfaces.iter().position(|s| s.name == name).ok_or_else(|| {
+            let names: Vec<&str> = surfaces.iter().map(|s| s.name.as_str()).collect();
+            self.cfg(
+                key,
+                format!("no surface `{name}` in the aero case (it has {names:?})"),
+            )
+        })
+    }
+    /// The index of the aero case's surface `name` (given at `key`), which must have a hinge.
+    fn hinged_surface(&self, key: &str, name: &str) -> Result<usize, CaseError> {
+        let k = self.surface(key, name)?;
+        if self.aero.geometry.surfaces[k].hinge.is_none() {
+            return Err(self.cfg(key, format!("surface `{name}` has no [surface.hinge]")));
+        }
+        Ok(k)
+    }
+
+    /// The `[[ride]]` tables: (surface names, grid ids) each.
+    fn rides(&self, raw: &[RawRide]) -> Result<Vec<(Vec<String>, Vec<u32>)>, CaseError> {
+        let mut rides = Vec::new();
+        for (k, r) in raw.iter().enumerate() {
+            let key = format!("ride[{k}]");
+            for s in &r.surfaces {
+                self.surface(&format!("{key}.surfaces"), s)?;
+            }
+            let mut ids = r.grids.clone();
+            if let Some([a, b]) = r.grid_range {
+                if b < a {
+                    return Err(self.cfg(
+                        &format!("{key}.grid_range"),
+                        "the range runs backwards".into(),
+                    ));
+                }
+                ids.extend(a..=b);
+            }
+            if ids.is_empty() {
+                return Err(self.cfg(&format!("{key}.grids"), "give grids or grid_range".into()));
+            }
+            rides.push((r.surfaces.clone(), ids));
+        }
+        Ok(rides)
+    }
+
+    /// The `[[motor]]` tables: (name, grid id, point, direction, share) each.
+    #[allow(clippy::type_complexity)]
+    fn motors(
+        &self,
+        raw: &[RawMotor],
+    ) -> Result<Vec<(String, u32, Option<Vec3>, Vec3, f64)>, CaseError> {
+        raw.iter()
+            .enumerate()
+            .map(|(k, m)| {
+                let d = vec3(m.direction);
+                if !(d.norm() > 0.0) {
+                    return Err(self.cfg(
+                        &format!("motor[{k}].direction"),
+                        "must be a non-zero vector".into(),
+                    ));
+                }
+                if !(m.share >= 0.0 && m.share.is_finite()) {
+                    return Err(
+                        self.cfg(&format!("motor[{k}].share"), "must be non-negative".into())
+                    );
+                }
+                Ok((m.name.clone(), m.grid, m.point_m.map(vec3), d, m.share))
+            })
+            .collect()
+    }
+
+    /// `[damping]`: one ratio for all modes (1 % by default) and the ratios per mode.
+    fn damping(&self, raw: &RawDamping) -> Result<(f64, Vec<f64>), CaseError> {
+        let damping = (raw.ratio.unwrap_or(0.01), raw.ratios.clone());
+        if !(damping.0 >= 0.0) || damping.1.iter().any(|z| !(*z >= 0.0)) {
+            return Err(self.cfg(
+                "damping.ratio",
+                "damping ratios must be non-negative".into(),
+            ));
+        }
+        Ok(damping)
+    }
+
+    /// `[trim]`: the elevator surfaces (hinged), the guess [rad, rad, N] and the solver's limits.
+    fn trim(&self, t: &RawTrim) -> Result<TrimCase, CaseError> {
+        if t.elevator.is_empty() {
+            return Err(self.cfg(
+                "trim.elevator",
+                "name at least one all-moving surface".into(),
+            ));
+        }
+        let elevator = t
+            .elevator
+            .iter()
+            .map(|n| self.surface("trim.elevator", n))
+            .collect::<Result<Vec<_>, _>>()?;
+        for n in &t.elevator {
+            self.hinged_surface("trim.elevator", n)?;
+        }
+        for (i, v) in t.sweep_speeds_m_s.iter().enumerate() {
+            self.positive(&format!("trim.sweep_speeds_m_s[{i}]"), *v)?;
+        }
+        Ok(TrimCase {
+            elevator,
+            guess: [
+                t.alpha_guess_deg.to_radians(),
+                t.elevator_guess_deg.to_radians(),
+                t.thrust_guess_n,
+            ],
+            tolerance: self.positive("trim.tolerance", t.tolerance)?,
+            max_iterations: t.max_iterations.max(1),
+            sweep_speeds_m_s: t.sweep_speeds_m_s.clone(),
+        })
+    }
+
+    /// `[time]`; the time step defaults to the time the air takes over one chordwise panel of the first surface
+    /// (its mean chord over its panels) at `speed` [m/s].
+    fn time(&self, t: &RawTime, speed: f64) -> Result<TimeCase, CaseError> {
+        let chord_panel = {
+            let s = &self.aero.geometry.surfaces[0];
+            let c: f64 = s
+                .leading_edge
+                .iter()
+                .zip(&s.trailing_edge)
+                .map(|(a, b)| (b - a).norm())
+                .sum::<f64>()
+                / s.leading_edge.len() as f64;
+            c / s.panels_chord as f64
+        };
+        Ok(TimeCase {
+            duration_s: self.positive("time.duration_s", t.duration_s)?,
+            dt_s: match t.dt_s {
+                Some(d) => self.positive("time.dt_s", d)?,
+                None => chord_panel / speed,
+            },
+            max_subiterations: t.max_subiterations.max(1),
+            tolerance: self.positive("time.tolerance", t.tolerance)?,
+            initial_q: t.initial_q.clone(),
+            initial_qdot: t.initial_qdot.clone(),
+            output_every: t.output_every.max(1),
+            vtk_every: t.vtk_every,
+            range_factor: self.positive("time.range_factor", t.range_factor)?,
+            dt_given: t.dt_s.is_some(),
+            accept_unconverged: t.accept_unconverged,
+        })
+    }
+
+    /// The `[[control]]` tables: hinged surfaces with their gains and a deflection schedule [rad] each.
+    fn controls(&self, raw: &[RawControl]) -> Result<Vec<ControlInput>, CaseError> {
+        let mut controls = Vec::new();
+        for (k, c) in raw.iter().enumerate() {
+            let key = |f: &str| format!("control[{k}].{f}");
+            if !(c.gains.is_empty() || c.gains.len() == c.surfaces.len()) {
+                return Err(self.cfg(
+                    &key("gains"),
+                    "one gain per surface (or none: all 1)".into(),
+                ));
+            }
+            let mut surfaces = Vec::new();
+            for (i, n) in c.surfaces.iter().enumerate() {
+                let s = self.hinged_surface(&key("surfaces"), n)?;
+                surfaces.push((s, c.gains.get(i).copied().unwrap_or(1.0)));
+            }
+            controls.push(ControlInput {
+                name: c.name.clone(),
+                surfaces,
+                schedule: self.control_schedule(&key, c)?,
+            });
+        }
+        Ok(controls)
+    }
+
+    /// The deflection schedule of one `[[control]]` table (`key` names its keys).
+    fn control_schedule(
+        &self,
+        key: &dyn Fn(&str) -> String,
+        c: &RawControl,
+    ) -> Result<Schedule, CaseError> {
+        let a = c.amplitude_deg.to_radians();
+        Ok(match c.schedule {
+            RawSchedule::Sinusoid => Schedule::Sinusoid {
+                amplitude_rad: a,
+                frequency_hz: self.positive(&key("frequency_hz"), c.frequency_hz)?,
+                start_s: c.start_s,
+                periods: self.positive(&key("periods"), c.periods)?,
+            },
+            RawSchedule::Ramp => Schedule::Ramp {
+                amplitude_rad: a,
+                start_s: c.start_s,
+                duration_s: self.positive(&key("duration_s"), c.duration_s)?,
+            },
+            RawSchedule::Step => Schedule::Step {
+                amplitude_rad: a,
+                start_s: c.start_s,
+            },
+            RawSchedule::Table => {
+                if c.t_s.is_empty() || c.t_s.len() != c.deflection_deg.len() {
+                    return Err(self.cfg(&key("deflection_deg"), "one value per t_s entry".into()));
+                }
+                if c.t_s.windows(2).any(|w| !(w[1] > w[0])) {
+                    return Err(self.cfg(&key("t_s"), "times must increase".into()));
+                }
+                Schedule::Table {
+                    t_s: c.t_s.clone(),
+                    rad: c.deflection_deg.iter().map(|d| d.to_radians()).collect(),
+                }
+            }
+        })
+    }
+
+    /// The `[[gust]]` tables, checked as those of an aero case (errors naming this file).
+    fn gusts(&self, raw: &[RawGust]) -> Result<Vec<Gust>, CaseError> {
+        raw.iter()
+            .enumerate()
+            .map(|(k, g)| {
+                gust_from_raw(&format!("gust[{k}]"), g).map_err(|e| match e {
+                    AeroError::Config { key, message } => self.cfg(&key, message),
+                    other => CaseError::Aero {
+                        path: self.path.to_path_buf(),
+                        source: other,
+                    },
+                })
+            })
+            .collect()
+    }
+}
+
 impl AeroelasticCase {
     /// Read and validate a case file; `rom` overrides its `rom` key.
     pub fn from_file(path: &Path, rom: Option<&Path>) -> Result<Self, CaseError> {
@@ -177,243 +432,32 @@ impl AeroelasticCase {
             message: e.to_string(),
         })?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        let cfg = |key: &str, message: String| CaseError::Config {
-            path: path.to_path_buf(),
-            key: key.to_string(),
-            message,
-        };
-        let positive = |key: &str, v: f64| {
-            if v > 0.0 && v.is_finite() {
-                Ok(v)
-            } else {
-                Err(cfg(key, format!("must be positive and finite, got {v}")))
-            }
-        };
         let aero = AeroCase::from_file(&dir.join(&raw.aero)).map_err(|source| CaseError::Aero {
             path: path.to_path_buf(),
             source,
         })?;
-        let names: Vec<String> = aero
-            .geometry
-            .surfaces
-            .iter()
-            .map(|s| s.name.clone())
-            .collect();
-        let index = |key: &str, n: &str| {
-            names.iter().position(|s| s == n).ok_or_else(|| {
-                cfg(
-                    key,
-                    format!("no surface `{n}` in the aero case (it has {names:?})"),
-                )
-            })
-        };
+        let check = Checks { path, aero: &aero };
         let f = &raw.flight;
-        let speed = positive("flight.speed_m_s", f.speed_m_s)?;
+        let speed = check.positive("flight.speed_m_s", f.speed_m_s)?;
         let air = ViscousAir {
-            density_kg_m3: positive("flight.density_kg_m3", f.density_kg_m3)?,
-            viscosity_pa_s: positive("flight.viscosity_pa_s", f.viscosity_pa_s)?,
+            density_kg_m3: check.positive("flight.density_kg_m3", f.density_kg_m3)?,
+            viscosity_pa_s: check.positive("flight.viscosity_pa_s", f.viscosity_pa_s)?,
         };
-        let mut rides = Vec::new();
-        for (k, r) in raw.ride.iter().enumerate() {
-            let key = format!("ride[{k}]");
-            for s in &r.surfaces {
-                index(&format!("{key}.surfaces"), s)?;
-            }
-            let mut ids = r.grids.clone();
-            if let Some([a, b]) = r.grid_range {
-                if b < a {
-                    return Err(cfg(
-                        &format!("{key}.grid_range"),
-                        "the range runs backwards".into(),
-                    ));
-                }
-                ids.extend(a..=b);
-            }
-            if ids.is_empty() {
-                return Err(cfg(
-                    &format!("{key}.grids"),
-                    "give grids or grid_range".into(),
-                ));
-            }
-            rides.push((r.surfaces.clone(), ids));
-        }
-        let motors = raw
-            .motor
-            .iter()
-            .enumerate()
-            .map(|(k, m)| {
-                let d = vec3(m.direction);
-                if !(d.norm() > 0.0) {
-                    return Err(cfg(
-                        &format!("motor[{k}].direction"),
-                        "must be a non-zero vector".into(),
-                    ));
-                }
-                if !(m.share >= 0.0 && m.share.is_finite()) {
-                    return Err(cfg(
-                        &format!("motor[{k}].share"),
-                        "must be non-negative".into(),
-                    ));
-                }
-                Ok((m.name.clone(), m.grid, m.point_m.map(vec3), d, m.share))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let damping = (
-            raw.damping.ratio.unwrap_or(0.01),
-            raw.damping.ratios.clone(),
-        );
-        if !(damping.0 >= 0.0) || damping.1.iter().any(|z| !(*z >= 0.0)) {
-            return Err(cfg(
-                "damping.ratio",
-                "damping ratios must be non-negative".into(),
-            ));
-        }
-        let trim = match &raw.trim {
-            None => None,
-            Some(t) => {
-                if t.elevator.is_empty() {
-                    return Err(cfg(
-                        "trim.elevator",
-                        "name at least one all-moving surface".into(),
-                    ));
-                }
-                let elevator = t
-                    .elevator
-                    .iter()
-                    .map(|n| index("trim.elevator", n))
-                    .collect::<Result<Vec<_>, _>>()?;
-                for (&k, n) in elevator.iter().zip(&t.elevator) {
-                    if aero.geometry.surfaces[k].hinge.is_none() {
-                        return Err(cfg(
-                            "trim.elevator",
-                            format!("surface `{n}` has no [surface.hinge]"),
-                        ));
-                    }
-                }
-                for (i, v) in t.sweep_speeds_m_s.iter().enumerate() {
-                    positive(&format!("trim.sweep_speeds_m_s[{i}]"), *v)?;
-                }
-                Some(TrimCase {
-                    elevator,
-                    guess: [
-                        t.alpha_guess_deg.to_radians(),
-                        t.elevator_guess_deg.to_radians(),
-                        t.thrust_guess_n,
-                    ],
-                    tolerance: positive("trim.tolerance", t.tolerance)?,
-                    max_iterations: t.max_iterations.max(1),
-                    sweep_speeds_m_s: t.sweep_speeds_m_s.clone(),
-                })
-            }
-        };
-        let chord_panel = {
-            let s = &aero.geometry.surfaces[0];
-            let c: f64 = s
-                .leading_edge
-                .iter()
-                .zip(&s.trailing_edge)
-                .map(|(a, b)| (b - a).norm())
-                .sum::<f64>()
-                / s.leading_edge.len() as f64;
-            c / s.panels_chord as f64
-        };
-        let time = match &raw.time {
-            None => None,
-            Some(t) => Some(TimeCase {
-                duration_s: positive("time.duration_s", t.duration_s)?,
-                dt_s: match t.dt_s {
-                    Some(d) => positive("time.dt_s", d)?,
-                    None => chord_panel / speed,
-                },
-                max_subiterations: t.max_subiterations.max(1),
-                tolerance: positive("time.tolerance", t.tolerance)?,
-                initial_q: t.initial_q.clone(),
-                initial_qdot: t.initial_qdot.clone(),
-                output_every: t.output_every.max(1),
-                vtk_every: t.vtk_every,
-                range_factor: positive("time.range_factor", t.range_factor)?,
-                dt_given: t.dt_s.is_some(),
-                accept_unconverged: t.accept_unconverged,
-            }),
-        };
+        let rides = check.rides(&raw.ride)?;
+        let motors = check.motors(&raw.motor)?;
+        let damping = check.damping(&raw.damping)?;
+        let trim = raw.trim.as_ref().map(|t| check.trim(t)).transpose()?;
+        let time = raw
+            .time
+            .as_ref()
+            .map(|t| check.time(t, speed))
+            .transpose()?;
         let wake_rows = raw.time.as_ref().map_or(200, |t| t.wake_rows);
-
         if wake_rows < 2 {
-            return Err(cfg("time.wake_rows", "at least 2".into()));
+            return Err(check.cfg("time.wake_rows", "at least 2".into()));
         }
-        let mut controls = Vec::new();
-        for (k, c) in raw.control.iter().enumerate() {
-            let key = |f: &str| format!("control[{k}].{f}");
-            if !(c.gains.is_empty() || c.gains.len() == c.surfaces.len()) {
-                return Err(cfg(
-                    &key("gains"),
-                    "one gain per surface (or none: all 1)".into(),
-                ));
-            }
-            let mut surfaces = Vec::new();
-            for (i, n) in c.surfaces.iter().enumerate() {
-                let s = index(&key("surfaces"), n)?;
-                if aero.geometry.surfaces[s].hinge.is_none() {
-                    return Err(cfg(
-                        &key("surfaces"),
-                        format!("surface `{n}` has no [surface.hinge]"),
-                    ));
-                }
-                surfaces.push((s, c.gains.get(i).copied().unwrap_or(1.0)));
-            }
-            let a = c.amplitude_deg.to_radians();
-            let schedule = match c.schedule {
-                RawSchedule::Sinusoid => Schedule::Sinusoid {
-                    amplitude_rad: a,
-                    frequency_hz: positive(&key("frequency_hz"), c.frequency_hz)?,
-                    start_s: c.start_s,
-                    periods: positive(&key("periods"), c.periods)?,
-                },
-                RawSchedule::Ramp => Schedule::Ramp {
-                    amplitude_rad: a,
-                    start_s: c.start_s,
-                    duration_s: positive(&key("duration_s"), c.duration_s)?,
-                },
-                RawSchedule::Step => Schedule::Step {
-                    amplitude_rad: a,
-                    start_s: c.start_s,
-                },
-                RawSchedule::Table => {
-                    if c.t_s.is_empty() || c.t_s.len() != c.deflection_deg.len() {
-                        return Err(cfg(
-                            &key("deflection_deg"),
-                            "one value per t_s entry".into(),
-                        ));
-                    }
-                    if c.t_s.windows(2).any(|w| !(w[1] > w[0])) {
-                        return Err(cfg(&key("t_s"), "times must increase".into()));
-                    }
-                    Schedule::Table {
-                        t_s: c.t_s.clone(),
-                        rad: c.deflection_deg.iter().map(|d| d.to_radians()).collect(),
-                    }
-                }
-            };
-            controls.push(ControlInput {
-                name: c.name.clone(),
-                surfaces,
-                schedule,
-            });
-        }
-        let gusts = raw
-            .gust
-            .iter()
-            .enumerate()
-            .map(|(k, g)| {
-                gust_from_raw(&format!("gust[{k}]"), g).map_err(|e| match e {
-                    AeroError::Config { key, message } => cfg(&key, message),
-                    other => CaseError::Aero {
-                        path: path.to_path_buf(),
-                        source: other,
-                    },
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let controls = check.controls(&raw.control)?;
+        let gusts = check.gusts(&raw.gust)?;
         let rom_path = match rom {
             Some(p) => p.to_path_buf(),
             None => dir.join(&raw.rom),

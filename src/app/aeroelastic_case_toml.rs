@@ -1,7 +1,7 @@
 //! The serde mirror of the aeroelastic case file (TOML): field names are the keys, unknown keys are rejected.
 //! Values are checked and converted to SI in `aeroelastic_case` (format: `bdf-examples/flight/README.md`).
 
-use crate::aero::case_toml::RawGust;
+use crate::app::aero_case_toml::RawGust;
 use serde::Deserialize;
 use std::path::PathBuf;
 

@@ -8,8 +8,6 @@
 //! percentage of the half span b / 2 (aero reference span); tip twist = the y component of the tip grid's
 //! rotation vector [deg] (nose up positive for a wing along +y).
 
-use crate::aero::run::Snapshot;
-use crate::aero::vtk::snapshot_vtk;
 use crate::aeroelastic::newton::NewtonOptions;
 use crate::aeroelastic::steady::{
     ClampedSetup, ClampedSolution, SteadyPoint, TrimSetup, TrimSolution, clamped_static,
@@ -17,6 +15,8 @@ use crate::aeroelastic::steady::{
 };
 use crate::aeroelastic::time_loop::{CoupledOptions, Simulation};
 use crate::aeroelastic::{AeroelasticError, Aircraft};
+use crate::app::aero_run::Snapshot;
+use crate::app::aero_vtk::snapshot_vtk;
 use crate::app::aeroelastic_case::AeroelasticCase;
 use crate::flight::FlightState;
 use crate::flight::field_rows::FieldRows;

@@ -2,7 +2,11 @@
 //! The CLI calls it; it calls the library stages, which compute from typed inputs and report progress through
 //! [`crate::progress::Progress`].
 
+pub mod aero_case;
+pub mod aero_case_toml;
 pub mod aero_report;
+pub mod aero_run;
+pub mod aero_vtk;
 pub mod aeroelastic_case;
 pub mod aeroelastic_case_toml;
 pub mod aeroelastic_run;

@@ -1,6 +1,6 @@
 //! `flexrom aero CASE.toml [--out DIR]`: rigid-surface vortex-lattice runs (steady and unsteady).
 
-use crate::aero::case::{AeroCase, RunMode};
+use crate::app::aero_case::{AeroCase, RunMode};
 use crate::app::aero_report::write_outputs;
 use std::path::PathBuf;
 

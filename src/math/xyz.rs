@@ -4,7 +4,7 @@
 
 use crate::math::Vec3;
 
-/// Borrowed x, y, z arrays of one length.
+/// Borrowed x, y, z arrays of one length (kernels check the lengths they read).
 #[derive(Debug, Clone, Copy)]
 pub struct Xyz<'a> {
     /// x components.
@@ -15,15 +15,7 @@ pub struct Xyz<'a> {
     pub z: &'a [f64],
 }
 
-impl<'a> Xyz<'a> {
-    /// The three arrays (of one length: checked).
-    pub fn new(x: &'a [f64], y: &'a [f64], z: &'a [f64]) -> Self {
-        assert!(
-            x.len() == y.len() && y.len() == z.len(),
-            "x, y and z of one length"
-        );
-        Self { x, y, z }
-    }
+impl Xyz<'_> {
     /// Number of points.
     #[inline(always)]
     pub fn len(&self) -> usize {
@@ -33,13 +25,10 @@ impl<'a> Xyz<'a> {
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
-    /// Point `i`.
-    pub fn get(&self, i: usize) -> Vec3 {
-        Vec3::new(self.x[i], self.y[i], self.z[i])
-    }
 }
 
-/// Mutably borrowed x, y, z arrays of one length (the sums a kernel adds into).
+/// Mutably borrowed x, y, z arrays of one length (the sums a kernel adds into; kernels check the lengths they
+/// write).
 #[derive(Debug)]
 pub struct XyzMut<'a> {
     /// x components.
@@ -48,38 +37,6 @@ pub struct XyzMut<'a> {
     pub y: &'a mut [f64],
     /// z components.
     pub z: &'a mut [f64],
-}
-
-impl<'a> XyzMut<'a> {
-    /// The three arrays (of one length: checked).
-    pub fn new(x: &'a mut [f64], y: &'a mut [f64], z: &'a mut [f64]) -> Self {
-        assert!(
-            x.len() == y.len() && y.len() == z.len(),
-            "x, y and z of one length"
-        );
-        Self { x, y, z }
-    }
-    /// Number of points.
-    #[inline(always)]
-    pub fn len(&self) -> usize {
-        self.x.len()
-    }
-    /// True without points.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-    /// Vector `i`.
-    pub fn get(&self, i: usize) -> Vec3 {
-        Vec3::new(self.x[i], self.y[i], self.z[i])
-    }
-    /// A shorter borrow of the same arrays (for passing on without giving this one up).
-    pub fn reborrow(&mut self) -> XyzMut<'_> {
-        XyzMut {
-            x: &mut *self.x,
-            y: &mut *self.y,
-            z: &mut *self.z,
-        }
-    }
 }
 
 /// Up to `N` 3-vectors in fixed arrays (on the stack): a block of target points, or the sums at them.

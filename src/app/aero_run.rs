@@ -6,12 +6,12 @@
 //! the inviscid (Kutta-Joukowski + unsteady) force along d; CD_viscous the polar drag of the strips. Span
 //! efficiency e = CL^2 / (pi AR CD_induced), AR = b^2 / S.
 
-use crate::aero::case::{AeroCase, RunMode};
 use crate::aero::flow::{BodyFrameAir, RigidMotion};
 use crate::aero::lattice::{Lattice, SurfaceGrid, SurfaceState};
 use crate::aero::solver::{AirField, SolverSettings, UvlmSolver};
 use crate::aero::viscous::{ViscousAir, strip_drag, totals};
 use crate::aero::{AeroError, PanelLoads};
+use crate::app::aero_case::{AeroCase, RunMode};
 use crate::math::Vec3;
 
 /// One output row: coefficients and forces at one time (unsteady) or angle (steady).

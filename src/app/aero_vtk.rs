@@ -3,7 +3,7 @@
 //! One file per snapshot: the surface panels (quads, cell data `gamma` [m^2/s] and `part` = 0) and the wake
 //! rings (cell data `gamma` and `part` = 1), positions [m] in the body frame.
 
-use crate::aero::run::Snapshot;
+use crate::app::aero_run::Snapshot;
 use std::fmt::Write;
 
 /// The VTK text of a snapshot.

@@ -1,5 +1,5 @@
 //! The serde mirror of the `flexrom aero` case file (TOML): field names are the keys, unknown keys are rejected.
-//! Values are checked and converted to SI in `case` (see `bdf-examples/aero/README.md` for the format).
+//! Values are checked and converted to SI in `aero_case` (see `bdf-examples/aero/README.md` for the format).
 
 use crate::aero::flow::SpanwiseShape;
 use crate::aero::geometry::Spacing;

@@ -8,15 +8,15 @@
 
 use crate::aero::AeroError;
 use crate::aero::airfoil::CamberLine;
-use crate::aero::case_toml::{
-    Counts, Mode, RawCase, RawFlow, RawGust, RawHinge, RawMotion, RawProfile, RawReference, RawRun,
-    RawSurface,
-};
 use crate::aero::flow::{Gust, GustProfile, RigidMotion, SpanwiseShape};
 use crate::aero::geometry::{Hinge, SurfaceSpec};
 use crate::aero::lattice::{Lattice, SurfaceState};
 use crate::aero::polar::Polar;
 use crate::aero::solver::SolverSettings;
+use crate::app::aero_case_toml::{
+    Counts, Mode, RawCase, RawFlow, RawGust, RawHinge, RawMotion, RawProfile, RawReference, RawRun,
+    RawSurface,
+};
 use crate::math::Vec3;
 use std::path::{Path, PathBuf};
 
