@@ -188,10 +188,12 @@ impl Kernel for SegmentSum<'_> {
     type Output = ();
     #[inline(always)]
     fn run<const FMA: bool>(self) {
-        let Self { p, s, rc2, v } = self;
+        let Self { p, s, rc2, mut v } = self;
         let n = p.len();
         let (px, py, pz) = (&p.x[..n], &p.y[..n], &p.z[..n]);
-        let (vx, vy, vz) = (&mut v.x[..n], &mut v.y[..n], &mut v.z[..n]);
+        let mut sums = XyzBlock::<BLOCK>::copy_of(&v);
+        let w = sums.view_mut();
+        let (vx, vy, vz) = (&mut w.x[..n], &mut w.y[..n], &mut w.z[..n]);
         for k in 0..s.len() {
             let (ax, ay, az) = (s.ax[k], s.ay[k], s.az[k]);
             let (bx, by, bz) = (s.bx[k], s.by[k], s.bz[k]);
@@ -210,6 +212,7 @@ impl Kernel for SegmentSum<'_> {
                 vz[i] = madd::<FMA>(gk, cz, vz[i]);
             }
         }
+        sums.store(&mut v);
     }
 }
 

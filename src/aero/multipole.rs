@@ -15,7 +15,7 @@
 
 use crate::aero::biot_savart::FOUR_PI_INV;
 use crate::math::simd::{Kernel, dispatch, madd};
-use crate::math::xyz::{Xyz, XyzMut};
+use crate::math::xyz::{Xyz, XyzBlock, XyzMut};
 use crate::math::{Mat3, Vec3};
 
 /// Moments of a cluster of doublets about `centre`.
@@ -122,6 +122,9 @@ pub fn add_far_velocities(records: &[[f64; RECORD]], p: Xyz<'_>, v: XyzMut<'_>) 
     dispatch(FarSum { records, p, v });
 }
 
+/// Points per pass of [`FarSum`]: their sums stay on the stack.
+const CHUNK: usize = 32;
+
 /// The kernel of [`add_far_velocities`].
 struct FarSum<'a> {
     records: &'a [[f64; RECORD]],
@@ -139,78 +142,90 @@ impl Kernel for FarSum<'_> {
     #[inline(always)]
     fn run<const FMA: bool>(self) {
         let Self { records, p, v } = self;
-        let n = p.len();
-        let (px, py, pz) = (&p.x[..n], &p.y[..n], &p.z[..n]);
-        let (vx, vy, vz) = (&mut v.x[..n], &mut v.y[..n], &mut v.z[..n]);
-        let m = madd::<FMA>;
-        // a . (x, y, z)
-        let dot = |a: f64, b: f64, c: f64, x: f64, y: f64, z: f64| m(a, x, m(b, y, c * z));
-        for c in records {
-            let sym = |o: usize, x: f64, y: f64, z: f64| {
-                [
-                    dot(c[o], c[o + 3], c[o + 4], x, y, z),
-                    dot(c[o + 3], c[o + 1], c[o + 5], x, y, z),
-                    dot(c[o + 4], c[o + 5], c[o + 2], x, y, z),
-                ]
+        let all = p.len();
+        for start in (0..all).step_by(CHUNK) {
+            let end = (start + CHUNK).min(all);
+            let n = end - start;
+            let (px, py, pz) = (&p.x[start..end], &p.y[start..end], &p.z[start..end]);
+            let mut out = XyzMut {
+                x: &mut v.x[start..end],
+                y: &mut v.y[start..end],
+                z: &mut v.z[start..end],
             };
-            for i in 0..n {
-                let (x, y, z) = (px[i] - c[0], py[i] - c[1], pz[i] - c[2]);
-                let r2 = dot(x, y, z, x, y, z);
-                let ir = 1.0 / r2.sqrt();
-                let ir2 = ir * ir;
-                let ir5 = ir2 * ir2 * ir;
-                let ir7 = ir5 * ir2;
-                // order 0
-                let mr3 = 3.0 * dot(c[3], c[4], c[5], x, y, z);
-                let mut ox = m(mr3, x, -r2 * c[3]);
-                let mut oy = m(mr3, y, -r2 * c[4]);
-                let mut oz = m(mr3, z, -r2 * c[5]);
-                // order 1
-                let qr = [
-                    dot(c[6], c[7], c[8], x, y, z),
-                    dot(c[9], c[10], c[11], x, y, z),
-                    dot(c[12], c[13], c[14], x, y, z),
-                ];
-                let qtr = [
-                    dot(c[6], c[9], c[12], x, y, z),
-                    dot(c[7], c[10], c[13], x, y, z),
-                    dot(c[8], c[11], c[14], x, y, z),
-                ];
-                let rqr = dot(qr[0], qr[1], qr[2], x, y, z);
-                ox -= 3.0 * m(c[15], x, qr[0] + qtr[0]);
-                oy -= 3.0 * m(c[15], y, qr[1] + qtr[1]);
-                oz -= 3.0 * m(c[15], z, qr[2] + qtr[2]);
-                // order 2 (halved)
-                let t0 = sym(16, x, y, z);
-                let t1 = sym(22, x, y, z);
-                let t2 = sym(28, x, y, z);
-                let yv = [
-                    dot(t0[0], t0[1], t0[2], x, y, z),
-                    dot(t1[0], t1[1], t1[2], x, y, z),
-                    dot(t2[0], t2[1], t2[2], x, y, z),
-                ];
-                let zv = [
-                    dot(t0[0], t1[0], t2[0], x, y, z),
-                    dot(t0[1], t1[1], t2[1], x, y, z),
-                    dot(t0[2], t1[2], t2[2], x, y, z),
-                ];
-                let tau = dot(yv[0], yv[1], yv[2], x, y, z);
-                ox = m(1.5, c[34], ox);
-                oy = m(1.5, c[35], oy);
-                oz = m(1.5, c[36], oz);
-                // coefficient of r / r^7: 15 r . Q r - 7.5 (2u + w) . r + 52.5 tau / r^2
-                let o7 = m(
-                    52.5 * tau,
-                    ir2,
-                    m(15.0, rqr, -7.5 * dot(c[34], c[35], c[36], x, y, z)),
-                );
-                let sx = m(o7, x, -7.5 * m(2.0, zv[0], yv[0]));
-                let sy = m(o7, y, -7.5 * m(2.0, zv[1], yv[1]));
-                let sz = m(o7, z, -7.5 * m(2.0, zv[2], yv[2]));
-                vx[i] += m(ox, ir5, sx * ir7);
-                vy[i] += m(oy, ir5, sy * ir7);
-                vz[i] += m(oz, ir5, sz * ir7);
+            let mut sums = XyzBlock::<CHUNK>::copy_of(&out);
+            let w = sums.view_mut();
+            let (vx, vy, vz) = (&mut w.x[..n], &mut w.y[..n], &mut w.z[..n]);
+            let m = madd::<FMA>;
+            // a . (x, y, z)
+            let dot = |a: f64, b: f64, c: f64, x: f64, y: f64, z: f64| m(a, x, m(b, y, c * z));
+            for c in records {
+                let sym = |o: usize, x: f64, y: f64, z: f64| {
+                    [
+                        dot(c[o], c[o + 3], c[o + 4], x, y, z),
+                        dot(c[o + 3], c[o + 1], c[o + 5], x, y, z),
+                        dot(c[o + 4], c[o + 5], c[o + 2], x, y, z),
+                    ]
+                };
+                for i in 0..n {
+                    let (x, y, z) = (px[i] - c[0], py[i] - c[1], pz[i] - c[2]);
+                    let r2 = dot(x, y, z, x, y, z);
+                    let ir = 1.0 / r2.sqrt();
+                    let ir2 = ir * ir;
+                    let ir5 = ir2 * ir2 * ir;
+                    let ir7 = ir5 * ir2;
+                    // order 0
+                    let mr3 = 3.0 * dot(c[3], c[4], c[5], x, y, z);
+                    let mut ox = m(mr3, x, -r2 * c[3]);
+                    let mut oy = m(mr3, y, -r2 * c[4]);
+                    let mut oz = m(mr3, z, -r2 * c[5]);
+                    // order 1
+                    let qr = [
+                        dot(c[6], c[7], c[8], x, y, z),
+                        dot(c[9], c[10], c[11], x, y, z),
+                        dot(c[12], c[13], c[14], x, y, z),
+                    ];
+                    let qtr = [
+                        dot(c[6], c[9], c[12], x, y, z),
+                        dot(c[7], c[10], c[13], x, y, z),
+                        dot(c[8], c[11], c[14], x, y, z),
+                    ];
+                    let rqr = dot(qr[0], qr[1], qr[2], x, y, z);
+                    ox -= 3.0 * m(c[15], x, qr[0] + qtr[0]);
+                    oy -= 3.0 * m(c[15], y, qr[1] + qtr[1]);
+                    oz -= 3.0 * m(c[15], z, qr[2] + qtr[2]);
+                    // order 2 (halved)
+                    let t0 = sym(16, x, y, z);
+                    let t1 = sym(22, x, y, z);
+                    let t2 = sym(28, x, y, z);
+                    let yv = [
+                        dot(t0[0], t0[1], t0[2], x, y, z),
+                        dot(t1[0], t1[1], t1[2], x, y, z),
+                        dot(t2[0], t2[1], t2[2], x, y, z),
+                    ];
+                    let zv = [
+                        dot(t0[0], t1[0], t2[0], x, y, z),
+                        dot(t0[1], t1[1], t2[1], x, y, z),
+                        dot(t0[2], t1[2], t2[2], x, y, z),
+                    ];
+                    let tau = dot(yv[0], yv[1], yv[2], x, y, z);
+                    ox = m(1.5, c[34], ox);
+                    oy = m(1.5, c[35], oy);
+                    oz = m(1.5, c[36], oz);
+                    // coefficient of r / r^7: 15 r . Q r - 7.5 (2u + w) . r + 52.5 tau / r^2
+                    let o7 = m(
+                        52.5 * tau,
+                        ir2,
+                        m(15.0, rqr, -7.5 * dot(c[34], c[35], c[36], x, y, z)),
+                    );
+                    let sx = m(o7, x, -7.5 * m(2.0, zv[0], yv[0]));
+                    let sy = m(o7, y, -7.5 * m(2.0, zv[1], yv[1]));
+                    let sz = m(o7, z, -7.5 * m(2.0, zv[2], yv[2]));
+                    vx[i] += m(ox, ir5, sx * ir7);
+                    vy[i] += m(oy, ir5, sy * ir7);
+                    vz[i] += m(oz, ir5, sz * ir7);
+                }
             }
+            sums.store(&mut out);
         }
     }
 }
@@ -219,7 +234,6 @@ impl Kernel for FarSum<'_> {
 mod tests {
     use super::*;
     use crate::aero::biot_savart::ring_velocity;
-    use crate::math::xyz::XyzBlock;
 
     fn far(e: &Expansion, p: &Vec3) -> Vec3 {
         let mut v = XyzBlock::<1>::zeros(1);

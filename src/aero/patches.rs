@@ -13,7 +13,7 @@
 use crate::aero::biot_savart::{FOUR_PI_INV, distance, segment_term};
 use crate::math::Vec3;
 use crate::math::simd::{Kernel, dispatch, madd};
-use crate::math::xyz::{Xyz, XyzMut};
+use crate::math::xyz::{Xyz, XyzBlock, XyzMut};
 
 /// Rings per patch side at most.
 pub const MAX_SIDE: usize = 4;
@@ -214,11 +214,13 @@ impl Kernel for PatchSum<'_> {
             ids,
             p,
             rc2,
-            v,
+            mut v,
         } = self;
         let n = p.len();
         let (px, py, pz) = (&p.x[..n], &p.y[..n], &p.z[..n]);
-        let (vx, vy, vz) = (&mut v.x[..n], &mut v.y[..n], &mut v.z[..n]);
+        let mut sums = XyzBlock::<MAX_POINTS>::copy_of(&v);
+        let s = sums.view_mut();
+        let (vx, vy, vz) = (&mut s.x[..n], &mut s.y[..n], &mut s.z[..n]);
         // dist[v * MAX_POINTS + i] = |p_i - vertex v| of the current patch
         let mut dist = [0.0; MAX_VERTS * MAX_POINTS];
         for &p in ids {
@@ -251,6 +253,7 @@ impl Kernel for PatchSum<'_> {
                 }
             }
         }
+        sums.store(&mut v);
     }
 }
 
@@ -258,7 +261,6 @@ impl Kernel for PatchSum<'_> {
 mod tests {
     use super::*;
     use crate::aero::biot_savart::ring_velocity;
-    use crate::math::xyz::XyzBlock;
     use approx::assert_relative_eq;
 
     /// A 7 x 6 ring lattice (skewed, non-planar, first row absent) cut into patches of at most 4 x 4 rings:

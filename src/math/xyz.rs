@@ -67,6 +67,26 @@ impl<const N: usize> XyzBlock<N> {
         }
         b
     }
+    /// A copy of `v` (at most `N` vectors). A kernel adds into such a copy on its own stack, then [`Self::store`]s
+    /// it: sums that cannot overlap the kernel's inputs let the compiler vectorize its loops (sums reached through
+    /// a borrowed `XyzMut` inside the kernel's arguments might, as far as it knows).
+    #[inline]
+    pub fn copy_of(v: &XyzMut<'_>) -> Self {
+        let n = v.x.len();
+        let mut b = Self::zeros(n);
+        b.x[..n].copy_from_slice(v.x);
+        b.y[..n].copy_from_slice(&v.y[..n]);
+        b.z[..n].copy_from_slice(&v.z[..n]);
+        b
+    }
+    /// Write the vectors into `v` (of the same length).
+    #[inline]
+    pub fn store(&self, v: &mut XyzMut<'_>) {
+        let n = self.len;
+        v.x.copy_from_slice(&self.x[..n]);
+        v.y.copy_from_slice(&self.y[..n]);
+        v.z.copy_from_slice(&self.z[..n]);
+    }
     /// Number of vectors.
     pub fn len(&self) -> usize {
         self.len
