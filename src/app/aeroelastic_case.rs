@@ -117,6 +117,11 @@ pub struct TimeCase {
     pub accept_unconverged: bool,
 }
 
+/// Surfaces riding on grids: (surface names, grid ids).
+pub type Ride = (Vec<String>, Vec<u32>);
+/// A motor as the case file gives it: (name, grid id, thrust point [m] or the grid's, thrust direction, share).
+pub type MotorSpec = (String, u32, Option<Vec3>, Vec3, f64);
+
 /// A validated aeroelastic case.
 #[derive(Debug, Clone)]
 pub struct AeroelasticCase {
@@ -145,9 +150,9 @@ pub struct AeroelasticCase {
     /// Tunnel angle of attack [rad] (clamped).
     pub alpha_rad: f64,
     /// (surface names, grid ids) of the riding surfaces.
-    pub rides: Vec<(Vec<String>, Vec<u32>)>,
+    pub rides: Vec<Ride>,
     /// Motors: (name, grid id, point, direction, share).
-    pub motors: Vec<(String, u32, Option<Vec3>, Vec3, f64)>,
+    pub motors: Vec<MotorSpec>,
     /// Damping: one ratio for all modes, or one per mode.
     pub damping: (f64, Vec<f64>),
     /// Trim.
@@ -213,7 +218,7 @@ impl Checks<'_> {
     }
 
     /// The `[[ride]]` tables: (surface names, grid ids) each.
-    fn rides(&self, raw: &[RawRide]) -> Result<Vec<(Vec<String>, Vec<u32>)>, CaseError> {
+    fn rides(&self, raw: &[RawRide]) -> Result<Vec<Ride>, CaseError> {
         let mut rides = Vec::new();
         for (k, r) in raw.iter().enumerate() {
             let key = format!("ride[{k}]");
@@ -239,11 +244,7 @@ impl Checks<'_> {
     }
 
     /// The `[[motor]]` tables: (name, grid id, point, direction, share) each.
-    #[allow(clippy::type_complexity)]
-    fn motors(
-        &self,
-        raw: &[RawMotor],
-    ) -> Result<Vec<(String, u32, Option<Vec3>, Vec3, f64)>, CaseError> {
+    fn motors(&self, raw: &[RawMotor]) -> Result<Vec<MotorSpec>, CaseError> {
         raw.iter()
             .enumerate()
             .map(|(k, m)| {
