@@ -13,8 +13,8 @@
 //! 3. trim converges from the rigid, undeformed guess at every speed from 10 to 19 m/s in at most 8 Newton
 //!    iterations, with lift equal to weight, thrust equal to drag and the pitching moment balanced.
 
-use flexrom::aero::case::{AeroCase, DeflectionSchedule};
 use flexrom::aeroelastic::steady::{evaluate, level_flight, new_solver};
+use flexrom::app::aero_case::{AeroCase, DeflectionSchedule};
 use flexrom::app::aeroelastic_case::AeroelasticCase;
 use flexrom::app::aeroelastic_run::{clamped, trim_at, trim_report};
 use flexrom::math::Vec3;
@@ -145,15 +145,15 @@ fn rigid_loads(
     wake_m: f64,
 ) -> (Vec3, Vec3) {
     let mut aero: AeroCase = case.aero.clone();
-    aero.motion.alpha_rad = alpha;
-    aero.motion.speed_m_s = case.speed_m_s;
-    aero.density_kg_m3 = case.air.density_kg_m3;
-    aero.viscosity_pa_s = case.air.viscosity_pa_s;
-    aero.alpha_sweep_rad.clear();
-    aero.steady_wake_length_m = wake_m;
+    aero.flow.motion.alpha_rad = alpha;
+    aero.flow.motion.speed_m_s = case.speed_m_s;
+    aero.flow.density_kg_m3 = case.air.density_kg_m3;
+    aero.flow.viscosity_pa_s = case.air.viscosity_pa_s;
+    aero.schedule.alpha_sweep_rad.clear();
+    aero.schedule.steady_wake_length_m = wake_m;
     aero.reference.point_m = Vec3::zeros();
     for &k in elevator {
-        aero.deflections[k] = Some(DeflectionSchedule::constant(de));
+        aero.geometry.deflections[k] = Some(DeflectionSchedule::constant(de));
     }
     let r = aero.run(false).unwrap();
     let row = r.rows[0];
