@@ -271,7 +271,12 @@ impl DampedOscillation {
 /// [`DampedOscillation`] fitted to `(t, y)` from `t0`: for each (sigma, omega) the three linear coefficients by
 /// least squares; (sigma, omega) by a grid about `omega0` (and sigma = 0), refined around the best point five times.
 fn damped_oscillation(t: &[f64], y: &[f64], t0: f64, omega0: f64) -> DampedOscillation {
-    let samples: Vec<(f64, f64)> = t.iter().zip(y).filter(|(ti, _)| **ti >= t0).map(|(a, b)| (*a, *b)).collect();
+    let samples: Vec<(f64, f64)> = t
+        .iter()
+        .zip(y)
+        .filter(|(ti, _)| **ti >= t0)
+        .map(|(a, b)| (*a, *b))
+        .collect();
     let solve = |sigma: f64, omega: f64| -> (f64, [f64; 3]) {
         let basis = |ti: f64| {
             let e = (-sigma * (ti - t0)).exp();
@@ -476,7 +481,14 @@ fn rigid_aircraft_phugoid_and_short_period() {
 /// The largest lateral excursions of a flight from its start: roll and yaw [deg], side position [m] and the
 /// difference of the left and right tip deflections [m].
 fn lateral(rec: &TimeRecord) -> [f64; 4] {
-    let at = |r: &HistoryRow| [r.euler_deg[0], r.euler_deg[2], r.position_m[1], r.tip_m[0] - r.tip_m[1]];
+    let at = |r: &HistoryRow| {
+        [
+            r.euler_deg[0],
+            r.euler_deg[2],
+            r.position_m[1],
+            r.tip_m[0] - r.tip_m[1],
+        ]
+    };
     let start = at(&rec.rows[0]);
     let mut out = [0.0f64; 4];
     for r in &rec.rows {
@@ -488,7 +500,10 @@ fn lateral(rec: &TimeRecord) -> [f64; 4] {
 }
 
 fn sci(x: &[f64]) -> String {
-    x.iter().map(|v| format!("{v:.2e}")).collect::<Vec<_>>().join(", ")
+    x.iter()
+        .map(|v| format!("{v:.2e}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The largest lateral excursion of a symmetric flight of the mirrored aircraft, as a fraction of the asymmetric
@@ -499,7 +514,12 @@ fn sci(x: &[f64]) -> String {
 /// rounding of the lattice loads was removed) it was 1e-4.
 const SYMMETRY_LIMIT: f64 = 1e-6;
 
-const LATERAL: [&str; 4] = ["roll [deg]", "yaw [deg]", "side position [m]", "tip difference [m]"];
+const LATERAL: [&str; 4] = [
+    "roll [deg]",
+    "yaw [deg]",
+    "side position [m]",
+    "tip difference [m]",
+];
 
 /// A bundled flight case on the mirror-symmetric aircraft: without the lattice's centre fin, which the published
 /// geometry puts 1 cm right of the centreline (the other surfaces are mirror images already). On the centreline it
@@ -508,9 +528,18 @@ const LATERAL: [&str; 4] = ["roll [deg]", "yaw [deg]", "side position [m]", "tip
 /// the wake is summed exactly (no far-field tree) and kept 4.8 m long, which keeps the cost of exact sums down.
 fn mirrored_case(name: &str, duration_s: f64, dt_s: f64, exact: bool) -> AeroelasticCase {
     let mut c = case(name, duration_s, dt_s);
-    let i = c.aero.geometry.surfaces.iter().position(|s| s.name == "fin_centre").expect("the centre fin");
+    let i = c
+        .aero
+        .geometry
+        .surfaces
+        .iter()
+        .position(|s| s.name == "fin_centre")
+        .expect("the centre fin");
     c.aero.geometry.surfaces.remove(i);
-    for list in [&mut c.aero.geometry.deflections as &mut dyn Removable, &mut c.aero.geometry.polars] {
+    for list in [
+        &mut c.aero.geometry.deflections as &mut dyn Removable,
+        &mut c.aero.geometry.polars,
+    ] {
         list.remove_at(i);
     }
     for (surfaces, _) in c.rides.iter_mut() {
@@ -544,7 +573,10 @@ fn symmetric_inputs_keep_a_mirror_symmetric_aircraft_level() {
     // bdf-examples/xhale_mirrored.bdf: the left half the mirror image of the right one; its ROM fitted here
     let mirrored = rom_common::xhale_deck("xhale_mirrored.bdf", 6);
     let (t, dt) = (0.5, 0.00625);
-    let scale = lateral(&fly_on(&mirrored_case("xhale_tails_asymmetric.toml", t, dt, false), &mirrored));
+    let scale = lateral(&fly_on(
+        &mirrored_case("xhale_tails_asymmetric.toml", t, dt, false),
+        &mirrored,
+    ));
     println!(
         "mirrored deck, asymmetric tails (2 deg right, 1 deg left), {t} s: {} ({})",
         sci(&scale),
@@ -554,13 +586,22 @@ fn symmetric_inputs_keep_a_mirror_symmetric_aircraft_level() {
     let worst = |r: &[f64; 4]| r.iter().fold(0.0f64, |a, b| a.max(*b));
     let mut mirrored_worst = 0.0f64;
     for name in ["xhale_tails_symmetric.toml", "xhale_darpa_0p5.toml"] {
-        let r = ratios(lateral(&fly_on(&mirrored_case(name, t, dt, true), &mirrored)));
-        println!("mirrored deck, {name}: lateral excursions / the asymmetric case's: {}", sci(&r));
+        let r = ratios(lateral(&fly_on(
+            &mirrored_case(name, t, dt, true),
+            &mirrored,
+        )));
+        println!(
+            "mirrored deck, {name}: lateral excursions / the asymmetric case's: {}",
+            sci(&r)
+        );
         mirrored_worst = mirrored_worst.max(worst(&r));
     }
     // the project's deck, whose pods are not mirrored (as published): the same measure sees its asymmetry
     let r = ratios(lateral(&fly(&case("xhale_tails_symmetric.toml", t, dt))));
-    println!("xhale.bdf, symmetric tails: lateral excursions / the mirrored deck's asymmetric case: {}", sci(&r));
+    println!(
+        "xhale.bdf, symmetric tails: lateral excursions / the mirrored deck's asymmetric case: {}",
+        sci(&r)
+    );
     assert!(
         mirrored_worst < SYMMETRY_LIMIT,
         "lateral excursions on the mirrored deck up to {mirrored_worst:.3e} of the asymmetric case's"
@@ -619,6 +660,3 @@ fn a_diverging_flight_stops_with_its_history() {
     assert!(history.lines().count() >= 2, "the history so far is kept");
     let _ = std::fs::remove_dir_all(&dir);
 }
-
-
-

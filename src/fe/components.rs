@@ -61,7 +61,8 @@ pub fn submatrix(a: &SparseMatrix, dofs: &[usize]) -> SparseMatrix {
             }
         }
     }
-    SparseColMat::try_new_from_triplets(dofs.len(), dofs.len(), &t).expect("indices within the submatrix")
+    SparseColMat::try_new_from_triplets(dofs.len(), dofs.len(), &t)
+        .expect("indices within the submatrix")
 }
 
 #[cfg(test)]
@@ -69,16 +70,31 @@ mod tests {
     use super::*;
 
     fn matrix(n: usize, entries: &[(usize, usize, f64)]) -> SparseMatrix {
-        let t: Vec<_> = entries.iter().map(|&(i, j, v)| Triplet::new(i, j, v)).collect();
+        let t: Vec<_> = entries
+            .iter()
+            .map(|&(i, j, v)| Triplet::new(i, j, v))
+            .collect();
         SparseColMat::try_new_from_triplets(n, n, &t).unwrap()
     }
 
     #[test]
     fn components_join_through_either_matrix() {
         // K couples 0-2 and 3-4, M couples 2-5; 1 stands alone
-        let k = matrix(6, &[(0, 0, 1.0), (0, 2, -1.0), (2, 0, -1.0), (3, 4, 2.0), (4, 3, 2.0)]);
+        let k = matrix(
+            6,
+            &[
+                (0, 0, 1.0),
+                (0, 2, -1.0),
+                (2, 0, -1.0),
+                (3, 4, 2.0),
+                (4, 3, 2.0),
+            ],
+        );
         let m = matrix(6, &[(2, 5, 0.5), (5, 2, 0.5), (1, 1, 1.0)]);
-        assert_eq!(dof_components(&[&k, &m]), vec![vec![0, 2, 5], vec![1], vec![3, 4]]);
+        assert_eq!(
+            dof_components(&[&k, &m]),
+            vec![vec![0, 2, 5], vec![1], vec![3, 4]]
+        );
         let s = submatrix(&k, &[0, 2, 5]);
         assert_eq!(s.as_ref().get(1, 0).copied(), Some(-1.0));
         assert_eq!(s.as_ref().get(0, 0).copied(), Some(1.0));

@@ -296,7 +296,10 @@ fn shifted(k: &SparseMatrix, m: &SparseMatrix, sigma: f64) -> SparseMatrix {
 fn simplicial_cholesky(
     a: &SparseMatrix,
     par: Par,
-) -> Option<(faer::sparse::linalg::cholesky::SymbolicCholesky<usize>, Vec<f64>)> {
+) -> Option<(
+    faer::sparse::linalg::cholesky::SymbolicCholesky<usize>,
+    Vec<f64>,
+)> {
     let params = CholeskySymbolicParams {
         supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
         ..Default::default()
@@ -471,7 +474,13 @@ fn lowest_modes_of_parts(
             continue;
         }
         let modes = lowest_modes_connected(&kp, &mp, count.min(dofs.len()))?;
-        found.extend(modes.eigenvalues.iter().enumerate().map(|(c, l)| (*l, p, c)));
+        found.extend(
+            modes
+                .eigenvalues
+                .iter()
+                .enumerate()
+                .map(|(c, l)| (*l, p, c)),
+        );
         solved.push(Some(modes));
     }
     found.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -554,11 +563,20 @@ mod tests {
 
     /// Two equal spring-mass chains (DOFs 0-1 and 2-3, grounded at one end) plus `extra`: each chain's
     /// `k = [[2, -1], [-1, 1]]`, unit masses.
-    fn two_chains(extra_k: &[(usize, usize, f64)], extra_m: &[(usize, usize, f64)], n: usize) -> (SparseMatrix, SparseMatrix) {
+    fn two_chains(
+        extra_k: &[(usize, usize, f64)],
+        extra_m: &[(usize, usize, f64)],
+        n: usize,
+    ) -> (SparseMatrix, SparseMatrix) {
         let mut k = vec![];
         let mut m = vec![];
         for o in [0, 2] {
-            k.extend([(o, o, 2.0), (o, o + 1, -1.0), (o + 1, o, -1.0), (o + 1, o + 1, 1.0)]);
+            k.extend([
+                (o, o, 2.0),
+                (o, o + 1, -1.0),
+                (o + 1, o, -1.0),
+                (o + 1, o + 1, 1.0),
+            ]);
             m.extend([(o, o, 1.0), (o + 1, o + 1, 1.0)]);
         }
         k.extend_from_slice(extra_k);

@@ -2,7 +2,7 @@
 //! each with its own y axis and legend, lines without markers (histories have hundreds of points). The shape of
 //! the response figures of flight simulations: tip deflection, pitch, position, roll and yaw over time.
 
-use super::plot::{PlotError, Series, register_font};
+use super::plot::{Area, Drawn, Picture, PlotError, Series, register_font, render};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -73,33 +73,33 @@ pub fn plot_panels(
     }
     let x = if x.1 > x.0 { x } else { (x.0 - 0.5, x.1 + 0.5) };
     let size = (1000, 40 + 260 * panels.len() as u32);
-    let tmp = path.with_extension(format!(
-        "tmp{}.{}",
-        std::process::id(),
-        path.extension().and_then(|e| e.to_str()).unwrap_or("svg")
-    ));
-    let res = if path.extension().and_then(|e| e.to_str()) == Some("png") {
-        draw(
-            BitMapBackend::new(&tmp, size).into_drawing_area(),
+    render(
+        path,
+        size,
+        &PanelPlot {
             title,
             x_label,
             panels,
             x,
-        )
-    } else {
-        draw(
-            SVGBackend::new(&tmp, size).into_drawing_area(),
-            title,
-            x_label,
-            panels,
-            x,
-        )
-    };
-    if let Err(e) = res {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(PlotError::Draw(e.to_string()));
+        },
+    )
+}
+
+/// The arguments of [`draw`].
+struct PanelPlot<'a> {
+    title: &'a str,
+    x_label: &'a str,
+    panels: &'a [Panel<'a>],
+    x: (f64, f64),
+}
+
+impl Picture for PanelPlot<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: Area<DB>) -> Drawn
+    where
+        DB::ErrorType: 'static,
+    {
+        draw(root, self.title, self.x_label, self.panels, self.x)
     }
-    Ok(std::fs::rename(&tmp, path)?)
 }
 
 fn draw<DB: DrawingBackend>(

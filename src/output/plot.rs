@@ -24,6 +24,43 @@ pub struct Series<'a> {
     pub points: &'a [(f64, f64)],
 }
 
+/// The whole drawing area of a plotters backend.
+pub(crate) type Area<DB> = DrawingArea<DB, plotters::coord::Shift>;
+/// What drawing on a backend returns.
+pub(crate) type Drawn = Result<(), Box<dyn std::error::Error>>;
+
+/// A picture that can be drawn on any plotters backend (PNG bitmap or SVG).
+pub(crate) trait Picture {
+    fn draw<DB: DrawingBackend>(&self, root: Area<DB>) -> Drawn
+    where
+        DB::ErrorType: 'static;
+}
+
+/// Draw `picture` on `size` pixels into `path`: PNG when the path ends in `.png`, else SVG; written whole or not
+/// at all (a temporary sibling, removed when drawing fails, then renamed).
+pub(crate) fn render(
+    path: &Path,
+    size: (u32, u32),
+    picture: &impl Picture,
+) -> Result<(), PlotError> {
+    let extension = path.extension().and_then(|e| e.to_str());
+    let tmp = path.with_extension(format!(
+        "tmp{}.{}",
+        std::process::id(),
+        extension.unwrap_or("svg")
+    ));
+    let res = if extension == Some("png") {
+        picture.draw(BitMapBackend::new(&tmp, size).into_drawing_area())
+    } else {
+        picture.draw(SVGBackend::new(&tmp, size).into_drawing_area())
+    };
+    if let Err(e) = res {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(PlotError::Draw(e.to_string()));
+    }
+    Ok(std::fs::rename(&tmp, path)?)
+}
+
 pub(crate) fn register_font() {
     use std::sync::Once;
     static ONCE: Once = Once::new();
@@ -106,35 +143,42 @@ pub fn plot_series(
         y1 += ypad;
     }
     let pad = 0.05 * (x1 - x0);
-    let tmp = path.with_extension(format!(
-        "tmp{}.{}",
-        std::process::id(),
-        path.extension().and_then(|e| e.to_str()).unwrap_or("svg")
-    ));
-    let ranges = (x0, x1, y0, y1, pad);
-    let res = if path.extension().and_then(|e| e.to_str()) == Some("png") {
-        draw(
-            BitMapBackend::new(&tmp, (900, 600)).into_drawing_area(),
-            title,
-            x_label,
-            y_label,
-            series,
-            log_y,
-            ranges,
-        )
-    } else {
-        draw(
-            SVGBackend::new(&tmp, (900, 600)).into_drawing_area(),
-            title,
-            x_label,
-            y_label,
-            series,
-            log_y,
-            ranges,
-        )
+    let plot = SeriesPlot {
+        title,
+        x_label,
+        y_label,
+        series,
+        log_y,
+        ranges: (x0, x1, y0, y1, pad),
     };
-    res.map_err(|e| PlotError::Draw(e.to_string()))?;
-    Ok(std::fs::rename(&tmp, path)?)
+    render(path, (900, 600), &plot)
+}
+
+/// The arguments of [`draw`].
+struct SeriesPlot<'a> {
+    title: &'a str,
+    x_label: &'a str,
+    y_label: &'a str,
+    series: &'a [Series<'a>],
+    log_y: bool,
+    ranges: (f64, f64, f64, f64, f64),
+}
+
+impl Picture for SeriesPlot<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: Area<DB>) -> Drawn
+    where
+        DB::ErrorType: 'static,
+    {
+        draw(
+            root,
+            self.title,
+            self.x_label,
+            self.y_label,
+            self.series,
+            self.log_y,
+            self.ranges,
+        )
+    }
 }
 
 #[allow(clippy::too_many_arguments)]

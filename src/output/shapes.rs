@@ -4,7 +4,7 @@
 //! directions have the same scale, so the shapes are not distorted; each mode is scaled so that its largest
 //! translation is [`DISPLAY_FRACTION`] of the structure's largest extent.
 
-use super::plot::{PlotError, register_font};
+use super::plot::{Area, Drawn, Picture, PlotError, register_font, render};
 use super::vtk::structure_lines;
 use crate::math::Vec3;
 use crate::model::Model;
@@ -51,33 +51,33 @@ pub fn plot_mode_shapes(
     let rows = modes.len().div_ceil(COLUMNS);
     let cols = modes.len().min(COLUMNS);
     let size = (500 * cols as u32, 50 + 360 * rows as u32);
-    let tmp = path.with_extension(format!(
-        "tmp{}.{}",
-        std::process::id(),
-        path.extension().and_then(|e| e.to_str()).unwrap_or("svg")
-    ));
-    let res = if path.extension().and_then(|e| e.to_str()) == Some("png") {
-        draw(
-            BitMapBackend::new(&tmp, size).into_drawing_area(),
+    render(
+        path,
+        size,
+        &ShapesPlot {
             title,
             model,
             modes,
-            (rows, cols),
-        )
-    } else {
-        draw(
-            SVGBackend::new(&tmp, size).into_drawing_area(),
-            title,
-            model,
-            modes,
-            (rows, cols),
-        )
-    };
-    if let Err(e) = res {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(PlotError::Draw(e.to_string()));
+            grid: (rows, cols),
+        },
+    )
+}
+
+/// The arguments of [`draw`].
+struct ShapesPlot<'a> {
+    title: &'a str,
+    model: &'a Model,
+    modes: &'a [ModeShape<'a>],
+    grid: (usize, usize),
+}
+
+impl Picture for ShapesPlot<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: Area<DB>) -> Drawn
+    where
+        DB::ErrorType: 'static,
+    {
+        draw(root, self.title, self.model, self.modes, self.grid)
     }
-    Ok(std::fs::rename(&tmp, path)?)
 }
 
 fn draw<DB: DrawingBackend>(
