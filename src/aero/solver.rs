@@ -312,6 +312,39 @@ impl UvlmSolver {
     }
 
     /// The air velocity at the first, middle and last wake points at `t`.
+    /// The panel loads of circulations `gamma` [m^2/s] and their rates `dgamma_dt` on the lattice whose extended
+    /// vertices are `vertices` [m], with the bound-ring tree rebuilt for them; `wake` is the wake's ring tree and
+    /// the far-field angle its sum uses (an empty tree for the steady start, whose wake is in the circulations).
+    fn loads_of(
+        &mut self,
+        vertices: &[Vec3],
+        gamma: &[f64],
+        dgamma_dt: &[f64],
+        (wake, theta): (&RingTree, f64),
+        air: &dyn AirField,
+        t: f64,
+    ) -> PanelLoads {
+        let seg_gamma = self.topology.segment_gamma(gamma);
+        self.bound_tree = Arc::new(self.topology.ring_tree(&self.lattice, vertices, gamma));
+        panel_loads(
+            &self.lattice,
+            &LoadInputs {
+                topology: &self.topology,
+                vertices,
+                seg_gamma: &seg_gamma,
+                bound: &self.bound_tree,
+                wake,
+                theta,
+                gamma,
+                dgamma_dt,
+                rho: self.settings.density_kg_m3,
+                rc: self.settings.bound_core_radius_m,
+                t,
+            },
+            air,
+        )
+    }
+
     fn fingerprint(&self, air: &dyn AirField, t: f64) -> [Vec3; 3] {
         let n: usize = self.wakes.iter().map(|w| w.points.len()).sum();
         if n == 0 {
@@ -457,25 +490,8 @@ impl UvlmSolver {
                 }
             })
             .collect();
-        let seg_gamma = self.topology.segment_gamma(&gamma);
-        self.bound_tree = Arc::new(self.topology.ring_tree(&self.lattice, &vertices, &gamma));
-        let loads = panel_loads(
-            &self.lattice,
-            &LoadInputs {
-                topology: &self.topology,
-                vertices: &vertices,
-                seg_gamma: &seg_gamma,
-                bound: &self.bound_tree,
-                wake: &self.wake_tree,
-                theta,
-                gamma: &gamma,
-                dgamma_dt: &dgdt,
-                rho: self.settings.density_kg_m3,
-                rc: rc_b,
-                t,
-            },
-            air,
-        );
+        let wake = self.wake_tree.clone();
+        let loads = self.loads_of(&vertices, &gamma, &dgdt, (&wake, theta), air, t);
         self.gamma_hist = [
             std::mem::take(&mut self.gamma),
             std::mem::take(&mut self.gamma_hist[0]),
@@ -599,25 +615,14 @@ impl UvlmSolver {
             .collect();
         let gamma = self.solve(&vertices, &colloc, &normals, &rhs, t)?;
         self.apply_kutta(&gamma);
-        let seg_gamma = self.topology.segment_gamma(&gamma);
-        self.bound_tree = Arc::new(self.topology.ring_tree(&self.lattice, &vertices, &gamma));
         let zero = vec![0.0; gamma.len()];
-        let loads = panel_loads(
-            &self.lattice,
-            &LoadInputs {
-                topology: &self.topology,
-                vertices: &vertices,
-                seg_gamma: &seg_gamma,
-                bound: &self.bound_tree,
-                wake: &RingTree::default(),
-                theta: 0.0,
-                gamma: &gamma,
-                dgamma_dt: &zero,
-                rho: self.settings.density_kg_m3,
-                rc: self.settings.bound_core_radius_m,
-                t,
-            },
+        let loads = self.loads_of(
+            &vertices,
+            &gamma,
+            &zero,
+            (&RingTree::default(), 0.0),
             air,
+            t,
         );
         self.gamma_hist = [gamma.clone(), gamma.clone()];
         self.gamma = gamma;

@@ -66,10 +66,11 @@ pub fn submatrix(a: &SparseMatrix, dofs: &[usize]) -> SparseMatrix {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn matrix(n: usize, entries: &[(usize, usize, f64)]) -> SparseMatrix {
+    /// An `n x n` sparse matrix of `(row, column, value)` entries.
+    pub(crate) fn matrix(n: usize, entries: &[(usize, usize, f64)]) -> SparseMatrix {
         let t: Vec<_> = entries
             .iter()
             .map(|&(i, j, v)| Triplet::new(i, j, v))

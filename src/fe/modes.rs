@@ -551,15 +551,8 @@ fn lowest_modes_connected(
 
 #[cfg(test)]
 mod tests {
+    use super::super::components::tests::matrix;
     use super::*;
-
-    fn matrix(n: usize, entries: &[(usize, usize, f64)]) -> SparseMatrix {
-        let t: Vec<_> = entries
-            .iter()
-            .map(|&(i, j, v)| Triplet::new(i, j, v))
-            .collect();
-        SparseColMat::try_new_from_triplets(n, n, &t).unwrap()
-    }
 
     /// Two equal spring-mass chains (DOFs 0-1 and 2-3, grounded at one end) plus `extra`: each chain's
     /// `k = [[2, -1], [-1, 1]]`, unit masses.
