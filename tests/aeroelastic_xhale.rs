@@ -10,8 +10,9 @@
 //! 2. rigid limit: with the structure made 1e6 times stiffer, the clamped static aeroelastic solve and the trim
 //!    reproduce the rigid-geometry forces and moments of the `flexrom aero` solver (same lattice, polars and wake
 //!    length) to 0.1 % (seen: about 1e-6);
-//! 3. trim converges from the rigid, undeformed guess at every speed from 10 to 19 m/s in at most 8 Newton
-//!    iterations, with lift equal to weight, thrust equal to drag and the pitching moment balanced.
+//! 3. trim converges from the rigid, undeformed guess at every speed from 10 to 19 m/s in at most
+//!    [`MAX_TRIM_ITERATIONS`] Newton iterations, with lift equal to weight, thrust equal to drag and the pitching
+//!    moment balanced.
 
 use flexrom::aeroelastic::steady::{evaluate, level_flight, new_solver};
 use flexrom::app::aero_case::{AeroCase, DeflectionSchedule};
@@ -26,6 +27,13 @@ mod rom_common;
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
+
+/// Newton iterations a trim may take to the default tolerance of 1e-9. Seen: 5 to 9. The last iterations converge
+/// linearly, by about a factor 100 each, because the forward-difference Jacobian is only as good as the
+/// piecewise-linear polars allow. At 10 and 11 m/s (CL 1.2 to 1.4, near the polars' stall) the residual history is
+/// 1, 0.93, 0.14, 6e-3, 3e-3, 6e-4, 2e-5, 3e-7, 3e-9, 4e-11: 7 iterations reach the earlier tolerance of 1e-6 and
+/// 9 reach 1e-9.
+const MAX_TRIM_ITERATIONS: usize = 10;
 
 fn rom() -> ReducedModel {
     rom_common::xhale(6)
@@ -220,7 +228,7 @@ fn trim_converges_from_10_to_19_m_s() {
             r.iterations,
             r.wall_time_s
         );
-        assert!(r.iterations <= 8, "{}", r.iterations);
+        assert!(r.iterations <= MAX_TRIM_ITERATIONS, "{}", r.iterations);
         // lift balances weight: the vertical (g) component of all forces is zero at the trim
         let lift = r.coefficients.cl * 0.5 * 1.22161 * u * u * 1.2;
         assert!(
