@@ -6,6 +6,22 @@
 use crate::app::aero_run::Snapshot;
 use std::fmt::Write;
 
+/// The quads of a structured grid of `rows x columns` cells whose `(rows + 1) x (columns + 1)` points start at
+/// index `base` in row-major order; the cells come in the same order.
+fn grid_quads(base: usize, rows: usize, columns: usize) -> impl Iterator<Item = [usize; 4]> {
+    let w = columns + 1;
+    (0..rows).flat_map(move |i| {
+        (0..columns).map(move |j| {
+            [
+                base + i * w + j,
+                base + i * w + j + 1,
+                base + (i + 1) * w + j + 1,
+                base + (i + 1) * w + j,
+            ]
+        })
+    })
+}
+
 /// The VTK text of a snapshot.
 pub fn snapshot_vtk(s: &Snapshot, title: &str) -> String {
     let mut pts: Vec<[f64; 3]> = Vec::new();
@@ -16,36 +32,20 @@ pub fn snapshot_vtk(s: &Snapshot, title: &str) -> String {
     for g in &s.surfaces {
         let base = pts.len();
         pts.extend(g.corners.iter().map(|p| [p.x, p.y, p.z]));
-        let w = g.n_span + 1;
-        for i in 0..g.n_chord {
-            for j in 0..g.n_span {
-                quads.push([
-                    base + i * w + j,
-                    base + i * w + j + 1,
-                    base + (i + 1) * w + j + 1,
-                    base + (i + 1) * w + j,
-                ]);
-                gamma.push(s.gamma.get(u).copied().unwrap_or(0.0));
-                part.push(0);
-                u += 1;
-            }
+        for quad in grid_quads(base, g.n_chord, g.n_span) {
+            quads.push(quad);
+            gamma.push(s.gamma.get(u).copied().unwrap_or(0.0));
+            part.push(0);
+            u += 1;
         }
     }
     for wk in &s.wakes {
         let base = pts.len();
         pts.extend(wk.points.iter().map(|p| [p.x, p.y, p.z]));
-        let w = wk.n_span + 1;
-        for k in 0..wk.ring_rows() {
-            for j in 0..wk.n_span {
-                quads.push([
-                    base + k * w + j,
-                    base + k * w + j + 1,
-                    base + (k + 1) * w + j + 1,
-                    base + (k + 1) * w + j,
-                ]);
-                gamma.push(wk.gamma[k * wk.n_span + j]);
-                part.push(1);
-            }
+        for (r, quad) in grid_quads(base, wk.ring_rows(), wk.n_span).enumerate() {
+            quads.push(quad);
+            gamma.push(wk.gamma[r]);
+            part.push(1);
         }
     }
     let mut out = String::new();

@@ -328,7 +328,8 @@ pub struct Rbar {
 }
 
 impl Rbar {
-    pub fn read(r: &CardReader) -> Result<Self, BdfError> {
+    /// EID, GA and GB of an RBAR or RBAR1 (fields 1-3); GB must differ from GA.
+    fn read_ends(r: &CardReader) -> Result<(u32, u32, u32), BdfError> {
         let id = r.id(1, "EID")?;
         let ga = r.id(2, "GA")?;
         let gb = r.id(3, "GB")?;
@@ -339,6 +340,11 @@ impl Rbar {
                 FieldProblem::Invalid(format!("GB equals GA ({ga})")),
             ));
         }
+        Ok((id, ga, gb))
+    }
+
+    pub fn read(r: &CardReader) -> Result<Self, BdfError> {
+        let (id, ga, gb) = Self::read_ends(r)?;
         let mut cna = r.components_or(4, "CNA", Components::NONE)?;
         let cnb = r.components_or(5, "CNB", Components::NONE)?;
         let mut cma = r.components_or(6, "CMA", Components::NONE)?;
@@ -382,16 +388,7 @@ impl Rbar {
     }
 
     pub fn read_rbar1(r: &CardReader) -> Result<Self, BdfError> {
-        let id = r.id(1, "EID")?;
-        let ga = r.id(2, "GA")?;
-        let gb = r.id(3, "GB")?;
-        if ga == gb {
-            return Err(r.error(
-                3,
-                "GB",
-                FieldProblem::Invalid(format!("GB equals GA ({ga})")),
-            ));
-        }
+        let (id, ga, gb) = Self::read_ends(r)?;
         let cb = r.components_or(4, "CB", Components::ALL)?;
         r.real_opt(5, "ALPHA")?;
         r.no_fields_after(5)?;
