@@ -22,6 +22,7 @@ pub mod loads;
 pub mod multipole;
 pub mod patches;
 pub mod polar;
+pub mod settings;
 pub mod solver;
 pub mod viscous;
 pub mod wake;
