@@ -25,6 +25,7 @@ use crate::math::{Mat3, Vec3};
 use crate::model::loads::LoadCase;
 use crate::statics::StaticSolution;
 use faer::{MatMut, Par};
+use rayon::prelude::*;
 
 /// The parallelism of every faer call of the fit: sequential, so that the fit is reproducible
 /// bit for bit whatever the thread count.
@@ -219,11 +220,11 @@ impl Projected {
     ) -> Projected {
         let m = retained.columns.len();
         let qs: Vec<Vec<f64>> = cases
-            .iter()
+            .par_iter()
             .map(|c| project(s, sys, retained, &c.solution))
             .collect();
         let us: Vec<Vec<f64>> = cases
-            .iter()
+            .par_iter()
             .map(|c| field_of_solution(s, points, &c.solution))
             .collect();
         let mut scale = vec![0.0f64; m];
@@ -302,8 +303,28 @@ pub fn fit(
         fit: FitReport::default(),
     };
     let rhs = elastic_forces(&rom, cases, &pr.qs);
-    fit_stiffness_tensors(&mut rom, &pr, &rhs, &mut report)?;
-    fit_strain_energy(&mut rom, &pr, &rhs, &mut report)?;
+    // The two forms of the stiffness are independent least-squares problems: solved side by side (each
+    // sequential inside, so the result does not depend on the thread count).
+    let (stiffness, energy) = rayon::join(
+        || fit_stiffness_tensors(&rom.stiffness_monomials, m, &pr, &rhs),
+        || fit_strain_energy(&rom.energy_monomials, m, &pr, &rhs),
+    );
+    let (stiffness, ls) = stiffness?;
+    rom.stiffness = stiffness;
+    report.stiffness_condition = ls.condition;
+    report.stiffness_residual_relative = ls.relative_residual;
+    let ns = rom.stiffness_monomials.len();
+    note_dropped(&mut report, ls.dropped, |d| {
+        format!("stiffness: {d} of {ns} monomial combinations not identifiable, set to zero")
+    });
+    let (energy, ls) = energy?;
+    rom.energy = energy;
+    report.energy_condition = ls.condition;
+    report.energy_residual_relative = ls.relative_residual;
+    let ne = rom.energy_monomials.len();
+    note_dropped(&mut report, ls.dropped, |d| {
+        format!("strain energy: {d} of {ne} monomial combinations not identifiable, set to zero")
+    });
     rom.fit = report;
     Ok(rom)
 }
@@ -408,7 +429,7 @@ fn fit_mode_components(
 fn elastic_forces(rom: &ReducedModel, cases: &[FitCase], qs: &[Vec<f64>]) -> Vec<Vec<f64>> {
     let m = rom.m();
     cases
-        .iter()
+        .par_iter()
         .zip(qs)
         .map(|(c, q)| {
             let pl = rom.prepare_load_with(&rom_load(&c.load), FIT_PAR);
@@ -418,18 +439,34 @@ fn elastic_forces(rom: &ReducedModel, cases: &[FitCase], qs: &[Vec<f64>]) -> Vec
         .collect()
 }
 
-/// Step 4a: the quadratic and cubic stiffness tensors, least squares of `rhs` on the monomials
-/// of `q / s`, per mode.
+/// What a tensor fit gives besides its coefficients: the least-squares diagnostics (its `x` is spent).
+struct FitDiagnostics {
+    condition: f64,
+    relative_residual: f64,
+    dropped: usize,
+}
+
+impl From<&Lstsq> for FitDiagnostics {
+    fn from(ls: &Lstsq) -> Self {
+        FitDiagnostics {
+            condition: ls.condition,
+            relative_residual: ls.relative_residual,
+            dropped: ls.dropped,
+        }
+    }
+}
+
+/// Step 4a: the quadratic and cubic stiffness tensors (modes x `monomials`, for the physical `q`), least
+/// squares of `rhs` on the monomials of `q / s`, per mode (`m` modes).
 fn fit_stiffness_tensors(
-    rom: &mut ReducedModel,
+    monomials: &Monomials,
+    m: usize,
     pr: &Projected,
     rhs: &[Vec<f64>],
-    report: &mut FitReport,
-) -> Result<(), FitError> {
-    let (n, m) = (pr.qs.len(), rom.m());
+) -> Result<(Matrix, FitDiagnostics), FitError> {
+    let n = pr.qs.len();
     let weights = &pr.weights;
-    let ns = rom.stiffness_monomials.len();
-    let monomials = &rom.stiffness_monomials;
+    let ns = monomials.len();
     // Row k: w_k [monomials of q_k / s | rhs_k].
     let fill = |k: usize, mut row: MatMut<'_, f64>| {
         let w = weights[k];
@@ -441,32 +478,27 @@ fn fit_stiffness_tensors(
         }
     };
     let ls = solve_part(n, 1, (ns, m), fill, "stiffness")?;
-    report.stiffness_condition = ls.condition;
-    report.stiffness_residual_relative = ls.relative_residual;
-    note_dropped(report, ls.dropped, |d| {
-        format!("stiffness: {d} of {ns} monomial combinations not identifiable, set to zero")
-    });
-    let sscale = rom.stiffness_monomials.scale_factors(&pr.scale);
+    let sscale = monomials.scale_factors(&pr.scale);
+    let mut stiffness = Matrix::zeros(m, ns);
     for p in 0..m {
         for al in 0..ns {
-            rom.stiffness.set(p, al, ls.x[(al, p)] / sscale[al]);
+            stiffness.set(p, al, ls.x[(al, p)] / sscale[al]);
         }
     }
-    Ok(())
+    Ok((stiffness, FitDiagnostics::from(&ls)))
 }
 
-/// Step 4b: the strain-energy polynomial, `dU/dq_p = rhs_p`, i.e.
-/// `sum_b c_b d(qh^b)/dqh_p = s_p rhs_p` for every mode of every case in one system.
+/// Step 4b: the strain-energy polynomial (its coefficients on `monomials`, for the physical `q`), `dU/dq_p =
+/// rhs_p`, i.e. `sum_b c_b d(qh^b)/dqh_p = s_p rhs_p` for every mode of every case in one system (`m` modes).
 fn fit_strain_energy(
-    rom: &mut ReducedModel,
+    monomials: &Monomials,
+    m: usize,
     pr: &Projected,
     rhs: &[Vec<f64>],
-    report: &mut FitReport,
-) -> Result<(), FitError> {
-    let (n, m) = (pr.qs.len(), rom.m());
+) -> Result<(Vec<f64>, FitDiagnostics), FitError> {
+    let n = pr.qs.len();
     let (weights, scale) = (&pr.weights, &pr.scale);
-    let ne = rom.energy_monomials.len();
-    let monomials = &rom.energy_monomials;
+    let ne = monomials.len();
     // Rows of case k, one per mode p: w_k [d(qh^b)/dqh_p at qh = q_k / s | s_p rhs_kp].
     let fill = |k: usize, mut rows: MatMut<'_, f64>| {
         let w = weights[k];
@@ -479,14 +511,7 @@ fn fit_strain_energy(
         }
     };
     let ls = solve_part(n, m, (ne, 1), fill, "strain-energy")?;
-    report.energy_condition = ls.condition;
-    report.energy_residual_relative = ls.relative_residual;
-    note_dropped(report, ls.dropped, |d| {
-        format!("strain energy: {d} of {ne} monomial combinations not identifiable, set to zero")
-    });
-    let escale = rom.energy_monomials.scale_factors(scale);
-    for be in 0..ne {
-        rom.energy[be] = ls.x[(be, 0)] / escale[be];
-    }
-    Ok(())
+    let escale = monomials.scale_factors(scale);
+    let energy = (0..ne).map(|be| ls.x[(be, 0)] / escale[be]).collect();
+    Ok((energy, FitDiagnostics::from(&ls)))
 }
