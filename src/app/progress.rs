@@ -14,12 +14,31 @@ impl Progress for indicatif::ProgressBar {
     }
 }
 
-/// A bar on stderr with `template` (indicatif syntax), hidden when stderr is not a terminal.
+/// Every bar of the process, drawn together on stderr (hidden when stderr is not a terminal), so that
+/// computations running at the same time (the maneuvers of `flexrom run`) each keep their own line.
+fn bars() -> &'static indicatif::MultiProgress {
+    static BARS: std::sync::OnceLock<indicatif::MultiProgress> = std::sync::OnceLock::new();
+    BARS.get_or_init(indicatif::MultiProgress::new)
+}
+
+/// A bar on stderr with `template` (indicatif syntax; `{prefix}` shows [`labelled_bar`]'s label), hidden when
+/// stderr is not a terminal.
 pub fn bar(template: &str) -> indicatif::ProgressBar {
-    let pb = indicatif::ProgressBar::new(0);
+    labelled_bar(template, "")
+}
+
+/// [`bar`] with a label in its `{prefix}` (the case a bar belongs to when several run at once).
+pub fn labelled_bar(template: &str, label: &str) -> indicatif::ProgressBar {
+    let pb = bars().add(indicatif::ProgressBar::new(0));
+    pb.set_prefix(label.to_string());
     pb.set_style(
         indicatif::ProgressStyle::with_template(template)
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     pb
+}
+
+/// Print `line` on stderr without breaking the bars being drawn.
+pub fn note(line: &str) {
+    bars().suspend(|| eprintln!("{line}"));
 }

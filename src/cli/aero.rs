@@ -27,15 +27,11 @@ pub fn run(args: &AeroArgs) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("outputs").join("aero").join(stem));
     let t0 = std::time::Instant::now();
-    let pb = indicatif::ProgressBar::new(0);
-    pb.set_style(
-        indicatif::ProgressStyle::with_template(if case.schedule.mode == RunMode::Steady {
-            "steady solves {bar:40} {pos}/{len} {elapsed_precise}"
-        } else {
-            "time steps {bar:40} {pos}/{len} {elapsed_precise} eta {eta}"
-        })
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let pb = crate::app::progress::bar(if case.schedule.mode == RunMode::Steady {
+        "steady solves {bar:40} {pos}/{len} {elapsed_precise}"
+    } else {
+        "time steps {bar:40} {pos}/{len} {elapsed_precise} eta {eta}"
+    });
     let result = case.run_with_progress(true, &pb);
     pb.finish_and_clear();
     let result = result?;

@@ -4,7 +4,7 @@
 
 use crate::app::aeroelastic_case::AeroelasticCase;
 use crate::app::aeroelastic_run::{HistoryRow, TimeRecord, time_run, trim_at, trim_report};
-use crate::app::progress::bar;
+use crate::app::progress::{labelled_bar, note};
 use crate::output::panels::{Panel, plot_panels};
 use crate::output::plot::Series;
 use crate::output::write_json;
@@ -91,7 +91,7 @@ pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
                 .unwrap_or_else(|| "case".into()),
         )
     });
-    let s = fly_case(&case, &args.case, &out)?;
+    let s = fly_case(&case, &args.case, &out, "")?;
     println!(
         "{}: {:.2} s of flight in {:.1} s wall; peak tip deflection {:.4} m ({:.1} % of the half span, {:.4} m from \
          trim), pitch {:.3} .. {:.3} deg; energy balance residual {:.2e} J ({:.2e} of the aerodynamic work); {} steps \
@@ -120,8 +120,14 @@ pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
 
 /// Trim the free aircraft of `case` (read from `path`), fly it for the case's duration and write the results into
 /// `out`: trim.json, history.csv, response and tip plots (SVG and PNG), the ParaView series. A divergence ends the
-/// flight early: the results so far are written and the summary says why (`stopped`).
-pub fn fly_case(case: &AeroelasticCase, path: &Path, out: &Path) -> anyhow::Result<FlightSummary> {
+/// flight early: the results so far are written and the summary says why (`stopped`). `label` heads the
+/// progress bars and the trim line (the case's name when several fly at once; may be empty).
+pub fn fly_case(
+    case: &AeroelasticCase,
+    path: &Path,
+    out: &Path,
+    label: &str,
+) -> anyhow::Result<FlightSummary> {
     if case.clamped {
         anyhow::bail!(
             "{}: `flexrom fly` is for a free aircraft (flight.clamped = false); `flexrom trim` runs clamped wings",
@@ -141,19 +147,25 @@ pub fn fly_case(case: &AeroelasticCase, path: &Path, out: &Path) -> anyhow::Resu
     let rom = case.read_rom()?;
     let ac = case.aircraft(&rom)?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    let pb = bar("trim Newton {bar:30} {pos}/{len} {elapsed_precise}");
+    let pb = labelled_bar(
+        "{prefix}trim Newton {bar:30} {pos}/{len} {elapsed_precise}",
+        label,
+    );
     let (sol, solver) = trim_at(case, &ac, case.speed_m_s, t.guess, &pb)?;
     pb.finish_and_clear();
     let rep = trim_report(case, &ac, &sol, case.speed_m_s);
     write_json(&out.join("trim.json"), &rep)?;
-    eprintln!(
-        "trim at {:.2} m/s: alpha {:.4} deg, elevator {:.4} deg, thrust {:.4} N per unit share, {} iterations",
+    note(&format!(
+        "{label}trim at {:.2} m/s: alpha {:.4} deg, elevator {:.4} deg, thrust {:.4} N per unit share, {} iterations",
         case.speed_m_s, rep.alpha_deg, rep.elevator_deg, sol.thrust_n, rep.iterations
+    ));
+    let pb = labelled_bar(
+        "{prefix}time steps {bar:40} {pos}/{len} {elapsed_precise} eta {eta}",
+        label,
     );
-    let pb = bar("time steps {bar:40} {pos}/{len} {elapsed_precise} eta {eta}");
     let rec = time_run(case, &ac, solver, sol.point, &pb)?;
     pb.finish_and_clear();
-    super::trim::write_history(case, out, &rec)?;
+    super::trim::write_history(case, out, &rec, label)?;
     response_plot(case, out, &rec)?;
     let rows = &rec.rows;
     let trim_tip: Vec<f64> = rows.first().map(|r| r.tip_m.clone()).unwrap_or_default();

@@ -51,7 +51,7 @@ pub struct RunArgs {
         ]
     )]
     pub maneuvers: Vec<PathBuf>,
-    /// Stop after the trim (no maneuvers: about 4 of the pipeline's 14 minutes).
+    /// Stop after the trim (no maneuvers).
     #[arg(long)]
     pub no_flight: bool,
     /// Trim at 16 m/s only, without the 10-19 m/s sweep (about 20 s less).
@@ -159,33 +159,36 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     timings.step("trim");
     let mut flights = Vec::new();
     if !args.no_flight {
-        for (k, path) in args.maneuvers.iter().enumerate() {
-            let name = path
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| format!("maneuver_{}", k + 1));
-            println!(
-                "[7/{steps}] free flight {}/{}: {}",
-                k + 1,
-                args.maneuvers.len(),
-                path.display()
-            );
-            let case = AeroelasticCase::from_file(path, Some(&rom))?;
-            let out = args.out.join(&name);
-            let f = super::fly::fly_case(&case, path, &out)
-                .with_context(|| format!("maneuver {}", path.display()))?;
+        let n = args.maneuvers.len();
+        let lanes = std::thread::available_parallelism()
+            .map_or(1, |c| c.get())
+            .clamp(1, MANEUVER_LANES)
+            .min(n.max(1));
+        println!(
+            "[7/{steps}] free flight of {n} maneuver{}, {lanes} at a time: {}",
+            if n == 1 { "" } else { "s" },
+            args.maneuvers
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        let flown = fly_maneuvers(&args.maneuvers, &rom, &args.out, lanes);
+        timings.step(&format!("free flight ({n} maneuvers, {lanes} at a time)"));
+        for m in flown {
+            let f = m.result?;
             if let Some(why) = &f.stopped {
-                eprintln!("  stopped early: {why}");
+                eprintln!("  {} stopped early: {why}", m.name);
             }
-            timings.step(&name);
             timings.maneuvers.push(ManeuverTiming {
-                name: name.clone(),
+                name: m.name.clone(),
+                wall_s: m.wall_s,
                 flight_s: f.wall_time_s,
                 lattice_s: f.timing_s[0],
                 structure_s: f.timing_s[1],
                 coupling_s: f.timing_s[2],
             });
-            flights.push((name, f));
+            flights.push((m.name, f));
         }
     }
     let summary = summary(args, &flights)?;
@@ -215,6 +218,80 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Maneuvers flown at the same time by `flexrom run`: each one's lattice is parallel and its structure
+/// sequential, so two at once keep two cores busy (more would only share them).
+const MANEUVER_LANES: usize = 2;
+
+/// A maneuver flown by [`fly_maneuvers`]: its name (the case file's stem), its summary or why it failed, and
+/// its wall time [s] with its trim (beside the other lane's maneuver).
+struct Flown {
+    name: String,
+    result: anyhow::Result<FlightSummary>,
+    wall_s: f64,
+}
+
+/// Fly the cases `paths` (each from its own trim, with the ROM `rom`) into `out/<case name>/`, `lanes` at a
+/// time, and return them in the order of `paths`. After a failure no further maneuver is started.
+fn fly_maneuvers(paths: &[PathBuf], rom: &std::path::Path, out: &std::path::Path, lanes: usize) -> Vec<Flown> {
+    use crate::app::progress::note;
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    let names: Vec<String> = paths
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            p.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| format!("maneuver_{}", k + 1))
+        })
+        .collect();
+    let next = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let slots: Vec<Mutex<Option<Flown>>> = paths.iter().map(|_| Mutex::new(None)).collect();
+    std::thread::scope(|scope| {
+        for _ in 0..lanes.max(1) {
+            scope.spawn(|| {
+                loop {
+                    let k = next.fetch_add(1, Ordering::SeqCst);
+                    if k >= paths.len() || failed.load(Ordering::SeqCst) {
+                        break;
+                    }
+                    let (path, name) = (&paths[k], &names[k]);
+                    note(&format!("  {name}: trim and flight started ({})", path.display()));
+                    let t0 = std::time::Instant::now();
+                    let result = AeroelasticCase::from_file(path, Some(rom))
+                        .map_err(anyhow::Error::from)
+                        .and_then(|case| {
+                            super::fly::fly_case(&case, path, &out.join(name), &format!("{name}: "))
+                        })
+                        .with_context(|| format!("maneuver {}", path.display()));
+                    let wall_s = t0.elapsed().as_secs_f64();
+                    match &result {
+                        Ok(f) => note(&format!(
+                            "  {name}: {:.1} s of flight in {wall_s:.1} s wall (with its trim), peak tip {:.3} m, \
+                             pitch {:.2} .. {:.2} deg",
+                            f.flight_s, f.peak_tip_m, f.pitch_min_deg, f.pitch_max_deg
+                        )),
+                        Err(_) => failed.store(true, Ordering::SeqCst),
+                    }
+                    let flown = Flown {
+                        name: name.clone(),
+                        result,
+                        wall_s,
+                    };
+                    if let Ok(mut slot) = slots[k].lock() {
+                        *slot = Some(flown);
+                    }
+                }
+            });
+        }
+    });
+    slots
+        .into_iter()
+        .filter_map(|m| m.into_inner().ok().flatten())
+        .collect()
+}
+
 /// The wall times of a run (`timings.json`, beside the results and not stored in the repository: they change
 /// from run to run and machine to machine).
 #[derive(Debug, Default, serde::Serialize)]
@@ -238,10 +315,12 @@ pub struct StepTiming {
     pub wall_s: f64,
 }
 
-/// A maneuver's wall times [s]: the flight (without its trim) and its lattice, structure and coupling parts.
+/// A maneuver's wall times [s]: the whole of it with its trim (flown beside another maneuver), the flight
+/// (without its trim) and the flight's lattice, structure and coupling parts.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct ManeuverTiming {
     pub name: String,
+    pub wall_s: f64,
     pub flight_s: f64,
     pub lattice_s: f64,
     pub structure_s: f64,
@@ -278,9 +357,19 @@ wall time by step:
 ",
         );
         for st in &self.steps {
-            let _ = writeln!(t, "  {:<28} {:>9.1} s", st.step, st.wall_s);
+            let _ = writeln!(t, "  {:<44} {:>9.1} s", st.step, st.wall_s);
         }
-        let _ = write!(t, "  {:<28} {:>9.1} s", "total", self.total_s);
+        let _ = writeln!(t, "  {:<44} {:>9.1} s", "total", self.total_s);
+        if !self.maneuvers.is_empty() {
+            let _ = write!(t, "maneuvers (wall with trim / flight: lattice, structure, coupling):");
+        }
+        for m in &self.maneuvers {
+            let _ = write!(
+                t,
+                "\n  {:<44} {:>9.1} s / {:.1} s: {:.1}, {:.1}, {:.1} s",
+                m.name, m.wall_s, m.flight_s, m.lattice_s, m.structure_s, m.coupling_s
+            );
+        }
         t
     }
 }

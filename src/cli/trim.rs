@@ -147,7 +147,7 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
             let pb = bar("time steps {bar:40} {pos}/{len} {elapsed_precise} eta {eta}");
             let rec = time_run(&case, &ac, solver, sol.point, &pb)?;
             pb.finish_and_clear();
-            write_history(&case, &out, &rec)?;
+            write_history(&case, &out, &rec, "")?;
             if let Some(why) = &rec.stopped {
                 anyhow::bail!(
                     "{why} (history so far in {})",
@@ -290,11 +290,13 @@ fn write_sweep(out: &Path, sweep: &[TrimReport]) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// `history.csv`, tip and pitch plots and the VTK series of a time run.
+/// `history.csv`, tip and pitch plots and the VTK series of a time run; its wall times on stderr, after
+/// `label` (the case's name when several run at once; may be empty).
 pub fn write_history(
     case: &AeroelasticCase,
     out: &Path,
     rec: &crate::app::aeroelastic_run::TimeRecord,
+    label: &str,
 ) -> anyhow::Result<()> {
     write_atomic(
         &out.join("history.csv"),
@@ -347,8 +349,8 @@ pub fn write_history(
     if !rec.vtk.is_empty() {
         write_atomic(&out.join("lattice.pvd"), pvd.as_bytes())?;
     }
-    eprintln!(
-        "{} steps in {:.2} s (lattice {:.2} s, structure {:.2} s, coupling {:.2} s); work: aero {:.4e} J, thrust {:.4e} J, damping {:.4e} J",
+    crate::app::progress::note(&format!(
+        "{label}{} steps in {:.2} s (lattice {:.2} s, structure {:.2} s, coupling {:.2} s); work: aero {:.4e} J, thrust {:.4e} J, damping {:.4e} J",
         rec.steps,
         rec.wall_time_s,
         rec.timing_s[0],
@@ -357,10 +359,10 @@ pub fn write_history(
         rec.work_j[0],
         rec.work_j[1],
         rec.work_j[2]
-    );
+    ));
     let (ls, ph) = (&rec.lattice, &rec.lattice.phase_s);
-    eprintln!(
-        "lattice: {} solves, {} assemblies, {} factorizations, {} GMRES iterations; wake {:.2} s, right-hand side {:.2} s, solve {:.2} s, loads {:.2} s",
+    crate::app::progress::note(&format!(
+        "{label}lattice: {} solves, {} assemblies, {} factorizations, {} GMRES iterations; wake {:.2} s, right-hand side {:.2} s, solve {:.2} s, loads {:.2} s",
         ls.steps,
         ls.assemblies,
         ls.factorizations,
@@ -369,6 +371,6 @@ pub fn write_history(
         ph.rhs_s,
         ph.solve_s,
         ph.loads_s
-    );
+    ));
     Ok(())
 }
