@@ -11,7 +11,7 @@
 //!    reproduce the rigid-geometry forces and moments of the `flexrom aero` solver (same lattice, polars and wake
 //!    length) to 0.1 % (seen: about 1e-6);
 //! 3. trim converges from the rigid, undeformed guess at every speed from 10 to 19 m/s in at most
-//!    [`MAX_TRIM_ITERATIONS`] Newton iterations, with lift equal to weight, thrust equal to drag and the pitching
+//!    [`MAX_TRIM_ITERATIONS`] iterations and [`MAX_TRIM_SOLVES`] lattice solves, with lift equal to weight, thrust equal to drag and the pitching
 //!    moment balanced.
 
 use flexrom::aeroelastic::steady::{evaluate, level_flight, new_solver};
@@ -28,12 +28,14 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Newton iterations a trim may take to the default tolerance of 1e-9. Seen: 5 to 9. The last iterations converge
-/// linearly, by about a factor 100 each, because the forward-difference Jacobian is only as good as the
-/// piecewise-linear polars allow. At 10 and 11 m/s (CL 1.2 to 1.4, near the polars' stall) the residual history is
-/// 1, 0.93, 0.14, 6e-3, 3e-3, 6e-4, 2e-5, 3e-7, 3e-9, 4e-11: 7 iterations reach the earlier tolerance of 1e-6 and
-/// 9 reach 1e-9.
-const MAX_TRIM_ITERATIONS: usize = 10;
+/// Steps a trim may take to the default tolerance of 1e-9, and steady lattice solves it may spend. With a
+/// forward-difference Jacobian at every step (10 solves for the 9 unknowns of this 6-mode model) the trims took 5 to
+/// 9 steps, about 60 to 100 solves; the last steps converged linearly, by about a factor 100 each, because the
+/// difference Jacobian is only as good as the piecewise-linear polars allow. With Broyden's update between
+/// difference Jacobians they take 8 to 14 steps and 34 to 86 solves (2 to 6 Jacobians; 13 m/s, whose first steps
+/// cross a polar kink, needs the most). The bounds keep the method at least as cheap as plain Newton.
+const MAX_TRIM_ITERATIONS: usize = 16;
+const MAX_TRIM_SOLVES: usize = 100;
 
 fn rom() -> ReducedModel {
     rom_common::xhale(6)
@@ -219,16 +221,24 @@ fn trim_converges_from_10_to_19_m_s() {
         let r = trim_report(&case, &ac, &sol, u);
         let tips: Vec<f64> = r.tips.iter().map(|t| t.deflection_m).collect();
         println!(
-            "{u:5.1} m/s: alpha {:7.3} deg, elevator {:7.3} deg, thrust {:.3} N per motor, tips {tips:.4?} m, CL {:.4}, L/D {:.2}, {} iterations, {:.2} s",
+            "{u:5.1} m/s: alpha {:7.3} deg, elevator {:7.3} deg, thrust {:.3} N per motor, tips {tips:.4?} m, CL {:.4}, L/D {:.2}, {} iterations ({} Jacobians, {} lattice solves), {:.2} s, residuals {}",
             r.alpha_deg,
             r.elevator_deg,
             sol.thrust_n,
             r.coefficients.cl,
             r.coefficients.l_over_d,
             r.iterations,
-            r.wall_time_s
+            r.jacobians,
+            r.evaluations,
+            r.wall_time_s,
+            r.residual_history
+                .iter()
+                .map(|v| format!("{v:.0e}"))
+                .collect::<Vec<_>>()
+                .join(" ")
         );
         assert!(r.iterations <= MAX_TRIM_ITERATIONS, "{}", r.iterations);
+        assert!(r.evaluations <= MAX_TRIM_SOLVES, "{}", r.evaluations);
         // lift balances weight: the vertical (g) component of all forces is zero at the trim
         let lift = r.coefficients.cl * 0.5 * 1.22161 * u * u * 1.2;
         assert!(

@@ -3,6 +3,12 @@
 //! moved geometry, cheap after the first because the lattice re-solves by GMRES with its old factorization) and
 //! a backtracking line search on the sum of squares of the scaled residuals r_i / scale_i. Converged when the
 //! largest scaled residual is below the tolerance; otherwise a typed error naming the residual that failed.
+//!
+//! Between forward-difference Jacobians the Jacobian is carried along by Broyden's rank-one update (Dennis &
+//! Schnabel 1996, sec. 8.1), in the unknowns scaled by their difference steps: a step costs one residual
+//! evaluation instead of n + 1. A Broyden step is kept only when it takes the full step and at least halves the
+//! largest scaled residual; otherwise it is undone and the iteration is repeated with a fresh forward-difference
+//! Jacobian, so the method is never worse than Newton's by more than the rejected evaluation.
 
 use crate::aeroelastic::AeroelasticError;
 use crate::progress::Progress;
@@ -55,8 +61,10 @@ pub struct NewtonReport {
     pub x: Vec<f64>,
     /// The residuals at `x`.
     pub residual: Vec<f64>,
-    /// Newton iterations (Jacobians) taken.
+    /// Iterations (steps) taken.
     pub iterations: usize,
+    /// Forward-difference Jacobians computed (the other steps used Broyden's update).
+    pub jacobians: usize,
     /// Residual evaluations, Jacobian columns included.
     pub evaluations: usize,
     /// Largest scaled residual at the start of each iteration, then at the solution.
@@ -103,15 +111,24 @@ pub fn solve(
     let mut x = x0;
     let mut r = f(&x)?;
     let mut evaluations = 1;
+    let mut jacobians = 0;
     let mut history = Vec::new();
-    for it in 0..=options.max_iterations {
+    // the Jacobian of the scaled residuals in the unknowns scaled by their steps, and whether it is a
+    // forward-difference one (else a Broyden update of one)
+    let mut jac: Option<(Mat<f64>, bool)> = None;
+    let scaled_r = |r: &[f64]| -> Vec<f64> { (0..n).map(|i| r[i] / residuals[i].scale).collect() };
+    let mut it = 0;
+    loop {
         let (wi, wv) = worst(&r, residuals);
-        history.push(wv);
+        if history.len() == it {
+            history.push(wv);
+        }
         if wv < options.tolerance {
             return Ok(NewtonReport {
                 x,
                 residual: r,
                 iterations: it,
+                jacobians,
                 evaluations,
                 history,
             });
@@ -125,43 +142,81 @@ pub fn solve(
                 tolerance: options.tolerance,
             });
         }
-        progress.inc(1);
-        // scaled Jacobian by forward differences
-        let mut jac = Mat::<f64>::zeros(n, n);
-        for j in 0..n {
-            let mut xp = x.clone();
-            xp[j] += unknowns[j].step;
-            let rp = f(&xp)?;
-            evaluations += 1;
-            for i in 0..n {
-                jac[(i, j)] = (rp[i] - r[i]) / unknowns[j].step / residuals[i].scale;
+        let rs = scaled_r(&r);
+        let (j_now, fresh) = match jac.take() {
+            Some(j) => j,
+            None => {
+                // forward differences: column j is d(r / scale) / d(x_j / step_j)
+                let mut fd = Mat::<f64>::zeros(n, n);
+                for j in 0..n {
+                    let mut xp = x.clone();
+                    xp[j] += unknowns[j].step;
+                    let rp = f(&xp)?;
+                    evaluations += 1;
+                    for i in 0..n {
+                        fd[(i, j)] = rp[i] / residuals[i].scale - rs[i];
+                    }
+                }
+                jacobians += 1;
+                (fd, true)
             }
+        };
+        let rhs = faer::Col::<f64>::from_fn(n, |i| -rs[i]);
+        let dxh = j_now.partial_piv_lu().solve(&rhs);
+        if (0..n).any(|i| !dxh[i].is_finite()) {
+            if fresh {
+                return Err(AeroelasticError::Singular {
+                    problem,
+                    iteration: it,
+                });
+            }
+            continue; // a degenerate update: repeat with forward differences
         }
-        let rhs = faer::Col::<f64>::from_fn(n, |i| -r[i] / residuals[i].scale);
-        let dx = jac.partial_piv_lu().solve(&rhs);
-        if (0..n).any(|i| !dx[i].is_finite()) {
-            return Err(AeroelasticError::Singular {
-                problem,
-                iteration: it,
-            });
-        }
+        let dx: Vec<f64> = (0..n).map(|i| dxh[i] * unknowns[i].step).collect();
         // backtracking (Armijo) on the sum of squares of the scaled residuals
         let f0 = merit(&r, residuals);
         let mut lambda = 1.0;
-        loop {
+        let (xt, rt) = loop {
             let xt: Vec<f64> = (0..n).map(|i| x[i] + lambda * dx[i]).collect();
             let rt = f(&xt)?;
             evaluations += 1;
             let ft = merit(&rt, residuals);
-            if ft <= (1.0 - 1e-4 * lambda) * f0 || lambda < 1.0 / 64.0 {
-                x = xt;
-                r = rt;
-                break;
+            let accepted = ft <= (1.0 - 1e-4 * lambda) * f0;
+            if !fresh {
+                // a Broyden step must take the full step and halve the worst residual, else it is undone
+                if accepted && worst(&rt, residuals).1 <= 0.5 * wv {
+                    break (Some(xt), rt);
+                }
+                break (None, rt);
+            }
+            if accepted || lambda < 1.0 / 64.0 {
+                break (Some(xt), rt);
             }
             lambda *= 0.5;
+        };
+        let Some(xt) = xt else {
+            continue; // repeat this iteration with a forward-difference Jacobian
+        };
+        // Broyden's update along the step taken: J += (dr - J dx) dx^T / (dx . dx)
+        let mut j_next = j_now;
+        let drs: Vec<f64> = scaled_r(&rt).iter().zip(&rs).map(|(a, b)| a - b).collect();
+        let sh: Vec<f64> = (0..n).map(|i| lambda * dxh[i]).collect();
+        let ss: f64 = sh.iter().map(|v| v * v).sum();
+        if ss > 0.0 {
+            for i in 0..n {
+                let jdx: f64 = (0..n).map(|k| j_next[(i, k)] * sh[k]).sum();
+                let c = (drs[i] - jdx) / ss;
+                for k in 0..n {
+                    j_next[(i, k)] += c * sh[k];
+                }
+            }
+            jac = Some((j_next, false));
         }
+        x = xt;
+        r = rt;
+        it += 1;
+        progress.inc(1);
     }
-    unreachable!("the loop returns at its last iteration")
 }
 
 #[cfg(test)]
@@ -220,5 +275,56 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.contains("circle"), "{e}");
+    }
+
+    #[test]
+    fn broyden_steps_save_residual_evaluations() {
+        // a mildly nonlinear 4 x 4 system: Newton's quadratic convergence with difference Jacobians would
+        // spend 5 evaluations per step
+        let n = 4;
+        let unknowns: Vec<Unknown> = (0..n)
+            .map(|i| Unknown {
+                name: format!("x{i}"),
+                step: 1e-7,
+            })
+            .collect();
+        let residuals: Vec<Residual> = (0..n)
+            .map(|i| Residual {
+                name: format!("r{i}"),
+                scale: 1.0,
+            })
+            .collect();
+        let mut f = |x: &[f64]| {
+            Ok((0..n)
+                .map(|i| {
+                    let coupling: f64 = (0..n).filter(|&k| k != i).map(|k| 0.3 * x[k]).sum();
+                    2.0 * x[i] + 0.2 * x[i].powi(3) + coupling - (i as f64 + 1.0)
+                })
+                .collect())
+        };
+        let rep = solve(
+            "test",
+            vec![0.0; n],
+            &unknowns,
+            &residuals,
+            NewtonOptions::default(),
+            &mut f,
+            &crate::progress::Silent,
+        )
+        .unwrap();
+        let r = f(&rep.x).unwrap();
+        assert!(r.iter().all(|v| v.abs() < 1e-9), "{r:?}");
+        assert!(
+            rep.jacobians < rep.iterations,
+            "{} {}",
+            rep.jacobians,
+            rep.iterations
+        );
+        assert!(
+            rep.evaluations < rep.iterations * (n + 1),
+            "{} evaluations in {} steps",
+            rep.evaluations,
+            rep.iterations
+        );
     }
 }

@@ -81,8 +81,10 @@ pub struct TrimReport {
     pub coefficients: Coefficients,
     /// Lateral residuals the trim does not balance: Fy [N], Mx, Mz [N m].
     pub lateral_residuals: [f64; 3],
-    /// Newton iterations.
+    /// Newton iterations (steps).
     pub iterations: usize,
+    /// Forward-difference Jacobians among them (the other steps took Broyden's update).
+    pub jacobians: usize,
     /// Steady lattice evaluations.
     pub evaluations: usize,
     /// Largest scaled residual per iteration.
@@ -306,6 +308,7 @@ pub fn trim_report(
         coefficients,
         lateral_residuals: sol.lateral,
         iterations: sol.newton.iterations,
+        jacobians: sol.newton.jacobians,
         evaluations: sol.newton.evaluations,
         residual_history: sol.newton.history.clone(),
         wall_time_s: sol.seconds,

@@ -232,7 +232,12 @@ struct Flown {
 
 /// Fly the cases `paths` (each from its own trim, with the ROM `rom`) into `out/<case name>/`, `lanes` at a
 /// time, and return them in the order of `paths`. After a failure no further maneuver is started.
-fn fly_maneuvers(paths: &[PathBuf], rom: &std::path::Path, out: &std::path::Path, lanes: usize) -> Vec<Flown> {
+fn fly_maneuvers(
+    paths: &[PathBuf],
+    rom: &std::path::Path,
+    out: &std::path::Path,
+    lanes: usize,
+) -> Vec<Flown> {
     use crate::app::progress::note;
     use std::sync::Mutex;
     use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -361,7 +366,10 @@ wall time by step:
         }
         let _ = writeln!(t, "  {:<44} {:>9.1} s", "total", self.total_s);
         if !self.maneuvers.is_empty() {
-            let _ = write!(t, "maneuvers (wall with trim / flight: lattice, structure, coupling):");
+            let _ = write!(
+                t,
+                "maneuvers (wall with trim / flight: lattice, structure, coupling):"
+            );
         }
         for m in &self.maneuvers {
             let _ = write!(

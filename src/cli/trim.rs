@@ -84,8 +84,8 @@ fn print_trim(r: &TrimReport) {
         r.lateral_residuals[0], r.lateral_residuals[1], r.lateral_residuals[2]
     );
     println!(
-        "  {} Newton iterations, {} lattice solves, {:.2} s",
-        r.iterations, r.evaluations, r.wall_time_s
+        "  {} Newton iterations ({} with a forward-difference Jacobian), {} lattice solves, {:.2} s",
+        r.iterations, r.jacobians, r.evaluations, r.wall_time_s
     );
 }
 
