@@ -99,3 +99,90 @@ fn run_works_from_another_directory() {
     assert!(md.contains("(mode_shapes.png)"), "{md}");
     std::fs::remove_dir_all(&cwd).ok();
 }
+
+/// A copy of the bundled case `name` (bdf-examples/flight/) in `dir`, its lattice path made absolute and its
+/// flight shortened to `duration_s`.
+fn short_case(dir: &Path, name: &str, duration_s: f64) -> PathBuf {
+    let flight = Path::new(env!("CARGO_MANIFEST_DIR")).join("bdf-examples/flight");
+    let text = std::fs::read_to_string(flight.join(name)).unwrap();
+    let aero = flight.join("../aero/xhale_flight.toml");
+    let text = text
+        .replace(
+            "aero = \"../aero/xhale_flight.toml\"",
+            &format!("aero = {:?}", aero.display().to_string()),
+        )
+        .replace("duration_s = 10.0", &format!("duration_s = {duration_s}"));
+    assert!(text.contains("duration_s = 0.") && text.contains(&aero.display().to_string()));
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// The maneuvers of `flexrom run` fly two at a time: each one's history is byte for byte the one `flexrom fly`
+/// gives for the same case and ROM alone (a short flight of two gust cases on a 2-mode ROM).
+#[test]
+fn maneuvers_flown_side_by_side_match_single_flights() {
+    let cwd = std::env::temp_dir().join(format!("flexrom-run-lanes-{}", std::process::id()));
+    std::fs::create_dir_all(&cwd).unwrap();
+    let cases = [
+        short_case(&cwd, "xhale_darpa_2.toml", 0.1),
+        short_case(&cwd, "xhale_tails_asymmetric.toml", 0.1),
+    ];
+    let mut args: Vec<String> = [
+        "run",
+        "--no-sweep",
+        "--modes",
+        "2",
+        "--rom-modes",
+        "2",
+        "--out",
+        "results",
+        "--maneuvers",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    args.extend(cases.iter().map(|c| c.display().to_string()));
+    let o = Command::new(env!("CARGO_BIN_EXE_flexrom"))
+        .current_dir(&cwd)
+        .args(&args)
+        .output()
+        .expect("run flexrom");
+    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+    assert!(
+        o.status.success(),
+        "{}\n{}",
+        text(&o.stdout),
+        text(&o.stderr)
+    );
+    assert!(
+        text(&o.stdout).contains("2 maneuvers, 2 at a time"),
+        "{}",
+        text(&o.stdout)
+    );
+    for case in &cases {
+        let name = case.file_stem().unwrap().to_string_lossy().into_owned();
+        let alone = cwd.join(format!("alone_{name}"));
+        let f = Command::new(env!("CARGO_BIN_EXE_flexrom"))
+            .current_dir(&cwd)
+            .args([
+                "fly",
+                &case.display().to_string(),
+                "--rom",
+                "results/rom.json",
+                "--out",
+            ])
+            .arg(&alone)
+            .output()
+            .expect("fly");
+        assert!(f.status.success(), "{}", text(&f.stderr));
+        let lanes = std::fs::read(cwd.join("results").join(&name).join("history.csv")).unwrap();
+        let single = std::fs::read(alone.join("history.csv")).unwrap();
+        assert!(lanes.len() > 1000, "{name}: short history");
+        assert!(
+            lanes == single,
+            "{name}: history differs from the single flight"
+        );
+    }
+    std::fs::remove_dir_all(&cwd).ok();
+}

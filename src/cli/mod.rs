@@ -86,7 +86,7 @@ pub enum Command {
     ///
     /// Deck summary, clamped modes (JSON, VTK), the reduced-order model, its validation against
     /// held-out nonlinear solves, the steady aerodynamics of the rigid aircraft, its trim, and the four
-    /// free-flight maneuvers (tail inputs, DARPA gusts) with a summary.md to open first.
+    /// free-flight maneuvers (tail inputs, DARPA gusts; two at a time) with a summary.md to open first.
     Run(run::RunArgs),
 }
 

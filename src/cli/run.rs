@@ -3,7 +3,8 @@
 //! corotational solves) and its validation against held-out nonlinear solves, the rigid
 //! aircraft's steady vortex-lattice aerodynamics at 16 m/s, the trim of the flexible aircraft
 //! (16 m/s and a 10-19 m/s sweep), and the free flight of the four maneuvers (symmetric and asymmetric tail
-//! inputs, DARPA gusts of 0.5 and 2 m/s), each from the 16 m/s trim. `summary.md` (and `summary.json`; `--json`
+//! inputs, DARPA gusts of 0.5 and 2 m/s), each from the 16 m/s trim and two at a time (each maneuver's lattice is
+//! parallel and its structure sequential, so two keep both cores busy). `summary.md` (and `summary.json`; `--json`
 //! prints it) collects what a reader looks at first.
 //!
 //! Every file written holds only what the inputs determine, so a rerun leaves the committed outputs as they
