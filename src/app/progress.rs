@@ -40,5 +40,10 @@ pub fn labelled_bar(template: &str, label: &str) -> indicatif::ProgressBar {
 
 /// Print `line` on stderr without breaking the bars being drawn.
 pub fn note(line: &str) {
-    bars().suspend(|| eprintln!("{line}"));
+    suspend(|| eprintln!("{line}"));
+}
+
+/// Run `print` (a block of terminal output) with the bars cleared, then draw them again.
+pub fn suspend<R>(print: impl FnOnce() -> R) -> R {
+    bars().suspend(print)
 }

@@ -16,6 +16,7 @@ use crate::output::{write_atomic, write_json};
 use anyhow::Context;
 use clap::Args;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Arguments of `flexrom run`.
 #[derive(Debug, Args)]
@@ -91,6 +92,19 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     };
     let args = &resolved;
     std::fs::create_dir_all(&args.out)?;
+    // Every case is read first, so that a mistake in one is reported at once, not after the ROM fit (the ROM
+    // they name is the one this run writes).
+    let rom_path = args.out.join("rom.json");
+    crate::app::aero_case::AeroCase::from_file(&args.aero)
+        .with_context(|| format!("aerodynamic case {}", args.aero.display()))?;
+    AeroelasticCase::from_file(&args.trim, Some(&rom_path))
+        .with_context(|| format!("trim case {}", args.trim.display()))?;
+    if !args.no_flight {
+        for path in &args.maneuvers {
+            AeroelasticCase::from_file(path, Some(&rom_path))
+                .with_context(|| format!("maneuver {}", path.display()))?;
+        }
+    }
     let mut timings = Timings::default();
     let deck = vec![args.deck.clone()];
     let steps = if args.no_flight { 6 } else { 7 };
@@ -144,38 +158,65 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         out: Some(args.out.join("aero_steady")),
     })?;
     timings.step("aero");
+    let n = if args.no_flight {
+        0
+    } else {
+        args.maneuvers.len()
+    };
+    let lanes = std::thread::available_parallelism()
+        .map_or(1, |c| c.get())
+        .clamp(1, MANEUVER_LANES)
+        .min(n.max(1));
     if args.no_sweep {
         println!("[6/{steps}] trim of the flexible aircraft at 16 m/s");
     } else {
         println!("[6/{steps}] trim of the flexible aircraft at 16 m/s and over 10-19 m/s");
     }
-    super::trim::run(&super::trim::TrimArgs {
-        case: args.trim.clone(),
-        rom: Some(rom.clone()),
-        out: Some(args.out.join("trim")),
-        speed: None,
-        json: false,
-        no_sweep: args.no_sweep,
-    })?;
-    timings.step("trim");
+    // The maneuvers need only the ROM: they start beside the trim (each from its own trim on the flight
+    // lattice); after a failure of either no further maneuver starts.
+    let stop = AtomicBool::new(false);
+    let flight_start = std::time::Instant::now();
+    let (trim, flown) = std::thread::scope(|scope| {
+        let lanes_job = (n > 0)
+            .then(|| scope.spawn(|| fly_maneuvers(&args.maneuvers, &rom, &args.out, lanes, &stop)));
+        let trim = super::trim::run(&super::trim::TrimArgs {
+            case: args.trim.clone(),
+            rom: Some(rom.clone()),
+            out: Some(args.out.join("trim")),
+            speed: None,
+            json: false,
+            no_sweep: args.no_sweep,
+        });
+        if trim.is_err() {
+            stop.store(true, Ordering::SeqCst);
+        }
+        timings.step("trim");
+        if n > 0 {
+            crate::app::progress::suspend(|| {
+                println!(
+                    "[7/{steps}] free flight of {n} maneuver{}, {lanes} at a time, started beside the trim: {}",
+                    if n == 1 { "" } else { "s" },
+                    args.maneuvers
+                        .iter()
+                        .map(|p| p.display().to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            });
+        }
+        let flown = lanes_job.map_or_else(Vec::new, |job| {
+            job.join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+        });
+        (trim, flown)
+    });
+    trim?;
     let mut flights = Vec::new();
-    if !args.no_flight {
-        let n = args.maneuvers.len();
-        let lanes = std::thread::available_parallelism()
-            .map_or(1, |c| c.get())
-            .clamp(1, MANEUVER_LANES)
-            .min(n.max(1));
-        println!(
-            "[7/{steps}] free flight of {n} maneuver{}, {lanes} at a time: {}",
-            if n == 1 { "" } else { "s" },
-            args.maneuvers
-                .iter()
-                .map(|p| p.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
+    if n > 0 {
+        timings.step_since(
+            &format!("free flight ({n} maneuvers, {lanes} at a time, beside the trim)"),
+            flight_start,
         );
-        let flown = fly_maneuvers(&args.maneuvers, &rom, &args.out, lanes);
-        timings.step(&format!("free flight ({n} maneuvers, {lanes} at a time)"));
         for m in flown {
             let f = m.result?;
             if let Some(why) = &f.stopped {
@@ -232,16 +273,18 @@ struct Flown {
 }
 
 /// Fly the cases `paths` (each from its own trim, with the ROM `rom`) into `out/<case name>/`, `lanes` at a
-/// time, and return them in the order of `paths`. After a failure no further maneuver is started.
+/// time, and return them in the order of `paths`. No further maneuver is started once `stop` is set; a failure
+/// sets it.
 fn fly_maneuvers(
     paths: &[PathBuf],
     rom: &std::path::Path,
     out: &std::path::Path,
     lanes: usize,
+    stop: &AtomicBool,
 ) -> Vec<Flown> {
     use crate::app::progress::note;
     use std::sync::Mutex;
-    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use std::sync::atomic::AtomicUsize;
     let names: Vec<String> = paths
         .iter()
         .enumerate()
@@ -252,14 +295,13 @@ fn fly_maneuvers(
         })
         .collect();
     let next = AtomicUsize::new(0);
-    let failed = AtomicBool::new(false);
     let slots: Vec<Mutex<Option<Flown>>> = paths.iter().map(|_| Mutex::new(None)).collect();
     std::thread::scope(|scope| {
         for _ in 0..lanes.max(1) {
             scope.spawn(|| {
                 loop {
                     let k = next.fetch_add(1, Ordering::SeqCst);
-                    if k >= paths.len() || failed.load(Ordering::SeqCst) {
+                    if k >= paths.len() || stop.load(Ordering::SeqCst) {
                         break;
                     }
                     let (path, name) = (&paths[k], &names[k]);
@@ -278,7 +320,7 @@ fn fly_maneuvers(
                              pitch {:.2} .. {:.2} deg",
                             f.flight_s, f.peak_tip_m, f.pitch_min_deg, f.pitch_max_deg
                         )),
-                        Err(_) => failed.store(true, Ordering::SeqCst),
+                        Err(_) => stop.store(true, Ordering::SeqCst),
                     }
                     let flown = Flown {
                         name: name.clone(),
@@ -348,6 +390,19 @@ impl Timings {
             self.steps.push(StepTiming {
                 step: name.to_string(),
                 wall_s: (now - last).as_secs_f64(),
+            });
+            self.total_s = (now - started).as_secs_f64();
+        }
+        self.last = Some(now);
+    }
+
+    /// Record a step that began at `since`, beside the previous one, and ends now.
+    fn step_since(&mut self, name: &str, since: std::time::Instant) {
+        let now = std::time::Instant::now();
+        if let Some(started) = self.started {
+            self.steps.push(StepTiming {
+                step: name.to_string(),
+                wall_s: (now - since).as_secs_f64(),
             });
             self.total_s = (now - started).as_secs_f64();
         }

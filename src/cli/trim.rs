@@ -6,7 +6,7 @@ use crate::app::aeroelastic_case::AeroelasticCase;
 use crate::app::aeroelastic_run::{
     TrimReport, clamped, history_csv, static_report, steady_vtk, time_run, trim_at, trim_report,
 };
-use crate::app::progress::bar;
+use crate::app::progress::{bar, suspend};
 use crate::output::plot::{Series, plot_series};
 use crate::output::{write_atomic, write_json};
 use anyhow::Context;
@@ -170,7 +170,7 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
     write_atomic(&out.join("trim_lattice.vtk"), lat.as_bytes())?;
     write_atomic(&out.join("trim_structure.vtk"), st.as_bytes())?;
     if !args.json {
-        print_trim(&rep);
+        suspend(|| print_trim(&rep));
     }
     let mut sweep = Vec::new();
     if !args.no_sweep && !t.sweep_speeds_m_s.is_empty() {
@@ -187,34 +187,7 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
         pb.finish_and_clear();
         write_sweep(&out, &sweep)?;
         if !args.json {
-            println!("\ntrim sweep ({} speeds):", sweep.len());
-            println!(
-                "{:>8} {:>10} {:>12} {:>12} {:>12} {:>12} {:>8} {:>8} {:>8}",
-                "U_m_s",
-                "alpha_deg",
-                "elevator_deg",
-                "thrust_N",
-                "tip_left_m",
-                "tip_right_m",
-                "CL",
-                "L/D",
-                "time_s"
-            );
-            for r in &sweep {
-                let tip = |k: usize| r.tips.get(k).map_or(f64::NAN, |t| t.deflection_m);
-                println!(
-                    "{:>8.2} {:>10.4} {:>12.4} {:>12.4} {:>12.4} {:>12.4} {:>8.4} {:>8.2} {:>8.2}",
-                    r.speed_m_s,
-                    r.alpha_deg,
-                    r.elevator_deg,
-                    r.thrust_n.iter().map(|t| t.1).sum::<f64>(),
-                    tip(0),
-                    tip(1),
-                    r.coefficients.cl,
-                    r.coefficients.l_over_d,
-                    r.wall_time_s
-                );
-            }
+            suspend(|| print_sweep(&sweep));
         }
     }
     if args.json {
@@ -222,6 +195,38 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(&doc)?);
     }
     Ok(())
+}
+
+/// The sweep's table on stdout.
+fn print_sweep(sweep: &[TrimReport]) {
+    println!("\ntrim sweep ({} speeds):", sweep.len());
+    println!(
+        "{:>8} {:>10} {:>12} {:>12} {:>12} {:>12} {:>8} {:>8} {:>8}",
+        "U_m_s",
+        "alpha_deg",
+        "elevator_deg",
+        "thrust_N",
+        "tip_left_m",
+        "tip_right_m",
+        "CL",
+        "L/D",
+        "time_s"
+    );
+    for r in sweep {
+        let tip = |k: usize| r.tips.get(k).map_or(f64::NAN, |t| t.deflection_m);
+        println!(
+            "{:>8.2} {:>10.4} {:>12.4} {:>12.4} {:>12.4} {:>12.4} {:>8.4} {:>8.2} {:>8.2}",
+            r.speed_m_s,
+            r.alpha_deg,
+            r.elevator_deg,
+            r.thrust_n.iter().map(|t| t.1).sum::<f64>(),
+            tip(0),
+            tip(1),
+            r.coefficients.cl,
+            r.coefficients.l_over_d,
+            r.wall_time_s
+        );
+    }
 }
 
 /// `trim_sweep.csv` and plots of alpha, elevator, thrust and tip deflection against speed.
