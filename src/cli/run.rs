@@ -214,7 +214,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let mut flights = Vec::new();
     if n > 0 {
         timings.step_since(
-            &format!("free flight ({n} maneuvers, {lanes} at a time, beside the trim)"),
+            &format!("free flight ({n} maneuvers, {lanes} at a time)"),
             flight_start,
         );
         for m in flown {

@@ -232,7 +232,7 @@ fn print_sweep(sweep: &[TrimReport]) {
 /// `trim_sweep.csv` and plots of alpha, elevator, thrust and tip deflection against speed.
 fn write_sweep(out: &Path, sweep: &[TrimReport]) -> anyhow::Result<()> {
     let mut csv = String::from(
-        "speed_m_s,alpha_deg,elevator_deg,thrust_total_n,tip_left_z_m,tip_right_z_m,tip_left_pct,tip_right_pct,cl,cd,l_over_d,iterations\n",
+        "speed_m_s,alpha_deg,elevator_deg,thrust_total_n,tip_left_z_m,tip_right_z_m,tip_left_pct,tip_right_pct,cl,cd,l_over_d,iterations,jacobians,lattice_solves\n",
     );
     for r in sweep {
         let tip = |k: usize| {
@@ -241,7 +241,7 @@ fn write_sweep(out: &Path, sweep: &[TrimReport]) -> anyhow::Result<()> {
             })
         };
         csv.push_str(&format!(
-            "{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.6},{:.6},{:.4},{}\n",
+            "{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.6},{:.6},{:.4},{},{},{}\n",
             r.speed_m_s,
             r.alpha_deg,
             r.elevator_deg,
@@ -253,7 +253,9 @@ fn write_sweep(out: &Path, sweep: &[TrimReport]) -> anyhow::Result<()> {
             r.coefficients.cl,
             r.coefficients.cd,
             r.coefficients.l_over_d,
-            r.iterations
+            r.iterations,
+            r.jacobians,
+            r.evaluations
         ));
     }
     write_atomic(&out.join("trim_sweep.csv"), csv.as_bytes())?;
