@@ -14,8 +14,8 @@
 use crate::aero::multipole::{Expansion, RECORD, add_far_velocities, ring_doublets};
 use crate::aero::patches::{MAX_POINTS, MAX_SIDE, Patches, RingLattice};
 use crate::aero::wake::SurfaceWake;
-use crate::math::Vec3;
 use crate::math::xyz::XyzBlock;
+use crate::math::{Mat3, Vec3};
 use rayon::prelude::*;
 
 /// One quadtree node: a rectangle of rings of one lattice.
@@ -59,6 +59,10 @@ impl RingTree {
             .map(|lat| {
                 let mut t = Self::default();
                 let (k0, k1) = (lat.first_row, lat.ring_rows());
+                // a quadtree has fewer inner nodes than leaves
+                let leaves =
+                    (k1.saturating_sub(k0)).div_ceil(MAX_SIDE) * lat.n_span.div_ceil(MAX_SIDE);
+                t.nodes.reserve(2 * leaves);
                 if k0 < k1 && lat.n_span > 0 {
                     let root = t.build(lat, k0..k1, 0..lat.n_span);
                     t.roots.push(root.index);
@@ -137,45 +141,47 @@ impl RingTree {
             split_r = rows.len() > MAX_SIDE;
             split_c = !split_r;
         }
+        // the one or two halves of a range (no allocation: this runs for every node of every step's trees)
         let halves = |r: &std::ops::Range<usize>, split: bool| {
-            if split {
-                let mid = r.start + r.len().div_ceil(2 * MAX_SIDE) * MAX_SIDE;
-                vec![r.start..mid, mid..r.end]
+            let mid = if split {
+                r.start + r.len().div_ceil(2 * MAX_SIDE) * MAX_SIDE
             } else {
-                vec![r.clone()]
-            }
+                r.end
+            };
+            [r.start..mid, mid..r.end]
+                .into_iter()
+                .filter(|h| !h.is_empty())
         };
-        let mut kids = Vec::with_capacity(4);
+        let mut kid_slots: [Option<Built>; 4] = [None, None, None, None];
+        let mut n_kids = 0;
         for r in halves(&rows, split_r) {
             for c in halves(&cols, split_c) {
-                kids.push(self.build(lat, r.clone(), c));
+                kid_slots[n_kids] = Some(self.build(lat, r.clone(), c));
+                n_kids += 1;
             }
         }
-        let weight: f64 = kids.iter().map(|k| k.weight).sum();
+        let kids = || kid_slots[..n_kids].iter().flatten();
+        let weight: f64 = kids().map(|k| k.weight).sum();
         let centre = if weight > 0.0 {
-            kids.iter()
-                .map(|k| k.weight * k.expansion.centre)
-                .sum::<Vec3>()
-                / weight
+            kids().map(|k| k.weight * k.expansion.centre).sum::<Vec3>() / weight
         } else {
-            kids.iter().map(|k| k.expansion.centre).sum::<Vec3>() / kids.len() as f64
+            kids().map(|k| k.expansion.centre).sum::<Vec3>() / n_kids as f64
         };
         let mut expansion = Expansion::zero(centre);
         let mut children = [0u32; 4];
-        for (slot, k) in children.iter_mut().zip(&kids) {
+        for (slot, k) in children.iter_mut().zip(kids()) {
             expansion.add_shifted(&k.expansion);
             *slot = k.index;
         }
-        let radius = kids
-            .iter()
+        let radius = kids()
             .map(|k| (k.expansion.centre - centre).norm() + k.radius)
             .fold(0.0, f64::max);
-        let empty = kids.iter().all(|k| self.nodes[k.index as usize].empty);
+        let empty = kids().all(|k| self.nodes[k.index as usize].empty);
         self.nodes.push(Node {
             far: expansion.record(),
             radius,
             children,
-            n_children: kids.len() as u8,
+            n_children: n_kids as u8,
             patch: 0,
             empty,
         });
@@ -193,11 +199,19 @@ impl RingTree {
         rows: std::ops::Range<usize>,
         cols: std::ops::Range<usize>,
     ) -> Built {
-        let sheets: Vec<_> = rows
-            .clone()
-            .flat_map(|k| cols.clone().map(move |j| (k, j)))
-            .flat_map(|(k, j)| ring_doublets(&lat.ring(k, j), lat.gamma(k, j)))
-            .collect();
+        // two triangle sheets per ring, at most MAX_SIDE^2 rings (on the stack: a leaf is built per block of
+        // rings of every step's trees)
+        let mut store = [(Vec3::zeros(), Vec3::zeros(), Mat3::zeros()); 2 * MAX_SIDE * MAX_SIDE];
+        let mut n = 0;
+        for k in rows.clone() {
+            for j in cols.clone() {
+                for sheet in ring_doublets(&lat.ring(k, j), lat.gamma(k, j)) {
+                    store[n] = sheet;
+                    n += 1;
+                }
+            }
+        }
+        let sheets = &store[..n];
         let weight: f64 = sheets.iter().map(|(m, _, _)| m.norm()).sum();
         let centre = if weight > 0.0 {
             sheets.iter().map(|(m, x, _)| m.norm() * x).sum::<Vec3>() / weight
@@ -205,7 +219,7 @@ impl RingTree {
             sheets.iter().map(|(_, x, _)| x).sum::<Vec3>() / sheets.len() as f64
         };
         let mut expansion = Expansion::zero(centre);
-        for (m, x, j) in &sheets {
+        for (m, x, j) in sheets {
             expansion.add_doublet(m, x, j);
         }
         let patch = self.patches.push(lat, rows, cols);
