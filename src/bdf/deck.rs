@@ -1,14 +1,14 @@
 //! The Deck: every card of the input, typed where flexrom gives it meaning, raw otherwise.
 
+use super::card_list::CardList;
 use super::cards::*;
 use super::case_control::CaseControl;
-use super::error::{BdfError, Location};
+use super::error::{BdfError, FileId, Location};
 use super::issue::{Issue, Scope};
 use super::lines::CardBuffer;
 use super::reader::CardReader;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::path::PathBuf;
 
 /// A card flexrom does not interpret, kept with its fields and location.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -24,10 +24,12 @@ pub struct Deck {
     /// Files read, in order (including INCLUDEd files).
     pub files: Vec<PathBuf>,
     pub case_control: CaseControl,
-    pub grids: Vec<Grid>,
+    /// The GRID cards (in pieces for a deck read in parallel, see [`CardList`]).
+    pub grids: CardList<Grid>,
     pub cord2: Vec<Cord2>,
     pub cord1: Vec<Cord1>,
-    pub beams: Vec<Beam>,
+    /// The CBEAM and CBAR cards, in pieces as the grids.
+    pub beams: CardList<Beam>,
     pub pbeams: Vec<PBeam>,
     pub pbars: Vec<PBar>,
     pub pshapes: Vec<PShape>,
@@ -86,7 +88,7 @@ fn bump(map: &mut BTreeMap<String, usize>, name: &str) {
 
 impl Deck {
     /// Interpret one finished card.
-    pub(crate) fn add_card(&mut self, card: &CardBuffer, file: &Arc<Path>) -> Result<(), BdfError> {
+    pub(crate) fn add_card(&mut self, card: &CardBuffer, file: FileId) -> Result<(), BdfError> {
         let r = CardReader::new(card, file);
         let name = card.name.as_str();
         bump(&mut self.card_counts, name);
@@ -207,21 +209,8 @@ impl Deck {
         }
     }
 
-    /// Append the cards of `others`, in order (read after this deck's cards). The grids and
-    /// the beams, the long lists of large decks, are joined on two threads at once.
-    pub(crate) fn append_all(&mut self, mut others: Vec<Deck>) {
-        let grids: Vec<Vec<Grid>> = others
-            .iter_mut()
-            .map(|d| std::mem::take(&mut d.grids))
-            .collect();
-        let beams: Vec<Vec<Beam>> = others
-            .iter_mut()
-            .map(|d| std::mem::take(&mut d.beams))
-            .collect();
-        rayon::join(
-            || grids.into_iter().for_each(|g| join(&mut self.grids, g)),
-            || beams.into_iter().for_each(|b| join(&mut self.beams, b)),
-        );
+    /// Append the cards of `others`, in order (read after this deck's cards).
+    pub(crate) fn append_all(&mut self, others: Vec<Deck>) {
         for d in others {
             self.append(d);
         }
@@ -257,10 +246,10 @@ impl Deck {
             parts,
         } = other;
         join(&mut self.files, files);
-        join(&mut self.grids, grids);
+        self.grids.append(grids);
         join(&mut self.cord2, cord2);
         join(&mut self.cord1, cord1);
-        join(&mut self.beams, beams);
+        self.beams.append(beams);
         join(&mut self.pbeams, pbeams);
         join(&mut self.pbars, pbars);
         join(&mut self.pshapes, pshapes);

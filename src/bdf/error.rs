@@ -1,20 +1,20 @@
 //! Errors of the BDF reader. Every error names where it happened: file, line, card and field.
 
-use std::path::{Path, PathBuf};
-use std::sync::Arc;
+pub use super::file_id::FileId;
+use std::path::PathBuf;
 
 /// Where a card or field came from in the input.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
 pub struct Location {
     /// The file, as given by the user or resolved from an INCLUDE.
-    pub file: Arc<Path>,
+    pub file: FileId,
     /// 1-based line number in `file`.
     pub line: u32,
 }
 
 impl std::fmt::Display for Location {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}:{}", self.file.display(), self.line)
+        write!(f, "{}:{}", self.file.path().display(), self.line)
     }
 }
 

@@ -91,10 +91,19 @@ fn assemble_real(mantissa: &str, exp: Option<(Option<char>, &str)>) -> Option<f6
 }
 
 /// Parse a Nastran real; `None` if the text is not a real.
+#[inline]
 pub fn parse_real(text: &str) -> Option<f64> {
-    if let Some(v) = fast_real(text.as_bytes()) {
-        return Some(v);
+    match fast_real(text.as_bytes()) {
+        Some(v) => Some(v),
+        None => grammar_real(text),
     }
+}
+
+/// The general path of [`parse_real`]: the grammar, then an exact conversion (out of line: the
+/// fast path covers the reals of common decks).
+#[cold]
+#[inline(never)]
+fn grammar_real(text: &str) -> Option<f64> {
     let (_, (m, e)) = all_consuming(real_parts).parse(text).ok()?;
     assemble_real(m, e)
 }
@@ -110,6 +119,7 @@ const POW10: [f64; 23] = [
 /// operation on exact operands, so the result is the correctly rounded value, as the general
 /// path gives. `None` sends the text to the general path (which also rejects what is not a
 /// real).
+#[inline]
 fn fast_real(b: &[u8]) -> Option<f64> {
     let n = b.len();
     let (neg, mut i) = match b.first()? {
@@ -190,6 +200,7 @@ fn fast_real(b: &[u8]) -> Option<f64> {
 }
 
 /// Parse an integer; `None` if the text is not an integer (or overflows i64).
+#[inline]
 pub fn parse_int(text: &str) -> Option<i64> {
     // Fast path: up to 18 digits cannot overflow.
     let b = text.as_bytes();
@@ -202,6 +213,13 @@ pub fn parse_int(text: &str) -> Option<i64> {
         let v = digits.iter().fold(0i64, |a, &c| a * 10 + (c - b'0') as i64);
         return Some(if neg { -v } else { v });
     }
+    grammar_int(text)
+}
+
+/// The general path of [`parse_int`] (long or odd spellings), out of line.
+#[cold]
+#[inline(never)]
+fn grammar_int(text: &str) -> Option<i64> {
     let (_, s) = all_consuming(integer).parse(text).ok()?;
     s.parse::<i64>().ok()
 }

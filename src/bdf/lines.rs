@@ -7,9 +7,7 @@
 //! lines are markers and carry no data. A card's data fields are numbered from 1 as pyNastran
 //! does: 1-8 on the first line, 9-16 on the first continuation, and so on.
 
-use super::error::{BdfError, Location};
-use std::path::Path;
-use std::sync::Arc;
+use super::error::{BdfError, FileId, Location};
 
 /// One data field of a card: its text is `buf[start..end]` (trimmed).
 #[derive(Debug, Clone, Copy)]
@@ -117,6 +115,7 @@ impl CardBuffer {
     }
 
     /// Text of data field `i` (1-based, pyNastran numbering); empty when blank or absent.
+    #[inline]
     pub fn field(&self, i: usize) -> &str {
         match self.spans.get(i.wrapping_sub(1)) {
             Some(s) => &self.buf[s.start as usize..s.end as usize],
@@ -290,7 +289,7 @@ pub(crate) fn add_line<E>(
     has_comma: bool,
     lineno: u32,
     card: &mut CardBuffer,
-    file: &Arc<Path>,
+    file: FileId,
     warnings: &mut Vec<String>,
     mut on_new: impl FnMut(&CardBuffer) -> Result<(), E>,
 ) -> Result<(), E>
@@ -305,7 +304,7 @@ where
     if len > 80 && !line[80..].trim_ascii().is_empty() {
         warnings.push(format!(
             "{}:{lineno}: text past column 80 ignored ('{}')",
-            file.display(),
+            file.path().display(),
             line[80..].trim_ascii()
         ));
     }
@@ -351,10 +350,10 @@ where
 }
 
 /// A continuation line with no card before it.
-fn orphan_continuation(file: &Arc<Path>, lineno: u32, line: &str) -> BdfError {
+fn orphan_continuation(file: FileId, lineno: u32, line: &str) -> BdfError {
     BdfError::Syntax {
         loc: Location {
-            file: file.clone(),
+            file,
             line: lineno,
         },
         msg: format!("continuation line '{}' does not follow a card", line.trim()),
@@ -365,7 +364,7 @@ fn add_free_field<E>(
     line: &str,
     lineno: u32,
     card: &mut CardBuffer,
-    file: &Arc<Path>,
+    file: FileId,
     on_new: &mut impl FnMut(&CardBuffer) -> Result<(), E>,
 ) -> Result<(), E>
 where

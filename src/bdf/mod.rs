@@ -7,25 +7,27 @@
 //! (e.g. a model and a separate constraint file). Field formats are handled in `lines`,
 //! field values in [`field`], typed fields in [`reader`], cards in [`cards`].
 
+mod card_list;
 pub mod cards;
 pub mod case_control;
 mod deck;
 pub mod error;
+mod file_id;
 pub mod field;
 pub mod issue;
 mod lines;
 pub mod reader;
 mod syntax;
 
+pub use card_list::CardList;
 pub use case_control::{CaseControl, Subcase};
 pub use deck::{Deck, Part, RawCard};
-pub use error::{BdfError, FieldProblem, Location};
+pub use error::{BdfError, FieldProblem, FileId, Location};
 pub use issue::{Issue, Scope};
 pub use reader::Components;
 
 use lines::CardBuffer;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 /// Deepest INCLUDE nesting accepted (deeper means a file includes itself).
 const MAX_INCLUDE_DEPTH: usize = 32;
@@ -59,7 +61,7 @@ pub fn parse_files<P: AsRef<Path>>(paths: &[P]) -> Result<Deck, BdfError> {
         let path = p.as_ref();
         let text = read_text(path)?;
         rd.section = initial_section(&text);
-        rd.read_text(&text, &Arc::from(path), 0)?;
+        rd.read_text(&text, path, 0)?;
     }
     let first = paths
         .first()
@@ -77,8 +79,8 @@ pub fn parse_file(path: impl AsRef<Path>) -> Result<Deck, BdfError> {
 /// the current directory.
 pub fn parse_str(text: &str, name: &str) -> Result<Deck, BdfError> {
     let mut rd = Reader::new(initial_section(text));
-    let path: Arc<Path> = Arc::from(Path::new(name));
-    rd.read_text(text, &path, 0)?;
+    let path = Path::new(name);
+    rd.read_text(text, path, 0)?;
     rd.finish(path.to_path_buf())
 }
 
@@ -236,7 +238,7 @@ impl Reader {
         Ok(self.deck)
     }
 
-    fn flush(&mut self, file: &Arc<Path>) -> Result<(), BdfError> {
+    fn flush(&mut self, file: FileId) -> Result<(), BdfError> {
         if self.card.active {
             self.card.active = false;
             self.deck.add_card(&self.card, file)?;
@@ -244,16 +246,16 @@ impl Reader {
         Ok(())
     }
 
-    fn read_text(&mut self, text: &str, path: &Arc<Path>, depth: usize) -> Result<(), BdfError> {
+    fn read_text(&mut self, text: &str, path: &Path, depth: usize) -> Result<(), BdfError> {
         self.deck.files.push(path.to_path_buf());
-        self.read_lines(text, path, depth, 0)
+        self.read_lines(text, FileId::of(path), depth, 0)
     }
 
     /// Read `text`, whose first line is line `first_line + 1` of `path`.
     fn read_lines(
         &mut self,
         text: &str,
-        path: &Arc<Path>,
+        path: FileId,
         depth: usize,
         first_line: u32,
     ) -> Result<(), BdfError> {
@@ -288,7 +290,7 @@ impl Reader {
             let scan = lines::scan_line(raw.as_bytes());
             let line = &raw[..scan.data_end];
             let loc = || Location {
-                file: path.clone(),
+                file: path,
                 line: lineno,
             };
             if scan.blank {
@@ -314,7 +316,7 @@ impl Reader {
                     self.deck.parts[k].cards += 1;
                     continue;
                 }
-                let full = syntax::resolve_include(path, &target);
+                let full = syntax::resolve_include(&path.path(), &target);
                 if depth >= MAX_INCLUDE_DEPTH {
                     return Err(BdfError::IncludeDepth {
                         loc: loc(),
@@ -327,7 +329,7 @@ impl Reader {
                     source,
                 })?;
                 let sub = bytes_to_text(sub, &full)?;
-                self.read_text(&sub, &Arc::from(full.as_path()), depth + 1)?;
+                self.read_text(&sub, &full, depth + 1)?;
                 continue;
             }
             match self.section {
@@ -398,7 +400,7 @@ impl Reader {
 
     /// A `BEGIN` line in the bulk data: `BEGIN BULK` continues the residual, any other
     /// (`BEGIN SUPER = 10`, `BEGIN BULK SUPER = 10`, `BEGIN AUXMODEL = 1`) opens a part.
-    fn begin_line(&mut self, line: &str, loc: Location, path: &Arc<Path>) -> Result<(), BdfError> {
+    fn begin_line(&mut self, line: &str, loc: Location, path: FileId) -> Result<(), BdfError> {
         self.flush(path)?;
         self.text_card = false;
         let q = syntax::begin_qualifier(line);
@@ -422,7 +424,7 @@ impl Reader {
         line: &str,
         scan: &lines::LineScan,
         loc: impl Fn() -> Location,
-        path: &Arc<Path>,
+        path: FileId,
     ) -> Result<bool, BdfError> {
         let first = line.as_bytes()[0];
         if self.text_card {
@@ -471,7 +473,7 @@ impl Reader {
     fn read_bulk_parallel(
         &mut self,
         text: &str,
-        path: &Arc<Path>,
+        path: FileId,
         depth: usize,
         first_line: u32,
     ) -> Result<(), BdfError> {
@@ -508,10 +510,7 @@ impl Reader {
             .par_iter()
             .map(|(piece, line)| {
                 let mut rd = Reader::new(Section::Bulk);
-                // A path of its own per chunk: cloning one shared Arc for every card would make
-                // the threads fight over its reference count.
-                let own: Arc<Path> = Arc::from(&**path);
-                rd.read_lines(piece, &own, depth, *line)?;
+                rd.read_lines(piece, path, depth, *line)?;
                 let done = rd.section == Section::Done;
                 Ok((rd.deck, done))
             })

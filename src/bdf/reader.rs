@@ -1,12 +1,10 @@
 //! Typed field readers: every card parser reads its fields through a [`CardReader`], so every
 //! error names the file, line, card, field number and field name.
 
-use super::error::{BdfError, FieldProblem, Location};
+use super::error::{BdfError, FieldProblem, FileId, Location};
 use super::field::{Value, classify, is_thru, parse_int, parse_real};
 use super::issue::{Issue, Scope};
 use super::lines::CardBuffer;
-use std::path::Path;
-use std::sync::Arc;
 
 /// A DOF component list such as `123456` (bit k-1 set for component k).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -71,11 +69,11 @@ pub enum IntOrReal {
 /// Read access to the data fields of one card (1-based, pyNastran numbering).
 pub struct CardReader<'a> {
     pub(crate) card: &'a CardBuffer,
-    pub(crate) file: &'a Arc<Path>,
+    pub(crate) file: FileId,
 }
 
 impl<'a> CardReader<'a> {
-    pub(crate) fn new(card: &'a CardBuffer, file: &'a Arc<Path>) -> Self {
+    pub(crate) fn new(card: &'a CardBuffer, file: FileId) -> Self {
         CardReader { card, file }
     }
 
@@ -87,7 +85,7 @@ impl<'a> CardReader<'a> {
     /// Location of the card's first line.
     pub fn location(&self) -> Location {
         Location {
-            file: self.file.clone(),
+            file: self.file,
             line: self.card.line,
         }
     }
@@ -101,6 +99,7 @@ impl<'a> CardReader<'a> {
     }
 
     /// Trimmed text of field `i` ("" when blank or past the end).
+    #[inline]
     pub fn text(&self, i: usize) -> &str {
         self.card.field(i)
     }
@@ -110,7 +109,7 @@ impl<'a> CardReader<'a> {
         let (line, field) = self.field_position(i);
         Issue {
             loc: Some(Location {
-                file: self.file.clone(),
+                file: self.file,
                 line,
             }),
             card: Some(self.card.name.clone()),
@@ -121,11 +120,12 @@ impl<'a> CardReader<'a> {
     }
 
     /// Build a field error for field `i`.
+    #[cold]
     pub fn error(&self, i: usize, name: &'static str, problem: FieldProblem) -> BdfError {
         let (line, field) = self.field_position(i);
         BdfError::Field {
             loc: Location {
-                file: self.file.clone(),
+                file: self.file,
                 line,
             },
             card: self.card.name.clone(),
@@ -169,39 +169,52 @@ impl<'a> CardReader<'a> {
     }
 
     /// An optional integer.
+    #[inline]
     pub fn int_opt(&self, i: usize, name: &'static str) -> Result<Option<i64>, BdfError> {
         let t = self.text(i);
         if t.is_empty() {
             return Ok(None);
         }
-        if let Some(v) = parse_int(t) {
-            return Ok(Some(v));
+        match parse_int(t) {
+            Some(v) => Ok(Some(v)),
+            None => Err(self.not_an_int(i, name, t)),
         }
+    }
+
+    /// The error for field `i` holding `t`, which is not an integer (kept out of line: the
+    /// readers' fast path stays small).
+    #[cold]
+    #[inline(never)]
+    fn not_an_int(&self, i: usize, name: &'static str, t: &str) -> BdfError {
         let problem = match classify(t) {
             Some(Value::Real(_)) => FieldProblem::RealForInteger(t.to_string()),
             _ => FieldProblem::NotANumber(t.to_string()),
         };
-        Err(self.bad_field(i, name, t, problem))
+        self.bad_field(i, name, t, problem)
     }
 
     /// A required integer.
+    #[inline]
     pub fn int(&self, i: usize, name: &'static str) -> Result<i64, BdfError> {
         self.int_opt(i, name)?
             .ok_or_else(|| self.error(i, name, FieldProblem::Missing))
     }
 
     /// An integer with a Nastran default for a blank field.
+    #[inline]
     pub fn int_or(&self, i: usize, name: &'static str, default: i64) -> Result<i64, BdfError> {
         Ok(self.int_opt(i, name)?.unwrap_or(default))
     }
 
     /// A required positive id (> 0), as u32.
+    #[inline]
     pub fn id(&self, i: usize, name: &'static str) -> Result<u32, BdfError> {
         let v = self.int(i, name)?;
         self.to_id(i, name, v)
     }
 
     /// An optional id; blank or 0 means "none".
+    #[inline]
     pub fn id_opt(&self, i: usize, name: &'static str) -> Result<Option<u32>, BdfError> {
         match self.int_opt(i, name)? {
             None | Some(0) => Ok(None),
@@ -209,6 +222,7 @@ impl<'a> CardReader<'a> {
         }
     }
 
+    #[inline]
     fn to_id(&self, i: usize, name: &'static str, v: i64) -> Result<u32, BdfError> {
         if v <= 0 || v > u32::MAX as i64 {
             return Err(self.error(
@@ -221,35 +235,46 @@ impl<'a> CardReader<'a> {
     }
 
     /// An optional real.
+    #[inline]
     pub fn real_opt(&self, i: usize, name: &'static str) -> Result<Option<f64>, BdfError> {
         let t = self.text(i);
         if t.is_empty() {
             return Ok(None);
         }
-        if let Some(v) = parse_real(t) {
-            if !v.is_finite() {
-                return Err(self.error(
-                    i,
-                    name,
-                    FieldProblem::Invalid(format!("'{t}' overflows a double")),
-                ));
-            }
-            return Ok(Some(v));
+        match parse_real(t) {
+            Some(v) if v.is_finite() => Ok(Some(v)),
+            _ => Err(self.not_a_real(i, name, t)),
+        }
+    }
+
+    /// The error for field `i` holding `t`, which is not a finite real (out of line, as
+    /// [`Self::not_an_int`]).
+    #[cold]
+    #[inline(never)]
+    fn not_a_real(&self, i: usize, name: &'static str, t: &str) -> BdfError {
+        if parse_real(t).is_some() {
+            return self.error(
+                i,
+                name,
+                FieldProblem::Invalid(format!("'{t}' overflows a double")),
+            );
         }
         let problem = match classify(t) {
             Some(Value::Int(_)) => FieldProblem::IntegerForReal(t.to_string()),
             _ => FieldProblem::NotANumber(t.to_string()),
         };
-        Err(self.bad_field(i, name, t, problem))
+        self.bad_field(i, name, t, problem)
     }
 
     /// A required real.
+    #[inline]
     pub fn real(&self, i: usize, name: &'static str) -> Result<f64, BdfError> {
         self.real_opt(i, name)?
             .ok_or_else(|| self.error(i, name, FieldProblem::Missing))
     }
 
     /// A real with a Nastran default for a blank field.
+    #[inline]
     pub fn real_or(&self, i: usize, name: &'static str, default: f64) -> Result<f64, BdfError> {
         Ok(self.real_opt(i, name)?.unwrap_or(default))
     }

@@ -72,7 +72,7 @@ pub(super) fn resolve(
             _ => grids[g.0].cd_basis * v,
         }
     };
-    super::resolve_all(&deck.beams, |b| {
+    super::resolve_list(&deck.beams, |b| {
         let kind = BeamKind::from(b.card);
         let card_name = kind.card_name();
         let na = lookup(grid_index, card_name, b.id, "grid (GA)", b.ga, &b.loc)?;

@@ -246,8 +246,7 @@ pub(crate) fn resolve(
         });
     }
     let mut out = Vec::with_capacity(pos.len());
-    for (i, p) in pos.into_iter().enumerate() {
-        let g = &deck.grids[i];
+    for (p, g) in pos.into_iter().zip(&deck.grids) {
         match p {
             Some(x) => out.push(x),
             None => {

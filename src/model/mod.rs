@@ -37,7 +37,7 @@ pub use point_masses::PointMass;
 pub use property::{BeamProperty, Material, Section, Station};
 pub use rigid::RigidLink;
 
-use crate::bdf::{Deck, Issue, Location, Subcase};
+use crate::bdf::{CardList, Deck, Issue, Location, Subcase};
 use crate::math::Vec3;
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
@@ -102,13 +102,47 @@ fn resolve_all<T: Sync, U: Send>(
     items: &[T],
     f: impl Fn(&T) -> Result<U, ModelError> + Sync,
 ) -> Result<Vec<U>, ModelError> {
-    if items.len() < PARALLEL_ITEMS {
-        return items.iter().map(&f).collect();
+    resolve_pieces(&[items], f)
+}
+
+/// [`resolve_all`] of the cards of a [`CardList`], piece after piece.
+fn resolve_list<T: Sync, U: Send>(
+    cards: &CardList<T>,
+    f: impl Fn(&T) -> Result<U, ModelError> + Sync,
+) -> Result<Vec<U>, ModelError> {
+    let pieces: Vec<&[T]> = cards.pieces().collect();
+    resolve_pieces(&pieces, f)
+}
+
+/// [`resolve_all`] of one sequence of items given as consecutive pieces.
+fn resolve_pieces<T: Sync, U: Send>(
+    pieces: &[&[T]],
+    f: impl Fn(&T) -> Result<U, ModelError> + Sync,
+) -> Result<Vec<U>, ModelError> {
+    let total: usize = pieces.iter().map(|p| p.len()).sum();
+    if total < PARALLEL_ITEMS {
+        return pieces.iter().flat_map(|p| p.iter()).map(&f).collect();
     }
+    // Where each piece starts in the whole sequence.
+    let starts: Vec<usize> = pieces
+        .iter()
+        .scan(0, |at, p| {
+            let start = *at;
+            *at += p.len();
+            Some(start)
+        })
+        .collect();
     // Written in place, in order (an indexed collect: no per-thread lists joined afterwards);
     // the results then become the items in the same allocation, or the first error in order.
     let mut results = Vec::new();
-    items.par_iter().map(&f).collect_into_vec(&mut results);
+    (0..total)
+        .into_par_iter()
+        .map(|k| {
+            // The last piece starting at or before k holds item k (starts[0] = 0 <= k).
+            let p = starts.partition_point(|&s| s <= k) - 1;
+            f(&pieces[p][k - starts[p]])
+        })
+        .collect_into_vec(&mut results);
     results.into_iter().collect()
 }
 
