@@ -209,19 +209,22 @@ pub fn parse_int(text: &str) -> Option<i64> {
         Some(b'+') => (false, &b[1..]),
         _ => (false, b),
     };
-    if !digits.is_empty() && digits.len() <= 18 && digits.iter().all(u8::is_ascii_digit) {
+    // The grammar of `integer`: an optional sign and at least one digit, nothing else.
+    if digits.is_empty() || !digits.iter().all(u8::is_ascii_digit) {
+        return None;
+    }
+    if digits.len() <= 18 {
         let v = digits.iter().fold(0i64, |a, &c| a * 10 + (c - b'0') as i64);
         return Some(if neg { -v } else { v });
     }
-    grammar_int(text)
+    long_int(text)
 }
 
-/// The general path of [`parse_int`] (long or odd spellings), out of line.
+/// [`parse_int`] of a sign and more than 18 digits (may overflow), out of line.
 #[cold]
 #[inline(never)]
-fn grammar_int(text: &str) -> Option<i64> {
-    let (_, s) = all_consuming(integer).parse(text).ok()?;
-    s.parse::<i64>().ok()
+fn long_int(text: &str) -> Option<i64> {
+    text.parse::<i64>().ok()
 }
 
 /// Classify a trimmed, non-blank field. `None` when it is neither a number nor a name
@@ -356,6 +359,18 @@ mod tests {
                 "{}",
                 nastran
             );
+        }
+    }
+
+    proptest::proptest! {
+        /// The integer fast path gives what the grammar gives (overflow included).
+        #[test]
+        fn parse_int_agrees_with_grammar(s in "[-+]?[0-9]{0,22}|[-+0-9.eE ]{0,6}") {
+            let grammar = all_consuming(integer)
+                .parse(s.as_str())
+                .ok()
+                .and_then(|(_, t)| t.parse::<i64>().ok());
+            proptest::prop_assert_eq!(parse_int(&s), grammar, "{}", s);
         }
     }
 

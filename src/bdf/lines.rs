@@ -20,6 +20,40 @@ pub(crate) struct Span {
     pub column_field: u8,
 }
 
+impl Span {
+    /// The field `data[a..b]` (clipped to the data, blanks trimmed) of a line copied to the
+    /// card buffer at `base`.
+    #[inline]
+    fn of_range(base: usize, data: &str, a: usize, b: usize, line: u32, column_field: u8) -> Span {
+        let bytes = data.as_bytes();
+        let (mut i, mut j) = (a.min(bytes.len()), b.min(bytes.len()));
+        if let Some(word) = bytes.get(i..j).and_then(|f| <[u8; 8]>::try_from(f).ok()) {
+            // A whole 8-column field: the blanks at both ends counted in one word (byte k of the
+            // field is byte k of the little-endian word; a blank becomes a zero byte).
+            let w = u64::from_le_bytes(word) ^ 0x2020_2020_2020_2020;
+            if w == 0 {
+                j = i;
+            } else {
+                i += (w.trailing_zeros() / 8) as usize;
+                j -= (w.leading_zeros() / 8) as usize;
+            }
+        } else {
+            while i < j && bytes[i] == b' ' {
+                i += 1;
+            }
+            while j > i && bytes[j - 1] == b' ' {
+                j -= 1;
+            }
+        }
+        Span {
+            start: (base + i) as u32,
+            end: (base + j) as u32,
+            line,
+            column_field,
+        }
+    }
+}
+
 /// A logical card being assembled from physical lines; buffers are reused from card to card.
 #[derive(Debug, Default)]
 pub(crate) struct CardBuffer {
@@ -64,32 +98,20 @@ impl CardBuffer {
         line: u32,
         column_field: u8,
     ) {
-        let bytes = data.as_bytes();
-        let (mut i, mut j) = (a.min(bytes.len()), b.min(bytes.len()));
-        if let Some(word) = bytes.get(i..j).and_then(|f| <[u8; 8]>::try_from(f).ok()) {
-            // A whole 8-column field: the blanks at both ends counted in one word (byte k of the
-            // field is byte k of the little-endian word; a blank becomes a zero byte).
-            let w = u64::from_le_bytes(word) ^ 0x2020_2020_2020_2020;
-            if w == 0 {
-                j = i;
-            } else {
-                i += (w.trailing_zeros() / 8) as usize;
-                j -= (w.leading_zeros() / 8) as usize;
-            }
-        } else {
-            while i < j && bytes[i] == b' ' {
-                i += 1;
-            }
-            while j > i && bytes[j - 1] == b' ' {
-                j -= 1;
-            }
-        }
-        self.spans.push(Span {
-            start: (base + i) as u32,
-            end: (base + j) as u32,
-            line,
-            column_field,
+        self.spans
+            .push(Span::of_range(base, data, a, b, line, column_field));
+    }
+
+    /// Push the `N` fields of `width` columns from column 9 of the line copied at `base` (fields
+    /// 2-9 of small field, 2-5 of large field): built on the stack and appended at once, so the
+    /// span list is grown and written once per line.
+    #[inline]
+    fn push_fixed<const N: usize>(&mut self, base: usize, data: &str, width: usize, line: u32) {
+        let fields: [Span; N] = std::array::from_fn(|k| {
+            let a = 8 + width * k;
+            Span::of_range(base, data, a, a + width, line, 2 + k as u8)
         });
+        self.spans.extend_from_slice(&fields);
     }
 
     /// Push a blank field.
@@ -333,18 +355,12 @@ where
     let data = &line[..len.min(72)];
     if large {
         let base = card.push_line(data);
-        for k in 0..4 {
-            let a = 8 + 16 * k;
-            card.push_range(base, data, a, a + 16, lineno, 2 + k as u8);
-        }
+        card.push_fixed::<4>(base, data, 16, lineno);
         card.large_half = !card.large_half;
     } else {
         card.close_large_half(lineno);
         let base = card.push_line(data);
-        for k in 0..8 {
-            let a = 8 + 8 * k;
-            card.push_range(base, data, a, a + 8, lineno, 2 + k as u8);
-        }
+        card.push_fixed::<8>(base, data, 8, lineno);
     }
     Ok(())
 }
