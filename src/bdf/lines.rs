@@ -368,10 +368,7 @@ where
 /// A continuation line with no card before it.
 fn orphan_continuation(file: FileId, lineno: u32, line: &str) -> BdfError {
     BdfError::Syntax {
-        loc: Location {
-            file,
-            line: lineno,
-        },
+        loc: Location { file, line: lineno },
         msg: format!("continuation line '{}' does not follow a card", line.trim()),
     }
 }
