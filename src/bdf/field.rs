@@ -91,10 +91,19 @@ fn assemble_real(mantissa: &str, exp: Option<(Option<char>, &str)>) -> Option<f6
 }
 
 /// Parse a Nastran real; `None` if the text is not a real.
+#[inline]
 pub fn parse_real(text: &str) -> Option<f64> {
-    if let Some(v) = fast_real(text.as_bytes()) {
-        return Some(v);
+    match fast_real(text.as_bytes()) {
+        Some(v) => Some(v),
+        None => grammar_real(text),
     }
+}
+
+/// The general path of [`parse_real`]: the grammar, then an exact conversion (out of line: the
+/// fast path covers the reals of common decks).
+#[cold]
+#[inline(never)]
+fn grammar_real(text: &str) -> Option<f64> {
     let (_, (m, e)) = all_consuming(real_parts).parse(text).ok()?;
     assemble_real(m, e)
 }
@@ -110,6 +119,7 @@ const POW10: [f64; 23] = [
 /// operation on exact operands, so the result is the correctly rounded value, as the general
 /// path gives. `None` sends the text to the general path (which also rejects what is not a
 /// real).
+#[inline]
 fn fast_real(b: &[u8]) -> Option<f64> {
     let n = b.len();
     let (neg, mut i) = match b.first()? {
@@ -190,6 +200,7 @@ fn fast_real(b: &[u8]) -> Option<f64> {
 }
 
 /// Parse an integer; `None` if the text is not an integer (or overflows i64).
+#[inline]
 pub fn parse_int(text: &str) -> Option<i64> {
     // Fast path: up to 18 digits cannot overflow.
     let b = text.as_bytes();
@@ -198,12 +209,22 @@ pub fn parse_int(text: &str) -> Option<i64> {
         Some(b'+') => (false, &b[1..]),
         _ => (false, b),
     };
-    if !digits.is_empty() && digits.len() <= 18 && digits.iter().all(u8::is_ascii_digit) {
+    // The grammar of `integer`: an optional sign and at least one digit, nothing else.
+    if digits.is_empty() || !digits.iter().all(u8::is_ascii_digit) {
+        return None;
+    }
+    if digits.len() <= 18 {
         let v = digits.iter().fold(0i64, |a, &c| a * 10 + (c - b'0') as i64);
         return Some(if neg { -v } else { v });
     }
-    let (_, s) = all_consuming(integer).parse(text).ok()?;
-    s.parse::<i64>().ok()
+    long_int(text)
+}
+
+/// [`parse_int`] of a sign and more than 18 digits (may overflow), out of line.
+#[cold]
+#[inline(never)]
+fn long_int(text: &str) -> Option<i64> {
+    text.parse::<i64>().ok()
 }
 
 /// Classify a trimmed, non-blank field. `None` when it is neither a number nor a name
@@ -338,6 +359,18 @@ mod tests {
                 "{}",
                 nastran
             );
+        }
+    }
+
+    proptest::proptest! {
+        /// The integer fast path gives what the grammar gives (overflow included).
+        #[test]
+        fn parse_int_agrees_with_grammar(s in "[-+]?[0-9]{0,22}|[-+0-9.eE ]{0,6}") {
+            let grammar = all_consuming(integer)
+                .parse(s.as_str())
+                .ok()
+                .and_then(|(_, t)| t.parse::<i64>().ok());
+            proptest::prop_assert_eq!(parse_int(&s), grammar, "{}", s);
         }
     }
 
