@@ -1,6 +1,6 @@
 //! Normal modes of the reference decks in `../shared` (X-HALE clamped at grid 5001, the 16 m
-//! wing clamped at its root), through `flexrom modes --json`. Ignored by plain `cargo test` (they
-//! need `../shared`); run by `cargo test -- --include-ignored`, which fails when it is absent.
+//! wing clamped at its root), through `flexrom modes --json`. Without `../shared` they print a notice
+//! and are skipped, or fail under `FLEXROM_REQUIRE_SHARED=1` (as `.ci/run` sets it).
 
 use serde_json::Value;
 use std::path::PathBuf;
@@ -9,7 +9,7 @@ use std::process::Command;
 #[path = "common/shared.rs"]
 mod shared;
 
-fn shared() -> PathBuf {
+fn shared() -> Option<PathBuf> {
     shared::shared_dir(
         "reference-deck modes",
         &["xhale/XHALE.bdf", "wing16m/16MBEAM.bdf"],
@@ -43,9 +43,8 @@ fn frequencies(v: &Value) -> Vec<f64> {
 /// `../shared/xhale/README.md` section 6.3: 0.60, 2.61, 3.68, 4.49 Hz, each a left/right pair
 /// split by less than 0.3 % (the pod masses are not mirrored).
 #[test]
-#[ignore = "needs ../shared reference data"]
 fn xhale_clamped_frequencies() {
-    let sh = shared();
+    let Some(sh) = shared() else { return };
     let v = modes_json(&[sh.join("xhale/XHALE.bdf"), sh.join("xhale/SPC1.bdf")], 10);
     assert_eq!(v["spc_set"], 1001);
     let f = frequencies(&v);
@@ -91,9 +90,8 @@ fn xhale_clamped_frequencies() {
 /// The 16 m wing: 20 clamped modes run, mass-normalized, ascending; the first is flapwise
 /// bending (vertical effective mass dominant), the second chordwise (fore-aft dominant).
 #[test]
-#[ignore = "needs ../shared reference data"]
 fn wing16m_clamped_modes() {
-    let sh = shared();
+    let Some(sh) = shared() else { return };
     let v = modes_json(
         &[sh.join("wing16m/16MBEAM.bdf"), sh.join("wing16m/SPC1.bdf")],
         20,

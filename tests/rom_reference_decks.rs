@@ -33,7 +33,7 @@ const BEYOND_REQUIRED: f64 = 0.05;
 #[path = "common/shared.rs"]
 mod shared;
 
-fn shared(parts: &[&str]) -> Vec<PathBuf> {
+fn shared(parts: &[&str]) -> Option<Vec<PathBuf>> {
     shared::shared_files("ROM reference-deck test", parts)
 }
 
@@ -128,16 +128,18 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm, free_flight
 }
 
 #[test]
-#[ignore = "needs ../shared reference data"]
 fn wing16m_rom_validates() {
-    let files = shared(&["wing16m/16MBEAM.bdf", "wing16m/SPC1.bdf"]);
+    let Some(files) = shared(&["wing16m/16MBEAM.bdf", "wing16m/SPC1.bdf"]) else {
+        return;
+    };
     check_deck(&files, 6, StiffnessForm::Tensors, [1e-3, 5e-3]);
 }
 
 #[test]
-#[ignore = "needs ../shared reference data"]
 fn xhale_rom_validates() {
-    let files = shared(&["xhale/XHALE.bdf", "xhale/SPC1.bdf"]);
+    let Some(files) = shared(&["xhale/XHALE.bdf", "xhale/SPC1.bdf"]) else {
+        return;
+    };
     // 12 modes: first and second bending, torsion, in-plane bending, second torsion and third
     // bending of each wing (left and right pairs). With 10 the concentrated tip force misses the
     // third bending pair: a linear truncation error of 1.9 % at any load level.

@@ -1,8 +1,8 @@
 //! The reference decks of ../shared: the X-HALE (clamped at its centre grid 5001) under gravity
 //! plus a distributed upward load, and the 16 m wing (clamped root) under a tip load, both to a
 //! tip deflection near 30 % of the (half) span: the solver converges and the final state does
-//! not depend on the load stepping. Ignored by plain `cargo test` (they need ../shared); run by
-//! `cargo test -- --include-ignored`, which fails when ../shared is absent.
+//! not depend on the load stepping. Without ../shared they print a notice and are skipped, or fail
+//! under `FLEXROM_REQUIRE_SHARED=1` (as `.ci/run` sets it).
 
 mod statics_common;
 
@@ -85,9 +85,10 @@ fn solve_three_ways(name: &str, s: &Structure, lc: &LoadCase) -> StaticSolution 
 }
 
 #[test]
-#[ignore = "needs ../shared reference data"]
 fn xhale_under_gravity_and_a_distributed_upward_load() {
-    let dir = shared_dir("xhale_under_gravity_and_a_distributed_upward_load");
+    let Some(dir) = shared_dir("xhale_under_gravity_and_a_distributed_upward_load") else {
+        return;
+    };
     let m = load(&dir, &["xhale/XHALE.bdf", "xhale/SPC1.bdf"]);
     let s = Structure::new(
         &m,
@@ -140,9 +141,10 @@ fn xhale_under_gravity_and_a_distributed_upward_load() {
 }
 
 #[test]
-#[ignore = "needs ../shared reference data"]
 fn wing16m_under_a_tip_load() {
-    let dir = shared_dir("wing16m_under_a_tip_load");
+    let Some(dir) = shared_dir("wing16m_under_a_tip_load") else {
+        return;
+    };
     let m = load(&dir, &["wing16m/16MBEAM.bdf", "wing16m/SPC1.bdf"]);
     let s = Structure::new(
         &m,

@@ -3,8 +3,8 @@
 //! CG, inertia about the CG and an equivalent wing beam. Also: both published decks (and the
 //! 16 m wing) parse with no unsupported card.
 //!
-//! `../shared` sits beside the repository. The reference comparisons are ignored by plain
-//! `cargo test`; `cargo test -- --include-ignored` runs them and fails when `../shared` is absent.
+//! `../shared` sits beside the repository. Without it the reference comparisons print a notice and are
+//! skipped, or fail under `FLEXROM_REQUIRE_SHARED=1` (as `.ci/run` sets it).
 
 use flexrom::bdf::parse_files;
 use flexrom::model::{MassProperties, Model};
@@ -17,8 +17,8 @@ fn repo() -> PathBuf {
 #[path = "common/shared.rs"]
 mod shared;
 
-/// The shared folder (a panic when it is absent).
-fn shared() -> PathBuf {
+/// The shared folder (`None`: absent, the check is skipped; see `common/shared.rs`).
+fn shared() -> Option<PathBuf> {
     shared::shared_dir(
         "the comparison with the published X-HALE deck",
         &["xhale/XHALE.bdf"],
@@ -114,9 +114,8 @@ fn assert_equivalent(a: &MassProperties, b: &MassProperties) {
 }
 
 #[test]
-#[ignore = "needs ../shared reference data"]
 fn our_deck_matches_the_published_mass_properties() {
-    let shared = shared();
+    let Some(shared) = shared() else { return };
     let r = reference(&shared).mass_properties();
     assert!(
         (r.total_kg - REF_MASS_KG).abs() < 5e-4,
@@ -128,9 +127,8 @@ fn our_deck_matches_the_published_mass_properties() {
 }
 
 #[test]
-#[ignore = "needs ../shared reference data"]
 fn our_wing_beam_is_equivalent_to_the_published_one() {
-    let shared = shared();
+    let Some(shared) = shared() else { return };
     let (o, r) = (ours(), reference(&shared));
     assert_eq!(o.beams.len(), 60);
     assert_eq!(r.beams.len(), 60);
@@ -191,9 +189,8 @@ fn our_wing_beam_is_equivalent_to_the_published_one() {
 }
 
 #[test]
-#[ignore = "needs ../shared reference data"]
 fn published_decks_parse_without_unsupported_cards() {
-    let shared = shared();
+    let Some(shared) = shared() else { return };
     let r = reference(&shared);
     assert_eq!(r.grids.len(), 185);
     let w = shared.join("wing16m");

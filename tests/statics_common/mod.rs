@@ -81,8 +81,8 @@ pub fn idx(m: &Model, id: u32) -> usize {
 #[path = "../common/shared.rs"]
 mod shared;
 
-/// The shared reference data folder with both reference decks (a panic naming `test` when absent).
-pub fn shared_dir(test: &str) -> PathBuf {
+/// The shared reference data folder with both reference decks (`None` when absent: see `common/shared.rs`).
+pub fn shared_dir(test: &str) -> Option<PathBuf> {
     shared::shared_dir(test, &["xhale/XHALE.bdf", "wing16m/16MBEAM.bdf"])
 }
 
