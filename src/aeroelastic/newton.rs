@@ -71,6 +71,9 @@ pub struct NewtonReport {
     pub history: Vec<f64>,
 }
 
+/// The residuals as a function of the unknowns (one per [`Residual`]).
+pub type Residuals<'a> = dyn FnMut(&[f64]) -> Result<Vec<f64>, AeroelasticError> + 'a;
+
 /// Sum of squares of the scaled residuals: the merit function of the line search.
 fn merit(r: &[f64], res: &[Residual]) -> f64 {
     r.iter().zip(res).map(|(v, s)| (v / s.scale).powi(2)).sum()
@@ -95,7 +98,7 @@ pub fn solve(
     unknowns: &[Unknown],
     residuals: &[Residual],
     options: NewtonOptions,
-    f: &mut dyn FnMut(&[f64]) -> Result<Vec<f64>, AeroelasticError>,
+    f: &mut Residuals<'_>,
     progress: &dyn Progress,
 ) -> Result<NewtonReport, AeroelasticError> {
     let n = x0.len();
