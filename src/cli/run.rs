@@ -93,18 +93,24 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let args = &resolved;
     std::fs::create_dir_all(&args.out)?;
     // Every case is read first, so that a mistake in one is reported at once, not after the ROM fit (the ROM
-    // they name is the one this run writes).
-    let rom_path = args.out.join("rom.json");
+    // they name is the one this run writes); the maneuvers are flown from what is read here.
+    let rom = args.out.join("rom.json");
     crate::app::aero_case::AeroCase::from_file(&args.aero)
         .with_context(|| format!("aerodynamic case {}", args.aero.display()))?;
-    AeroelasticCase::from_file(&args.trim, Some(&rom_path))
+    AeroelasticCase::from_file(&args.trim, Some(&rom))
         .with_context(|| format!("trim case {}", args.trim.display()))?;
-    if !args.no_flight {
-        for path in &args.maneuvers {
-            AeroelasticCase::from_file(path, Some(&rom_path))
-                .with_context(|| format!("maneuver {}", path.display()))?;
-        }
-    }
+    let maneuvers: Vec<(&PathBuf, AeroelasticCase)> = if args.no_flight {
+        Vec::new()
+    } else {
+        args.maneuvers
+            .iter()
+            .map(|path| {
+                AeroelasticCase::from_file(path, Some(&rom))
+                    .map(|case| (path, case))
+                    .with_context(|| format!("maneuver {}", path.display()))
+            })
+            .collect::<anyhow::Result<_>>()?
+    };
     let mut timings = Timings::default();
     let deck = vec![args.deck.clone()];
     let steps = if args.no_flight { 6 } else { 7 };
@@ -129,7 +135,6 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     })?;
     timings.step("modes");
     println!("[3/{steps}] reduced-order model: load cases, corotational solves, fit");
-    let rom = args.out.join("rom.json");
     let rom_for_validation = rom.clone();
     super::fit::run(&super::fit::FitArgs {
         decks: deck.clone(),
@@ -158,11 +163,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         out: Some(args.out.join("aero_steady")),
     })?;
     timings.step("aero");
-    let n = if args.no_flight {
-        0
-    } else {
-        args.maneuvers.len()
-    };
+    let n = maneuvers.len();
     let lanes = std::thread::available_parallelism()
         .map_or(1, |c| c.get())
         .clamp(1, MANEUVER_LANES)
@@ -177,8 +178,8 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let stop = AtomicBool::new(false);
     let flight_start = std::time::Instant::now();
     let (trim, flown) = std::thread::scope(|scope| {
-        let lanes_job = (n > 0)
-            .then(|| scope.spawn(|| fly_maneuvers(&args.maneuvers, &rom, &args.out, lanes, &stop)));
+        let lanes_job =
+            (n > 0).then(|| scope.spawn(|| fly_maneuvers(&maneuvers, &args.out, lanes, &stop)));
         let trim = super::trim::run(&super::trim::TrimArgs {
             case: args.trim.clone(),
             rom: Some(rom.clone()),
@@ -272,12 +273,10 @@ struct Flown {
     wall_s: f64,
 }
 
-/// Fly the cases `paths` (each from its own trim, with the ROM `rom`) into `out/<case name>/`, `lanes` at a
-/// time, and return them in the order of `paths`. No further maneuver is started once `stop` is set; a failure
-/// sets it.
+/// Fly the `cases` (each read from its path, each from its own trim) into `out/<case name>/`, `lanes` at a
+/// time, and return them in their order. No further maneuver is started once `stop` is set; a failure sets it.
 fn fly_maneuvers(
-    paths: &[PathBuf],
-    rom: &std::path::Path,
+    cases: &[(&PathBuf, AeroelasticCase)],
     out: &std::path::Path,
     lanes: usize,
     stop: &AtomicBool,
@@ -285,33 +284,29 @@ fn fly_maneuvers(
     use crate::app::progress::note;
     use std::sync::Mutex;
     use std::sync::atomic::AtomicUsize;
-    let names: Vec<String> = paths
+    let names: Vec<String> = cases
         .iter()
         .enumerate()
-        .map(|(k, p)| {
+        .map(|(k, (p, _))| {
             p.file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| format!("maneuver_{}", k + 1))
         })
         .collect();
     let next = AtomicUsize::new(0);
-    let slots: Vec<Mutex<Option<Flown>>> = paths.iter().map(|_| Mutex::new(None)).collect();
+    let slots: Vec<Mutex<Option<Flown>>> = cases.iter().map(|_| Mutex::new(None)).collect();
     std::thread::scope(|scope| {
         for _ in 0..lanes.max(1) {
             scope.spawn(|| {
                 loop {
                     let k = next.fetch_add(1, Ordering::SeqCst);
-                    if k >= paths.len() || stop.load(Ordering::SeqCst) {
+                    if k >= cases.len() || stop.load(Ordering::SeqCst) {
                         break;
                     }
-                    let (path, name) = (&paths[k], &names[k]);
+                    let ((path, case), name) = (&cases[k], &names[k]);
                     note(&format!("  {name}: trim and flight started ({})", path.display()));
                     let t0 = std::time::Instant::now();
-                    let result = AeroelasticCase::from_file(path, Some(rom))
-                        .map_err(anyhow::Error::from)
-                        .and_then(|case| {
-                            super::fly::fly_case(&case, path, &out.join(name), &format!("{name}: "))
-                        })
+                    let result = super::fly::fly_case(case, path, &out.join(name), &format!("{name}: "))
                         .with_context(|| format!("maneuver {}", path.display()));
                     let wall_s = t0.elapsed().as_secs_f64();
                     match &result {

@@ -311,20 +311,14 @@ pub fn fit(
     );
     let (stiffness, ls) = stiffness?;
     rom.stiffness = stiffness;
-    report.stiffness_condition = ls.condition;
-    report.stiffness_residual_relative = ls.relative_residual;
-    let ns = rom.stiffness_monomials.len();
-    note_dropped(&mut report, ls.dropped, |d| {
-        format!("stiffness: {d} of {ns} monomial combinations not identifiable, set to zero")
-    });
+    (
+        report.stiffness_condition,
+        report.stiffness_residual_relative,
+    ) = ls.note(&mut report, "stiffness", rom.stiffness_monomials.len());
     let (energy, ls) = energy?;
     rom.energy = energy;
-    report.energy_condition = ls.condition;
-    report.energy_residual_relative = ls.relative_residual;
-    let ne = rom.energy_monomials.len();
-    note_dropped(&mut report, ls.dropped, |d| {
-        format!("strain energy: {d} of {ne} monomial combinations not identifiable, set to zero")
-    });
+    (report.energy_condition, report.energy_residual_relative) =
+        ls.note(&mut report, "strain energy", rom.energy_monomials.len());
     rom.fit = report;
     Ok(rom)
 }
@@ -444,6 +438,17 @@ struct FitDiagnostics {
     condition: f64,
     relative_residual: f64,
     dropped: usize,
+}
+
+impl FitDiagnostics {
+    /// Note in `report` the monomial combinations of the `what` fit (`total` monomials) that the truncated SVD
+    /// dropped; returns its condition number and relative residual.
+    fn note(&self, report: &mut FitReport, what: &str, total: usize) -> (f64, f64) {
+        note_dropped(report, self.dropped, |d| {
+            format!("{what}: {d} of {total} monomial combinations not identifiable, set to zero")
+        });
+        (self.condition, self.relative_residual)
+    }
 }
 
 impl From<&Lstsq> for FitDiagnostics {
