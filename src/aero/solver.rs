@@ -353,6 +353,39 @@ impl UvlmSolver {
         Ok(())
     }
 
+    /// The part of the next [`UvlmSolver::step`] of `dt` [s] that does not depend on the surfaces' new position:
+    /// the wake convected with `air` at the current time and the tree of its rings. A caller may run it beside
+    /// other work (the structure's integration over the step); `step` then reuses it when it is called with the
+    /// same `dt` and an air field equal at the current time, else computes it again.
+    pub fn prepare_step(&mut self, air: &dyn AirField, dt: f64) {
+        let t_old = self.time;
+        let fingerprint = self.fingerprint(air, t_old);
+        let valid = self.convected.as_ref().is_some_and(|c| {
+            c.state_id == self.state_id && c.dt == dt && c.fingerprint == fingerprint
+        });
+        if valid {
+            return;
+        }
+        let clock = std::time::Instant::now();
+        let wakes = self.convect(air, t_old, dt);
+        // ring rows 1.. after shedding are the convected rows (the newest row's points stand in for the trailing
+        // edge's: rings from row 1 on do not use them)
+        let mut shed = wakes.clone();
+        for w in &mut shed {
+            let te = w.points[..w.n_span + 1].to_vec();
+            w.shed(&te, self.settings.max_wake_rows);
+        }
+        let tree = Arc::new(RingTree::of_wakes(&shed, 1));
+        self.convected = Some(ConvectedWake {
+            state_id: self.state_id,
+            dt,
+            fingerprint,
+            wakes,
+            tree,
+        });
+        self.stats.phase_s.wake_s += clock.elapsed().as_secs_f64();
+    }
+
     /// Advance by `dt` [s] to the surface state `state` (positions and velocities at t + dt) and return the loads
     /// at t + dt. `air` gives the undisturbed air velocity in the solver frame.
     pub fn step(
@@ -366,18 +399,16 @@ impl UvlmSolver {
         let t_old = self.time;
         let t = t_old + dt;
         let theta = self.settings.far_field_theta;
+        // (1) wake convection with the velocities at t_old (or as the first try of this step, or
+        // `prepare_step`, left it; it counts its own time)
+        self.prepare_step(air, dt);
         let clock = std::time::Instant::now();
-        // (1) wake convection with the velocities at t_old (or as the first try of this step left it)
-        let fingerprint = self.fingerprint(air, t_old);
-        let cached = self
+        let prepared = self
             .convected
-            .take()
-            .filter(|c| c.state_id == self.state_id && c.dt == dt && c.fingerprint == fingerprint);
-        let (convected, tree) = match cached {
-            Some(c) => (c.wakes, Some(c.tree)),
-            None => (self.convect(air, t_old, dt), None),
-        };
-        self.wakes = convected.clone();
+            .as_ref()
+            .ok_or_else(|| AeroError::State("the convected wake is missing".into()))?;
+        self.wakes = prepared.wakes.clone();
+        self.wake_tree = prepared.tree.clone();
         // (2) new geometry, (3) shed
         self.lattice = Lattice::new(state)?;
         for (w, s) in self.wakes.iter_mut().zip(&self.lattice.surfaces) {
@@ -389,14 +420,6 @@ impl UvlmSolver {
             .map(|w| &w.points[w.n_span + 1..2 * (w.n_span + 1)])
             .collect();
         let vertices = self.topology.extended_vertices(&self.lattice, &row1);
-        self.wake_tree = tree.unwrap_or_else(|| Arc::new(RingTree::of_wakes(&self.wakes, 1)));
-        self.convected = Some(ConvectedWake {
-            state_id: self.state_id,
-            dt,
-            fingerprint,
-            wakes: convected,
-            tree: self.wake_tree.clone(),
-        });
         // (4) right-hand side and solve
         let lap = |phase: &mut f64, clock: &mut std::time::Instant| {
             *phase += clock.elapsed().as_secs_f64();

@@ -309,9 +309,8 @@ impl<'a, 'r> Simulation<'a, 'r> {
             let thrust = &self.thrust_n;
             let qa0r = &qa0;
             let qa1r = &qa1;
-            let s1 = ac
-                .body
-                .step_rk4_reusing(&s0, dt, &mut first, &mut |st| {
+            let mut integrate = |first: &mut Option<_>| {
+                ac.body.step_rk4_reusing(&s0, dt, first, &mut |st| {
                     let tau = ((st.t_s - s0.t_s) / dt).clamp(0.0, 1.0);
                     let w = st.speeds();
                     let (_, qt) = ac.motors.forces(&st.q, thrust);
@@ -329,7 +328,22 @@ impl<'a, 'r> Simulation<'a, 'r> {
                     stage += 1;
                     f
                 })
-                .map_err(|e| self.motion_error(e))?;
+            };
+            // the wake's convection over the step depends only on the state at its start: in the first
+            // sub-iteration it runs beside the structure's integration (the lattice step below reuses it)
+            let s1 = if k == 0 {
+                let solver = &mut self.solver;
+                let air0 = AircraftAir {
+                    before: motion0,
+                    after: motion0,
+                    wind_g: self.wind_g,
+                    gusts: &self.gusts,
+                };
+                rayon::join(|| integrate(&mut first), || solver.prepare_step(&air0, dt)).0
+            } else {
+                integrate(&mut first)
+            }
+            .map_err(|e| self.motion_error(e))?;
             let power: [f64; 3] = std::array::from_fn(|j| {
                 (0..4)
                     .map(|st| weights[st] / 6.0 * stage_power[st][j])
