@@ -360,3 +360,60 @@ fn field_rows_match_the_field_and_its_differences() {
         );
     }
 }
+
+/// On the bundled 12-mode X-HALE ROM (1,312 monomials: several of the evaluation's monomial chunks), the field
+/// rows equal the dense sums over every monomial: value phi q + Phi_h m(q), Jacobian phi + Phi_h dm/dq and rate
+/// Phi_h (d2m/dq2 [qdot, qdot]), to rounding (bound 1e-12 of each quantity's largest entry; summation order
+/// differs).
+#[test]
+fn field_rows_equal_the_dense_sums_on_the_xhale_rom() {
+    use flexrom::app::rom_file::read_rom;
+    use flexrom::flight::field_rows::FieldRows;
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("outputs/xhale/rom.json");
+    let rom = read_rom(&path).unwrap();
+    let (m, nh) = (rom.m(), rom.field_monomials.len());
+    assert!(nh > 1000, "a ROM with many monomials ({nh})");
+    let rows: Vec<usize> = (0..rom.rows()).step_by(3).collect();
+    let fr = FieldRows::new(&rom, &rows);
+    let scale = &rom.fit.q_scale;
+    let q: Vec<f64> = (0..m)
+        .map(|p| 0.3 * scale[p] * (1.0 - 0.1 * p as f64))
+        .collect();
+    let qd: Vec<f64> = (0..m)
+        .map(|p| 0.5 * scale[p] * (0.5 - 0.07 * p as f64))
+        .collect();
+    let f = fr.evaluate(&q, &qd);
+    let u = rom.displacement(&q);
+    let dm = rom.field_monomials.jacobian(&q);
+    let hm = rom.field_monomials.directional_hessian(&q, &qd);
+    let mut jac = vec![0.0; rows.len() * m];
+    let mut rate = vec![0.0; rows.len()];
+    for (i, &r) in rows.iter().enumerate() {
+        for p in 0..m {
+            let (mut j, mut h) = (rom.phi.at(r, p), 0.0);
+            for a in 0..nh {
+                j += rom.phi_higher.at(r, a) * dm[a * m + p];
+                h += rom.phi_higher.at(r, a) * hm[a * m + p];
+            }
+            jac[i * m + p] = j;
+            rate[i] += h * qd[p];
+        }
+    }
+    let largest = |x: &mut dyn Iterator<Item = f64>| x.fold(0.0f64, |a, b| a.max(b.abs()));
+    let (umax, jmax, rmax) = (
+        largest(&mut rows.iter().map(|&r| u[r])),
+        largest(&mut jac.iter().copied()),
+        largest(&mut rate.iter().copied()),
+    );
+    assert!(rmax > 0.0, "the field is nonlinear");
+    for (i, &r) in rows.iter().enumerate() {
+        assert!((f.value[i] - u[r]).abs() <= 1e-12 * umax, "value row {r}");
+        assert!((f.jacobian_rate[i] - rate[i]).abs() <= 1e-12 * rmax, "rate row {r}");
+        for p in 0..m {
+            assert!(
+                (f.jacobian[(i, p)] - jac[i * m + p]).abs() <= 1e-12 * jmax,
+                "jacobian row {r} mode {p}"
+            );
+        }
+    }
+}

@@ -5,7 +5,7 @@
 
 use crate::math::simd::{Kernel, dispatch, madd};
 use crate::rom::model::ReducedModel;
-use crate::rom::monomials::{MonomialDerivatives, Monomials};
+use crate::rom::monomials::{MAX_DEGREE, MonomialDerivatives, Monomials};
 use faer::Mat;
 
 /// A subset of the field rows, in the caller's order.
@@ -16,10 +16,16 @@ pub struct FieldRows {
     /// Linear mode shapes of the rows (rows x m).
     phi: Mat<f64>,
     /// Higher-order mode components of the rows in blocks of [`LANES`] rows: block b holds, for every monomial a,
-    /// the block's `LANES` entries at `(b * monomials + a) * LANES` (rows past the end are zero). The evaluation
-    /// streams through it once, in order.
+    /// the block's `LANES` entries at `(b * monomials + a) * LANES` (rows past the end are zero).
     phi_higher: Vec<f64>,
     monomials: Monomials,
+    /// The monomials that depend on each modal coordinate, by chunk of [`CHUNK`] monomials: those of q_p in
+    /// chunk c are `pair_monomial[pair_start[c * m + p]..pair_start[c * m + p + 1]]` (ascending), so column p of
+    /// the Jacobian sums only over them (a monomial has at most `MAX_DEGREE` distinct factors of the m).
+    pair_start: Vec<usize>,
+    pair_monomial: Vec<u32>,
+    /// For monomial a and factor position i, the pair (a, `terms[a][i]`) that the partial of that position adds to.
+    pair_of: Vec<[u32; MAX_DEGREE]>,
 }
 
 /// The rows evaluated at one (q, qdot): `value[r]`, `jacobian[(r, p)] = du_r/dq_p`, and
@@ -33,43 +39,114 @@ pub struct FieldValues {
 
 /// Rows per block: one 256-bit vector of f64.
 const LANES: usize = 4;
-/// Right-hand-side columns per pass: value, 12 partials and the rate fit in 14 vector accumulators (of the 16
-/// registers of AVX2); more modes take more passes.
-const WIDTH: usize = 14;
 /// Row blocks per parallel task (fewer rows run on the calling thread).
 const BLOCKS_PER_TASK: usize = 16;
 
-/// Adds `sum_a x_a rhs[a][c]` to `acc[c]` over one block: `phi` the block's `monomials x LANES` entries, `rhs`
-/// row-major `monomials x WIDTH`.
-struct BlockProduct<'a> {
+/// Monomials per chunk: a block's components of one chunk (8 KB) stay in the L1 cache while the value, the rate
+/// and every partial sum over them.
+const CHUNK: usize = 256;
+
+/// One block of `LANES` rows: into `out` (`(m + 2) x LANES`, column-major by column) the higher-order parts of
+/// the value (column 0), of the m partials (columns 1..=m, each summed over the pairs of its coordinate only)
+/// and of the rate along qdot (column m + 1), chunk by chunk of monomials.
+struct BlockColumns<'a> {
+    m: usize,
+    /// The block's `monomials x LANES` entries.
     phi: &'a [f64],
-    rhs: &'a [f64],
-    acc: &'a mut [[f64; LANES]; WIDTH],
+    /// Value and rate of every monomial, interleaved (`2 * monomials`, padded with zeros to a multiple of 4).
+    dense: &'a [f64],
+    /// See [`FieldRows::pair_start`].
+    pair_start: &'a [usize],
+    pair_monomial: &'a [u32],
+    /// Partial of each pair's monomial by the pair's coordinate.
+    pair_partial: &'a [f64],
+    out: &'a mut [f64],
 }
 
-impl Kernel for BlockProduct<'_> {
+impl Kernel for BlockColumns<'_> {
     type Output = ();
     #[inline(always)]
     fn run<const FMA: bool>(self) {
-        let Self { phi, rhs, acc } = self;
-        let mut sum = *acc;
-        for (x, r) in phi.chunks_exact(LANES).zip(rhs.chunks_exact(WIDTH)) {
-            let x: &[f64; LANES] = x.try_into().expect("a block row");
-            let r: &[f64; WIDTH] = r.try_into().expect("a right-hand-side row");
-            for c in 0..WIDTH {
+        let Self {
+            m,
+            phi,
+            dense,
+            pair_start,
+            pair_monomial,
+            pair_partial,
+            out,
+        } = self;
+        let lanes = |a: usize| -> &[f64; LANES] {
+            phi[a * LANES..(a + 1) * LANES]
+                .try_into()
+                .expect("a block row")
+        };
+        let nh = phi.len() / LANES;
+        out.fill(0.0);
+        // value and rate over every monomial, two at a time (four chains)
+        let mut sum = [[0.0; LANES]; 4];
+        for (c, a0) in (0..nh).step_by(CHUNK).enumerate() {
+            let a1 = (a0 + CHUNK).min(nh);
+            let even = a0 + (a1 - a0) / 2 * 2;
+            for (x, r) in phi[a0 * LANES..even * LANES]
+                .chunks_exact(2 * LANES)
+                .zip(dense[2 * a0..2 * even].chunks_exact(4))
+            {
+                let x: &[f64; 2 * LANES] = x.try_into().expect("two block rows");
+                let r: &[f64; 4] = r.try_into().expect("two monomials' columns");
+                for c in 0..4 {
+                    for l in 0..LANES {
+                        sum[c][l] = madd::<FMA>(x[(c / 2) * LANES + l], r[c], sum[c][l]);
+                    }
+                }
+            }
+            if even < a1 {
+                let x = lanes(even);
+                for c in 0..2 {
+                    for l in 0..LANES {
+                        sum[c][l] = madd::<FMA>(x[l], dense[2 * even + c], sum[c][l]);
+                    }
+                }
+            }
+            // the partials over the chunk's monomials, coordinate by coordinate (four chains)
+            for p in 0..m {
+                let (k0, k1) = (pair_start[c * m + p], pair_start[c * m + p + 1]);
+                let mut acc = [[0.0; LANES]; 4];
+                let mut k = k0;
+                while k + 4 <= k1 {
+                    for h in 0..4 {
+                        let x = lanes(pair_monomial[k + h] as usize);
+                        let d = pair_partial[k + h];
+                        for l in 0..LANES {
+                            acc[h][l] = madd::<FMA>(x[l], d, acc[h][l]);
+                        }
+                    }
+                    k += 4;
+                }
+                while k < k1 {
+                    let x = lanes(pair_monomial[k] as usize);
+                    let d = pair_partial[k];
+                    for l in 0..LANES {
+                        acc[0][l] = madd::<FMA>(x[l], d, acc[0][l]);
+                    }
+                    k += 1;
+                }
                 for l in 0..LANES {
-                    sum[c][l] = madd::<FMA>(x[l], r[c], sum[c][l]);
+                    out[(1 + p) * LANES + l] += (acc[0][l] + acc[1][l]) + (acc[2][l] + acc[3][l]);
                 }
             }
         }
-        *acc = sum;
+        for l in 0..LANES {
+            out[l] = sum[0][l] + sum[2][l];
+            out[(m + 1) * LANES + l] = sum[1][l] + sum[3][l];
+        }
     }
 }
 
 impl FieldRows {
     /// The field rows `rows` of `rom` (each below `rom.rows()`).
     pub fn new(rom: &ReducedModel, rows: &[usize]) -> Self {
-        let (nr, nh) = (rows.len(), rom.field_monomials.len());
+        let (nr, nh, m) = (rows.len(), rom.field_monomials.len(), rom.m());
         let blocks = nr.div_ceil(LANES);
         let mut phi_higher = vec![0.0; blocks * nh * LANES];
         for (i, &r) in rows.iter().enumerate() {
@@ -78,12 +155,44 @@ impl FieldRows {
                 phi_higher[(b * nh + a) * LANES + l] = *v;
             }
         }
+        // the (monomial, coordinate) pairs with a nonzero partial, by chunk of monomials, then by coordinate
+        let terms = &rom.field_monomials.terms;
+        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); nh.div_ceil(CHUNK) * m];
+        for (a, t) in terms.iter().enumerate() {
+            for (i, &p) in t.iter().enumerate() {
+                if !t[..i].contains(&p) {
+                    lists[(a / CHUNK) * m + p as usize].push(a as u32);
+                }
+            }
+        }
+        let mut pair_start = vec![0];
+        for list in &lists {
+            pair_start.push(pair_start.last().copied().unwrap_or(0) + list.len());
+        }
+        let pair_of = terms
+            .iter()
+            .enumerate()
+            .map(|(a, t)| {
+                let mut slots = [0u32; MAX_DEGREE];
+                for (slot, &p) in slots.iter_mut().zip(t) {
+                    let list = (a / CHUNK) * m + p as usize;
+                    let at = lists[list]
+                        .binary_search(&(a as u32))
+                        .expect("every factor of a monomial has its pair");
+                    *slot = (pair_start[list] + at) as u32;
+                }
+                slots
+            })
+            .collect();
         FieldRows {
-            m: rom.m(),
+            m,
             rows: nr,
-            phi: Mat::from_fn(nr, rom.m(), |i, j| rom.phi.at(rows[i], j)),
+            phi: Mat::from_fn(nr, m, |i, j| rom.phi.at(rows[i], j)),
             phi_higher,
             monomials: rom.field_monomials.clone(),
+            pair_start,
+            pair_monomial: lists.concat(),
+            pair_of,
         }
     }
 
@@ -97,46 +206,47 @@ impl FieldRows {
         self.len() == 0
     }
 
-    /// Values, Jacobian and Jacobian rate at (q, qdot): one pass over the higher-order components with the
-    /// monomials' values, partials and second derivatives along qdot as the right-hand side (14 columns for 12
-    /// modes), the row blocks in parallel when there are many.
+    /// Values, Jacobian and Jacobian rate at (q, qdot): one pass over each row block's higher-order components for
+    /// the value and the rate, and for each partial a pass over the monomials that depend on its coordinate (a
+    /// third of them or fewer), the row blocks in parallel when there are many.
     pub fn evaluate(&self, q: &[f64], qdot: &[f64]) -> FieldValues {
         use rayon::prelude::*;
         let (m, nr, nh) = (self.m, self.rows, self.monomials.len());
+        let t0 = std::time::Instant::now();
         let mut d = MonomialDerivatives::default();
         self.monomials.derivatives_along(q, qdot, &mut d);
-        // columns: [u | du/dq | qdot^T d2u/dq2 qdot], in passes of WIDTH
-        let cols = m + 2;
-        let passes = cols.div_ceil(WIDTH);
-        let mut rhs = vec![0.0; passes * nh * WIDTH];
-        let mut put = |a: usize, c: usize, v: f64| {
-            rhs[((c / WIDTH) * nh + a) * WIDTH + c % WIDTH] += v;
-        };
+        let mut pair_partial = vec![0.0; self.pair_monomial.len()];
         for a in 0..nh {
-            put(a, 0, d.value[a]);
-            put(a, m + 1, d.second[a]);
-            for &(p, x) in &d.partials[a][..d.degree[a] as usize] {
-                put(a, 1 + p as usize, x);
+            for (slot, &(_, x)) in self.pair_of[a]
+                .iter()
+                .zip(&d.partials[a])
+                .take(d.degree[a] as usize)
+            {
+                pair_partial[*slot as usize] += x;
             }
         }
+        let t1 = std::time::Instant::now();
+        let mut dense = vec![0.0; 2 * nh.next_multiple_of(2)];
+        for (a, vr) in dense.chunks_exact_mut(2).take(nh).enumerate() {
+            vr[0] = d.value[a];
+            vr[1] = d.second[a];
+        }
+        let cols = m + 2;
         let blocks = nr.div_ceil(LANES);
-        let mut out = vec![0.0; blocks * LANES * passes * WIDTH];
+        let per_block = LANES * cols;
+        let mut out = vec![0.0; blocks * per_block];
         let block_len = nh * LANES;
         let run = |b: usize, o: &mut [f64]| {
-            let phi = &self.phi_higher[b * block_len..(b + 1) * block_len];
-            for k in 0..passes {
-                let mut acc = [[0.0; LANES]; WIDTH];
-                dispatch(BlockProduct {
-                    phi,
-                    rhs: &rhs[k * nh * WIDTH..(k + 1) * nh * WIDTH],
-                    acc: &mut acc,
-                });
-                for (c, col) in acc.iter().enumerate() {
-                    o[(k * WIDTH + c) * LANES..(k * WIDTH + c + 1) * LANES].copy_from_slice(col);
-                }
-            }
+            dispatch(BlockColumns {
+                m,
+                phi: &self.phi_higher[b * block_len..(b + 1) * block_len],
+                dense: &dense,
+                pair_start: &self.pair_start,
+                pair_monomial: &self.pair_monomial,
+                pair_partial: &pair_partial,
+                out: o,
+            });
         };
-        let per_block = LANES * passes * WIDTH;
         if blocks > BLOCKS_PER_TASK {
             out.par_chunks_mut(per_block * BLOCKS_PER_TASK)
                 .enumerate()
@@ -150,12 +260,14 @@ impl FieldRows {
                 run(b, o);
             }
         }
+        let t2 = std::time::Instant::now();
         let at = |r: usize, c: usize| out[(r / LANES) * per_block + c * LANES + r % LANES];
         let value = (0..nr)
             .map(|r| at(r, 0) + (0..m).map(|j| self.phi[(r, j)] * q[j]).sum::<f64>())
             .collect();
         let jacobian = Mat::from_fn(nr, m, |r, j| self.phi[(r, j)] + at(r, 1 + j));
         let jacobian_rate = (0..nr).map(|r| at(r, m + 1)).collect();
+        if std::env::var("FR_T").is_ok() { eprintln!("deriv {:?} kernel {:?} rest {:?}", t1 - t0, t2 - t1, t2.elapsed()); }
         FieldValues {
             value,
             jacobian,
