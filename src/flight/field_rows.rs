@@ -4,7 +4,7 @@
 //! [rad], mass-point translations; basic frame `b`).
 
 use crate::math::simd::{Kernel, dispatch, madd};
-use crate::rom::model::ReducedModel;
+use crate::rom::model::{Matrix, ReducedModel};
 use crate::rom::monomials::{MAX_DEGREE, MonomialDerivatives, Monomials};
 use faer::Mat;
 
@@ -146,17 +146,28 @@ impl Kernel for BlockColumns<'_> {
 impl FieldRows {
     /// The field rows `rows` of `rom` (each below `rom.rows()`).
     pub fn new(rom: &ReducedModel, rows: &[usize]) -> Self {
-        let (nr, nh, m) = (rows.len(), rom.field_monomials.len(), rom.m());
+        Self::from_components(&rom.phi, &rom.phi_higher, &rom.field_monomials, rows)
+    }
+
+    /// The rows `rows` of a field with linear components `phi` (field rows x m) and higher-order components
+    /// `phi_higher` (field rows x monomials of `monomials`).
+    pub fn from_components(
+        phi: &Matrix,
+        phi_higher: &Matrix,
+        monomials: &Monomials,
+        rows: &[usize],
+    ) -> Self {
+        let (nr, nh, m) = (rows.len(), monomials.len(), monomials.m);
         let blocks = nr.div_ceil(LANES);
-        let mut phi_higher = vec![0.0; blocks * nh * LANES];
+        let mut blocked = vec![0.0; blocks * nh * LANES];
         for (i, &r) in rows.iter().enumerate() {
             let (b, l) = (i / LANES, i % LANES);
-            for (a, v) in rom.phi_higher.row(r).iter().enumerate() {
-                phi_higher[(b * nh + a) * LANES + l] = *v;
+            for (a, v) in phi_higher.row(r).iter().enumerate() {
+                blocked[(b * nh + a) * LANES + l] = *v;
             }
         }
         // the (monomial, coordinate) pairs with a nonzero partial, by chunk of monomials, then by coordinate
-        let terms = &rom.field_monomials.terms;
+        let terms = &monomials.terms;
         let mut lists: Vec<Vec<u32>> = vec![Vec::new(); nh.div_ceil(CHUNK) * m];
         for (a, t) in terms.iter().enumerate() {
             for (i, &p) in t.iter().enumerate() {
@@ -187,9 +198,9 @@ impl FieldRows {
         FieldRows {
             m,
             rows: nr,
-            phi: Mat::from_fn(nr, m, |i, j| rom.phi.at(rows[i], j)),
-            phi_higher,
-            monomials: rom.field_monomials.clone(),
+            phi: Mat::from_fn(nr, m, |i, j| phi.at(rows[i], j)),
+            phi_higher: blocked,
+            monomials: monomials.clone(),
             pair_start,
             pair_monomial: lists.concat(),
             pair_of,
@@ -267,11 +278,92 @@ impl FieldRows {
             .collect();
         let jacobian = Mat::from_fn(nr, m, |r, j| self.phi[(r, j)] + at(r, 1 + j));
         let jacobian_rate = (0..nr).map(|r| at(r, m + 1)).collect();
-        if std::env::var("FR_T").is_ok() { eprintln!("deriv {:?} kernel {:?} rest {:?}", t1 - t0, t2 - t1, t2.elapsed()); }
+        if std::env::var("FR_T").is_ok() {
+            eprintln!(
+                "deriv {:?} kernel {:?} rest {:?}",
+                t1 - t0,
+                t2 - t1,
+                t2.elapsed()
+            );
+        }
         FieldValues {
             value,
             jacobian,
             jacobian_rate,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Twelve coordinates and the quartic monomials of the fits (1,312, several chunks): the rows' value,
+    /// Jacobian and rate equal the dense sums over every monomial, phi q + Phi_h m(q), phi + Phi_h dm/dq and
+    /// Phi_h (d2m/dq2 [qdot, qdot]), to rounding (1e-13 of each quantity's largest entry; the summation order
+    /// differs), for rows in a different order than the field's and a row count that is not a whole block.
+    #[test]
+    fn rows_equal_the_dense_sums_over_every_monomial() {
+        let m = 12;
+        let monomials = Monomials::new(m, 2..=4, 3);
+        let nh = monomials.len();
+        assert!(nh > 3 * CHUNK, "several chunks ({nh} monomials)");
+        let field_rows = 23;
+        let wave = |r: usize, c: usize, k: f64| (k * (r as f64 + 1.0) + 0.37 * c as f64).sin();
+        let mut phi = Matrix::zeros(field_rows, m);
+        let mut phi_higher = Matrix::zeros(field_rows, nh);
+        for r in 0..field_rows {
+            for c in 0..m {
+                phi.set(r, c, wave(r, c, 0.9));
+            }
+            for a in 0..nh {
+                phi_higher.set(r, a, wave(r, a, 1.3) / (1.0 + monomials.degree(a) as f64));
+            }
+        }
+        let rows: Vec<usize> = (0..field_rows).rev().step_by(2).chain([4, 4]).collect();
+        let fr = FieldRows::from_components(&phi, &phi_higher, &monomials, &rows);
+        let q: Vec<f64> = (0..m).map(|p| 0.5 * (1.0 - 0.13 * p as f64)).collect();
+        let qd: Vec<f64> = (0..m).map(|p| 0.8 * (0.4 - 0.09 * p as f64)).collect();
+        let f = fr.evaluate(&q, &qd);
+        let (x, dx, hx) = (
+            monomials.values(&q),
+            monomials.jacobian(&q),
+            monomials.directional_hessian(&q, &qd),
+        );
+        let (mut value, mut jac, mut rate) = (
+            vec![0.0; rows.len()],
+            vec![0.0; rows.len() * m],
+            vec![0.0; rows.len()],
+        );
+        for (i, &r) in rows.iter().enumerate() {
+            for p in 0..m {
+                value[i] += phi.at(r, p) * q[p];
+                jac[i * m + p] = phi.at(r, p);
+            }
+            for a in 0..nh {
+                let c = phi_higher.at(r, a);
+                value[i] += c * x[a];
+                for p in 0..m {
+                    jac[i * m + p] += c * dx[a * m + p];
+                    rate[i] += c * hx[a * m + p] * qd[p];
+                }
+            }
+        }
+        let largest = |v: &[f64]| v.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let (vmax, jmax, rmax) = (largest(&value), largest(&jac), largest(&rate));
+        assert!(rmax > 0.0 && jmax > 0.0);
+        for i in 0..rows.len() {
+            assert!((f.value[i] - value[i]).abs() <= 1e-13 * vmax, "value {i}");
+            assert!(
+                (f.jacobian_rate[i] - rate[i]).abs() <= 1e-13 * rmax,
+                "rate {i}"
+            );
+            for p in 0..m {
+                assert!(
+                    (f.jacobian[(i, p)] - jac[i * m + p]).abs() <= 1e-13 * jmax,
+                    "jacobian {i} {p}"
+                );
+            }
         }
     }
 }
