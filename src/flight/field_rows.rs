@@ -223,7 +223,6 @@ impl FieldRows {
     pub fn evaluate(&self, q: &[f64], qdot: &[f64]) -> FieldValues {
         use rayon::prelude::*;
         let (m, nr, nh) = (self.m, self.rows, self.monomials.len());
-        let t0 = std::time::Instant::now();
         let mut d = MonomialDerivatives::default();
         self.monomials.derivatives_along(q, qdot, &mut d);
         let mut pair_partial = vec![0.0; self.pair_monomial.len()];
@@ -236,7 +235,6 @@ impl FieldRows {
                 pair_partial[*slot as usize] += x;
             }
         }
-        let t1 = std::time::Instant::now();
         let mut dense = vec![0.0; 2 * nh.next_multiple_of(2)];
         for (a, vr) in dense.chunks_exact_mut(2).take(nh).enumerate() {
             vr[0] = d.value[a];
@@ -271,21 +269,12 @@ impl FieldRows {
                 run(b, o);
             }
         }
-        let t2 = std::time::Instant::now();
         let at = |r: usize, c: usize| out[(r / LANES) * per_block + c * LANES + r % LANES];
         let value = (0..nr)
             .map(|r| at(r, 0) + (0..m).map(|j| self.phi[(r, j)] * q[j]).sum::<f64>())
             .collect();
         let jacobian = Mat::from_fn(nr, m, |r, j| self.phi[(r, j)] + at(r, 1 + j));
         let jacobian_rate = (0..nr).map(|r| at(r, m + 1)).collect();
-        if std::env::var("FR_T").is_ok() {
-            eprintln!(
-                "deriv {:?} kernel {:?} rest {:?}",
-                t1 - t0,
-                t2 - t1,
-                t2.elapsed()
-            );
-        }
         FieldValues {
             value,
             jacobian,
