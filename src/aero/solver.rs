@@ -358,32 +358,38 @@ impl UvlmSolver {
     /// other work (the structure's integration over the step); `step` then reuses it when it is called with the
     /// same `dt` and an air field equal at the current time, else computes it again.
     pub fn prepare_step(&mut self, air: &dyn AirField, dt: f64) {
+        self.convected_wake(air, dt);
+    }
+
+    /// The convected wake of the next step (see [`UvlmSolver::prepare_step`]): kept from an earlier call for the
+    /// same state, `dt` and air, else computed (its time counted in the wake phase).
+    fn convected_wake(&mut self, air: &dyn AirField, dt: f64) -> &ConvectedWake {
         let t_old = self.time;
         let fingerprint = self.fingerprint(air, t_old);
-        let valid = self.convected.as_ref().is_some_and(|c| {
-            c.state_id == self.state_id && c.dt == dt && c.fingerprint == fingerprint
+        let cached = self
+            .convected
+            .take()
+            .filter(|c| c.state_id == self.state_id && c.dt == dt && c.fingerprint == fingerprint);
+        let convected = cached.unwrap_or_else(|| {
+            let clock = std::time::Instant::now();
+            let wakes = self.convect(air, t_old, dt);
+            // the rings that stay after shedding: ring rows 1.. of the step's wake
+            let max_rows = self.settings.max_wake_rows;
+            let kept: Vec<_> = wakes
+                .iter()
+                .map(|w| w.rings_kept_by_shed(max_rows))
+                .collect();
+            let tree = Arc::new(RingTree::new(&kept));
+            self.stats.phase_s.wake_s += clock.elapsed().as_secs_f64();
+            ConvectedWake {
+                state_id: self.state_id,
+                dt,
+                fingerprint,
+                wakes,
+                tree,
+            }
         });
-        if valid {
-            return;
-        }
-        let clock = std::time::Instant::now();
-        let wakes = self.convect(air, t_old, dt);
-        // ring rows 1.. after shedding are the convected rows (the newest row's points stand in for the trailing
-        // edge's: rings from row 1 on do not use them)
-        let mut shed = wakes.clone();
-        for w in &mut shed {
-            let te = w.points[..w.n_span + 1].to_vec();
-            w.shed(&te, self.settings.max_wake_rows);
-        }
-        let tree = Arc::new(RingTree::of_wakes(&shed, 1));
-        self.convected = Some(ConvectedWake {
-            state_id: self.state_id,
-            dt,
-            fingerprint,
-            wakes,
-            tree,
-        });
-        self.stats.phase_s.wake_s += clock.elapsed().as_secs_f64();
+        self.convected.insert(convected)
     }
 
     /// Advance by `dt` [s] to the surface state `state` (positions and velocities at t + dt) and return the loads
@@ -401,14 +407,11 @@ impl UvlmSolver {
         let theta = self.settings.far_field_theta;
         // (1) wake convection with the velocities at t_old (or as the first try of this step, or
         // `prepare_step`, left it; it counts its own time)
-        self.prepare_step(air, dt);
+        let prepared = self.convected_wake(air, dt);
+        let (wakes, tree) = (prepared.wakes.clone(), prepared.tree.clone());
         let clock = std::time::Instant::now();
-        let prepared = self
-            .convected
-            .as_ref()
-            .ok_or_else(|| AeroError::State("the convected wake is missing".into()))?;
-        self.wakes = prepared.wakes.clone();
-        self.wake_tree = prepared.tree.clone();
+        self.wakes = wakes;
+        self.wake_tree = tree;
         // (2) new geometry, (3) shed
         self.lattice = Lattice::new(state)?;
         for (w, s) in self.wakes.iter_mut().zip(&self.lattice.surfaces) {

@@ -7,6 +7,7 @@
 //! keep the circulation they were shed with (Kelvin). Points move as fluid particles (Katz & Plotkin 2001,
 //! sec. 13.8): with the undisturbed air velocity (prescribed wake) or with the local velocity (free wake).
 
+use crate::aero::patches::RingLattice;
 use crate::math::Vec3;
 
 /// The shed vortex rings of one surface.
@@ -51,6 +52,21 @@ impl SurfaceWake {
             *p += v * dt;
         }
     }
+    /// Ring rows after the next [`SurfaceWake::shed`] with at most `max_ring_rows` kept.
+    pub fn ring_rows_after_shed(&self, max_ring_rows: usize) -> usize {
+        (self.ring_rows() + 1).min(max_ring_rows.max(1))
+    }
+    /// The rings of this wake that the next [`SurfaceWake::shed`] keeps (it drops the oldest row when the wake is
+    /// full), as a lattice: after the shed they are ring rows 1.., unchanged.
+    pub fn rings_kept_by_shed(&self, max_ring_rows: usize) -> RingLattice<'_> {
+        let rows = self.ring_rows_after_shed(max_ring_rows) - 1;
+        RingLattice {
+            points: &self.points[..(rows + 1) * (self.n_span + 1)],
+            n_span: self.n_span,
+            gamma: &self.gamma[..rows * self.n_span],
+            first_row: 0,
+        }
+    }
     /// Shed a new ring row: a new point row `te` becomes row 0, the new rings get circulation 0 until solved.
     /// Rows beyond `max_ring_rows` (the oldest) are dropped.
     pub fn shed(&mut self, te: &[Vec3], max_ring_rows: usize) {
@@ -60,7 +76,7 @@ impl SurfaceWake {
         points.extend_from_slice(&self.points);
         let mut gamma = vec![0.0; self.n_span];
         gamma.extend_from_slice(&self.gamma);
-        let rows = (points.len() / w - 1).min(max_ring_rows.max(1));
+        let rows = self.ring_rows_after_shed(max_ring_rows);
         points.truncate((rows + 1) * w);
         gamma.truncate(rows * self.n_span);
         self.points = points;
