@@ -1,4 +1,4 @@
-//! The unsteady vortex-lattice time step (Katz & Plotkin 2001, sec. 13.8-13.12) and the steady solve.
+//! The unsteady vortex-lattice time step (Katz & Plotkin 2001, sec. 13.8-13.12); the steady solves are in `steady`.
 //!
 //! One step from t to t + dt: (1) move the wake points with the air velocity at t (free wake: plus the velocity
 //! induced by every vortex); (2) take the new surface state; (3) shed a ring row from the trailing edge; (4) solve
@@ -10,6 +10,8 @@
 //! then second-order backward (BDF2). Frame: the caller's solver frame (see [`AirField`]); SI units.
 // `!(x > 0.0)` is meant: NaN must fail these checks too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+mod steady;
 
 use crate::aero::AeroError;
 use crate::aero::far_field::{RingTree, add_velocities};
@@ -469,132 +471,6 @@ impl UvlmSolver {
         self.stats.steps += 1;
         self.new_state();
         lap(&mut self.stats.phase_s.loads_s, &mut clock);
-        Ok(loads)
-    }
-
-    /// Steady solution for the surfaces in `state` (their velocities are ignored: a steady flow has none)
-    /// with a wake of one long ring row per surface, from the trailing-edge ring vertices along the local air
-    /// velocity for a distance `wake_length_m`. Replaces the wake; leaves the circulation history at this
-    /// solution (a later `step` continues from it as from a suddenly established steady flow).
-    pub fn solve_steady(
-        &mut self,
-        state: &SurfaceState,
-        air: &dyn AirField,
-        wake_length_m: f64,
-    ) -> Result<PanelLoads, AeroError> {
-        let t = self.time;
-        let far = |p: &Vec3| {
-            let v = air.velocity(p, t);
-            p + v * (wake_length_m / v.norm().max(1e-300))
-        };
-        let loads = self.steady(state, air, &far)?;
-        // continue time stepping from here with a fresh wake at the trailing edge carrying this circulation
-        self.wakes = self
-            .lattice
-            .surfaces
-            .iter()
-            .map(|s| SurfaceWake::new(s.trailing_vertices()))
-            .collect();
-        self.wake_tree = Arc::default();
-        Ok(loads)
-    }
-
-    /// Steady solution as the state of the time-marching solver after a long steady flight with time step `dt`
-    /// [s]: the wake is `max_wake_rows` ring rows shed every `dt` and carried by the air (the newest row of zero
-    /// length on the trailing-edge ring's rear segment, as `step` leaves it), every row carrying the
-    /// trailing-edge circulation. Solved as one steady system (equal rings in a row are one long ring), so a
-    /// later `step` in the same flow continues without a starting transient.
-    pub fn solve_steady_start(
-        &mut self,
-        state: &SurfaceState,
-        air: &dyn AirField,
-        dt: f64,
-    ) -> Result<PanelLoads, AeroError> {
-        check_dt(dt)?;
-        let t = self.time;
-        let rows = self.settings.max_wake_rows.max(2);
-        let span = (rows - 1) as f64 * dt;
-        let far = |p: &Vec3| p + air.velocity(p, t) * span;
-        let loads = self.steady(state, air, &far)?;
-        self.wakes = self
-            .lattice
-            .surfaces
-            .iter()
-            .zip(&self.lattice.offsets)
-            .map(|(s, off)| {
-                let te = s.trailing_vertices();
-                let mut points = te.to_vec();
-                for k in 0..rows {
-                    points.extend(te.iter().map(|p| p + air.velocity(p, t) * (k as f64 * dt)));
-                }
-                let te_gamma =
-                    &self.gamma[off + (s.n_chord - 1) * s.n_span..off + s.n_chord * s.n_span];
-                let gamma = (0..rows).flat_map(|_| te_gamma.iter().copied()).collect();
-                SurfaceWake {
-                    n_span: s.n_span,
-                    points,
-                    gamma,
-                }
-            })
-            .collect();
-        self.wake_tree = Arc::new(RingTree::of_wakes(&self.wakes, 1));
-        Ok(loads)
-    }
-
-    /// The steady solve of `state` with one wake ring row per surface from the trailing-edge ring vertices to
-    /// `far(vertex)`; leaves the circulation history at the solution.
-    fn steady(
-        &mut self,
-        state: &SurfaceState,
-        air: &dyn AirField,
-        far: &dyn Fn(&Vec3) -> Vec3,
-    ) -> Result<PanelLoads, AeroError> {
-        self.check_layout(state)?;
-        let t = self.time;
-        let mut still = state.clone();
-        for g in &mut still.surfaces {
-            g.velocities.iter_mut().for_each(|v| *v = Vec3::zeros());
-        }
-        self.lattice = Lattice::new(&still)?;
-        self.wakes = self
-            .lattice
-            .surfaces
-            .iter()
-            .map(|s| {
-                let te = s.trailing_vertices();
-                let far: Vec<Vec3> = te.iter().map(far).collect();
-                let mut w = SurfaceWake::new(&far);
-                w.shed(te, 1);
-                w
-            })
-            .collect();
-        let row1: Vec<&[Vec3]> = self
-            .wakes
-            .iter()
-            .map(|w| &w.points[w.n_span + 1..])
-            .collect();
-        let vertices = self.topology.extended_vertices(&self.lattice, &row1);
-        let colloc = self.lattice.collocation();
-        let normals = self.lattice.normals();
-        let rhs: Vec<f64> = colloc
-            .iter()
-            .zip(&normals)
-            .map(|(c, n)| -air.velocity(c, t).dot(n))
-            .collect();
-        let gamma = self.solve(&vertices, &colloc, &normals, &rhs, t)?;
-        self.apply_kutta(&gamma);
-        let zero = vec![0.0; gamma.len()];
-        let loads = self.loads_of(
-            &vertices,
-            &gamma,
-            &zero,
-            (&RingTree::default(), 0.0),
-            air,
-            t,
-        );
-        self.gamma_hist = [gamma.clone(), gamma.clone()];
-        self.gamma = gamma;
-        self.new_state();
         Ok(loads)
     }
 
