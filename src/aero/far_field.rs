@@ -63,6 +63,7 @@ impl RingTree {
                 let leaves =
                     (k1.saturating_sub(k0)).div_ceil(MAX_SIDE) * lat.n_span.div_ceil(MAX_SIDE);
                 t.nodes.reserve(2 * leaves);
+                t.patches.reserve_blocks(leaves);
                 if k0 < k1 && lat.n_span > 0 {
                     let root = t.build(lat, k0..k1, 0..lat.n_span);
                     t.roots.push(root.index);
@@ -71,6 +72,18 @@ impl RingTree {
             })
             .collect();
         let mut t = Self::default();
+        let (mut verts, mut segs) = (0, 0);
+        for part in &parts {
+            let (v, s) = part.patches.sizes();
+            (verts, segs) = (verts + v, segs + s);
+        }
+        t.patches.reserve(
+            parts.iter().map(|p| p.patches.len()).sum(),
+            verts,
+            segs,
+        );
+        t.nodes.reserve(parts.iter().map(|p| p.nodes.len()).sum());
+        t.roots.reserve(parts.len());
         for part in parts {
             let (n0, p0) = (t.nodes.len() as u32, t.patches.len() as u32);
             t.patches.append(&part.patches);
@@ -262,11 +275,9 @@ pub fn add_velocities(trees: &[&RingTree], points: &[Vec3], rc: f64, theta: f64,
         parts.push((&order[w[0]..w[1]], head));
         rest = tail;
     }
-    parts
-        .into_par_iter()
-        .for_each_init(Scratch::default, |s, (idx, r)| {
-            s.group(trees, points, idx, rc * rc, theta, r)
-        });
+    parts.into_par_iter().for_each(|(idx, r)| {
+        SCRATCH.with_borrow_mut(|s| s.group(trees, points, idx, rc * rc, theta, r))
+    });
     for (&i, v) in order.iter().zip(&res) {
         out[i] += v;
     }
@@ -274,6 +285,11 @@ pub fn add_velocities(trees: &[&RingTree], points: &[Vec3], rc: f64, theta: f64,
 
 /// Points per SIMD vector (AVX2, f64) and more: group sizes are rounded up to a multiple of it.
 const PAD: usize = 8;
+
+thread_local! {
+    /// Each thread's work space, kept from one group and one call to the next (no allocation once grown).
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
 
 /// Per-thread work space of one target group.
 #[derive(Default)]
@@ -342,8 +358,11 @@ impl Scratch {
 /// axis): returns a permutation of the point indices and the group boundaries in it.
 fn compact_groups(points: &[Vec3]) -> (Vec<usize>, Vec<usize>) {
     let mut order: Vec<usize> = (0..points.len()).collect();
-    let mut bounds = vec![0];
-    let mut stack = vec![(0, points.len())];
+    // halving leaves groups of more than MAX_POINTS / 2 points, and a stack of at most one pending half per level
+    let mut bounds = Vec::with_capacity(2 * points.len().div_ceil(MAX_POINTS) + 1);
+    bounds.push(0);
+    let mut stack = Vec::with_capacity(2 * (usize::BITS - points.len().leading_zeros()) as usize + 2);
+    stack.push((0, points.len()));
     while let Some((a, b)) = stack.pop() {
         if b - a <= MAX_POINTS {
             bounds.push(b);

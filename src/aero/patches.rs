@@ -115,6 +115,33 @@ impl Patches {
         (self.vstart[p]..self.vstart[p + 1]).map(|v| Vec3::new(self.vx[v], self.vy[v], self.vz[v]))
     }
 
+    /// Room for `patches` more patches of `vertices` vertices and `segments` segments in all (no reallocation
+    /// while they are pushed or appended).
+    pub fn reserve(&mut self, patches: usize, vertices: usize, segments: usize) {
+        self.vx.reserve(vertices);
+        self.vy.reserve(vertices);
+        self.vz.reserve(vertices);
+        self.seg_g.reserve(segments);
+        self.seg_a.reserve(segments);
+        self.seg_b.reserve(segments);
+        self.vstart.reserve(patches);
+        self.sstart.reserve(patches);
+    }
+
+    /// Room for `patches` more patches of at most [`MAX_SIDE`] x [`MAX_SIDE`] rings.
+    pub fn reserve_blocks(&mut self, patches: usize) {
+        self.reserve(
+            patches,
+            patches * MAX_VERTS,
+            patches * 2 * MAX_SIDE * (MAX_SIDE + 1),
+        );
+    }
+
+    /// Numbers of vertices and of segments in all patches.
+    pub fn sizes(&self) -> (usize, usize) {
+        (self.vx.len(), self.seg_g.len())
+    }
+
     /// Append every patch of `other` (their indices shift by the patches already here).
     pub fn append(&mut self, other: &Patches) {
         let (v0, s0) = (self.vx.len(), self.seg_g.len());

@@ -11,6 +11,7 @@
 //! with x0 its undeformed position and the velocity gains R_g dx0/dt.
 
 use super::field_rows::FieldRows;
+use super::point_jacobians::PointJacobians;
 use crate::math::rotation::{exp_so3, tangent};
 use crate::math::{Mat3, Vec3, skew};
 use crate::rom::model::ReducedModel;
@@ -44,7 +45,7 @@ pub struct CoupledState {
     /// Positions x(q) [m], `b`.
     pub position: Vec<Vec3>,
     /// dx/dq per point, 3 x m row-major.
-    pub jacobian: Vec<Vec<f64>>,
+    pub jacobian: PointJacobians,
     /// Velocities of the points relative to the body frame [m/s], `b`: (dx/dq) qdot, plus R_g rdot for a moving
     /// arm.
     pub elastic_velocity: Vec<Vec3>,
@@ -192,7 +193,7 @@ impl CouplingPoints {
             .collect();
         let n = self.len();
         let mut position = Vec::with_capacity(n);
-        let mut jacobian = Vec::with_capacity(n);
+        let mut jacobian = PointJacobians::with_capacity(m, n);
         let mut elastic_velocity = Vec::with_capacity(n);
         let mut rotation = Vec::with_capacity(n);
         for (k, &(g, r0)) in self.points.iter().enumerate() {
@@ -204,7 +205,7 @@ impl CouplingPoints {
             let rr = rot * r;
             let lever = -skew(&rr) * tan;
             let row = 6 * g;
-            let mut jac = vec![0.0; 3 * m];
+            let jac = jacobian.push_zeroed();
             for i in 0..3 {
                 for p in 0..m {
                     let spin: f64 = (0..3)
@@ -216,7 +217,6 @@ impl CouplingPoints {
             let v =
                 Vec3::from_fn(|i, _| (0..m).map(|p| jac[i * m + p] * qdot[p]).sum()) + rot * rdot;
             position.push(xg + u + rr);
-            jacobian.push(jac);
             elastic_velocity.push(v);
             rotation.push(*rot);
         }
@@ -233,7 +233,7 @@ impl CouplingPoints {
     pub fn generalized_force(&self, s: &CoupledState, f: &[Vec3]) -> Vec<f64> {
         let m = self.m;
         let mut out = vec![0.0; 6 + m];
-        for ((x, jac), fk) in s.position.iter().zip(&s.jacobian).zip(f) {
+        for ((x, jac), fk) in s.position.iter().zip(s.jacobian.iter()).zip(f) {
             let mo = x.cross(fk);
             for i in 0..3 {
                 out[i] += fk[i];

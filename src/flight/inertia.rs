@@ -20,6 +20,7 @@
 //! (3 per mass point, 3 more per point with rotary inertia) with the monomial Jacobian and its rate.
 
 use super::field_rows::FieldRows;
+use super::point_jacobians::PointJacobians;
 use crate::math::{Mat3, Vec3, skew};
 use crate::rom::model::ReducedModel;
 use faer::Mat;
@@ -53,12 +54,15 @@ pub struct InertiaModel {
 pub struct PointKinematics {
     /// Deformed positions p_k [m], `b`.
     pub position: Vec<Vec3>,
-    /// A_k = du_k/dq, 3 x m per point (row-major, `3 * m` numbers).
-    pub jacobian: Vec<Vec<f64>>,
+    /// A_k = du_k/dq, 3 x m per point.
+    pub jacobian: PointJacobians,
     /// (dA_k/dt) qdot [m/s^2] per point.
     pub jacobian_rate_qdot: Vec<Vec3>,
-    /// B_k = dpsi_k/dq (3 x m) and (dB_k/dt) qdot [rad/s^2] for the points with rotary inertia.
-    pub rotation: Vec<Option<(Vec<f64>, Vec3)>>,
+    /// For the points with rotary inertia: the index of B_k = dpsi_k/dq (3 x m) in `rotation_jacobian` and
+    /// (dB_k/dt) qdot [rad/s^2].
+    pub rotation: Vec<Option<(usize, Vec3)>>,
+    /// The B_k of the points with rotary inertia, in point order.
+    pub rotation_jacobian: PointJacobians,
 }
 
 /// The mass matrix and inertial forces at one state.
@@ -131,26 +135,30 @@ impl InertiaModel {
     pub fn kinematics(&self, q: &[f64], qdot: &[f64]) -> PointKinematics {
         let m = self.m;
         let f = self.rows.evaluate(q, qdot);
-        let block = |row: usize| -> (Vec3, Vec<f64>, Vec3) {
+        // rows row..row+3 of the field: value, Jacobian (into `a`), Jacobian rate along qdot
+        let block = |row: usize, a: &mut [f64]| -> (Vec3, Vec3) {
+            for (k, x) in a.iter_mut().enumerate() {
+                *x = f.jacobian[(row + k / m, k % m)];
+            }
             let u = Vec3::from_fn(|i, _| f.value[row + i]);
-            let a: Vec<f64> = (0..3 * m)
-                .map(|k| f.jacobian[(row + k / m, k % m)])
-                .collect();
             let g = Vec3::from_fn(|i, _| f.jacobian_rate[row + i]);
-            (u, a, g)
+            (u, g)
         };
-        let mut position = Vec::with_capacity(self.points.len());
-        let mut jacobian = Vec::with_capacity(self.points.len());
-        let mut jacobian_rate_qdot = Vec::with_capacity(self.points.len());
-        let mut rotation = Vec::with_capacity(self.points.len());
+        let n = self.points.len();
+        let with_inertia = self.points.iter().filter(|p| p.row_r.is_some()).count();
+        let mut position = Vec::with_capacity(n);
+        let mut jacobian = PointJacobians::with_capacity(m, n);
+        let mut jacobian_rate_qdot = Vec::with_capacity(n);
+        let mut rotation = Vec::with_capacity(n);
+        let mut rotation_jacobian = PointJacobians::with_capacity(m, with_inertia);
         for p in &self.points {
-            let (u, a, g) = block(p.row_t);
+            let (u, g) = block(p.row_t, jacobian.push_zeroed());
             position.push(p.x + u);
-            jacobian.push(a);
             jacobian_rate_qdot.push(g);
             rotation.push(p.row_r.map(|r| {
-                let (_, b, gb) = block(r);
-                (b, gb)
+                let index = rotation_jacobian.len();
+                let (_, gb) = block(r, rotation_jacobian.push_zeroed());
+                (index, gb)
             }));
         }
         PointKinematics {
@@ -158,23 +166,23 @@ impl InertiaModel {
             jacobian,
             jacobian_rate_qdot,
             rotation,
+            rotation_jacobian,
         }
     }
 
-    /// Partial velocities of point k: Bt_k = [I, -skew(p_k), A_k] as 3 rows of n.
-    fn partials(&self, kin: &PointKinematics, k: usize) -> [Vec<f64>; 3] {
+    /// Partial velocities of point k: Bt_k = [I, -skew(p_k), A_k], its 3 rows of n written to `bt` (3 n).
+    fn partials(&self, kin: &PointKinematics, k: usize, bt: &mut [f64]) {
         let (n, m) = (self.dofs(), self.m);
         let s = skew(&kin.position[k]);
         let a = &kin.jacobian[k];
-        std::array::from_fn(|i| {
-            let mut row = vec![0.0; n];
+        for (i, row) in bt.chunks_exact_mut(n).enumerate() {
+            row[..6].fill(0.0);
             row[i] = 1.0;
             for j in 0..3 {
                 row[3 + j] = -s[(i, j)];
             }
             row[6..6 + m].copy_from_slice(&a[i * m..(i + 1) * m]);
-            row
-        })
+        }
     }
 
     /// Generalized force [N, N m, modal] of forces `f[k]` [N, `b`] applied at the mass points:
@@ -182,12 +190,13 @@ impl InertiaModel {
     pub fn point_forces(&self, kin: &PointKinematics, f: &[Vec3]) -> Vec<f64> {
         let n = self.dofs();
         let mut out = vec![0.0; n];
+        let mut bt = vec![0.0; 3 * n];
         for (k, fk) in f.iter().enumerate() {
             if fk.norm() == 0.0 {
                 continue;
             }
-            let bt = self.partials(kin, k);
-            for (i, row) in bt.iter().enumerate() {
+            self.partials(kin, k, &mut bt);
+            for (i, row) in bt.chunks_exact(n).enumerate() {
                 for (o, b) in out.iter_mut().zip(row) {
                     *o += b * fk[i];
                 }
@@ -205,8 +214,11 @@ impl InertiaModel {
         let kin = self.kinematics(q, qdot);
         let mut mass = Mat::<f64>::zeros(n, n);
         let mut h = vec![0.0; n];
+        // the partial-velocity rows of one point, and the rotation rows C_k of one point with rotary inertia
+        let mut bt = vec![0.0; 3 * n];
+        let mut cr = vec![0.0; 3 * n];
         for (k, p) in self.points.iter().enumerate() {
-            let bt = self.partials(&kin, k);
+            self.partials(&kin, k, &mut bt);
             let pk = kin.position[k];
             let pdot = mat3m_vec(&kin.jacobian[k], qdot, m);
             let c = om.cross(&v_b)
@@ -214,7 +226,7 @@ impl InertiaModel {
                 + 2.0 * om.cross(&pdot)
                 + kin.jacobian_rate_qdot[k];
             for i in 0..3 {
-                let row = &bt[i];
+                let row = &bt[i * n..(i + 1) * n];
                 for a in 0..n {
                     if row[a] == 0.0 {
                         continue;
@@ -226,15 +238,15 @@ impl InertiaModel {
                     }
                 }
             }
-            if let Some((bmat, gb)) = &kin.rotation[k] {
+            if let Some((index, gb)) = &kin.rotation[k] {
+                let bmat = &kin.rotation_jacobian[*index];
                 // C_k = [0, I, B_k]
-                let crow = |i: usize| -> Vec<f64> {
-                    let mut r = vec![0.0; n];
+                for (i, r) in cr.chunks_exact_mut(n).enumerate() {
+                    r[..6].fill(0.0);
                     r[3 + i] = 1.0;
                     r[6..].copy_from_slice(&bmat[i * m..(i + 1) * m]);
-                    r
-                };
-                let cr: [Vec<f64>; 3] = std::array::from_fn(crow);
+                }
+                let cr: [&[f64]; 3] = std::array::from_fn(|i| &cr[i * n..(i + 1) * n]);
                 let omega_k = om + mat3m_vec(bmat, qdot, m);
                 let jg = p.inertia * gb;
                 let gyro = om.cross(&(p.inertia * omega_k));

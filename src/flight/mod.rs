@@ -9,7 +9,9 @@ pub mod coupling;
 pub mod field_rows;
 pub mod inertia;
 pub mod motion;
+pub mod point_jacobians;
 
 pub use coupling::{CouplingError, CouplingPoints};
 pub use inertia::InertiaModel;
 pub use motion::{FirstStage, FlightState, FreeFlexibleBody, Invariants, MotionError};
+pub use point_jacobians::PointJacobians;
