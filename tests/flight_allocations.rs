@@ -84,7 +84,9 @@ fn step_work_does_not_allocate_per_point_block_or_group() {
     let body = FreeFlexibleBody::new(&rom);
     let inertia = body.inertia();
     let points = inertia.masses().len();
-    let w: Vec<f64> = (0..inertia.dofs()).map(|i| 0.1 * (i as f64 + 1.0)).collect();
+    let w: Vec<f64> = (0..inertia.dofs())
+        .map(|i| 0.1 * (i as f64 + 1.0))
+        .collect();
     let q = [0.01, -0.02, 0.005, 0.001];
     let terms = allocations(|| inertia.terms(&w, &q));
     println!("inertia terms: {terms} allocations for {points} mass points");
@@ -100,7 +102,10 @@ fn step_work_does_not_allocate_per_point_block_or_group() {
     };
     let (short, long) = (tree_allocations(10), tree_allocations(80));
     println!("wake tree: {short} allocations for 10 rows, {long} for 80");
-    assert_eq!(short, long, "the wake tree's allocations grow with its rings");
+    assert_eq!(
+        short, long,
+        "the wake tree's allocations grow with its rings"
+    );
 
     // far-field sums: the same allocations for 64 and 2,048 target points
     let wakes = [wake(80, 24)];

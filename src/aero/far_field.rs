@@ -77,11 +77,8 @@ impl RingTree {
             let (v, s) = part.patches.sizes();
             (verts, segs) = (verts + v, segs + s);
         }
-        t.patches.reserve(
-            parts.iter().map(|p| p.patches.len()).sum(),
-            verts,
-            segs,
-        );
+        t.patches
+            .reserve(parts.iter().map(|p| p.patches.len()).sum(), verts, segs);
         t.nodes.reserve(parts.iter().map(|p| p.nodes.len()).sum());
         t.roots.reserve(parts.len());
         for part in parts {
@@ -361,7 +358,8 @@ fn compact_groups(points: &[Vec3]) -> (Vec<usize>, Vec<usize>) {
     // halving leaves groups of more than MAX_POINTS / 2 points, and a stack of at most one pending half per level
     let mut bounds = Vec::with_capacity(2 * points.len().div_ceil(MAX_POINTS) + 1);
     bounds.push(0);
-    let mut stack = Vec::with_capacity(2 * (usize::BITS - points.len().leading_zeros()) as usize + 2);
+    let mut stack =
+        Vec::with_capacity(2 * (usize::BITS - points.len().leading_zeros()) as usize + 2);
     stack.push((0, points.len()));
     while let Some((a, b)) = stack.pop() {
         if b - a <= MAX_POINTS {

@@ -60,7 +60,8 @@ mod tests {
     #[test]
     fn points_are_stored_in_order() {
         let mut j = PointJacobians::with_capacity(2, 2);
-        j.push_zeroed().copy_from_slice(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        j.push_zeroed()
+            .copy_from_slice(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
         j.push_zeroed()[5] = 7.0;
         assert_eq!(j.len(), 2);
         assert_eq!(&j[0], &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
