@@ -167,6 +167,9 @@ pub struct AeroelasticCase {
     pub tips: Vec<u32>,
     /// Wake rows kept in time runs.
     pub wake_rows: usize,
+    /// Fraction of its first step's travel by which the newest wake row moves (see
+    /// `aero::SolverSettings::shed_fraction`), in time runs.
+    pub shed_fraction: f64,
 }
 
 fn vec3(a: [f64; 3]) -> Vec3 {
@@ -457,6 +460,10 @@ impl AeroelasticCase {
         if wake_rows < 2 {
             return Err(check.cfg("time.wake_rows", "at least 2".into()));
         }
+        let shed_fraction = raw.time.as_ref().map_or(0.0, |t| t.shed_fraction);
+        if !(0.0..=1.0).contains(&shed_fraction) {
+            return Err(check.cfg("time.shed_fraction", "must be in [0, 1]".into()));
+        }
         let controls = check.controls(&raw.control)?;
         let gusts = check.gusts(&raw.gust)?;
         let rom_path = match rom {
@@ -491,6 +498,7 @@ impl AeroelasticCase {
             gusts,
             tips: raw.tips.clone(),
             wake_rows,
+            shed_fraction,
             aero,
         })
     }
@@ -588,6 +596,7 @@ impl AeroelasticCase {
             max_wake_rows: self.wake_rows,
             far_field_theta: self.aero.numerics.far_field_theta,
             solve_tolerance: 1e-13,
+            shed_fraction: self.shed_fraction,
             ..Default::default()
         };
         let ac = Aircraft {

@@ -129,6 +129,8 @@ pub(crate) struct RawTime {
     pub(crate) dt_s: Option<f64>,
     #[serde(default = "wake_rows")]
     pub(crate) wake_rows: usize,
+    #[serde(default)]
+    pub(crate) shed_fraction: f64,
     #[serde(default = "sub_iter")]
     pub(crate) max_subiterations: usize,
     #[serde(default = "sub_tol")]
