@@ -4,8 +4,8 @@
 //!
 //! Checks (the figures seen here are in the README's flight table):
 //! 1. time-step convergence and energy bookkeeping, DARPA gust of 0.5 m/s over its first 2 s (the tip peak is at
-//!    about 1.6 s): halving dt (the wake panel length with it, the wake kept 12 m long) changes the peak tip
-//!    deflection by less than 2 % and the pitch history by less than 0.1 deg; over each run the change of kinetic,
+//!    about 1.6 s): halving the case file's dt (the wake panel length with it, the wake kept 12 m long) changes the
+//!    peak tip deflection by less than 2 % and the pitch history by less than 0.1 deg; over each run the change of kinetic,
 //!    strain and gravitational energy equals the work of the aerodynamic loads, thrust and damping to 1 % of the
 //!    aerodynamic work (seen: about 1e-10, rounding), the residual no larger at dt/2 (or at that rounding floor);
 //! 2. against the reference study's gust histories (sec. 5.3): the dynamic tip deflection of the 0.5 m/s gust, about
@@ -62,6 +62,15 @@ fn case(name: &str, duration_s: f64, dt_s: f64) -> AeroelasticCase {
     c
 }
 
+/// The time step [s] of a bundled flight case's file.
+fn case_dt(name: &str) -> f64 {
+    AeroelasticCase::from_file(&root().join("bdf-examples/flight").join(name), None)
+        .unwrap()
+        .time
+        .expect("a time table")
+        .dt_s
+}
+
 fn fly(case: &AeroelasticCase) -> TimeRecord {
     fly_on(case, rom())
 }
@@ -111,7 +120,8 @@ fn dynamic_tip(rows: &[HistoryRow]) -> f64 {
 
 #[test]
 fn gust_response_converges_in_the_time_step_and_matches_the_reference_study() {
-    let dt = 0.00625;
+    // the case file's own time step (and shed fraction), against half of it
+    let dt = case_dt("xhale_darpa_0p5.toml");
     let coarse = fly(&case("xhale_darpa_0p5.toml", 2.0, dt));
     let fine = fly(&case("xhale_darpa_0p5.toml", 2.0, 0.5 * dt));
     let (p1, p2) = (peak_tip(&coarse.rows), peak_tip(&fine.rows));
@@ -162,8 +172,10 @@ fn two_metre_per_second_gust_against_the_reference_study() {
     let rec = fly(&case("xhale_darpa_2.toml", 2.0, 0.00625));
     let total = peak_tip(&rec.rows) / 3.0;
     println!(
-        "DARPA 2 m/s: total tip deflection {:.1} % of the half span (reference study: about 30 %), dynamic {:.4} m",
+        "DARPA 2 m/s: total tip deflection {:.2} % of the half span (reference study: about 30 %: {:+.1} %), dynamic \
+         {:.4} m",
         100.0 * total,
+        100.0 * (total / 0.30 - 1.0),
         dynamic_tip(&rec.rows)
     );
     assert!(
@@ -343,7 +355,9 @@ fn theodorsen_lag_at_small_reduced_frequency() {
 
 #[test]
 fn rigid_aircraft_phugoid_and_short_period() {
-    let dt = 0.025;
+    // the case file's time step and shed fraction (at twice that step, 25 ms or two chords of travel, the shed
+    // fraction of 0.5 makes the circulation lead: damping 0.0134 against the quasi-steady 0.0091)
+    let dt = case_dt("xhale_tails_symmetric.toml");
     let mut c = case("xhale_tails_symmetric.toml", 16.0, dt);
     c.rigid = true;
     for ci in &mut c.controls {
@@ -659,4 +673,31 @@ fn a_diverging_flight_stops_with_its_history() {
     let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
     assert!(history.lines().count() >= 2, "the history so far is kept");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_shed_fraction_outside_0_to_1_is_refused_by_its_key() {
+    let text =
+        std::fs::read_to_string(root().join("bdf-examples/flight/xhale_darpa_0p5.toml")).unwrap();
+    let aero = root().join("bdf-examples/aero/xhale_flight.toml");
+    let dir = std::env::temp_dir().join(format!("flexrom-shed-fraction-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let relative = "aero = \"../aero/xhale_flight.toml\"";
+    assert!(text.contains(relative) && text.contains("shed_fraction = 0.5"));
+    for bad in ["1.5", "-0.1", "nan"] {
+        let p = dir.join("case.toml");
+        let t = text
+            .replace(relative, &format!("aero = {:?}", aero.to_str().unwrap()))
+            .replace("shed_fraction = 0.5", &format!("shed_fraction = {bad}"));
+        std::fs::write(&p, t).unwrap();
+        let err = AeroelasticCase::from_file(&p, None)
+            .err()
+            .unwrap_or_else(|| panic!("shed_fraction = {bad} was accepted"))
+            .to_string();
+        assert!(
+            err.contains("time.shed_fraction"),
+            "shed_fraction = {bad}: {err}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }
