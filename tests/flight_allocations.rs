@@ -12,10 +12,7 @@ use flexrom::aero::far_field::{RingTree, add_velocities};
 use flexrom::aero::wake::SurfaceWake;
 use flexrom::flight::FreeFlexibleBody;
 use flexrom::math::Vec3;
-use flexrom::model::Model;
-use flexrom::rom::model::{Provenance, StiffnessForm};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 mod rom_common;
@@ -71,16 +68,8 @@ fn wake(rows: usize, n_span: usize) -> SurfaceWake {
 #[test]
 fn step_work_does_not_allocate_per_point_block_or_group() {
     // inertia terms of a ROM with CONM2s (rotary inertia) and lumped beam masses
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("bdf-examples/cantilever.bdf");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let masses = "CONM2,900,1,,2.0,0.,0.,0.,,+CF\n+CF,0.02,0.,0.05,0.,0.,0.06\n\
-                  CONM2,901,21,,0.3,0.,0.,-0.05,,+CP\n+CP,0.004,0.,0.002,0.,0.,0.003\nENDDATA";
-    let text = text.replacen("\nENDDATA", &format!("\n{masses}"), 1);
-    let deck = flexrom::bdf::parse_str(&text, "cantilever_with_masses.bdf").unwrap();
-    let model = Model::from_deck(&deck).unwrap();
-    let c = rom_common::clamped(&model, 1, 4);
-    let prov = Provenance::new(vec!["cantilever_with_masses".into()], Some(1), 2.0, 21);
-    let (rom, _) = rom_common::fit(&c, prov, StiffnessForm::Energy);
+    let model = rom_common::cantilever_with_masses();
+    let rom = rom_common::cantilever_with_masses_rom(&model, 4);
     let body = FreeFlexibleBody::new(&rom);
     let inertia = body.inertia();
     let points = inertia.masses().len();

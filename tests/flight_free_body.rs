@@ -29,30 +29,18 @@ use flexrom::fe::structure::{Structure, StructureOptions};
 use flexrom::flight::{FlightState, FreeFlexibleBody};
 use flexrom::math::{UnitQuaternion, Vec3};
 use flexrom::model::Model;
-use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
-use std::path::PathBuf;
+use flexrom::rom::model::ReducedModel;
 
 mod rom_common;
 
 const MODES: usize = 4;
 
 fn model() -> Model {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("bdf-examples/cantilever.bdf");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let masses = "CONM2,900,1,,2.0,0.,0.,0.,,+CF\n+CF,0.02,0.,0.05,0.,0.,0.06\n\
-                  CONM2,901,21,,0.3,0.,0.,-0.05,,+CP\n+CP,0.004,0.,0.002,0.,0.,0.003\nENDDATA";
-    assert!(text.contains("\nENDDATA"), "the deck ends with ENDDATA");
-    let text = text.replacen("\nENDDATA", &format!("\n{masses}"), 1);
-    let deck = flexrom::bdf::parse_str(&text, "cantilever_with_masses.bdf").unwrap();
-    Model::from_deck(&deck).unwrap()
+    rom_common::cantilever_with_masses()
 }
 
 fn rom(model: &Model) -> ReducedModel {
-    let c = rom_common::clamped(model, 1, MODES);
-    let prov = Provenance::new(vec!["cantilever_with_masses".into()], Some(1), 2.0, 21);
-    let (rom, summary) = rom_common::fit(&c, prov, StiffnessForm::Energy);
-    assert!(summary.failures.is_empty(), "{:?}", summary.failures);
-    rom
+    rom_common::cantilever_with_masses_rom(model, MODES)
 }
 
 #[test]

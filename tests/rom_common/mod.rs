@@ -73,3 +73,27 @@ pub fn xhale_deck(file: &str, nmodes: usize) -> ReducedModel {
     assert!(summary.failures.is_empty(), "{:?}", summary.failures);
     rom
 }
+
+/// `bdf-examples/cantilever.bdf` (2 m aluminium strip, clamped by SPC 1) with a 2 kg "fuselage" CONM2 with
+/// inertia at the root and a 0.3 kg "pod" CONM2 with inertia 0.05 m below the tip: a free-flying body with
+/// rotary inertia and offset masses for the flight tests.
+pub fn cantilever_with_masses() -> Model {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("bdf-examples/cantilever.bdf")).unwrap();
+    let masses = "CONM2,900,1,,2.0,0.,0.,0.,,+CF\n+CF,0.02,0.,0.05,0.,0.,0.06\n\
+                  CONM2,901,21,,0.3,0.,0.,-0.05,,+CP\n+CP,0.004,0.,0.002,0.,0.,0.003\nENDDATA";
+    assert!(text.contains("\nENDDATA"), "the deck ends with ENDDATA");
+    let text = text.replacen("\nENDDATA", &format!("\n{masses}"), 1);
+    let deck = flexrom::bdf::parse_str(&text, "cantilever_with_masses.bdf").unwrap();
+    Model::from_deck(&deck).unwrap()
+}
+
+/// The ROM of [`cantilever_with_masses`] with its lowest `nmodes` clamped modes, strain-energy form; the fit
+/// must have no failed load case.
+pub fn cantilever_with_masses_rom(model: &Model, nmodes: usize) -> ReducedModel {
+    let c = clamped(model, 1, nmodes);
+    let prov = Provenance::new(vec!["cantilever_with_masses".into()], Some(1), 2.0, 21);
+    let (rom, summary) = fit(&c, prov, StiffnessForm::Energy);
+    assert!(summary.failures.is_empty(), "{:?}", summary.failures);
+    rom
+}
