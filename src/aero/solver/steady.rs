@@ -40,9 +40,11 @@ impl UvlmSolver {
 
     /// Steady solution as the state of the time-marching solver after a long steady flight with time step `dt`
     /// [s]: the wake is `max_wake_rows` ring rows shed every `dt` and carried by the air (the newest row of zero
-    /// length on the trailing-edge ring's rear segment, as `step` leaves it), every row carrying the
-    /// trailing-edge circulation. Solved as one steady system (equal rings in a row are one long ring), so a
-    /// later `step` in the same flow continues without a starting transient.
+    /// length on the trailing-edge ring's rear segment, as `step` leaves it with a shed fraction of 0), every row
+    /// carrying the trailing-edge circulation. Solved as one steady system (equal rings in a row are one long
+    /// ring), so a later `step` in the same flow continues without a starting transient. With another shed
+    /// fraction f the rows behind the first lag by f U dt after one step; their shed segments carry nothing in a
+    /// steady flow (equal circulations), so only the wake's far end moves, by f U dt.
     pub fn solve_steady_start(
         &mut self,
         state: &SurfaceState,
