@@ -140,9 +140,11 @@ impl Polar {
         }
     }
 
-    /// The angle [rad] on the rising branch where cl(alpha, re) = `cl` (clamped to the branch ends).
+    /// The angle [rad] on the rising branch where cl(alpha, re) = `cl` (clamped to the branch ends). At a fixed
+    /// Reynolds number the coefficient is linear between the angles of the two curves it blends: the search
+    /// halves the bracket at those angles until none is left inside, then solves the linear piece.
     pub fn alpha_for_cl(&self, cl: f64, re: f64) -> f64 {
-        let (i, _, _) = self.bracket(re);
+        let (i, j, _) = self.bracket(re);
         let c = &self.curves[i];
         let kmax = (0..c.cl.len())
             .max_by(|&a, &b| c.cl[a].total_cmp(&c.cl[b]))
@@ -151,21 +153,28 @@ impl Polar {
             .min_by(|&a, &b| c.cl[a].total_cmp(&c.cl[b]))
             .unwrap_or(0);
         let (mut lo, mut hi) = (c.alpha[kmin], c.alpha[kmax]);
-        if cl <= self.at(lo, re).cl {
+        let (mut cl_lo, mut cl_hi) = (self.at(lo, re).cl, self.at(hi, re).cl);
+        if cl <= cl_lo {
             return lo;
         }
-        if cl >= self.at(hi, re).cl {
+        if cl >= cl_hi {
             return hi;
         }
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if self.at(mid, re).cl < cl {
-                lo = mid
+        // the middle one of a curve's angles strictly inside (lo, hi)
+        let inside = |c: &Curve, lo: f64, hi: f64| {
+            let a = c.alpha.partition_point(|&x| x <= lo);
+            let b = c.alpha.partition_point(|&x| x < hi);
+            (a < b).then(|| c.alpha[(a + b) / 2])
+        };
+        while let Some(mid) = inside(c, lo, hi).or_else(|| inside(&self.curves[j], lo, hi)) {
+            let cl_mid = self.at(mid, re).cl;
+            if cl_mid < cl {
+                (lo, cl_lo) = (mid, cl_mid);
             } else {
-                hi = mid
+                (hi, cl_hi) = (mid, cl_mid);
             }
         }
-        0.5 * (lo + hi)
+        lo + (cl - cl_lo) / (cl_hi - cl_lo) * (hi - lo)
     }
 }
 
@@ -196,6 +205,30 @@ mod tests {
         assert!((c.cl - 0.65).abs() < 1e-12 && (c.cd - 0.025).abs() < 1e-12);
         let a = p.alpha_for_cl(0.6, 1e5);
         assert!((a.to_degrees() - 5.0).abs() < 1e-9);
+    }
+
+    /// Two curves with different angles, blended at Reynolds numbers between them: the inverse returns an angle
+    /// whose coefficient is the one asked for (to rounding), and the branch ends beyond its range.
+    #[test]
+    fn inverse_between_curves_with_different_angles() {
+        let text = "alpha_deg,reynolds,cl,cd,cm\n\
+                    -4,1e5,-0.2,0.02,0\n0,1e5,0.2,0.01,0\n3,1e5,0.55,0.012,0\n8,1e5,1.0,0.02,0\n12,1e5,0.8,0.05,0\n\
+                    -6,3e5,-0.3,0.02,0\n1,3e5,0.4,0.01,0\n5,3e5,0.85,0.012,0\n9,3e5,1.2,0.02,0\n14,3e5,0.9,0.06,0\n";
+        let p = Polar::from_csv_text(text).unwrap();
+        for re in [1e5, 1.3e5, 2e5, 2.9e5] {
+            let (lo, hi) = (p.alpha_for_cl(-10.0, re), p.alpha_for_cl(10.0, re));
+            assert_eq!((lo.to_degrees(), hi.to_degrees()), (-4.0, 8.0));
+            for k in 1..40 {
+                let cl = p.at(lo, re).cl + (p.at(hi, re).cl - p.at(lo, re).cl) * k as f64 / 40.0;
+                let a = p.alpha_for_cl(cl, re);
+                assert!((lo..=hi).contains(&a));
+                assert!(
+                    (p.at(a, re).cl - cl).abs() < 1e-13,
+                    "re {re}, cl {cl}: {}",
+                    p.at(a, re).cl
+                );
+            }
+        }
     }
 
     #[test]

@@ -23,7 +23,8 @@ use super::field_rows::FieldRows;
 use super::point_jacobians::PointJacobians;
 use crate::math::{Mat3, Vec3, skew};
 use crate::rom::model::ReducedModel;
-use faer::Mat;
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Col, Mat, Par};
 
 /// One mass point of the inertia model.
 #[derive(Debug, Clone)]
@@ -205,72 +206,109 @@ impl InertiaModel {
         out
     }
 
-    /// M(q) and h(w, q) at the generalized speeds `w` = [V, Omega, qdot] and coordinates `q`.
+    /// M(q) and h(w, q) at the generalized speeds `w` = [V, Omega, qdot] and coordinates `q`: the sums over the
+    /// points as products of the stacked partial-velocity rows, M = Bt^T (m Bt) + C^T (J C) and
+    /// h = Bt^T (m c) + C^T (J (dB/dt) qdot) + [0, Omega x J omega, 0].
     pub fn terms(&self, w: &[f64], q: &[f64]) -> InertiaTerms {
         let (n, m) = (self.dofs(), self.m);
         let v_b = Vec3::new(w[0], w[1], w[2]);
         let om = Vec3::new(w[3], w[4], w[5]);
         let qdot = &w[6..];
         let kin = self.kinematics(q, qdot);
-        let mut mass = Mat::<f64>::zeros(n, n);
+        let np = self.points.len();
+        let nr = kin.rotation_jacobian.len();
+        // Bt_k of every point (3 rows each), the same rows times m_k, and m_k c_k
+        let mut bt = Mat::<f64>::zeros(3 * np, n);
+        let mut mbt = Mat::<f64>::zeros(3 * np, n);
+        let mut mc = Col::<f64>::zeros(3 * np);
+        // C_k of the points with rotary inertia, J_k C_k, and J_k (dB_k/dt) qdot
+        let mut cr = Mat::<f64>::zeros(3 * nr, n);
+        let mut jcr = Mat::<f64>::zeros(3 * nr, n);
+        let mut jg = Col::<f64>::zeros(3 * nr);
         let mut h = vec![0.0; n];
-        // the partial-velocity rows of one point, and the rotation rows C_k of one point with rotary inertia
-        let mut bt = vec![0.0; 3 * n];
-        let mut cr = vec![0.0; 3 * n];
         for (k, p) in self.points.iter().enumerate() {
-            self.partials(&kin, k, &mut bt);
             let pk = kin.position[k];
-            let pdot = mat3m_vec(&kin.jacobian[k], qdot, m);
+            let a = &kin.jacobian[k];
+            let s = skew(&pk);
+            let pdot = mat3m_vec(a, qdot, m);
             let c = om.cross(&v_b)
                 + om.cross(&om.cross(&pk))
                 + 2.0 * om.cross(&pdot)
                 + kin.jacobian_rate_qdot[k];
             for i in 0..3 {
-                let row = &bt[i * n..(i + 1) * n];
-                for a in 0..n {
-                    if row[a] == 0.0 {
-                        continue;
-                    }
-                    let ra = p.mass * row[a];
-                    h[a] += ra * c[i];
-                    for b in 0..n {
-                        mass[(a, b)] += ra * row[b];
-                    }
+                let r = 3 * k + i;
+                bt[(r, i)] = 1.0;
+                mbt[(r, i)] = p.mass;
+                for j in 0..3 {
+                    bt[(r, 3 + j)] = -s[(i, j)];
+                    mbt[(r, 3 + j)] = -p.mass * s[(i, j)];
                 }
+                for (col, &x) in a[i * m..(i + 1) * m].iter().enumerate() {
+                    bt[(r, 6 + col)] = x;
+                    mbt[(r, 6 + col)] = p.mass * x;
+                }
+                mc[r] = p.mass * c[i];
             }
             if let Some((index, gb)) = &kin.rotation[k] {
                 let bmat = &kin.rotation_jacobian[*index];
-                // C_k = [0, I, B_k]
-                for (i, r) in cr.chunks_exact_mut(n).enumerate() {
-                    r[..6].fill(0.0);
-                    r[3 + i] = 1.0;
-                    r[6..].copy_from_slice(&bmat[i * m..(i + 1) * m]);
-                }
-                let cr: [&[f64]; 3] = std::array::from_fn(|i| &cr[i * n..(i + 1) * n]);
                 let omega_k = om + mat3m_vec(bmat, qdot, m);
-                let jg = p.inertia * gb;
                 let gyro = om.cross(&(p.inertia * omega_k));
+                let g = p.inertia * gb;
+                for i in 0..3 {
+                    let r = 3 * index + i;
+                    cr[(r, 3 + i)] = 1.0;
+                    for col in 0..m {
+                        cr[(r, 6 + col)] = bmat[i * m + col];
+                    }
+                    jg[r] = g[i];
+                    h[3 + i] += gyro[i];
+                }
                 for i in 0..3 {
                     for j in 0..3 {
                         let jij = p.inertia[(i, j)];
-                        if jij == 0.0 {
-                            continue;
-                        }
-                        for a in 0..n {
-                            if cr[i][a] == 0.0 {
-                                continue;
-                            }
-                            for b in 0..n {
-                                mass[(a, b)] += cr[i][a] * jij * cr[j][b];
-                            }
+                        for col in 3..n {
+                            jcr[(3 * index + i, col)] += jij * cr[(3 * index + j, col)];
                         }
                     }
-                    for a in 0..n {
-                        h[a] += cr[i][a] * jg[i];
-                    }
-                    h[3 + i] += gyro[i];
                 }
             }
+        }
+        let mut mass = Mat::<f64>::zeros(n, n);
+        matmul(
+            mass.as_mut(),
+            Accum::Replace,
+            bt.transpose(),
+            mbt.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        matmul(
+            mass.as_mut(),
+            Accum::Add,
+            cr.transpose(),
+            jcr.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        let mut hc = Col::<f64>::zeros(n);
+        matmul(
+            hc.as_mut(),
+            Accum::Replace,
+            bt.transpose(),
+            mc.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        matmul(
+            hc.as_mut(),
+            Accum::Add,
+            cr.transpose(),
+            jg.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        for (a, x) in h.iter_mut().enumerate() {
+            *x += hc[a];
         }
         InertiaTerms {
             mass,
