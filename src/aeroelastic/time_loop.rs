@@ -9,6 +9,9 @@
 //! circulations solved at t_n+1) and map its loads back, Q1'. If |Q1' - Q1| > rtol |Q1'| + atol, relax
 //! Q1 += omega (Q1' - Q1) with Aitken's dynamic factor and repeat the step from t_n. Converged sub-iterations
 //! make the scheme implicit in the loads, which keeps light structures with a large aerodynamic added mass stable.
+//! The structure's terms at t_n+1 that do not depend on the loads (mass matrix, inertial, gravity and elastic
+//! forces: the next step's first Runge-Kutta stage) are computed beside the lattice step, and used when that
+//! state is accepted.
 //!
 //! Checks every step: a non-finite number or a modal coordinate beyond `range_factor` times the ROM's fitted range
 //! stops the run with [`AeroelasticError::Diverged`] naming the quantity and the step. The work of the
@@ -22,7 +25,7 @@ use crate::aeroelastic::controls::{ControlInput, deflections};
 use crate::aeroelastic::model::{AeroLoads, Aircraft};
 use crate::aeroelastic::steady::SteadyPoint;
 use crate::aeroelastic::surfaces::LatticeState;
-use crate::flight::{FlightState, MotionError};
+use crate::flight::{FirstStage, FlightState, MotionError};
 use crate::math::Vec3;
 use std::time::Instant;
 
@@ -107,6 +110,8 @@ pub struct Simulation<'a, 'r> {
     lattice: LatticeState,
     deflection: Vec<f64>,
     previous_force: Option<Vec<f64>>,
+    /// The first Runge-Kutta stage of the next step, prepared beside the lattice step for the accepted state.
+    next_first: Option<FirstStage>,
     options: CoupledOptions,
     steps: usize,
     unconverged: usize,
@@ -150,6 +155,7 @@ impl<'a, 'r> Simulation<'a, 'r> {
             loads: point.loads,
             lattice: point.lattice,
             previous_force: None,
+            next_first: None,
             options,
             steps: 0,
             unconverged: 0,
@@ -299,13 +305,17 @@ impl<'a, 'r> Simulation<'a, 'r> {
         let mut r_prev: Option<Vec<f64>> = None;
         let weights = [1.0, 2.0, 2.0, 1.0];
         // the first Runge-Kutta stage (at t_n, with Q_n) is the same in every sub-iteration
-        let mut first = None;
+        let mut first = self.next_first.take();
         // stage powers of the aerodynamic force, thrust and damping
         let mut stage_power = [[0.0f64; 3]; 4];
         for k in 0..opt.max_subiterations.max(1) {
             // structure over the step with the current load estimate
             let clock = Instant::now();
-            let mut stage = if first.is_some() { 1 } else { 0 };
+            let mut stage = if first.as_ref().is_some_and(FirstStage::has_rates) {
+                1
+            } else {
+                0
+            };
             let thrust = &self.thrust_n;
             let qa0r = &qa0;
             let qa1r = &qa1;
@@ -364,8 +374,14 @@ impl<'a, 'r> Simulation<'a, 'r> {
                 wind_g: self.wind_g,
                 gusts: &self.gusts,
             };
+            // the next step's first stage (state-only terms at s1) beside the lattice step
             let clock = Instant::now();
-            let panel = self.solver.step(&ls1.surfaces, &air, dt)?;
+            let solver = &mut self.solver;
+            let (panel, prepared) = rayon::join(
+                || solver.step(&ls1.surfaces, &air, dt),
+                || ac.body.first_stage(&s1).ok(),
+            );
+            let panel = panel?;
             self.timing.lattice_s += clock.elapsed().as_secs_f64();
             let clock = Instant::now();
             let loads1 = ac.aero_loads(self.solver.lattice(), &ls1, panel, &air, t1);
@@ -395,6 +411,7 @@ impl<'a, 'r> Simulation<'a, 'r> {
                 self.work.thrust_j += power[1] * dt;
                 self.work.damping_j += power[2] * dt;
                 self.previous_force = Some(qa0);
+                self.next_first = prepared;
                 self.state = s1;
                 self.loads = loads1;
                 self.lattice = ls1;

@@ -88,10 +88,38 @@ struct Rates {
     q: Vec<f64>,
 }
 
-/// The rates at the start of a Runge-Kutta step, kept for a retry of the step (see
-/// [`FreeFlexibleBody::step_rk4_reusing`]).
-#[derive(Debug, Clone)]
-pub struct FirstStage(Rates);
+/// The start of a Runge-Kutta step, kept for a retry of the step or prepared ahead of it (see
+/// [`FreeFlexibleBody::step_rk4_reusing`]): the first stage's rates, or the part of them that depends on the state
+/// alone ([`FreeFlexibleBody::first_stage`]).
+#[derive(Debug)]
+pub struct FirstStage(FirstKind);
+
+impl FirstStage {
+    /// True when it holds the first stage's rates (a retry calls no applied force for that stage).
+    pub fn has_rates(&self) -> bool {
+        matches!(self.0, FirstKind::Rates(_))
+    }
+}
+
+#[derive(Debug)]
+enum FirstKind {
+    Rates(Rates),
+    Inertia(Box<StateTerms>),
+}
+
+/// The parts of the accelerations at one state that do not depend on the applied force: the unbalanced force's
+/// gravity, inertial and elastic parts [N, N m, modal] and the factored mass matrix of the integrated block.
+#[derive(Debug)]
+struct StateTerms {
+    /// The state they belong to.
+    state: FlightState,
+    gravity: Vec<f64>,
+    inertial: Vec<f64>,
+    elastic: Vec<f64>,
+    /// First and one past the last integrated DOF.
+    block: (usize, usize),
+    llt: faer::linalg::solvers::Llt<f64>,
+}
 
 /// Energy and momenta of a state (no aerodynamic state).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -177,6 +205,39 @@ impl<'r> FreeFlexibleBody<'r> {
         Ok(())
     }
 
+    /// Gravity on every mass point, the inertial forces h(w, q) and the elastic force K(q) at `s` as generalized
+    /// forces [N, N m, modal], with M(q) and the point kinematics.
+    fn state_forces(&self, s: &FlightState) -> (Vec<f64>, super::inertia::InertiaTerms, Vec<f64>) {
+        let n = self.inertia.dofs();
+        let w = s.speeds();
+        let terms = self.inertia.terms(&w, &s.q);
+        let mut gravity = vec![0.0; n];
+        if self.gravity_g.norm() > 0.0 {
+            let g_b = s.rot_g_from_b.inverse() * self.gravity_g;
+            let f: Vec<Vec3> = self.inertia.masses().iter().map(|m| g_b * *m).collect();
+            gravity = self.inertia.point_forces(&terms.points, &f);
+        }
+        let (k, _) = self.rom.elastic_force(&s.q, self.form);
+        (gravity, terms, k)
+    }
+
+    /// gravity + q_applied - inertial - [0, 0, elastic] (`q_applied` none or n entries).
+    fn unbalanced(
+        gravity: &[f64],
+        inertial: &[f64],
+        elastic: &[f64],
+        q_applied: &[f64],
+    ) -> Vec<f64> {
+        let mut rhs = gravity.to_vec();
+        for (a, r) in rhs.iter_mut().enumerate() {
+            *r += q_applied.get(a).copied().unwrap_or(0.0) - inertial[a];
+        }
+        for (p, kp) in elastic.iter().enumerate() {
+            rhs[6 + p] -= kp;
+        }
+        rhs
+    }
+
     /// The unbalanced generalized force at `s` [N, N m, modal]: `q_applied` (n entries, or none) plus gravity on
     /// every mass point, minus the inertial forces h(w, q) and the elastic force [0, 0, K(q)]; with the mass matrix
     /// M(q) that the accelerations need. Zero in a steady state (trim).
@@ -185,34 +246,17 @@ impl<'r> FreeFlexibleBody<'r> {
         s: &FlightState,
         q_applied: &[f64],
     ) -> Result<(Vec<f64>, faer::Mat<f64>), MotionError> {
-        let n = self.inertia.dofs();
         self.check_sizes(s, q_applied)?;
-        let w = s.speeds();
-        let terms = self.inertia.terms(&w, &s.q);
-        let mut rhs = vec![0.0; n];
-        if self.gravity_g.norm() > 0.0 {
-            let g_b = s.rot_g_from_b.inverse() * self.gravity_g;
-            let f: Vec<Vec3> = self.inertia.masses().iter().map(|m| g_b * *m).collect();
-            rhs = self.inertia.point_forces(&terms.points, &f);
-        }
-        let (k, _) = self.rom.elastic_force(&s.q, self.form);
-        for a in 0..n {
-            rhs[a] += q_applied.get(a).copied().unwrap_or(0.0) - terms.inertial[a];
-        }
-        for (p, kp) in k.iter().enumerate() {
-            rhs[6 + p] -= kp;
-        }
+        let (gravity, terms, k) = self.state_forces(s);
+        let rhs = Self::unbalanced(&gravity, &terms.inertial, &k, q_applied);
         Ok((rhs, terms.mass))
     }
 
-    /// Generalized accelerations wdot at `s` with the extra generalized force `q_applied` (n, may be empty).
-    pub fn accelerations(
-        &self,
-        s: &FlightState,
-        q_applied: &[f64],
-    ) -> Result<Vec<f64>, MotionError> {
+    /// The state-only parts of the accelerations at `s`, the mass matrix factored.
+    fn state_terms(&self, s: &FlightState) -> Result<StateTerms, MotionError> {
+        self.check_sizes(s, &[])?;
         let n = self.inertia.dofs();
-        let (rhs, mass) = self.unbalanced_force(s, q_applied)?;
+        let (gravity, terms, elastic) = self.state_forces(s);
         // clamped: the elastic block alone, the rigid accelerations zero; rigid: the rigid block alone
         let (first, end) = match (self.clamped, self.rigid) {
             (true, _) => (6, n),
@@ -220,12 +264,35 @@ impl<'r> FreeFlexibleBody<'r> {
             (false, false) => (0, n),
         };
         let k = end - first;
-        let block = mass.as_ref().submatrix(first, first, k, k);
-        let llt = block
+        let llt = terms
+            .mass
+            .as_ref()
+            .submatrix(first, first, k, k)
             .llt(faer::Side::Lower)
             .map_err(|_| MotionError::MassMatrix { t_s: s.t_s })?;
-        let x = llt.solve(Col::<f64>::from_fn(k, |i| rhs[first + i]));
-        let out: Vec<f64> = (0..n)
+        Ok(StateTerms {
+            state: s.clone(),
+            gravity,
+            inertial: terms.inertial,
+            elastic,
+            block: (first, end),
+            llt,
+        })
+    }
+
+    /// Generalized accelerations wdot from the state-only terms `st` and the extra generalized force `q_applied`.
+    fn accelerations_from(
+        &self,
+        st: &StateTerms,
+        q_applied: &[f64],
+    ) -> Result<Vec<f64>, MotionError> {
+        self.check_sizes(&st.state, q_applied)?;
+        let rhs = Self::unbalanced(&st.gravity, &st.inertial, &st.elastic, q_applied);
+        let (first, end) = st.block;
+        let x = st
+            .llt
+            .solve(Col::<f64>::from_fn(end - first, |i| rhs[first + i]));
+        let out: Vec<f64> = (0..self.inertia.dofs())
             .map(|i| {
                 if (first..end).contains(&i) {
                     x[i - first]
@@ -235,13 +302,42 @@ impl<'r> FreeFlexibleBody<'r> {
             })
             .collect();
         if out.iter().any(|v| !v.is_finite()) {
-            return Err(MotionError::NonFinite { t_s: s.t_s });
+            return Err(MotionError::NonFinite { t_s: st.state.t_s });
         }
         Ok(out)
     }
 
+    /// Generalized accelerations wdot at `s` with the extra generalized force `q_applied` (n, may be empty).
+    pub fn accelerations(
+        &self,
+        s: &FlightState,
+        q_applied: &[f64],
+    ) -> Result<Vec<f64>, MotionError> {
+        self.check_sizes(s, q_applied)?;
+        self.accelerations_from(&self.state_terms(s)?, q_applied)
+    }
+
+    /// The first stage of a Runge-Kutta step from `s`, prepared before its applied force is known (for example
+    /// beside the lattice solve that gives it): the mass matrix, gravity, inertial and elastic forces at `s`.
+    /// [`FreeFlexibleBody::step_rk4_reusing`] uses it for a step from the same state and ignores it otherwise.
+    pub fn first_stage(&self, s: &FlightState) -> Result<FirstStage, MotionError> {
+        Ok(FirstStage(FirstKind::Inertia(Box::new(
+            self.state_terms(s)?,
+        ))))
+    }
+
     fn rates(&self, s: &FlightState, q_applied: &[f64]) -> Result<Rates, MotionError> {
-        let wdot = self.accelerations(s, q_applied)?;
+        self.rates_from(s, &self.state_terms(s)?, q_applied)
+    }
+
+    /// The rates at `s` from its state-only terms `st` (of the same state).
+    fn rates_from(
+        &self,
+        s: &FlightState,
+        st: &StateTerms,
+        q_applied: &[f64],
+    ) -> Result<Rates, MotionError> {
+        let wdot = self.accelerations_from(st, q_applied)?;
         let om = Quaternion::new(0.0, s.omega_b.x, s.omega_b.y, s.omega_b.z);
         Ok(Rates {
             position: s.rot_g_from_b * s.velocity_b,
@@ -275,7 +371,9 @@ impl<'r> FreeFlexibleBody<'r> {
 
     /// [`FreeFlexibleBody::step_rk4_with`] that keeps the first stage's rates in `first` (computed when `None`) for
     /// a retry of the same step from the same state whose applied force differs only after the step's start
-    /// (a coupled step's sub-iterations): `applied` is then not called for the first stage.
+    /// (a coupled step's sub-iterations): `applied` is then not called for the first stage. A `first` from
+    /// [`FreeFlexibleBody::first_stage`] of the same state supplies the stage's state-only terms (`applied` is
+    /// called for the stage); one of another state is ignored.
     pub fn step_rk4_reusing(
         &self,
         s: &FlightState,
@@ -299,17 +397,21 @@ impl<'r> FreeFlexibleBody<'r> {
             }
             next
         };
+        let k1 = match first.take().map(|f| f.0) {
+            Some(FirstKind::Rates(k)) => k,
+            Some(FirstKind::Inertia(st)) if st.state == *s => {
+                let f = applied(s);
+                self.rates_from(s, &st, &f)?
+            }
+            _ => {
+                let f = applied(s);
+                self.rates(s, &f)?
+            }
+        };
+        *first = Some(FirstStage(FirstKind::Rates(k1.clone())));
         let mut rates = |st: &FlightState| {
             let f = applied(st);
             self.rates(st, &f)
-        };
-        let k1 = match first {
-            Some(f) => f.0.clone(),
-            None => {
-                let k = rates(s)?;
-                *first = Some(FirstStage(k.clone()));
-                k
-            }
         };
         let k2 = rates(&advance(s, &k1, 0.5 * dt))?;
         let k3 = rates(&advance(s, &k2, 0.5 * dt))?;
