@@ -119,7 +119,8 @@ fn short_case(dir: &Path, name: &str, duration_s: f64) -> PathBuf {
 }
 
 /// The maneuvers of `flexrom run` fly two at a time: each one's history is byte for byte the one `flexrom fly`
-/// gives for the same case and ROM alone (a short flight of two gust cases on a 2-mode ROM).
+/// gives for the same case and ROM alone (a short flight of two gust cases on a 2-mode ROM). A flight again into
+/// the same folder with other snapshot steps leaves only its own VTK snapshots there.
 #[test]
 fn maneuvers_flown_side_by_side_match_single_flights() {
     let cwd = std::env::temp_dir().join(format!("flexrom-run-lanes-{}", std::process::id()));
@@ -183,6 +184,43 @@ fn maneuvers_flown_side_by_side_match_single_flights() {
             lanes == single,
             "{name}: history differs from the single flight"
         );
+    }
+    // flown again into the same folder with other snapshot steps: only the new snapshots stay, the ones the
+    // collection lists (every 3 steps, then every 4 of the 8)
+    let alone = cwd.join("alone_xhale_darpa_2");
+    for (every, expected) in [(3, vec![0, 3, 6]), (4, vec![0, 4, 8])] {
+        let case = std::fs::read_to_string(&cases[0]).unwrap();
+        let again = cwd.join(format!("vtk_every_{every}.toml"));
+        let edited = case.replace("vtk_every = 40", &format!("vtk_every = {every}"));
+        assert_ne!(edited, case, "the case sets vtk_every");
+        std::fs::write(&again, edited).unwrap();
+        let f = Command::new(env!("CARGO_BIN_EXE_flexrom"))
+            .current_dir(&cwd)
+            .args([
+                "fly",
+                &again.display().to_string(),
+                "--rom",
+                "results/rom.json",
+                "--out",
+            ])
+            .arg(&alone)
+            .output()
+            .expect("fly");
+        assert!(f.status.success(), "{}", text(&f.stderr));
+        let mut snapshots: Vec<String> = std::fs::read_dir(&alone)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with("lattice_") && n.ends_with(".vtk"))
+            .collect();
+        snapshots.sort();
+        let names: Vec<String> = expected
+            .iter()
+            .map(|s| format!("lattice_{s:05}.vtk"))
+            .collect();
+        assert_eq!(snapshots, names, "every {every} steps");
+        let pvd = std::fs::read_to_string(alone.join("lattice.pvd")).unwrap();
+        assert_eq!(pvd.matches("<DataSet").count(), names.len());
+        assert!(names.iter().all(|n| pvd.contains(n.as_str())), "{pvd}");
     }
     std::fs::remove_dir_all(&cwd).ok();
 }

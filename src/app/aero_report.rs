@@ -81,10 +81,14 @@ pub fn write_outputs(
         .map_err(|e| anyhow::anyhow!("plot {}: {e}", p.display()))?;
         written.push(p);
     }
+    let mut snapshots = Vec::with_capacity(result.snapshots.len());
     for s in &result.snapshots {
-        let p = dir.join(format!("lattice_{:05}.vtk", s.step));
+        let name = format!("lattice_{:05}.vtk", s.step);
+        let p = dir.join(&name);
         write_atomic(&p, snapshot_vtk(s, &case.title).as_bytes())?;
         written.push(p);
+        snapshots.push(name);
     }
+    crate::output::remove_stale_series(dir, "lattice", "vtk", &snapshots)?;
     Ok(written)
 }

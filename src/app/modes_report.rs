@@ -209,6 +209,11 @@ pub fn write_mode_vtk(
         )
         .with_context(|| format!("cannot write {}", path.display()))?;
     }
+    let written: Vec<String> = (1..=shapes_basic.len())
+        .map(|j| format!("mode_{j:03}.vtk"))
+        .collect();
+    crate::output::remove_stale_series(dir, "mode", "vtk", &written)
+        .with_context(|| format!("cannot remove the earlier mode files in {}", dir.display()))?;
     Ok(())
 }
 

@@ -355,9 +355,21 @@ pub fn write_history(
         ));
     }
     pvd.push_str("</Collection>\n</VTKFile>\n");
+    let pvd_path = out.join("lattice.pvd");
     if !rec.vtk.is_empty() {
-        write_atomic(&out.join("lattice.pvd"), pvd.as_bytes())?;
+        write_atomic(&pvd_path, pvd.as_bytes())?;
+    } else if pvd_path.is_file() {
+        // no snapshots this time: an earlier run's collection would list files that are gone
+        std::fs::remove_file(&pvd_path)
+            .with_context(|| format!("cannot remove {}", pvd_path.display()))?;
     }
+    let written: Vec<String> = rec
+        .vtk
+        .iter()
+        .map(|(step, _)| format!("lattice_{step:05}.vtk"))
+        .collect();
+    crate::output::remove_stale_series(out, "lattice", "vtk", &written)
+        .with_context(|| format!("cannot remove the earlier snapshots in {}", out.display()))?;
     crate::app::progress::note(&format!(
         "{label}{} steps in {:.2} s (lattice {:.2} s, structure {:.2} s, coupling {:.2} s); work: aero {:.4e} J, thrust {:.4e} J, damping {:.4e} J",
         rec.steps,

@@ -32,6 +32,39 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     })
 }
 
+/// Remove from `dir` the files of a numbered series `{stem}_<digits>.{ext}` (VTK snapshots, mode files) whose
+/// names are not in `keep`: a rerun that writes other steps or fewer modes leaves no file of an earlier run beside
+/// its own. Other files are not touched; a missing `dir` removes nothing. Returns the number removed.
+pub fn remove_stale_series(
+    dir: &Path,
+    stem: &str,
+    ext: &str,
+    keep: &[String],
+) -> std::io::Result<usize> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(0),
+        Err(e) => return Err(e),
+    };
+    let mut removed = 0;
+    for entry in entries {
+        let entry = entry?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let number = name
+            .strip_prefix(stem)
+            .and_then(|r| r.strip_prefix('_'))
+            .and_then(|r| r.strip_suffix(ext))
+            .and_then(|r| r.strip_suffix('.'));
+        let in_series =
+            number.is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
+        if in_series && !keep.contains(&name) && entry.file_type()?.is_file() {
+            std::fs::remove_file(entry.path())?;
+            removed += 1;
+        }
+    }
+    Ok(removed)
+}
+
 /// Serialize `value` as pretty JSON and write it atomically.
 pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> std::io::Result<()> {
     let text = serde_json::to_string_pretty(value).map_err(std::io::Error::other)?;
@@ -54,6 +87,49 @@ mod tests {
             .filter_map(|e| e.ok())
             .collect();
         assert_eq!(leftovers.len(), 1, "no temporary file left behind");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A series rewritten with other steps: the earlier run's snapshots go, the new ones and every other file
+    /// (another stem, another extension, a name with more than digits) stay.
+    #[test]
+    fn stale_series_files_are_removed_and_nothing_else() {
+        let dir = std::env::temp_dir().join(format!("flexrom-series-{}", std::process::id()));
+        let names = [
+            "lattice_00000.vtk",
+            "lattice_00040.vtk",
+            "lattice_00080.vtk",
+            "lattice.pvd",
+            "lattice_00040.vtk.bak",
+            "lattice_final.vtk",
+            "lattice_.vtk",
+            "mode_001.vtk",
+            "history.csv",
+        ];
+        for n in names {
+            write_atomic(&dir.join(n), b"x").unwrap();
+        }
+        let keep = vec!["lattice_00000.vtk".to_string()];
+        assert_eq!(
+            remove_stale_series(&dir, "lattice", "vtk", &keep).unwrap(),
+            2
+        );
+        let mut left: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        left.sort();
+        let mut expected: Vec<&str> = names
+            .iter()
+            .copied()
+            .filter(|n| !["lattice_00040.vtk", "lattice_00080.vtk"].contains(n))
+            .collect();
+        expected.sort();
+        assert_eq!(left, expected);
+        assert_eq!(
+            remove_stale_series(&dir.join("absent"), "lattice", "vtk", &[]).unwrap(),
+            0
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
