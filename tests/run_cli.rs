@@ -186,9 +186,9 @@ fn maneuvers_flown_side_by_side_match_single_flights() {
         );
     }
     // flown again into the same folder with other snapshot steps: only the new snapshots stay, the ones the
-    // collection lists (every 3 steps, then every 4 of the 8)
+    // collection lists (every 3 steps, then every 4 of the 8, then none and no collection)
     let alone = cwd.join("alone_xhale_darpa_2");
-    for (every, expected) in [(3, vec![0, 3, 6]), (4, vec![0, 4, 8])] {
+    for (every, expected) in [(3, vec![0, 3, 6]), (4, vec![0, 4, 8]), (0, vec![])] {
         let case = std::fs::read_to_string(&cases[0]).unwrap();
         let again = cwd.join(format!("vtk_every_{every}.toml"));
         let edited = case.replace("vtk_every = 40", &format!("vtk_every = {every}"));
@@ -218,9 +218,16 @@ fn maneuvers_flown_side_by_side_match_single_flights() {
             .map(|s| format!("lattice_{s:05}.vtk"))
             .collect();
         assert_eq!(snapshots, names, "every {every} steps");
-        let pvd = std::fs::read_to_string(alone.join("lattice.pvd")).unwrap();
-        assert_eq!(pvd.matches("<DataSet").count(), names.len());
-        assert!(names.iter().all(|n| pvd.contains(n.as_str())), "{pvd}");
+        if names.is_empty() {
+            assert!(
+                !alone.join("lattice.pvd").exists(),
+                "no collection without snapshots"
+            );
+        } else {
+            let pvd = std::fs::read_to_string(alone.join("lattice.pvd")).unwrap();
+            assert_eq!(pvd.matches("<DataSet").count(), names.len());
+            assert!(names.iter().all(|n| pvd.contains(n.as_str())), "{pvd}");
+        }
     }
     std::fs::remove_dir_all(&cwd).ok();
 }

@@ -142,7 +142,8 @@ impl Polar {
 
     /// The angle [rad] on the rising branch where cl(alpha, re) = `cl` (clamped to the branch ends). At a fixed
     /// Reynolds number the coefficient is linear between the angles of the two curves it blends: the search
-    /// halves the bracket at those angles until none is left inside, then solves the linear piece.
+    /// halves the bracket at those angles until none is left inside, then solves the linear piece. A NaN `cl`
+    /// gives NaN.
     pub fn alpha_for_cl(&self, cl: f64, re: f64) -> f64 {
         let (i, j, _) = self.bracket(re);
         let c = &self.curves[i];
@@ -207,17 +208,24 @@ mod tests {
         assert!((a.to_degrees() - 5.0).abs() < 1e-9);
     }
 
-    /// Two curves with different angles, blended at Reynolds numbers between them: the inverse returns an angle
-    /// whose coefficient is the one asked for (to rounding), and the branch ends beyond its range.
+    /// Two curves with different angles, at Reynolds numbers on the lower curve, between the two (blended) and on
+    /// and above the upper one: the inverse returns an angle whose coefficient is the one asked for (to rounding),
+    /// and the branch ends beyond its range.
     #[test]
     fn inverse_between_curves_with_different_angles() {
         let text = "alpha_deg,reynolds,cl,cd,cm\n\
                     -4,1e5,-0.2,0.02,0\n0,1e5,0.2,0.01,0\n3,1e5,0.55,0.012,0\n8,1e5,1.0,0.02,0\n12,1e5,0.8,0.05,0\n\
                     -6,3e5,-0.3,0.02,0\n1,3e5,0.4,0.01,0\n5,3e5,0.85,0.012,0\n9,3e5,1.2,0.02,0\n14,3e5,0.9,0.06,0\n";
         let p = Polar::from_csv_text(text).unwrap();
-        for re in [1e5, 1.3e5, 2e5, 2.9e5] {
+        for re in [1e5, 1.3e5, 2e5, 2.9e5, 3e5, 4e5] {
             let (lo, hi) = (p.alpha_for_cl(-10.0, re), p.alpha_for_cl(10.0, re));
-            assert_eq!((lo.to_degrees(), hi.to_degrees()), (-4.0, 8.0));
+            // the rising branch of the lower curve between the two, of the upper one from its number on
+            let ends = if re < 3e5 { (-4.0, 8.0) } else { (-6.0, 9.0) };
+            let near = |a: f64, deg: f64| (a.to_degrees() - deg).abs() < 1e-12;
+            assert!(
+                near(lo, ends.0) && near(hi, ends.1),
+                "re {re}: {lo} .. {hi} rad"
+            );
             for k in 1..40 {
                 let cl = p.at(lo, re).cl + (p.at(hi, re).cl - p.at(lo, re).cl) * k as f64 / 40.0;
                 let a = p.alpha_for_cl(cl, re);

@@ -89,6 +89,6 @@ pub fn write_outputs(
         written.push(p);
         snapshots.push(name);
     }
-    crate::output::remove_stale_series(dir, "lattice", "vtk", &snapshots)?;
+    crate::output::remove_stale_series(dir, "lattice", 5, "vtk", &snapshots)?;
     Ok(written)
 }

@@ -212,7 +212,7 @@ pub fn write_mode_vtk(
     let written: Vec<String> = (1..=shapes_basic.len())
         .map(|j| format!("mode_{j:03}.vtk"))
         .collect();
-    crate::output::remove_stale_series(dir, "mode", "vtk", &written)
+    crate::output::remove_stale_series(dir, "mode", 3, "vtk", &written)
         .with_context(|| format!("cannot remove the earlier mode files in {}", dir.display()))?;
     Ok(())
 }

@@ -368,7 +368,7 @@ pub fn write_history(
         .iter()
         .map(|(step, _)| format!("lattice_{step:05}.vtk"))
         .collect();
-    crate::output::remove_stale_series(out, "lattice", "vtk", &written)
+    crate::output::remove_stale_series(out, "lattice", 5, "vtk", &written)
         .with_context(|| format!("cannot remove the earlier snapshots in {}", out.display()))?;
     crate::app::progress::note(&format!(
         "{label}{} steps in {:.2} s (lattice {:.2} s, structure {:.2} s, coupling {:.2} s); work: aero {:.4e} J, thrust {:.4e} J, damping {:.4e} J",

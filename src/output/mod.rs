@@ -32,12 +32,14 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     })
 }
 
-/// Remove from `dir` the files of a numbered series `{stem}_<digits>.{ext}` (VTK snapshots, mode files) whose
-/// names are not in `keep`: a rerun that writes other steps or fewer modes leaves no file of an earlier run beside
-/// its own. Other files are not touched; a missing `dir` removes nothing. Returns the number removed.
+/// Remove from `dir` the files of a numbered series `{stem}_{number:0width$}.{ext}` (VTK snapshots, mode files)
+/// whose names are not in `keep`: a rerun that writes other steps or fewer modes leaves no file of an earlier run
+/// beside its own. Only names this format gives are touched (`lattice_00040.vtk` with width 5, not `lattice_40.vtk`
+/// or `lattice_000040.vtk`); a missing `dir` removes nothing. Returns the number removed.
 pub fn remove_stale_series(
     dir: &Path,
     stem: &str,
+    width: usize,
     ext: &str,
     keep: &[String],
 ) -> std::io::Result<usize> {
@@ -55,8 +57,10 @@ pub fn remove_stale_series(
             .and_then(|r| r.strip_prefix('_'))
             .and_then(|r| r.strip_suffix(ext))
             .and_then(|r| r.strip_suffix('.'));
-        let in_series =
-            number.is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
+        let in_series = number.is_some_and(|n| {
+            n.bytes().all(|b| b.is_ascii_digit())
+                && n.parse::<u64>().is_ok_and(|v| format!("{v:0width$}") == n)
+        });
         if in_series && !keep.contains(&name) && entry.file_type()?.is_file() {
             std::fs::remove_file(entry.path())?;
             removed += 1;
@@ -90,19 +94,24 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
-    /// A series rewritten with other steps: the earlier run's snapshots go, the new ones and every other file
-    /// (another stem, another extension, a name with more than digits) stay.
+    /// A series rewritten with other steps: the earlier run's snapshots go (a step number past the width too),
+    /// the new ones and every other file stay: another stem or extension, a name with more than digits, numbers
+    /// written with another width.
     #[test]
     fn stale_series_files_are_removed_and_nothing_else() {
         let dir = std::env::temp_dir().join(format!("flexrom-series-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
         let names = [
             "lattice_00000.vtk",
             "lattice_00040.vtk",
             "lattice_00080.vtk",
+            "lattice_123456.vtk",
             "lattice.pvd",
             "lattice_00040.vtk.bak",
             "lattice_final.vtk",
             "lattice_.vtk",
+            "lattice_40.vtk",
+            "lattice_000040.vtk",
             "mode_001.vtk",
             "history.csv",
         ];
@@ -111,23 +120,28 @@ mod tests {
         }
         let keep = vec!["lattice_00000.vtk".to_string()];
         assert_eq!(
-            remove_stale_series(&dir, "lattice", "vtk", &keep).unwrap(),
-            2
+            remove_stale_series(&dir, "lattice", 5, "vtk", &keep).unwrap(),
+            3
         );
         let mut left: Vec<String> = std::fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
         left.sort();
+        let removed = [
+            "lattice_00040.vtk",
+            "lattice_00080.vtk",
+            "lattice_123456.vtk",
+        ];
         let mut expected: Vec<&str> = names
             .iter()
             .copied()
-            .filter(|n| !["lattice_00040.vtk", "lattice_00080.vtk"].contains(n))
+            .filter(|n| !removed.contains(n))
             .collect();
         expected.sort();
         assert_eq!(left, expected);
         assert_eq!(
-            remove_stale_series(&dir.join("absent"), "lattice", "vtk", &[]).unwrap(),
+            remove_stale_series(&dir.join("absent"), "lattice", 5, "vtk", &[]).unwrap(),
             0
         );
         std::fs::remove_dir_all(&dir).unwrap();
