@@ -161,9 +161,8 @@ fn maneuvers_flown_side_by_side_match_single_flights() {
         "{}",
         text(&o.stdout)
     );
-    for case in &cases {
-        let name = case.file_stem().unwrap().to_string_lossy().into_owned();
-        let alone = cwd.join(format!("alone_{name}"));
+    // `flexrom fly CASE --rom results/rom.json --out OUT`, which must succeed
+    let fly = |case: &Path, out: &Path| {
         let f = Command::new(env!("CARGO_BIN_EXE_flexrom"))
             .current_dir(&cwd)
             .args([
@@ -173,10 +172,15 @@ fn maneuvers_flown_side_by_side_match_single_flights() {
                 "results/rom.json",
                 "--out",
             ])
-            .arg(&alone)
+            .arg(out)
             .output()
             .expect("fly");
         assert!(f.status.success(), "{}", text(&f.stderr));
+    };
+    for case in &cases {
+        let name = case.file_stem().unwrap().to_string_lossy().into_owned();
+        let alone = cwd.join(format!("alone_{name}"));
+        fly(case, &alone);
         let lanes = std::fs::read(cwd.join("results").join(&name).join("history.csv")).unwrap();
         let single = std::fs::read(alone.join("history.csv")).unwrap();
         assert!(lanes.len() > 1000, "{name}: short history");
@@ -194,19 +198,7 @@ fn maneuvers_flown_side_by_side_match_single_flights() {
         let edited = case.replace("vtk_every = 40", &format!("vtk_every = {every}"));
         assert_ne!(edited, case, "the case sets vtk_every");
         std::fs::write(&again, edited).unwrap();
-        let f = Command::new(env!("CARGO_BIN_EXE_flexrom"))
-            .current_dir(&cwd)
-            .args([
-                "fly",
-                &again.display().to_string(),
-                "--rom",
-                "results/rom.json",
-                "--out",
-            ])
-            .arg(&alone)
-            .output()
-            .expect("fly");
-        assert!(f.status.success(), "{}", text(&f.stderr));
+        fly(&again, &alone);
         let mut snapshots: Vec<String> = std::fs::read_dir(&alone)
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

@@ -83,7 +83,7 @@ pub fn write_outputs(
     }
     let mut snapshots = Vec::with_capacity(result.snapshots.len());
     for s in &result.snapshots {
-        let name = format!("lattice_{:05}.vtk", s.step);
+        let name = crate::output::series_file("lattice", 5, s.step as u64, "vtk");
         let p = dir.join(&name);
         write_atomic(&p, snapshot_vtk(s, &case.title).as_bytes())?;
         written.push(p);

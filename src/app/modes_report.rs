@@ -190,7 +190,7 @@ pub fn write_mode_vtk(
     for (j, basic) in shapes_basic.iter().enumerate() {
         let tr: Vec<Vec3> = basic.iter().map(|x| x[0]).collect();
         let rot: Vec<Vec3> = basic.iter().map(|x| x[1]).collect();
-        let path = dir.join(format!("mode_{:03}.vtk", j + 1));
+        let path = dir.join(crate::output::series_file("mode", 3, j as u64 + 1, "vtk"));
         write_structure(
             &path,
             model,
@@ -209,8 +209,8 @@ pub fn write_mode_vtk(
         )
         .with_context(|| format!("cannot write {}", path.display()))?;
     }
-    let written: Vec<String> = (1..=shapes_basic.len())
-        .map(|j| format!("mode_{j:03}.vtk"))
+    let written: Vec<String> = (1..=shapes_basic.len() as u64)
+        .map(|j| crate::output::series_file("mode", 3, j, "vtk"))
         .collect();
     crate::output::remove_stale_series(dir, "mode", 3, "vtk", &written)
         .with_context(|| format!("cannot remove the earlier mode files in {}", dir.display()))?;

@@ -346,13 +346,15 @@ pub fn write_history(
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n",
     );
     let dt = case.time.as_ref().map_or(0.0, |t| t.dt_s);
+    let mut written = Vec::with_capacity(rec.vtk.len());
     for (step, text) in &rec.vtk {
-        let name = format!("lattice_{step:05}.vtk");
+        let name = crate::output::series_file("lattice", 5, *step as u64, "vtk");
         write_atomic(&out.join(&name), text.as_bytes())?;
         pvd.push_str(&format!(
             "<DataSet timestep=\"{:.6}\" file=\"{name}\"/>\n",
             *step as f64 * dt
         ));
+        written.push(name);
     }
     pvd.push_str("</Collection>\n</VTKFile>\n");
     let pvd_path = out.join("lattice.pvd");
@@ -363,11 +365,6 @@ pub fn write_history(
         std::fs::remove_file(&pvd_path)
             .with_context(|| format!("cannot remove {}", pvd_path.display()))?;
     }
-    let written: Vec<String> = rec
-        .vtk
-        .iter()
-        .map(|(step, _)| format!("lattice_{step:05}.vtk"))
-        .collect();
     crate::output::remove_stale_series(out, "lattice", 5, "vtk", &written)
         .with_context(|| format!("cannot remove the earlier snapshots in {}", out.display()))?;
     crate::app::progress::note(&format!(

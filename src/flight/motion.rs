@@ -313,7 +313,6 @@ impl<'r> FreeFlexibleBody<'r> {
         s: &FlightState,
         q_applied: &[f64],
     ) -> Result<Vec<f64>, MotionError> {
-        self.check_sizes(s, q_applied)?;
         self.accelerations_from(&self.state_terms(s)?, q_applied)
     }
 

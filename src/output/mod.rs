@@ -32,6 +32,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     })
 }
 
+/// The file name of member `number` of a numbered series: `{stem}_{number:0width$}.{ext}` (`lattice_00040.vtk`
+/// for stem `lattice`, width 5, extension `vtk`).
+pub fn series_file(stem: &str, width: usize, number: u64, ext: &str) -> String {
+    format!("{stem}_{number:0width$}.{ext}")
+}
+
 /// Remove from `dir` the files of a numbered series `{stem}_{number:0width$}.{ext}` (VTK snapshots, mode files)
 /// whose names are not in `keep`: a rerun that writes other steps or fewer modes leaves no file of an earlier run
 /// beside its own. Only names this format gives are touched (`lattice_00040.vtk` with width 5, not `lattice_40.vtk`
@@ -57,9 +63,11 @@ pub fn remove_stale_series(
             .and_then(|r| r.strip_prefix('_'))
             .and_then(|r| r.strip_suffix(ext))
             .and_then(|r| r.strip_suffix('.'));
+        // a name [`series_file`] gives for its number, no other spelling of it
         let in_series = number.is_some_and(|n| {
             n.bytes().all(|b| b.is_ascii_digit())
-                && n.parse::<u64>().is_ok_and(|v| format!("{v:0width$}") == n)
+                && n.parse::<u64>()
+                    .is_ok_and(|v| series_file(stem, width, v, ext) == name)
         });
         if in_series && !keep.contains(&name) && entry.file_type()?.is_file() {
             std::fs::remove_file(entry.path())?;
