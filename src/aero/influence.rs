@@ -40,6 +40,8 @@ pub struct BoundTopology {
     pub seg_unknowns: Vec<[(usize, f64); 2]>,
     /// Force destination of each segment.
     pub seg_force: Vec<ForceShare>,
+    /// Whether each segment belongs to the wake (the tied wake ring's sides and rear).
+    pub seg_wake: Vec<bool>,
     /// Number of unknowns.
     pub n_unknowns: usize,
 }
@@ -52,6 +54,7 @@ impl BoundTopology {
             seg_vertices: Vec::new(),
             seg_unknowns: Vec::new(),
             seg_force: Vec::new(),
+            seg_wake: Vec::new(),
             n_unknowns: lat.len(),
         };
         let mut voff = 0;
@@ -77,6 +80,7 @@ impl BoundTopology {
                     t.seg_vertices.push([a, a + 1]);
                     t.seg_unknowns.push(slots);
                     t.seg_force.push(force);
+                    t.seg_wake.push(r == nc + 1);
                 }
             }
             // chordwise segments: rows 0..nc-1 bound, row nc the sides of the tied wake ring
@@ -101,6 +105,7 @@ impl BoundTopology {
                     t.seg_vertices.push([a, a + w]);
                     t.seg_unknowns.push(slots);
                     t.seg_force.push(force);
+                    t.seg_wake.push(r == nc);
                 }
             }
             voff += (nc + 2) * w;
@@ -159,29 +164,64 @@ impl BoundTopology {
         RingTree::new(&lattices)
     }
 
-    /// The influence matrix A (n x n) for collocation points `colloc`, normals `normals`; core radius `rc` [m].
+    /// The wake segments (the tied rings' sides and rear) of the extended `vertices` [m] with their net
+    /// circulations from `seg_gamma` [m^2/s] (see [`Self::segment_gamma`]), scaled by `scale`.
+    pub fn wake_segments(&self, vertices: &[Vec3], seg_gamma: &[f64], scale: f64) -> Segments {
+        let mut segs = Segments::new();
+        for (k, [a, b]) in self.seg_vertices.iter().enumerate() {
+            if self.seg_wake[k] && seg_gamma[k] != 0.0 {
+                segs.push(&vertices[*a], &vertices[*b], scale * seg_gamma[k]);
+            }
+        }
+        segs
+    }
+
+    /// The influence matrix A (n x n) for collocation points `colloc`, normals `normals`; core radius `rc` [m]
+    /// on the bound segments and `rc_wake` [m] on the tied wake rings' sides and rears.
     pub fn influence_matrix(
         &self,
         vertices: &[Vec3],
         colloc: &[Vec3],
         normals: &[Vec3],
         rc: f64,
+        rc_wake: f64,
     ) -> Mat<f64> {
         let n = self.n_unknowns;
-        let mut unit = Segments::new();
-        for [a, b] in &self.seg_vertices {
-            unit.push(&vertices[*a], &vertices[*b], 1.0);
+        // the normalwash of the bound segments first, then the wake's: segment k's is at `pos[k]`; the rows
+        // sum them in segment order
+        let (wake, bound): (Vec<usize>, Vec<usize>) = if rc_wake == rc {
+            // one set: the same normalwash, rounding included, as a matrix of one core
+            (Vec::new(), (0..self.seg_vertices.len()).collect())
+        } else {
+            (0..self.seg_vertices.len()).partition(|&k| self.seg_wake[k])
+        };
+        let n_bound = bound.len();
+        let order: Vec<usize> = bound.into_iter().chain(wake).collect();
+        let mut pos = vec![0; order.len()];
+        for (i, &k) in order.iter().enumerate() {
+            pos[k] = i;
         }
-        let nseg = unit.len();
+        let unit = |range: &[usize]| {
+            let mut s = Segments::new();
+            for &k in range {
+                let [a, b] = self.seg_vertices[k];
+                s.push(&vertices[a], &vertices[b], 1.0);
+            }
+            s
+        };
+        let (unit_bound, unit_wake) = (unit(&order[..n_bound]), unit(&order[n_bound..]));
+        let nseg = order.len();
         let mut rows = vec![0.0; n * n];
         rows.par_chunks_mut(n).enumerate().for_each_init(
             || vec![0.0; nseg],
             |w, (i, row)| {
-                unit_normalwash(&colloc[i], &normals[i], &unit, rc, w);
-                for (k, sl) in self.seg_unknowns.iter().enumerate() {
+                let (wb, ww) = w.split_at_mut(n_bound);
+                unit_normalwash(&colloc[i], &normals[i], &unit_bound, rc, wb);
+                unit_normalwash(&colloc[i], &normals[i], &unit_wake, rc_wake, ww);
+                for (sl, &at) in self.seg_unknowns.iter().zip(&pos) {
                     for &(u, s) in sl {
                         if s != 0.0 {
-                            row[u] += s * w[k];
+                            row[u] += s * w[at];
                         }
                     }
                 }
@@ -233,7 +273,7 @@ mod tests {
     fn influence_matrix_equals_ring_sums() {
         let (lat, topo, v) = with_tied_row();
         let s = &lat.surfaces[0];
-        let a = topo.influence_matrix(&v, &s.collocation, &s.normals, 0.0);
+        let a = topo.influence_matrix(&v, &s.collocation, &s.normals, 0.0, 0.0);
         let w = s.n_span + 1;
         for i in 0..lat.len() {
             for u in 0..lat.len() {
@@ -253,6 +293,42 @@ mod tests {
                 assert_relative_eq!(a[(i, u)], vel.dot(&s.normals[i]), epsilon = 1e-12);
             }
         }
+    }
+
+    /// With a wake core, the tied ring's sides and rear use it and the bound segments keep theirs: each entry
+    /// equals the direct segment sum (the TE ring's rear and the tied ring's front cancel and are left out).
+    #[test]
+    fn influence_matrix_cores_the_tied_wake_segments() {
+        use crate::aero::biot_savart::segment_velocity;
+        let (lat, topo, v) = with_tied_row();
+        let s = &lat.surfaces[0];
+        let (rc, rc_w) = (1e-6, 0.15);
+        let a = topo.influence_matrix(&v, &s.collocation, &s.normals, rc, rc_w);
+        let sharp = topo.influence_matrix(&v, &s.collocation, &s.normals, rc, rc);
+        let w = s.n_span + 1;
+        let mut differs = 0.0_f64;
+        for i in 0..lat.len() {
+            let p = &s.collocation[i];
+            for u in 0..lat.len() {
+                let (r, j) = (u / s.n_span, u % s.n_span);
+                let corner = |r: usize, jj: usize| v[r * w + jj];
+                // ring r: front, right side, rear, left side (the rear left out on the trailing edge row)
+                let seg = |a: Vec3, b: Vec3, c: f64| segment_velocity(p, &a, &b, 1.0, c);
+                let mut vel = seg(corner(r, j), corner(r, j + 1), rc)
+                    + seg(corner(r, j + 1), corner(r + 1, j + 1), rc)
+                    + seg(corner(r + 1, j), corner(r, j), rc);
+                if r + 1 < s.n_chord {
+                    vel += seg(corner(r + 1, j + 1), corner(r + 1, j), rc);
+                } else {
+                    vel += seg(corner(r + 1, j + 1), corner(r + 2, j + 1), rc_w)
+                        + seg(corner(r + 2, j + 1), corner(r + 2, j), rc_w)
+                        + seg(corner(r + 2, j), corner(r + 1, j), rc_w);
+                }
+                assert_relative_eq!(a[(i, u)], vel.dot(&s.normals[i]), epsilon = 1e-12);
+                differs = differs.max((a[(i, u)] - sharp[(i, u)]).abs());
+            }
+        }
+        assert!(differs > 1e-3, "the wake core changes the matrix: {differs}");
     }
 
     /// The bound-ring tree summed exactly equals the direct sum of every ring plus the tied wake ring.

@@ -16,6 +16,7 @@
 //! Units: N, N m, m; the frame of the solver.
 
 use crate::aero::AirField;
+use crate::aero::biot_savart::add_induced_velocities;
 use crate::aero::far_field::{RingTree, add_velocities};
 use crate::aero::influence::{BoundTopology, ForceShare};
 use crate::aero::lattice::Lattice;
@@ -72,7 +73,10 @@ pub(crate) struct LoadInputs<'a> {
     pub gamma: &'a [f64],
     pub dgamma_dt: &'a [f64],
     pub rho: f64,
+    /// Core radius [m] of the bound segments.
     pub rc: f64,
+    /// Core radius [m] of the wake's segments: `wake` and the tied rings' sides and rears.
+    pub rc_wake: f64,
     pub t: f64,
 }
 
@@ -104,7 +108,17 @@ pub(crate) fn panel_loads(lat: &Lattice, inp: &LoadInputs<'_>, air: &dyn AirFiel
             air.velocity(m, inp.t) - 0.5 * (vvel[a] + vvel[b])
         })
         .collect();
-    add_velocities(&[inp.bound, inp.wake], &mids, inp.rc, inp.theta, &mut vel);
+    if inp.rc_wake == inp.rc {
+        add_velocities(&[inp.bound, inp.wake], &mids, inp.rc, inp.theta, &mut vel);
+    } else {
+        add_velocities(&[inp.bound], &mids, inp.rc, inp.theta, &mut vel);
+        add_velocities(&[inp.wake], &mids, inp.rc_wake, inp.theta, &mut vel);
+        // the bound tree holds the tied rings with the bound core: their wake segments move to the wake's
+        let wake_tied = topo.wake_segments(inp.vertices, inp.seg_gamma, 1.0);
+        let undo_tied = topo.wake_segments(inp.vertices, inp.seg_gamma, -1.0);
+        add_induced_velocities(&mids, &[&wake_tied], inp.rc_wake, &mut vel);
+        add_induced_velocities(&mids, &[&undo_tied], inp.rc, &mut vel);
+    }
 
     let mut centroid = Vec::with_capacity(n);
     let mut force_unsteady = Vec::with_capacity(n);

@@ -28,6 +28,13 @@ pub struct SolverSettings {
     pub bound_core_radius_m: f64,
     /// Core radius [m] for velocities at wake points in a free wake (smooths the roll-up).
     pub wake_core_radius_m: f64,
+    /// Core radius [m] of the wake's vortex lines (every wake segment, including the sides and rear of the
+    /// first, tied row) at the surfaces' collocation points and load points. With the bound core, a surface
+    /// that meets another's wake sheet (a tail in the wing's wake) sees each discrete line as a singular vortex:
+    /// its loads then jump as it passes a line, and a coupled iteration can stall. A core of a fraction of the
+    /// wake's line spacing smooths that while changing the velocity a line induces at distance d by only
+    /// (rc / d)^2. The default equals the bound core (sharp lines).
+    pub wake_on_surface_core_radius_m: f64,
     /// Fraction of its step's travel by which the newest wake row moves in its first step. The default 0 keeps
     /// the newest shed vortex on the trailing-edge ring's rear segment, a quarter panel behind the trailing edge:
     /// for wake rows as long as the panels (U dt = panel chord) that is the 0.2-0.3 U dt of Katz & Plotkin
@@ -53,6 +60,7 @@ impl Default for SolverSettings {
             max_wake_rows: 200,
             bound_core_radius_m: 1e-6,
             wake_core_radius_m: 1e-3,
+            wake_on_surface_core_radius_m: 1e-6,
             shed_fraction: 0.0,
             far_field_theta: 0.25,
             solve_tolerance: 1e-11,

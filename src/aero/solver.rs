@@ -283,6 +283,7 @@ impl UvlmSolver {
                 dgamma_dt,
                 rho: self.settings.density_kg_m3,
                 rc: self.settings.bound_core_radius_m,
+                rc_wake: self.settings.wake_on_surface_core_radius_m,
                 t,
             },
             air,
@@ -434,7 +435,7 @@ impl UvlmSolver {
         lap(&mut self.stats.phase_s.wake_s, &mut clock);
         let colloc = self.lattice.collocation();
         let normals = self.lattice.normals();
-        let rc_b = self.settings.bound_core_radius_m;
+        let rc_ws = self.settings.wake_on_surface_core_radius_m;
         let mut vc: Vec<Vec3> = colloc.iter().map(|c| air.velocity(c, t)).collect();
         let mut at = 0;
         for s in &self.lattice.surfaces {
@@ -443,7 +444,7 @@ impl UvlmSolver {
                 at += 1;
             }
         }
-        add_velocities(&[&*self.wake_tree], &colloc, rc_b, theta, &mut vc);
+        add_velocities(&[&*self.wake_tree], &colloc, rc_ws, theta, &mut vc);
         let rhs: Vec<f64> = vc.iter().zip(&normals).map(|(v, n)| -v.dot(n)).collect();
         lap(&mut self.stats.phase_s.rhs_s, &mut clock);
         let gamma = self.solve(&vertices, &colloc, &normals, &rhs, t)?;
@@ -520,9 +521,13 @@ impl UvlmSolver {
                 .as_ref()
                 .is_some_and(|f| same_geometry(&f.aic_key, &key));
             if !assembled {
-                let aic = self
-                    .topology
-                    .influence_matrix(vertices, colloc, normals, rc);
+                let aic = self.topology.influence_matrix(
+                    vertices,
+                    colloc,
+                    normals,
+                    rc,
+                    self.settings.wake_on_surface_core_radius_m,
+                );
                 self.stats.assemblies += 1;
                 if let Some(f) = &mut self.factor {
                     f.aic = aic;

@@ -532,6 +532,10 @@ fn numerics_from_raw(run: &RawRun, flow: &FlowCondition) -> Result<SolverSetting
         return Err(AeroError::config("run.shed_fraction", "must be in [0, 1]"));
     }
     let wake_core_radius_m = positive("run.wake_core_radius_m", run.wake_core_radius_m)?;
+    let wake_on_surface_core_radius_m = positive(
+        "run.wake_on_surface_core_radius_m",
+        run.wake_on_surface_core_radius_m,
+    )?;
     if !(0.0..=0.5).contains(&run.far_field_theta) {
         return Err(AeroError::config(
             "run.far_field_theta",
@@ -544,6 +548,7 @@ fn numerics_from_raw(run: &RawRun, flow: &FlowCondition) -> Result<SolverSetting
         max_wake_rows: run.max_wake_rows,
         shed_fraction: run.shed_fraction,
         wake_core_radius_m,
+        wake_on_surface_core_radius_m,
         far_field_theta: run.far_field_theta,
         ..SolverSettings::default()
     })
@@ -616,5 +621,35 @@ panels_chord = 2
         .unwrap_err()
         .to_string();
         assert!(e.contains("run.dt_s"), "{e}");
+        let e = AeroCase::from_toml(
+            &BASE.replace(
+                "mode = \"steady\"",
+                "mode = \"steady\"\nwake_on_surface_core_radius_m = 0.0",
+            ),
+            Path::new("."),
+            "t",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("run.wake_on_surface_core_radius_m"), "{e}");
+    }
+
+    #[test]
+    fn wake_core_seen_from_the_surfaces_is_read() {
+        let c = AeroCase::from_toml(
+            &BASE.replace(
+                "mode = \"steady\"",
+                "mode = \"steady\"\nwake_on_surface_core_radius_m = 0.01",
+            ),
+            Path::new("."),
+            "t",
+        )
+        .unwrap();
+        assert_eq!(c.numerics.wake_on_surface_core_radius_m, 0.01);
+        let d = AeroCase::from_toml(BASE, Path::new("."), "t").unwrap();
+        assert_eq!(
+            d.numerics.wake_on_surface_core_radius_m,
+            d.numerics.bound_core_radius_m
+        );
     }
 }

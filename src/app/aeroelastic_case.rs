@@ -595,6 +595,7 @@ impl AeroelasticCase {
             wake: WakeModel::Prescribed,
             max_wake_rows: self.wake_rows,
             far_field_theta: self.aero.numerics.far_field_theta,
+            wake_on_surface_core_radius_m: self.aero.numerics.wake_on_surface_core_radius_m,
             solve_tolerance: 1e-13,
             shed_fraction: self.shed_fraction,
             ..Default::default()

@@ -139,3 +139,67 @@ impl UvlmSolver {
         Ok(loads)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::aero::lattice::{SurfaceGrid, SurfaceState};
+    use crate::aero::solver::{SolverSettings, UniformFlow, UvlmSolver};
+    use crate::math::Vec3;
+
+    /// A flat rectangular surface: leading edge at x = `x0`, chord `c`, span from `-b/2` to `b/2`, height `z`.
+    fn plate(x0: f64, c: f64, b: f64, z: f64, nc: usize, ns: usize) -> SurfaceGrid {
+        let mut corners = Vec::new();
+        for i in 0..=nc {
+            for j in 0..=ns {
+                let x = x0 + c * i as f64 / nc as f64;
+                corners.push(Vec3::new(x, -0.5 * b + b * j as f64 / ns as f64, z));
+            }
+        }
+        SurfaceGrid::at_rest(nc, ns, corners)
+    }
+
+    /// A wing at 4 deg and a tail 5 mm above its wake sheet, a wing trailing line 5 mm from a tail collocation
+    /// point: the steady start is a fixed point of the time step, with sharp wake lines and with a wake core
+    /// (every wake segment cored alike in the influence matrix, the right-hand side and the loads). Without
+    /// the loads' re-cored tied rings a pair of lines of the trailing-edge circulation, one sharp and one cored,
+    /// would sit on the wing's trailing edge: the largest panel force would change by 5e-3.
+    #[test]
+    fn steady_start_is_a_fixed_point_with_a_cored_wake() {
+        let (u, a) = (16.0_f64, 4.0_f64.to_radians());
+        let air = UniformFlow(Vec3::new(u * a.cos(), 0.0, u * a.sin()));
+        let te_x = 0.2;
+        let tail_z = (0.6 - te_x) * a.tan() + 0.005;
+        let state = SurfaceState {
+            surfaces: vec![plate(0.0, 0.2, 2.0, 0.0, 4, 8), plate(0.6, 0.1, 0.6, tail_z, 3, 3)],
+        };
+        let dt = 0.0125;
+        let mut worst = Vec::new();
+        for core in [1e-6, 0.01] {
+            let settings = SolverSettings {
+                max_wake_rows: 40,
+                far_field_theta: 0.0,
+                wake_on_surface_core_radius_m: core,
+                solve_tolerance: 1e-14,
+                ..SolverSettings::default()
+            };
+            let mut solver = UvlmSolver::new(&state, settings, 0.0).unwrap();
+            let start = solver.solve_steady_start(&state, &air, dt).unwrap();
+            let next = solver.step(&state, &air, dt).unwrap();
+            let scale = start.force.iter().map(|f| f.norm()).fold(0.0, f64::max);
+            let change = start
+                .force
+                .iter()
+                .zip(&next.force)
+                .map(|(f0, f1)| (f1 - f0).norm() / scale)
+                .fold(0.0, f64::max);
+            worst.push((start.total_force(), change));
+        }
+        for (core, (_, change)) in [1e-6, 0.01].iter().zip(&worst) {
+            assert!(*change < 1e-10, "core {core}: loads change by {change:.3e} of the largest");
+        }
+        // the core does change the tail's loads, and only a little
+        let (f_sharp, f_cored) = (worst[0].0, worst[1].0);
+        let rel = (f_cored - f_sharp).norm() / f_sharp.norm();
+        assert!(rel > 1e-6 && rel < 1e-2, "total force changes by {rel:.3e}");
+    }
+}
