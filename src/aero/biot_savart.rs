@@ -98,6 +98,19 @@ impl Segments {
     pub fn new() -> Self {
         Self::default()
     }
+    /// An empty set with room for `n` segments.
+    pub fn with_capacity(n: usize) -> Self {
+        let v = || Vec::with_capacity(n);
+        Self {
+            ax: v(),
+            ay: v(),
+            az: v(),
+            bx: v(),
+            by: v(),
+            bz: v(),
+            g: v(),
+        }
+    }
     /// Remove all segments, keeping the allocation.
     pub fn clear(&mut self) {
         for v in [

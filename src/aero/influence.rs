@@ -167,9 +167,10 @@ impl BoundTopology {
     /// The wake segments (the tied rings' sides and rear) of the extended `vertices` [m] with their net
     /// circulations from `seg_gamma` [m^2/s] (see [`Self::segment_gamma`]), scaled by `scale`.
     pub fn wake_segments(&self, vertices: &[Vec3], seg_gamma: &[f64], scale: f64) -> Segments {
-        let mut segs = Segments::new();
+        let carrying = |k: &usize| self.seg_wake[*k] && seg_gamma[*k] != 0.0;
+        let mut segs = Segments::with_capacity((0..seg_gamma.len()).filter(carrying).count());
         for (k, [a, b]) in self.seg_vertices.iter().enumerate() {
-            if self.seg_wake[k] && seg_gamma[k] != 0.0 {
+            if carrying(&k) {
                 segs.push(&vertices[*a], &vertices[*b], scale * seg_gamma[k]);
             }
         }
@@ -202,7 +203,7 @@ impl BoundTopology {
             pos[k] = i;
         }
         let unit = |range: &[usize]| {
-            let mut s = Segments::new();
+            let mut s = Segments::with_capacity(range.len());
             for &k in range {
                 let [a, b] = self.seg_vertices[k];
                 s.push(&vertices[a], &vertices[b], 1.0);
