@@ -4,7 +4,10 @@
 //! Murua 2013, "Induced-drag calculations in the unsteady vortex lattice method", AIAA J. 51(7)):
 //!   F_k = rho Gamma_k (V_k x l_k),   V_k = v_air(m_k) - v_surface(m_k) + v_induced(m_k),
 //! with v_induced from all bound segments and the whole wake (a segment does not induce on its own midpoint), summed
-//! by `far_field` (distant blocks of bound or wake rings as doublets, the near field exact).
+//! by `far_field` (distant blocks of bound or wake rings as doublets, the near field exact). Bound segments have
+//! the bound core; the wake's segments (the tied first rows' sides and rears, and the older rings) the wake core
+//! seen from the surfaces. Where the two differ, the tied rows, held in the bound tree, are re-cored by exact sums
+//! of their wake segments.
 //! A quarter-chord (spanwise) segment loads the panel whose leading ring segment it is; a chordwise segment is
 //! shared half and half by its two panels. The unsteady term adds rho dGamma_u/dt A_u n_u per ring u (ring vector
 //! area). Evaluated with local velocities this gives the induced drag without a Trefftz-plane analysis.

@@ -20,7 +20,8 @@ pub struct SolverSettings {
     pub wake: WakeModel,
     /// Ring rows kept per surface; older rows are dropped (wake truncation).
     pub max_wake_rows: usize,
-    /// Core radius [m] for velocities at collocation points and bound segments. It must exceed the rounding
+    /// Core radius [m] of the bound segments (and, unless `wake_on_surface_core_radius_m` is set, of the wake's)
+    /// at the collocation points and the bound segments' midpoints. It must exceed the rounding
     /// noise of coincident segments (surfaces sharing an edge, e.g. two half wings meeting at the centreline:
     /// a point within d of a segment sees v ~ Gamma d / (2 pi rc^2), which for d ~ 1e-17 m and rc = 1e-9 m is
     /// as large as the real velocities and breaks the mirror symmetry) and stay far below the panel size
@@ -33,8 +34,8 @@ pub struct SolverSettings {
     /// that meets another's wake sheet (a tail in the wing's wake) sees each discrete line as a singular vortex:
     /// its loads then jump as it passes a line, and a coupled iteration can stall. A core of a fraction of the
     /// wake's line spacing smooths that while changing the velocity a line induces at distance d by only
-    /// (rc / d)^2. The default equals the bound core (sharp lines).
-    pub wake_on_surface_core_radius_m: f64,
+    /// (rc / d)^2. None (the default): the bound core (sharp lines). See [`Self::wake_on_surface_core`].
+    pub wake_on_surface_core_radius_m: Option<f64>,
     /// Fraction of its step's travel by which the newest wake row moves in its first step. The default 0 keeps
     /// the newest shed vortex on the trailing-edge ring's rear segment, a quarter panel behind the trailing edge:
     /// for wake rows as long as the panels (U dt = panel chord) that is the 0.2-0.3 U dt of Katz & Plotkin
@@ -60,10 +61,19 @@ impl Default for SolverSettings {
             max_wake_rows: 200,
             bound_core_radius_m: 1e-6,
             wake_core_radius_m: 1e-3,
-            wake_on_surface_core_radius_m: 1e-6,
+            wake_on_surface_core_radius_m: None,
             shed_fraction: 0.0,
             far_field_theta: 0.25,
             solve_tolerance: 1e-11,
         }
+    }
+}
+
+impl SolverSettings {
+    /// The core radius [m] of the wake's lines at the surfaces' points: `wake_on_surface_core_radius_m`, or the
+    /// bound core when that is not set.
+    pub fn wake_on_surface_core(&self) -> f64 {
+        self.wake_on_surface_core_radius_m
+            .unwrap_or(self.bound_core_radius_m)
     }
 }

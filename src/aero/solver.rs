@@ -170,6 +170,15 @@ impl UvlmSolver {
         if !(settings.shed_fraction >= 0.0 && settings.shed_fraction <= 1.0) {
             return Err(AeroError::State("shed fraction must be in [0, 1]".into()));
         }
+        for (what, rc) in [
+            ("bound core radius", settings.bound_core_radius_m),
+            ("wake core radius", settings.wake_core_radius_m),
+            ("wake-on-surface core radius", settings.wake_on_surface_core()),
+        ] {
+            if !(rc > 0.0 && rc.is_finite()) {
+                return Err(AeroError::State(format!("{what} must be positive, got {rc}")));
+            }
+        }
         let lattice = Lattice::new(initial)?;
         let topology = BoundTopology::new(&lattice);
         let wakes = lattice
@@ -283,7 +292,7 @@ impl UvlmSolver {
                 dgamma_dt,
                 rho: self.settings.density_kg_m3,
                 rc: self.settings.bound_core_radius_m,
-                rc_wake: self.settings.wake_on_surface_core_radius_m,
+                rc_wake: self.settings.wake_on_surface_core(),
                 t,
             },
             air,
@@ -435,7 +444,7 @@ impl UvlmSolver {
         lap(&mut self.stats.phase_s.wake_s, &mut clock);
         let colloc = self.lattice.collocation();
         let normals = self.lattice.normals();
-        let rc_ws = self.settings.wake_on_surface_core_radius_m;
+        let rc_ws = self.settings.wake_on_surface_core();
         let mut vc: Vec<Vec3> = colloc.iter().map(|c| air.velocity(c, t)).collect();
         let mut at = 0;
         for s in &self.lattice.surfaces {
@@ -526,7 +535,7 @@ impl UvlmSolver {
                     colloc,
                     normals,
                     rc,
-                    self.settings.wake_on_surface_core_radius_m,
+                    self.settings.wake_on_surface_core(),
                 );
                 self.stats.assemblies += 1;
                 if let Some(f) = &mut self.factor {

@@ -532,10 +532,10 @@ fn numerics_from_raw(run: &RawRun, flow: &FlowCondition) -> Result<SolverSetting
         return Err(AeroError::config("run.shed_fraction", "must be in [0, 1]"));
     }
     let wake_core_radius_m = positive("run.wake_core_radius_m", run.wake_core_radius_m)?;
-    let wake_on_surface_core_radius_m = positive(
-        "run.wake_on_surface_core_radius_m",
-        run.wake_on_surface_core_radius_m,
-    )?;
+    let wake_on_surface_core_radius_m = run
+        .wake_on_surface_core_radius_m
+        .map(|rc| positive("run.wake_on_surface_core_radius_m", rc))
+        .transpose()?;
     if !(0.0..=0.5).contains(&run.far_field_theta) {
         return Err(AeroError::config(
             "run.far_field_theta",
@@ -645,10 +645,11 @@ panels_chord = 2
             "t",
         )
         .unwrap();
-        assert_eq!(c.numerics.wake_on_surface_core_radius_m, 0.01);
+        assert_eq!(c.numerics.wake_on_surface_core(), 0.01);
         let d = AeroCase::from_toml(BASE, Path::new("."), "t").unwrap();
+        assert_eq!(d.numerics.wake_on_surface_core_radius_m, None);
         assert_eq!(
-            d.numerics.wake_on_surface_core_radius_m,
+            d.numerics.wake_on_surface_core(),
             d.numerics.bound_core_radius_m
         );
     }

@@ -65,8 +65,7 @@ pub(crate) struct RawRun {
     pub(crate) shed_fraction: f64,
     #[serde(default = "default_core")]
     pub(crate) wake_core_radius_m: f64,
-    #[serde(default = "default_surface_core")]
-    pub(crate) wake_on_surface_core_radius_m: f64,
+    pub(crate) wake_on_surface_core_radius_m: Option<f64>,
     #[serde(default = "default_theta")]
     pub(crate) far_field_theta: f64,
     pub(crate) steady_wake_length_m: Option<f64>,
@@ -86,9 +85,6 @@ fn default_shed() -> f64 {
 }
 fn default_core() -> f64 {
     1e-3
-}
-fn default_surface_core() -> f64 {
-    crate::aero::SolverSettings::default().wake_on_surface_core_radius_m
 }
 fn default_theta() -> f64 {
     0.25

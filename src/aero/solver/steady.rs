@@ -158,11 +158,12 @@ mod tests {
         SurfaceGrid::at_rest(nc, ns, corners)
     }
 
-    /// A wing at 4 deg and a tail 5 mm above its wake sheet, a wing trailing line 5 mm from a tail collocation
-    /// point: the steady start is a fixed point of the time step, with sharp wake lines and with a wake core
-    /// (every wake segment cored alike in the influence matrix, the right-hand side and the loads). Without
-    /// the loads' re-cored tied rings a pair of lines of the trailing-edge circulation, one sharp and one cored,
-    /// would sit on the wing's trailing edge: the largest panel force would change by 5e-3.
+    /// A wing at 4 deg and a tail whose chord its wake sheet crosses (the wing's centre trailing line passes 4.1,
+    /// 1.8 and 0.5 mm from the tail's centre collocation points): the steady start is a fixed point of the time
+    /// step, with the newest shed row at the trailing edge or half a step aft, with sharp wake lines and with a
+    /// wake core (every wake segment cored alike in the influence matrix, the right-hand side and the loads).
+    /// Without the loads' re-cored tied rings a pair of lines of the trailing-edge circulation, one sharp and one
+    /// cored, would sit on the wing's trailing edge: the largest panel force would change by 5e-3.
     #[test]
     fn steady_start_is_a_fixed_point_with_a_cored_wake() {
         let (u, a) = (16.0_f64, 4.0_f64.to_radians());
@@ -173,33 +174,126 @@ mod tests {
             surfaces: vec![plate(0.0, 0.2, 2.0, 0.0, 4, 8), plate(0.6, 0.1, 0.6, tail_z, 3, 3)],
         };
         let dt = 0.0125;
-        let mut worst = Vec::new();
-        for core in [1e-6, 0.01] {
-            let settings = SolverSettings {
-                max_wake_rows: 40,
-                far_field_theta: 0.0,
-                wake_on_surface_core_radius_m: core,
-                solve_tolerance: 1e-14,
-                ..SolverSettings::default()
-            };
-            let mut solver = UvlmSolver::new(&state, settings, 0.0).unwrap();
-            let start = solver.solve_steady_start(&state, &air, dt).unwrap();
-            let next = solver.step(&state, &air, dt).unwrap();
-            let scale = start.force.iter().map(|f| f.norm()).fold(0.0, f64::max);
-            let change = start
-                .force
-                .iter()
-                .zip(&next.force)
-                .map(|(f0, f1)| (f1 - f0).norm() / scale)
-                .fold(0.0, f64::max);
-            worst.push((start.total_force(), change));
+        // shed fraction 0: the step's tied row has zero length; 0.5: half a step's travel
+        for shed in [0.0, 0.5] {
+            let mut worst = Vec::new();
+            for core in [1e-6, 0.01] {
+                let mut solver = UvlmSolver::new(&state, settings(core, shed), 0.0).unwrap();
+                let start = solver.solve_steady_start(&state, &air, dt).unwrap();
+                let next = solver.step(&state, &air, dt).unwrap();
+                let scale = start.force.iter().map(|f| f.norm()).fold(0.0, f64::max);
+                let change = start
+                    .force
+                    .iter()
+                    .zip(&next.force)
+                    .map(|(f0, f1)| (f1 - f0).norm() / scale)
+                    .fold(0.0, f64::max);
+                worst.push((start.total_force(), change));
+            }
+            for (core, (_, change)) in [1e-6, 0.01].iter().zip(&worst) {
+                assert!(
+                    *change < 1e-10,
+                    "shed {shed}, core {core}: loads change by {change:.3e} of the largest"
+                );
+            }
+            // the core does change the tail's loads, and only a little
+            let (f_sharp, f_cored) = (worst[0].0, worst[1].0);
+            let rel = (f_cored - f_sharp).norm() / f_sharp.norm();
+            assert!(rel > 1e-6 && rel < 1e-2, "total force changes by {rel:.3e}");
         }
-        for (core, (_, change)) in [1e-6, 0.01].iter().zip(&worst) {
-            assert!(*change < 1e-10, "core {core}: loads change by {change:.3e} of the largest");
+    }
+
+    fn settings(core: f64, shed: f64) -> SolverSettings {
+        SolverSettings {
+            max_wake_rows: 40,
+            far_field_theta: 0.0,
+            wake_on_surface_core_radius_m: Some(core),
+            shed_fraction: shed,
+            solve_tolerance: 1e-14,
+            ..SolverSettings::default()
         }
-        // the core does change the tail's loads, and only a little
-        let (f_sharp, f_cored) = (worst[0].0, worst[1].0);
-        let rel = (f_cored - f_sharp).norm() / f_sharp.norm();
-        assert!(rel > 1e-6 && rel < 1e-2, "total force changes by {rel:.3e}");
+    }
+
+    /// The panel forces of a time step equal Kutta-Joukowski on every bound segment with the velocity summed
+    /// directly, segment by segment: bound segments with the bound core, the tied rows' sides and rears and every
+    /// older wake ring with the wake core (exact sums, far-field angle 0). They agree to 1e-16 of the largest
+    /// panel force; loads that left the tied rows sharp differ by 9e-4, loads that cored the bound segments
+    /// too by 1.2e-3.
+    #[test]
+    fn step_loads_equal_direct_sums_with_both_cores() {
+        use crate::aero::biot_savart::{ring_velocity, segment_velocity};
+        use crate::aero::influence::ForceShare;
+        let (u, a) = (16.0_f64, 4.0_f64.to_radians());
+        let air = UniformFlow(Vec3::new(u * a.cos(), 0.0, u * a.sin()));
+        let tail_z = (0.6 - 0.2) * a.tan() + 0.005;
+        let state = SurfaceState {
+            surfaces: vec![plate(0.0, 0.2, 2.0, 0.0, 4, 8), plate(0.6, 0.1, 0.6, tail_z, 3, 3)],
+        };
+        let (dt, rc_w) = (0.0125, 0.01);
+        let settings = settings(rc_w, 0.5);
+        let (rho, rc_b) = (settings.density_kg_m3, settings.bound_core_radius_m);
+        let mut solver = UvlmSolver::new(&state, settings, 0.0).unwrap();
+        solver.solve_steady_start(&state, &air, dt).unwrap();
+        solver.step(&state, &air, dt).unwrap();
+        // a second step with a slightly moved tail, so that the newest wake row carries shed circulation
+        let mut moved = state.clone();
+        moved.surfaces[1].corners.iter_mut().for_each(|c| c.z += 0.002);
+        let loads = solver.step(&moved, &air, dt).unwrap();
+
+        let (topo, lat) = (&solver.topology, &solver.lattice);
+        let row1: Vec<&[Vec3]> = solver
+            .wakes
+            .iter()
+            .map(|w| &w.points[w.n_span + 1..2 * (w.n_span + 1)])
+            .collect();
+        let v = topo.extended_vertices(lat, &row1);
+        let seg_gamma = topo.segment_gamma(&solver.gamma);
+        let induced = |p: &Vec3| {
+            let mut sum = Vec3::zeros();
+            for (k, [i, j]) in topo.seg_vertices.iter().enumerate() {
+                let rc = if topo.seg_wake[k] { rc_w } else { rc_b };
+                sum += segment_velocity(p, &v[*i], &v[*j], seg_gamma[k], rc);
+            }
+            for w in &solver.wakes {
+                let n = w.n_span + 1;
+                let rows = w.points.len() / n;
+                for r in 1..rows - 1 {
+                    for j in 0..w.n_span {
+                        let ring = [
+                            w.points[r * n + j],
+                            w.points[r * n + j + 1],
+                            w.points[(r + 1) * n + j + 1],
+                            w.points[(r + 1) * n + j],
+                        ];
+                        sum += ring_velocity(p, &ring, w.gamma[r * w.n_span + j], rc_w);
+                    }
+                }
+            }
+            sum
+        };
+        // the unsteady (added-mass) term does not involve the cores: taken as the loads give it
+        let mut force = loads.force_unsteady.clone();
+        for (k, [i, j]) in topo.seg_vertices.iter().enumerate() {
+            if topo.seg_force[k] == ForceShare::None || seg_gamma[k] == 0.0 {
+                continue;
+            }
+            let mid = 0.5 * (v[*i] + v[*j]);
+            let f = rho * seg_gamma[k] * (air.0 + induced(&mid)).cross(&(v[*j] - v[*i]));
+            match topo.seg_force[k] {
+                ForceShare::One(p) => force[p] += f,
+                ForceShare::Halves(p, q) => {
+                    force[p] += 0.5 * f;
+                    force[q] += 0.5 * f;
+                }
+                ForceShare::None => {}
+            }
+        }
+        let scale = force.iter().map(|f| f.norm()).fold(0.0, f64::max);
+        let worst = force
+            .iter()
+            .zip(&loads.force)
+            .map(|(want, got)| (want - got).norm() / scale)
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-10, "panel forces off the direct sums by {worst:.3e} of the largest");
     }
 }
