@@ -329,7 +329,10 @@ mod tests {
                 differs = differs.max((a[(i, u)] - sharp[(i, u)]).abs());
             }
         }
-        assert!(differs > 1e-3, "the wake core changes the matrix: {differs}");
+        assert!(
+            differs > 1e-3,
+            "the wake core changes the matrix: {differs}"
+        );
     }
 
     /// The bound-ring tree summed exactly equals the direct sum of every ring plus the tied wake ring.

@@ -173,10 +173,15 @@ impl UvlmSolver {
         for (what, rc) in [
             ("bound core radius", settings.bound_core_radius_m),
             ("wake core radius", settings.wake_core_radius_m),
-            ("wake-on-surface core radius", settings.wake_on_surface_core()),
+            (
+                "wake-on-surface core radius",
+                settings.wake_on_surface_core(),
+            ),
         ] {
             if !(rc > 0.0 && rc.is_finite()) {
-                return Err(AeroError::State(format!("{what} must be positive, got {rc}")));
+                return Err(AeroError::State(format!(
+                    "{what} must be positive, got {rc}"
+                )));
             }
         }
         let lattice = Lattice::new(initial)?;

@@ -583,68 +583,41 @@ panels_chord = 2
         assert_eq!(c.schedule.mode, RunMode::Steady);
     }
 
+    /// The error message of `BASE` with `from` replaced by `to`.
+    fn error_with(from: &str, to: &str) -> String {
+        AeroCase::from_toml(&BASE.replace(from, to), Path::new("."), "t")
+            .unwrap_err()
+            .to_string()
+    }
+
     #[test]
     fn unknown_key_is_named() {
-        let e = AeroCase::from_toml(
-            &BASE.replace("panels_chord = 2", "panels_chord = 2\npanel_chord = 3"),
-            Path::new("."),
-            "t",
-        )
-        .unwrap_err()
-        .to_string();
+        let e = error_with("panels_chord = 2", "panels_chord = 2\npanel_chord = 3");
         assert!(e.contains("panel_chord"), "{e}");
     }
 
     #[test]
     fn bad_value_is_named() {
-        let e = AeroCase::from_toml(
-            &BASE.replace("panels_chord = 2", "panels_chord = 0"),
-            Path::new("."),
-            "t",
-        )
-        .unwrap_err()
-        .to_string();
+        let e = error_with("panels_chord = 2", "panels_chord = 0");
         assert!(e.contains("surface.wing.panels_chord"), "{e}");
-        let e = AeroCase::from_toml(
-            &BASE.replace("speed_m_s = 10.0", "speed_m_s = -1.0"),
-            Path::new("."),
-            "t",
-        )
-        .unwrap_err()
-        .to_string();
+        let e = error_with("speed_m_s = 10.0", "speed_m_s = -1.0");
         assert!(e.contains("flow.speed_m_s"), "{e}");
-        let e = AeroCase::from_toml(
-            &BASE.replace("mode = \"steady\"", "mode = \"unsteady\""),
-            Path::new("."),
-            "t",
-        )
-        .unwrap_err()
-        .to_string();
+        let e = error_with("mode = \"steady\"", "mode = \"unsteady\"");
         assert!(e.contains("run.dt_s"), "{e}");
-        let e = AeroCase::from_toml(
-            &BASE.replace(
-                "mode = \"steady\"",
-                "mode = \"steady\"\nwake_on_surface_core_radius_m = 0.0",
-            ),
-            Path::new("."),
-            "t",
-        )
-        .unwrap_err()
-        .to_string();
+        let e = error_with(
+            "mode = \"steady\"",
+            "mode = \"steady\"\nwake_on_surface_core_radius_m = 0.0",
+        );
         assert!(e.contains("run.wake_on_surface_core_radius_m"), "{e}");
     }
 
     #[test]
     fn wake_core_seen_from_the_surfaces_is_read() {
-        let c = AeroCase::from_toml(
-            &BASE.replace(
-                "mode = \"steady\"",
-                "mode = \"steady\"\nwake_on_surface_core_radius_m = 0.01",
-            ),
-            Path::new("."),
-            "t",
-        )
-        .unwrap();
+        let text = BASE.replace(
+            "mode = \"steady\"",
+            "mode = \"steady\"\nwake_on_surface_core_radius_m = 0.01",
+        );
+        let c = AeroCase::from_toml(&text, Path::new("."), "t").unwrap();
         assert_eq!(c.numerics.wake_on_surface_core(), 0.01);
         let d = AeroCase::from_toml(BASE, Path::new("."), "t").unwrap();
         assert_eq!(d.numerics.wake_on_surface_core_radius_m, None);

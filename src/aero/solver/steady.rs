@@ -158,6 +158,21 @@ mod tests {
         SurfaceGrid::at_rest(nc, ns, corners)
     }
 
+    /// A 16 m/s stream at 4 deg, a wing (chord 0.2 m, span 2 m, 4 x 8 panels) and 0.4 m behind its trailing edge
+    /// a tail (chord 0.1 m, span 0.6 m, 3 x 3 panels) 5 mm above the wing's trailing edge line along the stream.
+    fn wing_and_tail() -> (UniformFlow, SurfaceState) {
+        let (u, a) = (16.0_f64, 4.0_f64.to_radians());
+        let air = UniformFlow(Vec3::new(u * a.cos(), 0.0, u * a.sin()));
+        let tail_z = (0.6 - 0.2) * a.tan() + 0.005;
+        let state = SurfaceState {
+            surfaces: vec![
+                plate(0.0, 0.2, 2.0, 0.0, 4, 8),
+                plate(0.6, 0.1, 0.6, tail_z, 3, 3),
+            ],
+        };
+        (air, state)
+    }
+
     /// A wing at 4 deg and a tail whose chord its wake sheet crosses (the wing's centre trailing line passes 4.1,
     /// 1.8 and 0.5 mm from the tail's centre collocation points): the steady start is a fixed point of the time
     /// step, with the newest shed row at the trailing edge or half a step aft, with sharp wake lines and with a
@@ -166,13 +181,7 @@ mod tests {
     /// cored, would sit on the wing's trailing edge: the largest panel force would change by 5e-3.
     #[test]
     fn steady_start_is_a_fixed_point_with_a_cored_wake() {
-        let (u, a) = (16.0_f64, 4.0_f64.to_radians());
-        let air = UniformFlow(Vec3::new(u * a.cos(), 0.0, u * a.sin()));
-        let te_x = 0.2;
-        let tail_z = (0.6 - te_x) * a.tan() + 0.005;
-        let state = SurfaceState {
-            surfaces: vec![plate(0.0, 0.2, 2.0, 0.0, 4, 8), plate(0.6, 0.1, 0.6, tail_z, 3, 3)],
-        };
+        let (air, state) = wing_and_tail();
         let dt = 0.0125;
         // shed fraction 0: the step's tied row has zero length; 0.5: half a step's travel
         for shed in [0.0, 0.5] {
@@ -223,12 +232,7 @@ mod tests {
     fn step_loads_equal_direct_sums_with_both_cores() {
         use crate::aero::biot_savart::{ring_velocity, segment_velocity};
         use crate::aero::influence::ForceShare;
-        let (u, a) = (16.0_f64, 4.0_f64.to_radians());
-        let air = UniformFlow(Vec3::new(u * a.cos(), 0.0, u * a.sin()));
-        let tail_z = (0.6 - 0.2) * a.tan() + 0.005;
-        let state = SurfaceState {
-            surfaces: vec![plate(0.0, 0.2, 2.0, 0.0, 4, 8), plate(0.6, 0.1, 0.6, tail_z, 3, 3)],
-        };
+        let (air, state) = wing_and_tail();
         let (dt, rc_w) = (0.0125, 0.01);
         let settings = settings(rc_w, 0.5);
         let (rho, rc_b) = (settings.density_kg_m3, settings.bound_core_radius_m);
@@ -237,7 +241,10 @@ mod tests {
         solver.step(&state, &air, dt).unwrap();
         // a second step with a slightly moved tail, so that the newest wake row carries shed circulation
         let mut moved = state.clone();
-        moved.surfaces[1].corners.iter_mut().for_each(|c| c.z += 0.002);
+        moved.surfaces[1]
+            .corners
+            .iter_mut()
+            .for_each(|c| c.z += 0.002);
         let loads = solver.step(&moved, &air, dt).unwrap();
 
         let (topo, lat) = (&solver.topology, &solver.lattice);
@@ -294,6 +301,9 @@ mod tests {
             .zip(&loads.force)
             .map(|(want, got)| (want - got).norm() / scale)
             .fold(0.0, f64::max);
-        assert!(worst < 1e-10, "panel forces off the direct sums by {worst:.3e} of the largest");
+        assert!(
+            worst < 1e-10,
+            "panel forces off the direct sums by {worst:.3e} of the largest"
+        );
     }
 }
