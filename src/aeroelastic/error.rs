@@ -50,6 +50,43 @@ pub enum AeroelasticError {
         /// Iteration.
         iteration: usize,
     },
+    /// Static aeroelastic divergence: the aeroelastic stiffness turns singular on the path to the target.
+    #[error(
+        "static aeroelastic divergence near U = {speed_m_s:.2} m/s (dynamic pressure {dynamic_pressure_pa:.1} Pa; \
+         {how}): the lowest aeroelastic stiffness is {mode_shape_summary}; the last stable equilibrium is at \
+         {last_stable_speed_m_s:.2} m/s",
+        how = if *bracketed { "between two equilibria" } else { "extrapolated from the stiffness trend before Newton failed" }
+    )]
+    StaticDivergence {
+        /// Dynamic pressure [Pa] where the stiffness ratio reaches zero.
+        dynamic_pressure_pa: f64,
+        /// The speed [m/s] there.
+        speed_m_s: f64,
+        /// The coordinates of the vanishing stiffness, with their shares (e.g. "mode 2 (torsion) 97 %").
+        mode_shape_summary: String,
+        /// Speed [m/s] of the last equilibrium found stable.
+        last_stable_speed_m_s: f64,
+        /// The zero lies between two converged equilibria (else extrapolated).
+        bracketed: bool,
+    },
+    /// The continuation cut its step below the smallest allowed without reaching the target.
+    #[error(
+        "the continuation stopped at U = {speed_m_s:.3} m/s (load factor {load_factor:.3}, path parameter \
+         {lambda:.4}{ratio}): {reason}",
+        ratio = match stiffness_ratio { Some(r) => format!(", stiffness ratio {r:.3}"), None => String::new() }
+    )]
+    ContinuationStalled {
+        /// Speed [m/s] of the last converged point.
+        speed_m_s: f64,
+        /// Load factor there.
+        load_factor: f64,
+        /// Path parameter there.
+        lambda: f64,
+        /// Lowest stiffness ratio there.
+        stiffness_ratio: Option<f64>,
+        /// The last Newton failure.
+        reason: String,
+    },
     /// The coupled time integration diverged or produced a non-finite number.
     #[error("time integration stopped at t = {t_s:.4} s (step {step}): {quantity} {why}")]
     Diverged {
