@@ -9,6 +9,9 @@ pub trait Progress: Sync {
     fn inc(&self, n: u64);
     /// A short description of the current phase.
     fn set_message(&self, _message: &str) {}
+    /// A line of record worth keeping in the log (a converged point of a continuation path), not a transient
+    /// message.
+    fn note(&self, _line: &str) {}
 }
 
 /// Progress that goes nowhere (library callers, tests).

@@ -7,10 +7,14 @@
 //! the guess of each step is the secant predictor through the last two converged states; a step whose Newton fails
 //! is halved, a step that converges in few iterations lets the next one grow.
 //!
-//! At every converged point the problem returns its aeroelastic stiffness in the elastic coordinates, normalized to
-//! the identity without air (ROM: Omega^-1 (dK/dq - dQ/dq) Omega^-1; full order: the same through the modes). Its
-//! lowest real eigenvalue mu (the stiffness ratio) falls from about 1 toward 0 as the air softens the structure and
-//! crosses zero at static divergence, where K_s - q K_a turns singular. mu is linear in the dynamic pressure for a
+//! At every converged point the problem returns its aeroelastic stiffness in the elastic coordinates, normalized by
+//! the structure's own tangent so that it is the identity without air at the deformed state (ROM: L^-1 (dK/dq -
+//! dQ/dq) L^-T with L L^T = dK/dq; full order: I - Phi^T M K_T^-1 dF/dq through the modes). Its lowest real
+//! eigenvalue mu (the stiffness ratio) falls from 1 toward 0 as the air softens the structure and crosses zero at
+//! static divergence, where K_s - q K_a turns singular. The structure's own tangent is checked apart: when it loses
+//! positive definiteness the structure model fails by itself (buckling, or a reduced-order model driven beyond the
+//! range its polynomials hold), which is named as such ([`AeroelasticError::StructuralInstability`]), not as a
+//! divergence. mu is linear in the dynamic pressure for a
 //! linear structure in linear flow, so the divergence pressure is located by the linear trend of mu between the
 //! last two points (interpolated when mu changed sign, extrapolated when Newton failed with mu falling toward zero).
 //! An equilibrium with mu <= 0 lies on the unstable branch: it is never returned as the result unless the caller
@@ -126,6 +130,10 @@ pub struct Solved<S> {
     pub evaluations: usize,
     /// The normalized aeroelastic stiffness at the solution.
     pub stiffness: Stiffness,
+    /// The structure's own tangent stiffness, normalized alike (without the aerodynamic stiffness): when its
+    /// lowest eigenvalue falls to zero too, the structure model itself loses stability (buckling, or a
+    /// reduced-order model beyond its range), not the air.
+    pub structural: Option<Stiffness>,
     /// What the path reports.
     pub summary: PathSummary,
 }
@@ -201,10 +209,44 @@ pub struct PathPoint {
     pub evaluations: usize,
     /// The lowest real eigenvalue of the normalized aeroelastic stiffness (`None`: none real).
     pub lowest_stiffness: Option<LowestStiffness>,
+    /// The lowest real eigenvalue of the structure's own normalized tangent (without the air), when known.
+    pub structural_stiffness: Option<f64>,
     /// What the point reports.
     pub summary: PathSummary,
     /// Wall time of the step [s].
     pub seconds: f64,
+}
+
+impl PathPoint {
+    /// One line for a log: speed, load factor, tips, twist, iterations and the stiffness ratio.
+    pub fn describe(&self) -> String {
+        let c = &self.condition;
+        let list = |v: &[f64], unit: &str| {
+            v.iter()
+                .map(|x| format!("{x:.4}{unit}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        format!(
+            "  path: U {:.3} m/s (q {:.1} Pa, load factor {:.3}): tip {} twist {} lift {:.4} N, {} iterations, \
+             stiffness ratio {}{}",
+            c.speed_m_s,
+            c.dynamic_pressure_pa,
+            c.load_factor,
+            list(&self.summary.tip_deflection_m, " m"),
+            list(&self.summary.tip_twist_deg, " deg"),
+            self.summary.lift_n,
+            self.iterations,
+            match &self.lowest_stiffness {
+                Some(l) => format!("{:.4} ({})", l.ratio, l.describe()),
+                None => "-".into(),
+            },
+            match self.structural_stiffness {
+                Some(v) => format!(", structure alone {v:.4}"),
+                None => String::new(),
+            }
+        )
+    }
 }
 
 /// A followed path: its points, the last solution (at lambda = 1 unless the path ended in divergence with
@@ -241,21 +283,19 @@ fn is_newton_failure(e: &AeroelasticError) -> bool {
     )
 }
 
-/// The dynamic pressure where the stiffness ratio, linear in the dynamic pressure through (q0, mu0) and (q1, mu1),
-/// is zero.
+/// The path parameter where the stiffness ratio of a stable point (l0, mu0 > 0) reaches zero if the aerodynamic
+/// stiffness grows in proportion to lambda from there on: N = I - lambda B gives mu = 1 - lambda b, so the zero is
+/// at l0 / (1 - mu0). Lambda is proportional to the dynamic pressure on a clamped wing's path and to the load
+/// factor on a trim's, so at small deformation this is the linear divergence of the undeformed structure; unlike a
+/// trend through a point past the zero, it needs no equilibrium of the unstable side.
+fn tangent_zero(l0: f64, mu0: f64) -> Option<f64> {
+    (mu0 > 0.0 && mu0 < 1.0).then(|| l0 / (1.0 - mu0))
+}
+
+/// The path parameter where the stiffness ratio, linear in it through (l0, mu0) and (l1, mu1), is zero.
 fn zero_of(q0: f64, mu0: f64, q1: f64, mu1: f64) -> Option<f64> {
     let slope = (mu1 - mu0) / (q1 - q0);
     (slope < 0.0 && slope.is_finite()).then(|| q1 - mu1 / slope)
-}
-
-fn speed_at(problem: &dyn Fn(f64) -> Condition, q_pa: f64) -> f64 {
-    // speed at dynamic pressure q: the problem's speed scales with the square root of its pressure
-    let c = problem(1.0);
-    if c.dynamic_pressure_pa > 0.0 {
-        c.speed_m_s * (q_pa / c.dynamic_pressure_pa).max(0.0).sqrt()
-    } else {
-        c.speed_m_s
-    }
 }
 
 /// Follow `problem` from lambda = 0 to 1 (see the module docs). `progress` advances by one per converged point
@@ -276,7 +316,6 @@ pub fn follow<E: Equilibrium>(
     // the last two converged (lambda, state), the newer last
     let mut older: Option<(f64, E::State)> = None;
     let mut newer: (f64, E::State) = (0.0, problem.unloaded());
-    let mut last: Option<Solved<E::State>> = None;
     let mut step = options.first_step.min(1.0);
     let mut cutbacks = 0;
     loop {
@@ -298,25 +337,95 @@ pub fn follow<E: Equilibrium>(
                     iterations: sol.iterations,
                     evaluations: sol.evaluations,
                     lowest_stiffness: lowest.clone(),
+                    structural_stiffness: sol
+                        .structural
+                        .as_ref()
+                        .and_then(|k| k.lowest())
+                        .map(|l| l.ratio),
+
                     summary: sol.summary.clone(),
                     seconds: t0.elapsed().as_secs_f64(),
                 };
+                let structural = sol.structural.as_ref().and_then(|k| k.lowest());
+                if let Some(st) = structural.as_ref().filter(|l| l.ratio <= 0.0)
+                    && !options.allow_unstable
+                {
+                    let last_stable = points.last().map(|p| p.condition);
+                    return Err(AeroelasticError::StructuralInstability {
+                        speed_m_s: condition.speed_m_s,
+                        load_factor: condition.load_factor,
+                        ratio: st.ratio,
+                        mode_shape_summary: st.describe(),
+                        tips_m: sol.summary.tip_deflection_m.clone(),
+                        last_stable_speed_m_s: last_stable.map_or(0.0, |c| c.speed_m_s),
+                    });
+                }
                 if let Some(low) = lowest.as_ref().filter(|l| l.ratio <= 0.0) {
-                    // past divergence: locate the zero between the last stable point and this one
-                    let (q0, mu0) = points
+                    // past divergence: locate the zero between the last stable point and this one by the linear
+                    // trend of mu in lambda, tightening the bracket with stable points just short of the zero
+                    let (mut l0, mut mu0) = points
                         .last()
                         .and_then(|p| {
                             p.lowest_stiffness
                                 .as_ref()
-                                .map(|l| (p.condition.dynamic_pressure_pa, l.ratio))
+                                .map(|l| (p.condition.lambda, l.ratio))
                         })
                         .unwrap_or((0.0, 1.0));
-                    let q1 = condition.dynamic_pressure_pa;
-                    let qd = zero_of(q0, mu0, q1, low.ratio).unwrap_or(q1);
+                    let (mut l1, mut mu1) = (lambda, low.ratio);
+                    let mut mode = low.clone();
+                    for _ in 0..4 {
+                        let Some(ld) = zero_of(l0, mu0, l1, mu1) else {
+                            break;
+                        };
+                        if l1 - l0 <= 0.005 * ld || newer.0 != l0 {
+                            break;
+                        }
+                        // from the last stable state itself: a secant predictor this close to a singular
+                        // tangent can throw Newton onto another branch
+                        let lt = l0 + 0.8 * (ld - l0);
+                        let Ok(st) = problem.solve(lt, &newer.1, progress) else {
+                            break;
+                        };
+                        let Some(lo) = st.stiffness.lowest() else {
+                            break;
+                        };
+                        if lo.ratio >= mu0 {
+                            // not the branch that was softening toward the zero
+                            break;
+                        }
+                        if lo.ratio > 0.0 {
+                            let pt = PathPoint {
+                                condition: problem.condition(lt),
+                                iterations: st.iterations,
+                                evaluations: st.evaluations,
+                                lowest_stiffness: Some(lo.clone()),
+                                structural_stiffness: st
+                                    .structural
+                                    .as_ref()
+                                    .and_then(|k| k.lowest())
+                                    .map(|l| l.ratio),
+                                summary: st.summary.clone(),
+                                seconds: 0.0,
+                            };
+                            progress.note(&pt.describe());
+                            points.push(pt);
+                            older = Some(std::mem::replace(&mut newer, (lt, st.state)));
+                            (l0, mu0) = (lt, lo.ratio);
+                            mode = lo;
+                        } else {
+                            (l1, mu1) = (lt, lo.ratio);
+                        }
+                    }
+                    // the stable side's tangent prediction where it falls inside the bracket, else the trend
+                    let ld = tangent_zero(l0, mu0)
+                        .filter(|l| *l >= l0 && *l <= l1)
+                        .or_else(|| zero_of(l0, mu0, l1, mu1))
+                        .unwrap_or(l1);
+                    let at = problem.condition(ld);
                     let div = Divergence {
-                        dynamic_pressure_pa: qd,
-                        speed_m_s: speed_at(&|l| problem.condition(l), qd),
-                        mode: low.clone(),
+                        dynamic_pressure_pa: at.dynamic_pressure_pa,
+                        speed_m_s: at.speed_m_s,
+                        mode,
                         bracketed: true,
                     };
                     if options.allow_unstable && lambda >= 1.0 {
@@ -332,11 +441,15 @@ pub fn follow<E: Equilibrium>(
                         return Err(AeroelasticError::StaticDivergence {
                             dynamic_pressure_pa: div.dynamic_pressure_pa,
                             speed_m_s: div.speed_m_s,
+                            load_factor: at.load_factor,
                             mode_shape_summary: div.mode.describe(),
-                            last_stable_speed_m_s: speed_at(&|l| problem.condition(l), q0),
+                            last_stable_speed_m_s: problem.condition(l0).speed_m_s,
                             bracketed: true,
                         });
                     }
+                }
+                if lambda < 1.0 || !points.is_empty() {
+                    progress.note(&point.describe());
                 }
                 points.push(point);
                 progress.inc(1);
@@ -351,8 +464,7 @@ pub fn follow<E: Equilibrium>(
                 if sol.iterations <= options.easy_iterations {
                     step = (step * options.growth).min(options.max_step);
                 }
-                older = Some(std::mem::replace(&mut newer, (lambda, sol.state.clone())));
-                last = Some(sol);
+                older = Some(std::mem::replace(&mut newer, (lambda, sol.state)));
             }
             Err(e) if is_newton_failure(&e) => {
                 step *= 0.5;
@@ -360,9 +472,8 @@ pub fn follow<E: Equilibrium>(
                 if step >= options.min_step {
                     continue;
                 }
-                let _ = &last;
                 // Newton gave up: divergence when the stiffness ratio was falling toward zero just ahead
-                let tried = problem.condition((newer.0 + 2.0 * step).min(1.0));
+                let tried = (newer.0 + 2.0 * step).min(1.0);
                 let trend: Vec<(f64, f64)> = points
                     .iter()
                     .rev()
@@ -370,14 +481,15 @@ pub fn follow<E: Equilibrium>(
                     .filter_map(|p| {
                         p.lowest_stiffness
                             .as_ref()
-                            .map(|l| (p.condition.dynamic_pressure_pa, l.ratio))
+                            .map(|l| (p.condition.lambda, l.ratio))
                     })
                     .collect();
-                if let [(q1, mu1), (q0, mu0)] = trend[..]
-                    && let Some(qd) = zero_of(q0, mu0, q1, mu1)
+                if let [(l1, mu1), (l0, mu0)] = trend[..]
+                    && let Some(ld) = zero_of(l0, mu0, l1, mu1)
                     && mu1 < 0.2
-                    && qd <= tried.dynamic_pressure_pa + 4.0 * (tried.dynamic_pressure_pa - q1)
+                    && ld <= tried + 4.0 * (tried - l1)
                 {
+                    let ld = tangent_zero(l1, mu1).filter(|l| *l >= l1).unwrap_or(ld);
                     let mode = points
                         .last()
                         .and_then(|p| p.lowest_stiffness.clone())
@@ -385,11 +497,13 @@ pub fn follow<E: Equilibrium>(
                             ratio: mu1,
                             content: Vec::new(),
                         });
+                    let at = problem.condition(ld.max(l1));
                     return Err(AeroelasticError::StaticDivergence {
-                        dynamic_pressure_pa: qd,
-                        speed_m_s: speed_at(&|l| problem.condition(l), qd),
+                        dynamic_pressure_pa: at.dynamic_pressure_pa,
+                        speed_m_s: at.speed_m_s,
+                        load_factor: at.load_factor,
                         mode_shape_summary: mode.describe(),
-                        last_stable_speed_m_s: speed_at(&|l| problem.condition(l), q1),
+                        last_stable_speed_m_s: problem.condition(l1).speed_m_s,
                         bracketed: false,
                     });
                 }
@@ -461,6 +575,7 @@ mod tests {
                             matrix,
                             coordinates: vec!["torsion".into()],
                         },
+                        structural: None,
                         summary: PathSummary {
                             tip_twist_deg: vec![t.to_degrees()],
                             ..Default::default()

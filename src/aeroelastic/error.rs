@@ -52,9 +52,10 @@ pub enum AeroelasticError {
     },
     /// Static aeroelastic divergence: the aeroelastic stiffness turns singular on the path to the target.
     #[error(
-        "static aeroelastic divergence near U = {speed_m_s:.2} m/s (dynamic pressure {dynamic_pressure_pa:.1} Pa; \
+        "static aeroelastic divergence near U = {speed_m_s:.2} m/s (dynamic pressure {dynamic_pressure_pa:.1} Pa{lf}; \
          {how}): the lowest aeroelastic stiffness is {mode_shape_summary}; the last stable equilibrium is at \
          {last_stable_speed_m_s:.2} m/s",
+        lf = if *load_factor < 1.0 { format!(", load factor {load_factor:.3} on the elastic loads") } else { String::new() },
         how = if *bracketed { "between two equilibria" } else { "extrapolated from the stiffness trend before Newton failed" }
     )]
     StaticDivergence {
@@ -62,12 +63,37 @@ pub enum AeroelasticError {
         dynamic_pressure_pa: f64,
         /// The speed [m/s] there.
         speed_m_s: f64,
+        /// The load factor on the elastic equations there (below 1 on a trim's path).
+        load_factor: f64,
         /// The coordinates of the vanishing stiffness, with their shares (e.g. "mode 2 (torsion) 97 %").
         mode_shape_summary: String,
         /// Speed [m/s] of the last equilibrium found stable.
         last_stable_speed_m_s: f64,
         /// The zero lies between two converged equilibria (else extrapolated).
         bracketed: bool,
+    },
+    /// The structure's own tangent stiffness lost positive definiteness on the path (without the air).
+    #[error(
+        "the structure model loses its stiffness at U = {speed_m_s:.3} m/s (load factor {load_factor:.3}, tips \
+         {tips}): its lowest tangent stiffness ratio is {ratio:.3} ({mode_shape_summary}); the last stable point is \
+         at {last_stable_speed_m_s:.3} m/s. For a reduced-order model this is its polynomial stiffness beyond the \
+         range it holds, not the air: fit it with more modes or a larger --max-tip-deflection, or solve with the \
+         full-order structure",
+        tips = tips_m.iter().map(|v| format!("{v:.4} m")).collect::<Vec<_>>().join(", ")
+    )]
+    StructuralInstability {
+        /// Speed [m/s] of the point that lost it.
+        speed_m_s: f64,
+        /// Load factor there.
+        load_factor: f64,
+        /// The lowest eigenvalue of the normalized structural tangent (1 unloaded).
+        ratio: f64,
+        /// Its coordinates with their shares.
+        mode_shape_summary: String,
+        /// Tip deflections there [m].
+        tips_m: Vec<f64>,
+        /// Speed [m/s] of the last stable point (0 when none).
+        last_stable_speed_m_s: f64,
     },
     /// The continuation cut its step below the smallest allowed without reaching the target.
     #[error(

@@ -11,6 +11,7 @@ pub mod air;
 pub mod continuation;
 pub mod controls;
 pub mod error;
+pub mod mode_labels;
 pub mod model;
 pub mod newton;
 pub mod steady;

@@ -2,7 +2,10 @@
 //! forward-difference Jacobian (one residual evaluation per unknown; each is a steady lattice solve on the
 //! moved geometry, cheap after the first because the lattice re-solves by GMRES with its old factorization) and
 //! a backtracking line search on the sum of squares of the scaled residuals r_i / scale_i. Converged when the
-//! largest scaled residual is below the tolerance; otherwise a typed error naming the residual that failed.
+//! largest scaled residual is below the tolerance; otherwise a typed error naming the residual that failed. A
+//! line search that finds no descent along a fresh Newton direction ends the solve with that error instead of
+//! taking a step that does not reduce the residual (which made Newton wander and stagnate at large deflection);
+//! the continuation of `continuation` answers it with a smaller load step.
 //!
 //! Between forward-difference Jacobians the Jacobian is carried along by Broyden's rank-one update (Dennis &
 //! Schnabel 1996, sec. 8.1), in the unknowns scaled by their difference steps: a step costs one residual
@@ -101,6 +104,44 @@ pub fn solve(
     f: &mut Residuals<'_>,
     progress: &dyn Progress,
 ) -> Result<NewtonReport, AeroelasticError> {
+    solve_from(problem, x0, unknowns, residuals, options, None, f, progress)
+}
+
+/// The forward-difference Jacobian dr_i / dx_j (physical units) at `x`, where the residuals are `r`: one
+/// evaluation per unknown, with the unknowns' steps.
+pub fn jacobian(
+    x: &[f64],
+    r: &[f64],
+    unknowns: &[Unknown],
+    f: &mut Residuals<'_>,
+) -> Result<Mat<f64>, AeroelasticError> {
+    let n = x.len();
+    let mut jac = Mat::<f64>::zeros(r.len(), n);
+    for j in 0..n {
+        let mut xp = x.to_vec();
+        xp[j] += unknowns[j].step;
+        let rp = f(&xp)?;
+        for i in 0..r.len() {
+            jac[(i, j)] = (rp[i] - r[i]) / unknowns[j].step;
+        }
+    }
+    Ok(jac)
+}
+
+/// As [`solve`], starting from a Jacobian `initial` (dr_i / dx_j in physical units, e.g. the one at the previous
+/// point of a continuation path) instead of forward differences; it is treated as a Broyden estimate: a step it
+/// gives that does not halve the worst residual is repeated with forward differences.
+#[allow(clippy::too_many_arguments)]
+pub fn solve_from(
+    problem: &'static str,
+    x0: Vec<f64>,
+    unknowns: &[Unknown],
+    residuals: &[Residual],
+    options: NewtonOptions,
+    initial: Option<&Mat<f64>>,
+    f: &mut Residuals<'_>,
+    progress: &dyn Progress,
+) -> Result<NewtonReport, AeroelasticError> {
     let n = x0.len();
     if unknowns.len() != n || residuals.len() != n {
         return Err(AeroelasticError::Input(format!(
@@ -118,7 +159,16 @@ pub fn solve(
     let mut history = Vec::new();
     // the Jacobian of the scaled residuals in the unknowns scaled by their steps, and whether it is a
     // forward-difference one (else a Broyden update of one)
-    let mut jac: Option<(Mat<f64>, bool)> = None;
+    let mut jac: Option<(Mat<f64>, bool)> = initial
+        .filter(|j| j.nrows() == n && j.ncols() == n)
+        .map(|j| {
+            (
+                Mat::from_fn(n, n, |i, k| {
+                    j[(i, k)] * unknowns[k].step / residuals[i].scale
+                }),
+                false,
+            )
+        });
     let scaled_r = |r: &[f64]| -> Vec<f64> { (0..n).map(|i| r[i] / residuals[i].scale).collect() };
     let mut it = 0;
     loop {
@@ -192,8 +242,19 @@ pub fn solve(
                 }
                 break (None, rt);
             }
-            if accepted || lambda < 1.0 / 64.0 {
+            if accepted {
                 break (Some(xt), rt);
+            }
+            if lambda < 1.0 / 64.0 {
+                // no descent along a fresh Newton direction: the point is not reachable from here (a limit point,
+                // a singular tangent or a guess too far away), which a continuation answers with a smaller step
+                return Err(AeroelasticError::DidNotConverge {
+                    problem,
+                    iterations: it,
+                    worst: format!("{}; the line search found no descent", residuals[wi].name),
+                    residual: wv,
+                    tolerance: options.tolerance,
+                });
             }
             lambda *= 0.5;
         };

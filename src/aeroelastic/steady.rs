@@ -18,12 +18,20 @@
 use crate::aero::UvlmSolver;
 use crate::aeroelastic::AeroelasticError;
 use crate::aeroelastic::air::{AircraftAir, BodyMotion};
+use crate::aeroelastic::continuation::{
+    Condition, ContinuationOptions, Divergence, Equilibrium, PathPoint, PathSummary, Solved,
+    Stiffness, follow,
+};
+use crate::aeroelastic::mode_labels::mode_labels;
 use crate::aeroelastic::model::{AeroLoads, Aircraft};
-use crate::aeroelastic::newton::{NewtonOptions, NewtonReport, Residual, Unknown, solve};
+use crate::aeroelastic::newton::{
+    NewtonOptions, NewtonReport, Residual, Unknown, jacobian, solve_from,
+};
 use crate::aeroelastic::surfaces::LatticeState;
 use crate::flight::FlightState;
 use crate::math::{UnitQuaternion, Vec3};
 use crate::progress::Progress;
+use faer::Mat;
 
 /// A steady evaluation: the unbalanced force and the loads behind it.
 #[derive(Debug, Clone)]
@@ -96,16 +104,21 @@ pub fn new_solver(ac: &Aircraft<'_>, t0: f64) -> Result<UvlmSolver, AeroelasticE
 /// The clamped wing in a tunnel.
 #[derive(Debug, Clone)]
 pub struct ClampedSetup {
-    /// Stream speed [m/s].
+    /// Stream speed [m/s] of the target.
     pub speed_m_s: f64,
     /// Angle of attack [rad] of the stream: W = U (cos alpha, 0, sin alpha) in `b`.
     pub alpha_rad: f64,
     /// Hinge deflection of every surface [rad] (may be empty).
     pub deflection: Vec<f64>,
-    /// Time step [s] the steady wake is laid for.
+    /// Time step [s] the steady wake is laid for at the target speed (at a lower speed of the path the step grows
+    /// in proportion, so the wake keeps its geometry).
     pub dt_s: f64,
-    /// Newton options.
+    /// Newton options (per continuation step).
     pub newton: NewtonOptions,
+    /// The continuation in dynamic pressure from zero to the target.
+    pub continuation: ContinuationOptions,
+    /// Tip grids (indices into the ROM's grids) reported along the path.
+    pub tips: Vec<usize>,
 }
 
 /// The static aeroelastic solution of a clamped wing.
@@ -117,8 +130,14 @@ pub struct ClampedSolution {
     pub root_force_b: Vec3,
     /// Root moment [N m], `b`.
     pub root_moment_b: Vec3,
-    /// Newton's record.
+    /// Newton's record of the last continuation step.
     pub newton: NewtonReport,
+    /// The continuation path, the target last.
+    pub path: Vec<PathPoint>,
+    /// Continuation steps cut back.
+    pub cutbacks: usize,
+    /// Set when the solution lies past static divergence (returned only when asked for, labelled so).
+    pub unstable: Option<Divergence>,
     /// Wall time [s].
     pub seconds: f64,
 }
@@ -143,19 +162,251 @@ fn modal_unknowns(rom: &crate::rom::model::ReducedModel) -> Vec<Unknown> {
         .collect()
 }
 
-/// Scales of the elastic residuals: the elastic generalized forces of the first evaluation (at least a
-/// millionth of the largest), so that the tolerance is relative to the loads that deform the structure.
-fn elastic_scales(first: &[f64], m: usize) -> Vec<Residual> {
+/// Scales of the elastic residuals: the elastic generalized forces of an evaluation at q = 0 (at least a
+/// millionth of the largest), so that the tolerance is relative to the loads that deform the structure; each
+/// named by the physical motion of its mode.
+fn elastic_scales(first: &[f64], labels: &[String]) -> Vec<Residual> {
+    let m = labels.len();
     let big = first[6..6 + m].iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-    (0..m)
-        .map(|p| Residual {
-            name: format!("elastic equation of mode {}", p + 1),
+    labels
+        .iter()
+        .map(|l| Residual {
+            name: format!("elastic equation of {l}"),
             scale: big.max(1e-300),
         })
         .collect()
 }
 
-/// Static aeroelastic equilibrium of a clamped wing (see the module docs). The solver is left at the solution.
+/// The largest chord of the surfaces [m]: the length that weighs a rotation against a translation.
+fn largest_chord(ac: &Aircraft<'_>) -> f64 {
+    ac.surfaces
+        .surfaces()
+        .iter()
+        .map(|s| (s.spec.trailing_edge[0] - s.spec.leading_edge[0]).norm())
+        .fold(0.0_f64, f64::max)
+}
+
+/// The normalized aeroelastic stiffness N = L^-1 K_ae L^-T of the elastic coordinates, with K_ae = -dr/dq from the
+/// Jacobian `jac` of the elastic residuals r = Q - K (rows `rows`, columns `cols`) and L L^T the symmetric part of
+/// the structure's own tangent `structural` (normalized by omega, m x m): the identity without air at every
+/// deformed state, singular exactly where K_ae is (static divergence). When the structure's tangent is not
+/// positive definite (its own instability, reported apart) the modal stiffnesses omega^2 normalize instead.
+fn normalized_stiffness(
+    rom: &crate::rom::model::ReducedModel,
+    jac: &Mat<f64>,
+    rows: std::ops::Range<usize>,
+    cols: std::ops::Range<usize>,
+    structural: &Stiffness,
+    labels: &[String],
+) -> Stiffness {
+    let m = rom.m();
+    let kae = nalgebra::DMatrix::from_fn(m, m, |i, j| -jac[(rows.start + i, cols.start + j)]);
+    let w: Vec<f64> = rom.modes.iter().map(|md| md.omega2.sqrt()).collect();
+    let ks = nalgebra::DMatrix::from_fn(m, m, |i, j| {
+        0.5 * (structural.matrix[(i, j)] + structural.matrix[(j, i)]) * w[i] * w[j]
+    });
+    let by_structure = ks.cholesky().and_then(|c| {
+        let l = c.l();
+        let x = l.solve_lower_triangular(&kae)?;
+        let n = l.solve_lower_triangular(&x.transpose())?;
+        Some(n.transpose())
+    });
+    let matrix = match by_structure {
+        Some(n) => Mat::from_fn(m, m, |i, j| n[(i, j)]),
+        None => Mat::from_fn(m, m, |i, j| kae[(i, j)] / (w[i] * w[j])),
+    };
+    Stiffness {
+        matrix,
+        coordinates: labels.to_vec(),
+    }
+}
+
+/// The structure's own tangent Omega^-1 dK/dq Omega^-1 at q (the ROM's elastic force in the body's form): the
+/// identity at q = 0.
+fn structural_stiffness(ac: &Aircraft<'_>, q: &[f64], labels: &[String]) -> Stiffness {
+    let m = q.len();
+    let (_, k) = ac.rom.elastic_force(q, ac.body.form);
+    let w: Vec<f64> = ac.rom.modes.iter().map(|md| md.omega2.sqrt()).collect();
+    Stiffness {
+        matrix: Mat::from_fn(m, m, |i, j| k[i * m + j] / (w[i] * w[j])),
+        coordinates: labels.to_vec(),
+    }
+}
+
+/// What a path reports at a steady point: the tips' vertical deflection and twist (y component of the rotation
+/// vector) from the ROM field, the lift normal to the air velocity `air_b` at the origin (in the x-z plane), and
+/// the bending moment about x of the loads on the side y > 0 (aerodynamic corner forces of the real surfaces,
+/// gravity `gravity_b` on the mass points at their deformed positions, thrust) about the body origin: for a half
+/// wing clamped at y = 0, minus the clamp's rolling moment.
+fn path_summary(
+    ac: &Aircraft<'_>,
+    p: &SteadyPoint,
+    tips: &[usize],
+    air_b: Vec3,
+    gravity_b: Vec3,
+) -> PathSummary {
+    let rom = ac.rom;
+    let u = rom.displacement(&p.state.q);
+    let mut tip_deflection_m = Vec::with_capacity(tips.len());
+    let mut tip_twist_deg = Vec::with_capacity(tips.len());
+    for &g in tips {
+        let (t, r) = rom.grid_state(&u, g);
+        tip_deflection_m.push(t.z);
+        tip_twist_deg.push(r.y.to_degrees());
+    }
+    let d = air_b.normalize();
+    let lift_dir = d.cross(&Vec3::y()).normalize();
+    let force = p.loads.force_inviscid_b + p.loads.force_viscous_b;
+    let mut bending = 0.0;
+    let mut at = 0;
+    for g in p.lattice.surfaces.surfaces.iter().take(ac.surfaces.len()) {
+        for (x, f) in g.corners.iter().zip(&p.loads.corner_force[at..]) {
+            if x.y > 0.0 {
+                bending += x.cross(f).x;
+            }
+        }
+        at += g.corners.len();
+    }
+    for (k, mp) in rom.mass_points.iter().enumerate() {
+        let r = rom.mass_point_row(k);
+        let x = Vec3::new(mp.x[0] + u[r], mp.x[1] + u[r + 1], mp.x[2] + u[r + 2]);
+        if x.y > 0.0 {
+            bending += x.cross(&(gravity_b * mp.mass)).x;
+        }
+    }
+    for (x, f) in ac
+        .motors
+        .positions(&p.state.q)
+        .iter()
+        .zip(&p.thrust_force_b)
+    {
+        if x.y > 0.0 {
+            bending += x.cross(f).x;
+        }
+    }
+    PathSummary {
+        tip_deflection_m,
+        tip_twist_deg,
+        lift_n: force.dot(&lift_dir),
+        root_bending_n_m: bending,
+    }
+}
+
+/// The clamped wing along the dynamic pressure: lambda q_target, speed sqrt(lambda) U.
+struct ClampedPath<'a, 'r> {
+    ac: &'a Aircraft<'r>,
+    solver: &'a mut UvlmSolver,
+    setup: &'a ClampedSetup,
+    unknowns: Vec<Unknown>,
+    labels: Vec<String>,
+    /// The Jacobian of the last converged point, the first estimate of the next step's Newton.
+    jacobian: Option<Mat<f64>>,
+    /// Newton's record and the steady point of the last converged step.
+    last: Option<(NewtonReport, SteadyPoint)>,
+}
+
+impl ClampedPath<'_, '_> {
+    fn speed(&self, lambda: f64) -> f64 {
+        self.setup.speed_m_s * lambda.max(0.0).sqrt()
+    }
+
+    fn wind(&self, speed: f64) -> Vec3 {
+        let a = self.setup.alpha_rad;
+        Vec3::new(a.cos(), 0.0, a.sin()) * speed
+    }
+}
+
+impl Equilibrium for ClampedPath<'_, '_> {
+    type State = Vec<f64>;
+
+    fn condition(&self, lambda: f64) -> Condition {
+        let u = self.speed(lambda);
+        Condition {
+            lambda,
+            speed_m_s: u,
+            dynamic_pressure_pa: 0.5 * self.ac.air.density_kg_m3 * u * u,
+            load_factor: 1.0,
+        }
+    }
+
+    fn unloaded(&self) -> Vec<f64> {
+        vec![0.0; self.ac.modes()]
+    }
+
+    fn extrapolate(&self, older: &Vec<f64>, newer: &Vec<f64>, ratio: f64) -> Vec<f64> {
+        newer
+            .iter()
+            .zip(older)
+            .map(|(n, o)| n + ratio * (n - o))
+            .collect()
+    }
+
+    fn solve(
+        &mut self,
+        lambda: f64,
+        guess: &Vec<f64>,
+        progress: &dyn Progress,
+    ) -> Result<Solved<Vec<f64>>, AeroelasticError> {
+        let m = self.ac.modes();
+        let speed = self.speed(lambda);
+        let wind = self.wind(speed);
+        let dt = self.setup.dt_s * self.setup.speed_m_s / speed;
+        let (ac, setup) = (self.ac, self.setup);
+        let solver = &mut *self.solver;
+        let at = |q: &[f64]| {
+            let mut s = FlightState::at_rest(m);
+            s.q = q.to_vec();
+            s
+        };
+        let mut eval = |q: &[f64]| {
+            evaluate(
+                ac,
+                solver,
+                at(q),
+                setup.deflection.clone(),
+                vec![0.0; ac.motors.len()],
+                wind,
+                dt,
+            )
+        };
+        let first = eval(&vec![0.0; m])?;
+        let residuals = elastic_scales(&first.unbalanced, &self.labels);
+        let mut f = |q: &[f64]| Ok(eval(q)?.unbalanced[6..].to_vec());
+        let newton = solve_from(
+            "static aeroelastic solve",
+            guess.clone(),
+            &self.unknowns,
+            &residuals,
+            setup.newton,
+            self.jacobian.as_ref(),
+            &mut f,
+            progress,
+        )?;
+        let jac = jacobian(&newton.x, &newton.residual, &self.unknowns, &mut f)?;
+        let point = eval(&newton.x)?;
+        let structural = structural_stiffness(ac, &newton.x, &self.labels);
+        let stiffness = normalized_stiffness(ac.rom, &jac, 0..m, 0..m, &structural, &self.labels);
+        let structural = Some(structural);
+        let summary = path_summary(ac, &point, &setup.tips, wind, ac.body.gravity_g);
+        let evaluations = newton.evaluations + m + 2;
+        let iterations = newton.iterations;
+        self.jacobian = Some(jac);
+        let q = newton.x.clone();
+        self.last = Some((newton, point));
+        Ok(Solved {
+            state: q,
+            iterations,
+            evaluations,
+            stiffness,
+            structural,
+            summary,
+        })
+    }
+}
+
+/// Static aeroelastic equilibrium of a clamped wing (see the module docs), by continuation in the dynamic
+/// pressure from zero to the target (`continuation`): a static divergence on the way is named
+/// ([`AeroelasticError::StaticDivergence`]), never passed silently. The solver is left at the solution.
 pub fn clamped_static(
     ac: &Aircraft<'_>,
     solver: &mut UvlmSolver,
@@ -168,43 +419,35 @@ pub fn clamped_static(
             "the static aeroelastic solve is for a clamped wing (set the body clamped)".into(),
         ));
     }
-    let m = ac.modes();
-    let wind = Vec3::new(setup.alpha_rad.cos(), 0.0, setup.alpha_rad.sin()) * setup.speed_m_s;
-    let at = |q: &[f64]| {
-        let mut s = FlightState::at_rest(m);
-        s.q = q.to_vec();
-        s
+    if !(setup.speed_m_s > 0.0) {
+        return Err(AeroelasticError::Input(format!(
+            "the stream speed must be positive, not {}",
+            setup.speed_m_s
+        )));
+    }
+    let mut problem = ClampedPath {
+        ac,
+        solver,
+        setup,
+        unknowns: modal_unknowns(ac.rom),
+        labels: mode_labels(ac.rom, largest_chord(ac)),
+        jacobian: None,
+        last: None,
     };
-    let mut eval = |q: &[f64]| {
-        evaluate(
-            ac,
-            solver,
-            at(q),
-            setup.deflection.clone(),
-            vec![0.0; ac.motors.len()],
-            wind,
-            setup.dt_s,
-        )
-    };
-    let first = eval(&vec![0.0; m])?;
-    let residuals = elastic_scales(&first.unbalanced, m);
-    let mut f = |q: &[f64]| Ok(eval(q)?.unbalanced[6..].to_vec());
-    let newton = solve(
-        "static aeroelastic solve",
-        vec![0.0; m],
-        &modal_unknowns(ac.rom),
-        &residuals,
-        setup.newton,
-        &mut f,
-        progress,
-    )?;
-    let point = eval(&newton.x)?;
+    let path = follow(&mut problem, setup.continuation, progress)?;
+    let (newton, point) = problem
+        .last
+        .take()
+        .ok_or_else(|| AeroelasticError::Input("the continuation took no step".into()))?;
     let u = &point.unbalanced;
     Ok(ClampedSolution {
         root_force_b: -Vec3::new(u[0], u[1], u[2]),
         root_moment_b: -Vec3::new(u[3], u[4], u[5]),
         point,
         newton,
+        path: path.points,
+        cutbacks: path.cutbacks,
+        unstable: path.unstable,
         seconds: t0.elapsed().as_secs_f64(),
     })
 }
@@ -224,8 +467,12 @@ pub struct TrimSetup {
     pub guess: [f64; 3],
     /// Time step [s] the steady wake is laid for.
     pub dt_s: f64,
-    /// Newton options.
+    /// Newton options (per continuation step).
     pub newton: NewtonOptions,
+    /// The continuation in the load factor on the elastic equations, from the rigid aircraft to the flexible.
+    pub continuation: ContinuationOptions,
+    /// Tip grids (indices into the ROM's grids) reported along the path.
+    pub tips: Vec<usize>,
 }
 
 /// The trimmed aircraft.
@@ -242,8 +489,14 @@ pub struct TrimSolution {
     /// The lateral residuals the trim does not balance: side force Fy [N], rolling and yawing moments Mx, Mz [N m]
     /// about the body origin, `b`.
     pub lateral: [f64; 3],
-    /// Newton's record.
+    /// Newton's record of the last continuation step.
     pub newton: NewtonReport,
+    /// The continuation path, the target last.
+    pub path: Vec<PathPoint>,
+    /// Continuation steps cut back.
+    pub cutbacks: usize,
+    /// Set when the trim lies past the elastic static divergence (returned only when asked for).
+    pub unstable: Option<Divergence>,
     /// Wall time [s].
     pub seconds: f64,
 }
@@ -269,7 +522,151 @@ pub fn level_flight(u: f64, alpha: f64, q: &[f64]) -> FlightState {
     s
 }
 
-/// Trim the free aircraft (see the module docs). The solver is left at the trimmed state.
+/// The trim along the load factor lambda on the external loads of the elastic equations: residuals the body
+/// force along x and z, the pitching moment, and lambda (Q - K(q) + K(q)) - K(q) = lambda Q_ext - K(q); at
+/// lambda = 0 the rigid aircraft's trim, at 1 the flexible aircraft's.
+struct TrimPath<'a, 'r> {
+    ac: &'a Aircraft<'r>,
+    solver: &'a mut UvlmSolver,
+    setup: &'a TrimSetup,
+    unknowns: Vec<Unknown>,
+    residuals: Vec<Residual>,
+    labels: Vec<String>,
+    jacobian: Option<Mat<f64>>,
+    last: Option<(NewtonReport, SteadyPoint)>,
+}
+
+impl TrimPath<'_, '_> {
+    fn eval(&mut self, x: &[f64]) -> Result<SteadyPoint, AeroelasticError> {
+        let ns = self.ac.surfaces.len();
+        let s = self.setup;
+        let state = level_flight(s.speed_m_s, x[0], &x[3..]);
+        let defl = with_elevator(ns, &s.deflection, &s.elevator, x[1]);
+        let thrust = s.thrust_share.iter().map(|v| v * x[2]).collect();
+        evaluate(
+            self.ac,
+            self.solver,
+            state,
+            defl,
+            thrust,
+            Vec3::zeros(),
+            s.dt_s,
+        )
+    }
+
+    /// The residuals at load factor `lambda` of a steady point.
+    fn residual(&self, p: &SteadyPoint, lambda: f64) -> Vec<f64> {
+        let u = &p.unbalanced;
+        let mut r = vec![u[0], u[2], u[4]];
+        if lambda >= 1.0 {
+            r.extend_from_slice(&u[6..]);
+        } else {
+            let (k, _) = self.ac.rom.elastic_force(&p.state.q, self.ac.body.form);
+            r.extend(
+                u[6..]
+                    .iter()
+                    .zip(&k)
+                    .map(|(v, kp)| lambda * v - (1.0 - lambda) * kp),
+            );
+        }
+        r
+    }
+}
+
+impl Equilibrium for TrimPath<'_, '_> {
+    type State = Vec<f64>;
+
+    fn condition(&self, lambda: f64) -> Condition {
+        let u = self.setup.speed_m_s;
+        Condition {
+            lambda,
+            speed_m_s: u,
+            dynamic_pressure_pa: 0.5 * self.ac.air.density_kg_m3 * u * u,
+            load_factor: lambda,
+        }
+    }
+
+    fn unloaded(&self) -> Vec<f64> {
+        let mut x0 = self.setup.guess.to_vec();
+        x0.extend(std::iter::repeat_n(0.0, self.ac.modes()));
+        x0
+    }
+
+    fn extrapolate(&self, older: &Vec<f64>, newer: &Vec<f64>, ratio: f64) -> Vec<f64> {
+        newer
+            .iter()
+            .zip(older)
+            .map(|(n, o)| n + ratio * (n - o))
+            .collect()
+    }
+
+    fn solve(
+        &mut self,
+        lambda: f64,
+        guess: &Vec<f64>,
+        progress: &dyn Progress,
+    ) -> Result<Solved<Vec<f64>>, AeroelasticError> {
+        let m = self.ac.modes();
+        let unknowns = self.unknowns.clone();
+        let residuals = self.residuals.clone();
+        let initial = self.jacobian.take();
+        let options = self.setup.newton;
+        let newton = {
+            let mut f = |x: &[f64]| {
+                let p = self.eval(x)?;
+                Ok(self.residual(&p, lambda))
+            };
+            solve_from(
+                "trim",
+                guess.clone(),
+                &unknowns,
+                &residuals,
+                options,
+                initial.as_ref(),
+                &mut f,
+                progress,
+            )?
+        };
+        let jac = {
+            let mut f = |x: &[f64]| {
+                let p = self.eval(x)?;
+                Ok(self.residual(&p, lambda))
+            };
+            jacobian(&newton.x, &newton.residual, &unknowns, &mut f)?
+        };
+        let point = self.eval(&newton.x)?;
+        let structural = structural_stiffness(self.ac, &newton.x[3..], &self.labels);
+        let stiffness = normalized_stiffness(
+            self.ac.rom,
+            &jac,
+            3..3 + m,
+            3..3 + m,
+            &structural,
+            &self.labels,
+        );
+        let structural = Some(structural);
+        let gravity_b = point.state.rot_g_from_b.inverse() * self.ac.body.gravity_g;
+        let air_b = -point.state.velocity_b;
+        let summary = path_summary(self.ac, &point, &self.setup.tips, air_b, gravity_b);
+        let evaluations = newton.evaluations + unknowns.len() + 1;
+        let iterations = newton.iterations;
+        self.jacobian = Some(jac);
+        let x = newton.x.clone();
+        self.last = Some((newton, point));
+        Ok(Solved {
+            state: x,
+            iterations,
+            evaluations,
+            stiffness,
+            structural,
+            summary,
+        })
+    }
+}
+
+/// Trim the free aircraft (see the module docs), by continuation in the load factor on the elastic equations
+/// (`continuation`; by default the flexible aircraft directly, cut back toward the rigid one when Newton fails).
+/// The solver is left at the trimmed state.
 pub fn trim(
     ac: &Aircraft<'_>,
     solver: &mut UvlmSolver,
@@ -312,26 +709,8 @@ pub fn trim(
             "trim needs mass and gravity".into(),
         ));
     }
-    let chord = ac
-        .surfaces
-        .surfaces()
-        .iter()
-        .map(|s| (s.spec.trailing_edge[0] - s.spec.leading_edge[0]).norm())
-        .fold(0.0_f64, f64::max);
-    let mut eval = |x: &[f64]| {
-        let state = level_flight(setup.speed_m_s, x[0], &x[3..]);
-        let defl = with_elevator(ns, &setup.deflection, &setup.elevator, x[1]);
-        let thrust = setup.thrust_share.iter().map(|s| s * x[2]).collect();
-        evaluate(ac, solver, state, defl, thrust, Vec3::zeros(), setup.dt_s)
-    };
-    let pick = |u: &[f64]| {
-        let mut r = vec![u[0], u[2], u[4]];
-        r.extend_from_slice(&u[6..]);
-        r
-    };
-    let mut x0 = vec![setup.guess[0], setup.guess[1], setup.guess[2]];
-    x0.extend(std::iter::repeat_n(0.0, m));
-    let first = eval(&x0)?;
+    let chord = largest_chord(ac);
+    let labels = mode_labels(ac.rom, chord);
     let mut residuals = vec![
         Residual {
             name: "body force Fx (thrust and drag)".into(),
@@ -346,7 +725,6 @@ pub fn trim(
             scale: weight * chord.max(1e-3),
         },
     ];
-    residuals.extend(elastic_scales(&first.unbalanced, m));
     let mut unknowns = vec![
         Unknown {
             name: "alpha".into(),
@@ -362,18 +740,27 @@ pub fn trim(
         },
     ];
     unknowns.extend(modal_unknowns(ac.rom));
-    let mut f = |x: &[f64]| Ok(pick(&eval(x)?.unbalanced));
-    let newton = solve(
-        "trim",
-        x0,
-        &unknowns,
-        &residuals,
-        setup.newton,
-        &mut f,
-        progress,
-    )?;
+    let mut problem = TrimPath {
+        ac,
+        solver,
+        setup,
+        unknowns,
+        residuals: Vec::new(),
+        labels,
+        jacobian: None,
+        last: None,
+    };
+    let mut x0 = setup.guess.to_vec();
+    x0.extend(std::iter::repeat_n(0.0, m));
+    let first = problem.eval(&x0)?;
+    residuals.extend(elastic_scales(&first.unbalanced, &problem.labels));
+    problem.residuals = residuals;
+    let path = follow(&mut problem, setup.continuation, progress)?;
+    let (newton, point) = problem
+        .last
+        .take()
+        .ok_or_else(|| AeroelasticError::Input("the continuation took no step".into()))?;
     let x = newton.x.clone();
-    let point = eval(&x)?;
     let u = &point.unbalanced;
     Ok(TrimSolution {
         alpha_rad: x[0],
@@ -382,6 +769,9 @@ pub fn trim(
         lateral: [u[1], u[3], u[5]],
         point,
         newton,
+        path: path.points,
+        cutbacks: path.cutbacks,
+        unstable: path.unstable,
         seconds: t0.elapsed().as_secs_f64(),
     })
 }

@@ -71,6 +71,14 @@ impl Motors {
         self.motors.is_empty()
     }
 
+    /// Points of application of the motors [m, `b`] at q (deformed).
+    pub fn positions(&self, q: &[f64]) -> Vec<Vec3> {
+        if self.motors.is_empty() {
+            return Vec::new();
+        }
+        self.points.state(q, &vec![0.0; q.len()]).position
+    }
+
     /// Motor forces [N, `b`] and their generalized force on w = [V, Omega, qdot] at q for thrust magnitudes
     /// `thrust_n` (one per motor).
     pub fn forces(&self, q: &[f64], thrust_n: &[f64]) -> (Vec<Vec3>, Vec<f64>) {

@@ -149,6 +149,9 @@ pub struct AeroelasticCase {
     pub rigid: bool,
     /// Tunnel angle of attack [rad] (clamped).
     pub alpha_rad: f64,
+    /// Return an equilibrium past static divergence, labelled unstable, instead of the divergence error
+    /// (`flexrom trim --allow-unstable`; never from the case file).
+    pub allow_unstable: bool,
     /// (surface names, grid ids) of the riding surfaces.
     pub rides: Vec<Ride>,
     /// Motors: (name, grid id, point, direction, share).
@@ -489,6 +492,7 @@ impl AeroelasticCase {
             clamped: f.clamped,
             rigid: f.rigid,
             alpha_rad: f.alpha_deg.to_radians(),
+            allow_unstable: false,
             rides,
             motors,
             damping,

@@ -8,6 +8,7 @@
 //! percentage of the half span b / 2 (aero reference span); tip twist = the y component of the tip grid's
 //! rotation vector [deg] (nose up positive for a wing along +y).
 
+use crate::aeroelastic::continuation::{ContinuationOptions, Divergence, PathPoint};
 use crate::aeroelastic::newton::NewtonOptions;
 use crate::aeroelastic::steady::{
     ClampedSetup, ClampedSolution, SteadyPoint, TrimSetup, TrimSolution, clamped_static,
@@ -87,8 +88,13 @@ pub struct TrimReport {
     pub jacobians: usize,
     /// Steady lattice evaluations.
     pub evaluations: usize,
-    /// Largest scaled residual per iteration.
+    /// Largest scaled residual per iteration (of the last continuation step).
     pub residual_history: Vec<f64>,
+    /// The continuation path in the load factor on the elastic equations (the target last; one point when the
+    /// flexible trim converged directly).
+    pub path: Vec<PathPoint>,
+    /// Continuation steps cut back.
+    pub cutbacks: usize,
     /// Wall time [s]: printed, not written to the JSON (a rerun must not change the file).
     #[serde(skip)]
     pub wall_time_s: f64,
@@ -113,8 +119,15 @@ pub struct StaticReport {
     pub root_moment_nm: [f64; 3],
     /// Modal coordinates.
     pub q: Vec<f64>,
-    /// Newton iterations.
+    /// Newton iterations (of the last continuation step).
     pub iterations: usize,
+    /// The continuation path in dynamic pressure (the target last): speed, tips, twist, lift, root bending,
+    /// Newton iterations and the lowest aeroelastic stiffness ratio of every converged point.
+    pub path: Vec<PathPoint>,
+    /// Continuation steps cut back.
+    pub cutbacks: usize,
+    /// Set when the equilibrium lies past static divergence (only when asked for: it is unstable).
+    pub unstable: Option<Divergence>,
     /// Wall time [s]: printed, not written to the JSON (a rerun must not change the file).
     #[serde(skip)]
     pub wall_time_s: f64,
@@ -276,6 +289,11 @@ pub fn trim_at(
         guess,
         dt_s: steady_dt(case, speed),
         newton: newton(case),
+        continuation: ContinuationOptions {
+            allow_unstable: case.allow_unstable,
+            ..ContinuationOptions::trim()
+        },
+        tips: tip_grids(case, ac.rom),
     };
     let sol = trim(ac, &mut solver, &setup, progress)?;
     Ok((sol, solver))
@@ -311,6 +329,8 @@ pub fn trim_report(
         jacobians: sol.newton.jacobians,
         evaluations: sol.newton.evaluations,
         residual_history: sol.newton.history.clone(),
+        path: sol.path.clone(),
+        cutbacks: sol.cutbacks,
         wall_time_s: sol.seconds,
     }
 }
@@ -328,6 +348,11 @@ pub fn clamped(
         deflection: vec![],
         dt_s: steady_dt(case, case.speed_m_s),
         newton: newton(case),
+        continuation: ContinuationOptions {
+            allow_unstable: case.allow_unstable,
+            ..ContinuationOptions::clamped()
+        },
+        tips: tip_grids(case, ac.rom),
     };
     let sol = clamped_static(ac, &mut solver, &setup, progress)?;
     Ok((sol, solver))
@@ -351,6 +376,9 @@ pub fn static_report(
         root_moment_nm: sol.root_moment_b.into(),
         q: p.state.q.clone(),
         iterations: sol.newton.iterations,
+        path: sol.path.clone(),
+        cutbacks: sol.cutbacks,
+        unstable: sol.unstable.clone(),
         wall_time_s: sol.seconds,
     }
 }

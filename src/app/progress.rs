@@ -12,6 +12,9 @@ impl Progress for indicatif::ProgressBar {
     fn set_message(&self, message: &str) {
         indicatif::ProgressBar::set_message(self, message.to_string());
     }
+    fn note(&self, line: &str) {
+        note(line);
+    }
 }
 
 /// Every bar of the process, drawn together on stderr (hidden when stderr is not a terminal), so that

@@ -187,6 +187,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             speed: None,
             json: false,
             no_sweep: args.no_sweep,
+            allow_unstable: false,
         });
         if trim.is_err() {
             stop.store(true, Ordering::SeqCst);

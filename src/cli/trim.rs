@@ -3,6 +3,7 @@
 //! aeroelastic equilibrium and, with a `[time]` table, its time response from a perturbation.
 
 use crate::app::aeroelastic_case::AeroelasticCase;
+use crate::app::aeroelastic_path::write_path;
 use crate::app::aeroelastic_run::{
     TrimReport, clamped, history_csv, static_report, steady_vtk, time_run, trim_at, trim_report,
 };
@@ -32,6 +33,10 @@ pub struct TrimArgs {
     /// Trim at the case's speed only, without its speed sweep.
     #[arg(long)]
     pub no_sweep: bool,
+    /// Past a static divergence on the continuation path, return the equilibrium of the unstable branch
+    /// (labelled unstable, with its negative stiffness) instead of stopping with the divergence.
+    #[arg(long)]
+    pub allow_unstable: bool,
 }
 
 fn out_dir(case: &Path, out: &Option<PathBuf>) -> PathBuf {
@@ -98,6 +103,7 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
         }
         case.set_speed(u);
     }
+    case.allow_unstable = args.allow_unstable;
     let rom = case.read_rom()?;
     let ac = case.aircraft(&rom)?;
     let out = out_dir(&args.case, &args.out);
@@ -108,6 +114,16 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
         pb.finish_and_clear();
         let rep = static_report(&case, &ac, &sol);
         write_json(&out.join("static.json"), &rep)?;
+        write_path(&out, "static", &rep.path)?;
+        if let Some(d) = &rep.unstable {
+            crate::app::progress::note(&format!(
+                "warning: this equilibrium is UNSTABLE: it lies past the static divergence near {:.2} m/s \
+                 (stiffness ratio {:.3}: {})",
+                d.speed_m_s,
+                d.mode.ratio,
+                d.mode.describe()
+            ));
+        }
         let (lat, st) = steady_vtk(&case.title, &rom, &sol.point);
         write_atomic(&out.join("static_lattice.vtk"), lat.as_bytes())?;
         write_atomic(&out.join("static_structure.vtk"), st.as_bytes())?;
@@ -166,6 +182,7 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
     pb.finish_and_clear();
     let rep = trim_report(&case, &ac, &sol, case.speed_m_s);
     write_json(&out.join("trim.json"), &rep)?;
+    write_path(&out, "trim", &rep.path)?;
     let (lat, st) = steady_vtk(&case.title, &rom, &sol.point);
     write_atomic(&out.join("trim_lattice.vtk"), lat.as_bytes())?;
     write_atomic(&out.join("trim_structure.vtk"), st.as_bytes())?;
