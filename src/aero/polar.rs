@@ -25,6 +25,20 @@ pub struct Polar {
     curves: Vec<Curve>,
 }
 
+/// The rising branch of a polar at one Reynolds number: from its smallest lift coefficient to its largest
+/// (the section's stall). Angles [rad].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RisingBranch {
+    /// Angle of the branch's start [rad].
+    pub alpha_min_rad: f64,
+    /// Lift coefficient at the branch's start (the negative stall).
+    pub cl_min: f64,
+    /// Angle of the branch's end, the stall angle [rad].
+    pub alpha_max_rad: f64,
+    /// Lift coefficient at the branch's end: cl_max.
+    pub cl_max: f64,
+}
+
 /// Interpolated section coefficients.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Coefficients {
@@ -140,21 +154,40 @@ impl Polar {
         }
     }
 
-    /// The angle [rad] on the rising branch where cl(alpha, re) = `cl` (clamped to the branch ends). At a fixed
-    /// Reynolds number the coefficient is linear between the angles of the two curves it blends: the search
-    /// halves the bracket at those angles until none is left inside, then solves the linear piece. A NaN `cl`
-    /// gives NaN.
+    /// The rising branch of the polar at Reynolds number `re`, blended over Re as [`Polar::at`] interpolates.
+    /// At a fixed Re the blended coefficient is linear in alpha between the angles of the (one or two) curves it
+    /// blends, so its extremes lie at those angles: the branch ends at the first largest cl (cl_max, the stall
+    /// of the section) and starts at the smallest cl at or before it.
+    pub fn rising_branch(&self, re: f64) -> RisingBranch {
+        let (i, j, _) = self.bracket(re);
+        let mut angles: Vec<f64> = self.curves[i].alpha.clone();
+        if j != i {
+            angles.extend_from_slice(&self.curves[j].alpha);
+            angles.sort_by(f64::total_cmp);
+            angles.dedup();
+        }
+        let cl: Vec<f64> = angles.iter().map(|&a| self.at(a, re).cl).collect();
+        // the first of equal largest values (`max_by` would give the last)
+        let kmax = (1..cl.len()).fold(0, |k, n| if cl[n] > cl[k] { n } else { k });
+        let kmin = (1..=kmax).fold(0, |k, n| if cl[n] < cl[k] { n } else { k });
+        RisingBranch {
+            alpha_min_rad: angles[kmin],
+            cl_min: cl[kmin],
+            alpha_max_rad: angles[kmax],
+            cl_max: cl[kmax],
+        }
+    }
+
+    /// The angle [rad] on the rising branch ([`Polar::rising_branch`]) where cl(alpha, re) = `cl`, clamped to the
+    /// branch ends (a `cl` above cl_max gives the stall angle). At a fixed Reynolds number the coefficient is
+    /// linear between the angles of the two curves it blends: the search halves the bracket at those angles until
+    /// none is left inside, then solves the linear piece. A NaN `cl` gives NaN.
     pub fn alpha_for_cl(&self, cl: f64, re: f64) -> f64 {
         let (i, j, _) = self.bracket(re);
         let c = &self.curves[i];
-        let kmax = (0..c.cl.len())
-            .max_by(|&a, &b| c.cl[a].total_cmp(&c.cl[b]))
-            .unwrap_or(0);
-        let kmin = (0..=kmax)
-            .min_by(|&a, &b| c.cl[a].total_cmp(&c.cl[b]))
-            .unwrap_or(0);
-        let (mut lo, mut hi) = (c.alpha[kmin], c.alpha[kmax]);
-        let (mut cl_lo, mut cl_hi) = (self.at(lo, re).cl, self.at(hi, re).cl);
+        let b = self.rising_branch(re);
+        let (mut lo, mut hi) = (b.alpha_min_rad, b.alpha_max_rad);
+        let (mut cl_lo, mut cl_hi) = (b.cl_min, b.cl_max);
         if cl <= cl_lo {
             return lo;
         }
@@ -219,8 +252,15 @@ mod tests {
         let p = Polar::from_csv_text(text).unwrap();
         for re in [1e5, 1.3e5, 2e5, 2.9e5, 3e5, 4e5] {
             let (lo, hi) = (p.alpha_for_cl(-10.0, re), p.alpha_for_cl(10.0, re));
-            // the rising branch of the lower curve between the two, of the upper one from its number on
-            let ends = if re < 3e5 { (-4.0, 8.0) } else { (-6.0, 9.0) };
+            // the rising branch of the blended curve: the lower curve's at its number; between the two it starts
+            // at -6 deg (the lower curve is held at its -4 deg value below its range) and ends at the lower
+            // curve's peak (8 deg) while its weight is above 2/3 (blended cl 1 + 0.1 t at 8 deg against
+            // 0.95 + 0.25 t at 9 deg, t the upper curve's weight), at the upper one's (9 deg) beyond
+            let ends = match re {
+                1e5 => (-4.0, 8.0),
+                1.3e5 => (-6.0, 8.0),
+                _ => (-6.0, 9.0),
+            };
             let near = |a: f64, deg: f64| (a.to_degrees() - deg).abs() < 1e-12;
             assert!(
                 near(lo, ends.0) && near(hi, ends.1),
@@ -236,6 +276,45 @@ mod tests {
                     p.at(a, re).cl
                 );
             }
+        }
+    }
+
+    /// A synthetic polar with a rising branch, a peak and a falling branch at two Reynolds numbers whose peaks lie
+    /// at different angles (1e5: cl 1.0 at 8 deg; 3e5: cl 1.3 at 10 deg). On a curve's own number the branch ends
+    /// are its table entries; between the two the blended curve at weight t of the upper one is
+    /// 1 + 0.1 t at 8 deg and 0.9 + 0.4 t at 10 deg, so its cl_max is at 8 deg for t < 1/3 and at 10 deg beyond
+    /// (exact to rounding: 1e-12). Against a fine scan of the blended coefficient (0.001 deg steps) the branch end
+    /// is its largest value (to 1e-12: the extremes are at table angles, which the scan contains) and the inverse
+    /// clamps there.
+    #[test]
+    fn rising_branch_peak_blended_over_reynolds() {
+        let text = "alpha_deg,reynolds,cl,cd,cm\n\
+                    -4,1e5,-0.2,0.02,0\n0,1e5,0.2,0.01,0\n8,1e5,1.0,0.02,0\n12,1e5,0.8,0.05,0\n16,1e5,0.7,0.1,0\n\
+                    -4,3e5,-0.3,0.02,0\n0,3e5,0.3,0.01,0\n10,3e5,1.3,0.02,0\n14,3e5,1.0,0.06,0\n16,3e5,0.9,0.1,0\n";
+        let p = Polar::from_csv_text(text).unwrap();
+        let near = |a: f64, b: f64| (a - b).abs() < 1e-12;
+        for (re, cl_max, alpha_deg) in [
+            (0.5e5, 1.0, 8.0),
+            (1e5, 1.0, 8.0),
+            (1.5e5, 1.025, 8.0),
+            (2e5, 1.1, 10.0),
+            (2.5e5, 1.2, 10.0),
+            (3e5, 1.3, 10.0),
+            (5e5, 1.3, 10.0),
+        ] {
+            let b = p.rising_branch(re);
+            assert!(
+                near(b.cl_max, cl_max) && near(b.alpha_max_rad.to_degrees(), alpha_deg),
+                "re {re}: {b:?}"
+            );
+            assert!(near(b.alpha_min_rad.to_degrees(), -4.0));
+            let scan = (-6000..=18000)
+                .map(|k| p.at((k as f64 * 1e-3).to_radians(), re).cl)
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert!(near(scan, b.cl_max), "re {re}: scan {scan}, {}", b.cl_max);
+            assert!(near(p.alpha_for_cl(b.cl_max + 0.2, re), b.alpha_max_rad));
+            let a = p.alpha_for_cl(0.9 * b.cl_max, re);
+            assert!(a < b.alpha_max_rad && near(p.at(a, re).cl, 0.9 * b.cl_max));
         }
     }
 

@@ -7,6 +7,8 @@
 //! rho |v| c / mu, and the polar gives cd at the angle where its cl equals the strip's (see `polar`). The drag
 //! q S cd acts along v at x_qc. As forces at the panel corners, x_qc is 3/8 of each leading-edge corner plus
 //! 1/8 of each trailing-edge corner of the strip, so the corner forces carry the same resultant and moment.
+//! Each strip keeps its cl, Re and effective angle: the lattice is linear, so a cl past the polar's cl_max is
+//! not limited (the stall check of `aeroelastic::stall` flags it).
 //! Frame: the solver frame; N, m.
 
 use crate::aero::lattice::Lattice;
@@ -34,6 +36,13 @@ pub struct StripDrag {
     pub point: Vec3,
     /// Drag force [N].
     pub force: Vec3,
+    /// The strip's lift coefficient from the lattice forces (linear: it is not limited by the polar's stall).
+    pub cl: f64,
+    /// The strip's Reynolds number rho |v| c / mu.
+    pub reynolds: f64,
+    /// The effective angle of attack [rad]: where the polar's cl equals `cl` on its rising branch, clamped to
+    /// the branch ends (the stall angle for a `cl` above the polar's cl_max).
+    pub alpha_rad: f64,
 }
 
 /// Viscous drag of every strip of the surfaces that have a polar (`polars[k]` for surface k).
@@ -72,12 +81,16 @@ pub fn strip_drag(
             let f_strip: Vec3 = (0..nc).map(|i| loads.force[off + i * ns + j]).sum();
             let cl = f_strip.dot(&lift_dir) / (qs * area);
             let re = rho * speed * chord / air_props.viscosity_pa_s;
-            let cd = polar.at(polar.alpha_for_cl(cl, re), re).cd;
+            let alpha = polar.alpha_for_cl(cl, re);
+            let cd = polar.at(alpha, re).cd;
             out.push(StripDrag {
                 surface: k,
                 strip: j,
                 point: x_qc,
                 force: vp * (qs * area * cd / speed),
+                cl,
+                reynolds: re,
+                alpha_rad: alpha,
             });
         }
     }

@@ -1,6 +1,7 @@
 //! The aeroelastic model: the reduced-order model's flexible aircraft (`flight`) and the vortex lattice (`aero`)
 //! joined through rigid bars, with thrust, structural damping, the static aeroelastic solve of a clamped wing
-//! (`steady`), the trim of the free aircraft (`steady`) and the coupled time loop (`time_loop`).
+//! (`steady`), the trim of the free aircraft (`steady`), the coupled time loop (`time_loop`) and the stall check
+//! of a solution's strips against their polars (`stall`: flagged, not modelled).
 //!
 //! Inputs are plain typed values (a ROM, surface specs with their carrying grids, motors, air); progress goes
 //! through [`crate::progress::Progress`]; case files, reports and output files belong to the application layer.
@@ -13,6 +14,7 @@ pub mod controls;
 pub mod error;
 pub mod model;
 pub mod newton;
+pub mod stall;
 pub mod steady;
 pub mod surfaces;
 pub mod thrust;

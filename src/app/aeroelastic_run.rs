@@ -9,6 +9,7 @@
 //! rotation vector [deg] (nose up positive for a wing along +y).
 
 use crate::aeroelastic::newton::NewtonOptions;
+use crate::aeroelastic::stall::{self, StallReport};
 use crate::aeroelastic::steady::{
     ClampedSetup, ClampedSolution, SteadyPoint, TrimSetup, TrimSolution, clamped_static,
     new_solver, trim,
@@ -89,6 +90,8 @@ pub struct TrimReport {
     pub evaluations: usize,
     /// Largest scaled residual per iteration.
     pub residual_history: Vec<f64>,
+    /// The stall check of the trimmed loads (the lattice is linear: flagged, not modelled).
+    pub stall: StallReport,
     /// Wall time [s]: printed, not written to the JSON (a rerun must not change the file).
     #[serde(skip)]
     pub wall_time_s: f64,
@@ -115,6 +118,8 @@ pub struct StaticReport {
     pub q: Vec<f64>,
     /// Newton iterations.
     pub iterations: usize,
+    /// The stall check of the loads (the lattice is linear: flagged, not modelled).
+    pub stall: StallReport,
     /// Wall time [s]: printed, not written to the JSON (a rerun must not change the file).
     #[serde(skip)]
     pub wall_time_s: f64,
@@ -311,8 +316,68 @@ pub fn trim_report(
         jacobians: sol.newton.jacobians,
         evaluations: sol.newton.evaluations,
         residual_history: sol.newton.history.clone(),
+        stall: stall::of_loads(ac, &p.loads),
         wall_time_s: sol.seconds,
     }
+}
+
+/// A trim sweep (JSON `trim_sweep.json`): the trim at every speed and the lowest speed that trims without stall.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepReport {
+    /// The trims, in the order of the speeds.
+    pub sweep: Vec<TrimReport>,
+    /// The lowest speed [m/s] of the sweep whose trim has no stalled strip ([`lowest_speed_without_stall`]).
+    pub lowest_speed_without_stall_m_s: Option<f64>,
+}
+
+/// A trim of a sweep that failed, with its speed.
+#[derive(Debug, thiserror::Error)]
+#[error("trim at {speed_m_s} m/s")]
+pub struct SweepError {
+    /// The speed [m/s].
+    pub speed_m_s: f64,
+    /// Why.
+    #[source]
+    pub source: AeroelasticError,
+}
+
+/// The lowest speed [m/s] of the trims `sweep` without a stalled strip, `None` when every trim stalls (or the
+/// sweep is empty). Only the speeds of the sweep count: the true limit lies between it and the next lower speed
+/// of the sweep when that one stalls.
+pub fn lowest_speed_without_stall(sweep: &[TrimReport]) -> Option<f64> {
+    sweep
+        .iter()
+        .filter(|r| r.stall.stalled.is_empty())
+        .map(|r| r.speed_m_s)
+        .min_by(f64::total_cmp)
+}
+
+/// Trim the aircraft of `case` at every speed of `speeds` [m/s] in turn, each from the previous solution
+/// (the first from `guess`: alpha, elevator [rad], thrust per unit share [N]); `progress` counts the speeds.
+pub fn trim_sweep(
+    case: &AeroelasticCase,
+    ac: &Aircraft<'_>,
+    speeds: &[f64],
+    guess: [f64; 3],
+    progress: &dyn Progress,
+) -> Result<SweepReport, SweepError> {
+    progress.set_length(speeds.len() as u64);
+    let mut guess = guess;
+    let mut sweep = Vec::with_capacity(speeds.len());
+    for &u in speeds {
+        let (s, _) =
+            trim_at(case, ac, u, guess, &crate::progress::Silent).map_err(|source| SweepError {
+                speed_m_s: u,
+                source,
+            })?;
+        guess = [s.alpha_rad, s.elevator_rad, s.thrust_n];
+        sweep.push(trim_report(case, ac, &s, u));
+        progress.inc(1);
+    }
+    Ok(SweepReport {
+        lowest_speed_without_stall_m_s: lowest_speed_without_stall(&sweep),
+        sweep,
+    })
 }
 
 /// The clamped static solve of `case`.
@@ -351,6 +416,7 @@ pub fn static_report(
         root_moment_nm: sol.root_moment_b.into(),
         q: p.state.q.clone(),
         iterations: sol.newton.iterations,
+        stall: stall::of_loads(ac, &p.loads),
         wall_time_s: sol.seconds,
     }
 }
@@ -386,6 +452,10 @@ pub struct HistoryRow {
     pub gust_nose_m_s: f64,
     /// Sub-iterations of the step.
     pub subiterations: usize,
+    /// Strips past their polar's cl_max (or cl_min) at this instant (`aeroelastic::stall`).
+    pub stalled_sections: usize,
+    /// The largest cl / cl_max of the strips at this instant.
+    pub max_cl_over_cl_max: f64,
 }
 
 /// A time run's record.
@@ -411,6 +481,11 @@ pub struct TimeRecord {
     pub energy_j: [f64; 2],
     /// Steps taken with unconverged sub-iterations (`time.accept_unconverged`).
     pub unconverged_steps: usize,
+    /// Steps (after the start) at whose end some strip was past its polar's cl_max or cl_min (every step counts,
+    /// not only the history's rows).
+    pub stalled_steps: usize,
+    /// The largest cl / cl_max of any strip at the end of any step (the start included).
+    pub max_cl_over_cl_max: f64,
 }
 
 impl TimeRecord {
@@ -431,6 +506,7 @@ pub fn mechanical_energy(ac: &Aircraft<'_>, s: &FlightState) -> Result<f64, Aero
     Ok(inv.kinetic_j + inv.strain_j + pot)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn row_of(
     case: &AeroelasticCase,
     sim: &Simulation<'_, '_>,
@@ -439,6 +515,7 @@ fn row_of(
     rom: &ReducedModel,
     subiterations: usize,
     nose_b: Vec3,
+    stall: &StallReport,
 ) -> HistoryRow {
     let s = sim.state();
     let (phi, theta, psi) = s.euler_angles();
@@ -477,6 +554,8 @@ fn row_of(
             .collect(),
         gust_nose_m_s: a.gust_g(&nose_g, s.t_s).z,
         subiterations,
+        stalled_sections: stall.stalled_sections(),
+        max_cl_over_cl_max: stall.max_cl_over_cl_max,
     }
 }
 
@@ -536,14 +615,19 @@ pub fn time_run(
     let steps = (tc.duration_s / tc.dt_s).round() as usize;
     progress.set_length(steps as u64);
     let mut rec = TimeRecord::default();
+    let st = stall::of_loads(ac, sim.loads());
+    rec.max_cl_over_cl_max = st.max_cl_over_cl_max;
     rec.rows
-        .push(row_of(case, &sim, &tips, &rows, rom, 0, nose_b));
+        .push(row_of(case, &sim, &tips, &rows, rom, 0, nose_b, &st));
     if tc.vtk_every > 0 {
         rec.vtk.push((0, vtk_of(&sim, &case.title)));
     }
     for n in 1..=steps {
         match sim.step() {
             Ok(info) => {
+                let st = stall::of_loads(ac, sim.loads());
+                rec.stalled_steps += usize::from(!st.stalled.is_empty());
+                rec.max_cl_over_cl_max = rec.max_cl_over_cl_max.max(st.max_cl_over_cl_max);
                 if n % tc.output_every == 0 || n == steps {
                     rec.rows.push(row_of(
                         case,
@@ -553,6 +637,7 @@ pub fn time_run(
                         rom,
                         info.subiterations,
                         nose_b,
+                        &st,
                     ));
                 }
                 if tc.vtk_every > 0 && n % tc.vtk_every == 0 {
@@ -605,7 +690,7 @@ pub fn history_csv(case: &AeroelasticCase, rows: &[HistoryRow]) -> String {
     for c in &case.controls {
         let _ = write!(s, ",{}_deg", c.name.replace([',', ' '], "_"));
     }
-    s.push_str(",gust_nose_m_s,subiterations\n");
+    s.push_str(",gust_nose_m_s,subiterations,stalled_sections,max_cl_over_cl_max\n");
     for r in rows {
         let _ = write!(s, "{:.6}", r.t_s);
         for v in r
@@ -628,7 +713,11 @@ pub fn history_csv(case: &AeroelasticCase, rows: &[HistoryRow]) -> String {
         for v in r.q.iter().chain(&r.cl_cd).chain(&r.controls_deg) {
             let _ = write!(s, ",{v:.9e}");
         }
-        let _ = writeln!(s, ",{:.9e},{}", r.gust_nose_m_s, r.subiterations);
+        let _ = writeln!(
+            s,
+            ",{:.9e},{},{},{:.6}",
+            r.gust_nose_m_s, r.subiterations, r.stalled_sections, r.max_cl_over_cl_max
+        );
     }
     s
 }

@@ -70,6 +70,10 @@ pub struct FlightSummary {
     /// Mean sub-iterations per step, and the steps taken with sub-iterations that did not converge.
     pub mean_subiterations: f64,
     pub unconverged_steps: usize,
+    /// Time steps at whose end some strip was past its polar's cl_max (or cl_min), and the largest cl / cl_max
+    /// of any strip over the flight (the lattice is linear: flagged, not modelled; `aeroelastic::stall`).
+    pub stalled_steps: usize,
+    pub max_cl_over_cl_max: f64,
     /// Why the run stopped early (divergence), if it did.
     pub stopped: Option<String>,
 }
@@ -95,7 +99,7 @@ pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
     println!(
         "{}: {:.2} s of flight in {:.1} s wall; peak tip deflection {:.4} m ({:.1} % of the half span, {:.4} m from \
          trim), pitch {:.3} .. {:.3} deg; energy balance residual {:.2e} J ({:.2e} of the aerodynamic work); {} steps \
-         taken unconverged; results in {}",
+         taken unconverged; {} steps with stalled sections (largest cl / cl_max {:.3}); results in {}",
         s.title,
         s.flight_s,
         s.wall_time_s,
@@ -107,6 +111,8 @@ pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
         s.energy_residual_j,
         s.energy_residual_j / s.work_aero_j.abs().max(1e-300),
         s.unconverged_steps,
+        s.stalled_steps,
+        s.max_cl_over_cl_max,
         out.display()
     );
     if let Some(why) = &s.stopped {
@@ -159,6 +165,7 @@ pub fn fly_case(
         "{label}trim at {:.2} m/s: alpha {:.4} deg, elevator {:.4} deg, thrust {:.4} N per unit share, {} iterations",
         case.speed_m_s, rep.alpha_deg, rep.elevator_deg, sol.thrust_n, rep.iterations
     ));
+    super::trim::note_stall(&format!("{label}trim: "), &rep.stall);
     let pb = labelled_bar(
         "{prefix}time steps {bar:40} {pos}/{len} {elapsed_precise} eta {eta}",
         label,
@@ -214,6 +221,8 @@ pub fn fly_case(
         timing_s: rec.timing_s,
         mean_subiterations: subits as f64 / (rows.len().saturating_sub(1)).max(1) as f64,
         unconverged_steps: rec.unconverged_steps,
+        stalled_steps: rec.stalled_steps,
+        max_cl_over_cl_max: rec.max_cl_over_cl_max,
         stopped: rec.stopped.clone(),
     })
 }

@@ -442,6 +442,8 @@ pub struct Summary {
     pub trim: Option<serde_json::Value>,
     /// The tip deflection of the reference study's lattice trim at 16 m/s [m] (about).
     pub reference_trim_tip_m: f64,
+    /// The trim sweep's stall check (`trim/trim_sweep.json`; none without the sweep).
+    pub sweep_stall: Option<SweepStall>,
     /// Validation: worst relative tip error of the held-out static solves, the case it occurs in, and the
     /// number of cases.
     pub validation_worst_tip_relative: Option<f64>,
@@ -456,6 +458,37 @@ pub struct Summary {
     pub maneuvers: Vec<(String, FlightSummary)>,
 }
 
+/// The stall check of the trim sweep, for the summary.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct SweepStall {
+    /// The lowest speed of the sweep that trims without stalled sections [m/s] (`None`: every speed stalls).
+    pub lowest_speed_without_stall_m_s: Option<f64>,
+    /// Per speed of the sweep [m/s]: the stalled sections and the largest cl / cl_max.
+    pub speeds: Vec<(f64, usize, f64)>,
+}
+
+/// The stall check of the sweep report `sweep` (`trim_sweep.json`).
+fn sweep_stall(sweep: &serde_json::Value) -> SweepStall {
+    let speeds = sweep["sweep"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|r| {
+                    Some((
+                        r["speed_m_s"].as_f64()?,
+                        r["stall"]["stalled"].as_array()?.len(),
+                        r["stall"]["max_cl_over_cl_max"].as_f64()?,
+                    ))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    SweepStall {
+        lowest_speed_without_stall_m_s: sweep["lowest_speed_without_stall_m_s"].as_f64(),
+        speeds,
+    }
+}
+
 fn read_value(path: &std::path::Path) -> anyhow::Result<serde_json::Value> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
@@ -464,6 +497,7 @@ fn read_value(path: &std::path::Path) -> anyhow::Result<serde_json::Value> {
 
 fn summary(args: &RunArgs, flights: &[(String, FlightSummary)]) -> anyhow::Result<Summary> {
     let trim = read_value(&args.out.join("trim").join("trim.json")).ok();
+    let sweep = read_value(&args.out.join("trim").join("trim_sweep.json")).ok();
     let val = read_value(&args.out.join("validation").join("validation.json"))?;
     let cases = val["cases"].as_array().cloned().unwrap_or_default();
     let worst = cases
@@ -491,6 +525,7 @@ fn summary(args: &RunArgs, flights: &[(String, FlightSummary)]) -> anyhow::Resul
         rom_modes: args.rom_modes,
         trim,
         reference_trim_tip_m: 0.16,
+        sweep_stall: sweep.as_ref().map(sweep_stall),
         validation_worst_tip_relative: worst.as_ref().map(|w| w.0),
         validation_worst_case: worst.map(|w| w.1),
         validation_cases: cases.len(),
@@ -581,6 +616,34 @@ fn summary_markdown(s: &Summary) -> String {
             "Reference: the reference study's lattice trim deflects the tips about {:.2} m at 16 m/s (UM/NAST's strip \
              theory 0.25 m; see the README's trim table).\n",
             s.reference_trim_tip_m
+        );
+    }
+    if let Some(st) = &s.sweep_stall {
+        let stalled: Vec<String> = st
+            .speeds
+            .iter()
+            .filter(|x| x.1 > 0)
+            .map(|x| {
+                format!(
+                    "{:.1} m/s ({} sections, cl / cl_max up to {:.2})",
+                    x.0, x.1, x.2
+                )
+            })
+            .collect();
+        let lowest = match st.lowest_speed_without_stall_m_s {
+            Some(u) => format!("the lowest speed that trims without stall is {u:.1} m/s"),
+            None => "every speed trims with stalled sections".into(),
+        };
+        let _ = writeln!(
+            md,
+            "Stall (trim sweep, `trim/trim_sweep.json`): {lowest}; {}. The lattice is linear: a section past its \
+             polar's cl_max is flagged, not modelled, so a trim with stalled sections is not a valid flight \
+             condition.\n",
+            if stalled.is_empty() {
+                "no speed of the sweep has stalled sections".to_string()
+            } else {
+                format!("stalled sections at {}", stalled.join(", "))
+            }
         );
     }
     let _ = writeln!(

@@ -1,12 +1,16 @@
 //! `flexrom trim CASE.toml [--rom FILE] [--out DIR] [--speed U] [--json] [--no-sweep]`: the steady aeroelastic solution of a case. A free
 //! aircraft is trimmed in level flight (and over the case's speed sweep); a clamped wing gets its static
-//! aeroelastic equilibrium and, with a `[time]` table, its time response from a perturbation.
+//! aeroelastic equilibrium and, with a `[time]` table, its time response from a perturbation. Each solution's
+//! stall check (`aeroelastic::stall`) goes into its report and one line per stalled surface onto stderr; the sweep
+//! reports the lowest speed that trims without stall.
 
+use crate::aeroelastic::stall::StallReport;
 use crate::app::aeroelastic_case::AeroelasticCase;
 use crate::app::aeroelastic_run::{
-    TrimReport, clamped, history_csv, static_report, steady_vtk, time_run, trim_at, trim_report,
+    SweepReport, TrimReport, clamped, history_csv, static_report, steady_vtk, time_run, trim_at,
+    trim_report, trim_sweep,
 };
-use crate::app::progress::{bar, suspend};
+use crate::app::progress::{bar, note, suspend};
 use crate::output::plot::{Series, plot_series};
 use crate::output::{write_atomic, write_json};
 use anyhow::Context;
@@ -108,6 +112,7 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
         pb.finish_and_clear();
         let rep = static_report(&case, &ac, &sol);
         write_json(&out.join("static.json"), &rep)?;
+        note_stall("", &rep.stall);
         let (lat, st) = steady_vtk(&case.title, &rom, &sol.point);
         write_atomic(&out.join("static_lattice.vtk"), lat.as_bytes())?;
         write_atomic(&out.join("static_structure.vtk"), st.as_bytes())?;
@@ -172,18 +177,15 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
     if !args.json {
         suspend(|| print_trim(&rep));
     }
-    let mut sweep = Vec::new();
+    note_stall("", &rep.stall);
+    let mut sweep = SweepReport {
+        sweep: vec![],
+        lowest_speed_without_stall_m_s: None,
+    };
     if !args.no_sweep && !t.sweep_speeds_m_s.is_empty() {
         let pb = bar("trim sweep {bar:30} {pos}/{len} {elapsed_precise}");
-        pb.set_length(t.sweep_speeds_m_s.len() as u64);
-        let mut guess = [sol.alpha_rad, sol.elevator_rad, sol.thrust_n];
-        for &u in &t.sweep_speeds_m_s {
-            let (s, _) = trim_at(&case, &ac, u, guess, &crate::progress::Silent)
-                .with_context(|| format!("trim at {u} m/s"))?;
-            guess = [s.alpha_rad, s.elevator_rad, s.thrust_n];
-            sweep.push(trim_report(&case, &ac, &s, u));
-            pb.inc(1);
-        }
+        let guess = [sol.alpha_rad, sol.elevator_rad, sol.thrust_n];
+        sweep = trim_sweep(&case, &ac, &t.sweep_speeds_m_s, guess, &pb)?;
         pb.finish_and_clear();
         write_sweep(&out, &sweep)?;
         if !args.json {
@@ -191,17 +193,38 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
         }
     }
     if args.json {
-        let doc = serde_json::json!({ "trim": rep, "sweep": sweep });
+        let doc = serde_json::json!({
+            "trim": rep,
+            "sweep": sweep.sweep,
+            "lowest_speed_without_stall_m_s": sweep.lowest_speed_without_stall_m_s,
+        });
         println!("{}", serde_json::to_string_pretty(&doc)?);
     }
     Ok(())
 }
 
+/// The stall check of a solution on stderr: one line per surface with stalled strips, or how close it is (after
+/// `label`, which may be empty).
+pub fn note_stall(label: &str, stall: &StallReport) {
+    for line in stall.lines() {
+        note(&format!("{label}{line}"));
+    }
+}
+
+/// The sweep's lowest speed without stall, in words.
+fn lowest_without_stall(sweep: &SweepReport) -> String {
+    match sweep.lowest_speed_without_stall_m_s {
+        Some(u) => format!("the lowest speed that trims without stall: {u:.2} m/s"),
+        None => "every speed of the sweep trims with stalled sections".into(),
+    }
+}
+
 /// The sweep's table on stdout.
-fn print_sweep(sweep: &[TrimReport]) {
+fn print_sweep(report: &SweepReport) {
+    let sweep = &report.sweep;
     println!("\ntrim sweep ({} speeds):", sweep.len());
     println!(
-        "{:>8} {:>10} {:>12} {:>12} {:>12} {:>12} {:>8} {:>8} {:>8}",
+        "{:>8} {:>10} {:>12} {:>12} {:>12} {:>12} {:>8} {:>8} {:>8} {:>8} {:>10}",
         "U_m_s",
         "alpha_deg",
         "elevator_deg",
@@ -210,12 +233,14 @@ fn print_sweep(sweep: &[TrimReport]) {
         "tip_right_m",
         "CL",
         "L/D",
-        "time_s"
+        "time_s",
+        "stalled",
+        "cl/cl_max"
     );
     for r in sweep {
         let tip = |k: usize| r.tips.get(k).map_or(f64::NAN, |t| t.deflection_m);
         println!(
-            "{:>8.2} {:>10.4} {:>12.4} {:>12.4} {:>12.4} {:>12.4} {:>8.4} {:>8.2} {:>8.2}",
+            "{:>8.2} {:>10.4} {:>12.4} {:>12.4} {:>12.4} {:>12.4} {:>8.4} {:>8.2} {:>8.2} {:>8} {:>10.3}",
             r.speed_m_s,
             r.alpha_deg,
             r.elevator_deg,
@@ -224,15 +249,21 @@ fn print_sweep(sweep: &[TrimReport]) {
             tip(1),
             r.coefficients.cl,
             r.coefficients.l_over_d,
-            r.wall_time_s
+            r.wall_time_s,
+            r.stall.stalled_sections(),
+            r.stall.max_cl_over_cl_max
         );
     }
+    println!("{}", lowest_without_stall(report));
 }
 
-/// `trim_sweep.csv` and plots of alpha, elevator, thrust and tip deflection against speed.
-fn write_sweep(out: &Path, sweep: &[TrimReport]) -> anyhow::Result<()> {
+/// `trim_sweep.csv`, `trim_sweep.json` and plots of alpha, elevator, thrust and tip deflection against speed (the
+/// speeds with stalled sections marked as a series of their own).
+fn write_sweep(out: &Path, report: &SweepReport) -> anyhow::Result<()> {
+    let sweep = &report.sweep;
+    write_json(&out.join("trim_sweep.json"), report)?;
     let mut csv = String::from(
-        "speed_m_s,alpha_deg,elevator_deg,thrust_total_n,tip_left_z_m,tip_right_z_m,tip_left_pct,tip_right_pct,cl,cd,l_over_d,iterations,jacobians,lattice_solves\n",
+        "speed_m_s,alpha_deg,elevator_deg,thrust_total_n,tip_left_z_m,tip_right_z_m,tip_left_pct,tip_right_pct,cl,cd,l_over_d,iterations,jacobians,lattice_solves,stalled_sections,max_cl_over_cl_max\n",
     );
     for r in sweep {
         let tip = |k: usize| {
@@ -241,7 +272,7 @@ fn write_sweep(out: &Path, sweep: &[TrimReport]) -> anyhow::Result<()> {
             })
         };
         csv.push_str(&format!(
-            "{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.6},{:.6},{:.4},{},{},{}\n",
+            "{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{:.6},{:.6},{:.4},{},{},{},{},{:.6}\n",
             r.speed_m_s,
             r.alpha_deg,
             r.elevator_deg,
@@ -255,7 +286,9 @@ fn write_sweep(out: &Path, sweep: &[TrimReport]) -> anyhow::Result<()> {
             r.coefficients.l_over_d,
             r.iterations,
             r.jacobians,
-            r.evaluations
+            r.evaluations,
+            r.stall.stalled_sections(),
+            r.stall.max_cl_over_cl_max
         ));
     }
     write_atomic(&out.join("trim_sweep.csv"), csv.as_bytes())?;
@@ -283,14 +316,29 @@ fn write_sweep(out: &Path, sweep: &[TrimReport]) -> anyhow::Result<()> {
             }),
         ),
     ];
+    let stalled = |pts: &[(f64, f64)]| -> Vec<(f64, f64)> {
+        pts.iter()
+            .zip(sweep)
+            .filter(|(_, r)| !r.stall.stalled.is_empty())
+            .map(|(p, _)| *p)
+            .collect()
+    };
     for (name, label, pts) in &plots {
+        let marked = stalled(pts);
+        let mut series = vec![Series { name, points: pts }];
+        if !marked.is_empty() {
+            series.push(Series {
+                name: "stalled sections (cl > cl_max)",
+                points: &marked,
+            });
+        }
         for ext in ["svg", "png"] {
             plot_series(
                 &out.join(format!("trim_sweep_{name}.{ext}")),
                 &format!("trim: {label} against speed"),
                 "speed [m/s]",
                 label,
-                &[Series { name, points: pts }],
+                &series,
                 false,
             )
             .map_err(|e| anyhow::anyhow!("plot {name}: {e}"))?;
