@@ -497,7 +497,10 @@ fn read_value(path: &std::path::Path) -> anyhow::Result<serde_json::Value> {
 
 fn summary(args: &RunArgs, flights: &[(String, FlightSummary)]) -> anyhow::Result<Summary> {
     let trim = read_value(&args.out.join("trim").join("trim.json")).ok();
-    let sweep = read_value(&args.out.join("trim").join("trim_sweep.json")).ok();
+    // with --no-sweep, an earlier run's sweep in the same folder is not this run's
+    let sweep = (!args.no_sweep)
+        .then(|| read_value(&args.out.join("trim").join("trim_sweep.json")).ok())
+        .flatten();
     let val = read_value(&args.out.join("validation").join("validation.json"))?;
     let cases = val["cases"].as_array().cloned().unwrap_or_default();
     let worst = cases
@@ -726,14 +729,114 @@ fn summary_markdown(s: &Summary) -> String {
             let _ = writeln!(
                 md,
                 "![{}]({name}/response.png)\n\n`{name}/history.csv` (every quantity), `{name}/lattice.pvd` \
-                 (ParaView). {} steps of {:.2} ms, {:.2} sub-iterations per step, {} steps taken unconverged.\n",
+                 (ParaView). {} steps of {:.2} ms, {:.2} sub-iterations per step, {} steps taken unconverged; \
+                 {} steps with stalled sections (largest cl / cl_max {:.2}).\n",
                 f.title,
                 f.steps,
                 1e3 * f.dt_s,
                 f.mean_subiterations,
-                f.unconverged_steps
+                f.unconverged_steps,
+                f.stalled_steps,
+                f.max_cl_over_cl_max
             );
         }
     }
     md
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aeroelastic::stall::{StallReport, StripStall};
+    use crate::app::aeroelastic_run::{
+        Coefficients, SweepReport, TrimReport, lowest_speed_without_stall,
+    };
+
+    /// A trim report at `u` [m/s] with `stalled` stalled strips (the other figures are placeholders).
+    fn trim_at(u: f64, stalled: usize) -> TrimReport {
+        let strip = StripStall {
+            surface: "wing_right".into(),
+            strip: 0,
+            y_m: 0.01,
+            cl: 1.3,
+            cl_max: 1.17,
+            cl_min: -0.58,
+            ratio: 1.3 / 1.17,
+            alpha_eff_deg: 13.5,
+            alpha_stall_deg: 13.5,
+            reynolds: 1.1e5,
+        };
+        TrimReport {
+            title: "t".into(),
+            speed_m_s: u,
+            density_kg_m3: 1.2,
+            mass_kg: 10.0,
+            alpha_deg: 1.0,
+            elevator_deg: 0.0,
+            thrust_n: vec![],
+            tips: vec![],
+            coefficients: Coefficients {
+                cl: 1.0,
+                cd_induced: 0.01,
+                cd_viscous: 0.01,
+                cd: 0.02,
+                l_over_d: 50.0,
+            },
+            lateral_residuals: [0.0; 3],
+            iterations: 1,
+            jacobians: 1,
+            evaluations: 1,
+            residual_history: vec![],
+            stall: StallReport {
+                strips_checked: 10,
+                stalled: vec![strip.clone(); stalled],
+                max_cl_over_cl_max: if stalled > 0 { strip.ratio } else { 0.9 },
+                closest: Some(strip),
+            },
+            wall_time_s: 0.0,
+        }
+    }
+
+    /// The sweep's JSON as `flexrom trim` writes it gives the summary's stall line: the lowest speed without
+    /// stall and the stalled speeds with their counts.
+    #[test]
+    fn summary_states_the_sweep_stall() {
+        let sweep: Vec<TrimReport> = [(14.0, 0), (12.0, 0), (10.0, 3), (8.0, 5)]
+            .iter()
+            .map(|&(u, n)| trim_at(u, n))
+            .collect();
+        let report = SweepReport {
+            lowest_speed_without_stall_m_s: lowest_speed_without_stall(&sweep),
+            sweep,
+        };
+        assert_eq!(report.lowest_speed_without_stall_m_s, Some(12.0));
+        let st = sweep_stall(&serde_json::to_value(&report).unwrap());
+        assert_eq!(st.lowest_speed_without_stall_m_s, Some(12.0));
+        assert_eq!(
+            st.speeds.iter().map(|s| (s.0, s.1)).collect::<Vec<_>>(),
+            vec![(14.0, 0), (12.0, 0), (10.0, 3), (8.0, 5)]
+        );
+        let s = Summary {
+            deck: "xhale.bdf".into(),
+            rom_modes: 2,
+            trim: None,
+            reference_trim_tip_m: 0.16,
+            sweep_stall: Some(st),
+            validation_worst_tip_relative: None,
+            validation_worst_case: None,
+            validation_cases: 0,
+            validation_summary: None,
+            free_flight_rom_hz: vec![],
+            free_flight_full_hz: vec![],
+            maneuvers: vec![],
+        };
+        let md = summary_markdown(&s);
+        assert!(
+            md.contains("the lowest speed that trims without stall is 12.0 m/s")
+                && md.contains(
+                    "stalled sections at 10.0 m/s (3 sections, cl / cl_max up to 1.11), 8.0 m/s (5"
+                ),
+            "{md}"
+        );
+    }
 }
