@@ -13,7 +13,7 @@
 
 use flexrom::aeroelastic::stall::StallReport;
 use flexrom::app::aeroelastic_case::AeroelasticCase;
-use flexrom::app::aeroelastic_run::{clamped, static_report, trim_sweep};
+use flexrom::app::aeroelastic_run::{clamped, static_report, trim_at, trim_sweep};
 use flexrom::rom::model::ReducedModel;
 use std::path::PathBuf;
 use std::sync::OnceLock;
@@ -122,6 +122,34 @@ fn trim_sweep_flags_the_speeds_below_stall() {
         // the largest ratio belongs to the strip reported closest, and a flag means a ratio above 1
         assert_eq!(flagged, r.stall.max_cl_over_cl_max > 1.0, "{u} m/s");
     }
+    // 12 m/s, near cl_max: the ratio of every wing strip (the trim again from its own solution: one step)
+    let r12 = rep.sweep.iter().find(|r| r.speed_m_s == 12.0).unwrap();
+    let guess = [
+        r12.alpha_deg.to_radians(),
+        r12.elevator_deg.to_radians(),
+        r12.thrust_n[0].1 / case.thrust_shares()[0],
+    ];
+    let (sol, _) = trim_at(&case, &ac, 12.0, guess, &flexrom::progress::Silent).unwrap();
+    let mut near = 0;
+    for d in &sol.point.loads.drag {
+        let name = &ac.surfaces.surfaces()[d.surface].spec.name;
+        let Some(polar) = &ac.polars[d.surface] else {
+            continue;
+        };
+        if name.starts_with("wing") {
+            let b = polar.rising_branch(d.reynolds);
+            near += usize::from(d.cl / b.cl_max > 0.9);
+            println!(
+                "12 m/s {name} strip {:2} y {:+.3} m: cl {:.4}, cl_max {:.4}, ratio {:.4}",
+                d.strip,
+                d.point.y,
+                d.cl,
+                b.cl_max,
+                d.cl / b.cl_max
+            );
+        }
+    }
+    println!("12 m/s: {near} wing strips above 0.9 cl_max");
     let lowest = rep
         .lowest_speed_without_stall_m_s
         .expect("some speed trims without stall");
