@@ -2,7 +2,8 @@
 //! is written, the held-out cases come back with errors, and the free-flight check of the ROM's mass model is
 //! in the report (its first elastic free-flight frequency within 1 % of the full model's free-free one, from
 //! above). The ROM is a small JSON header beside its tensor file; a whole-model JSON file of schema version 1
-//! validates the same. A damaged ROM file exits with status 1 and says what is wrong.
+//! validates the same. A damaged ROM file exits with status 1 and says what is wrong. When the rotation limit
+//! holds the first mode below the requested deflection, `fit` says so on stderr.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -70,5 +71,40 @@ fn fit_then_validate_json() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains("bad.json") && err.contains("phi"), "{err}");
+    std::fs::remove_dir_all(&tmp).ok();
+}
+
+/// The cantilever's first mode rotates its tip 1.377 rad per free length of tip deflection, so the default
+/// rotation limit of 0.8 rad holds it at 0.8 / 1.377 = 58.1 % of the free length (1.162 m of 2 m): a request
+/// of 70 % is capped (and said), one of 50 % is not; `--max-rotation 1.0` (72.6 %) lifts the cap.
+#[test]
+fn fit_says_when_the_rotation_limit_caps_the_deflection() {
+    let deck = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("bdf-examples/cantilever.bdf");
+    let tmp = std::env::temp_dir().join(format!("flexrom-rom-cap-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let rom = tmp.join("rom.json");
+    let (d, r) = (deck.to_str().unwrap(), rom.to_str().unwrap());
+    let fit = |extra: &[&str]| {
+        let mut a = vec!["fit", d, "--modes", "1", "--out", r];
+        a.extend_from_slice(extra);
+        let o = flexrom(&a);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let capped = fit(&["--max-tip-deflection", "0.7"]);
+    assert!(
+        capped.contains(
+            "warning: the rotation limit 0.8 rad (--max-rotation) holds one mode below the requested deflection \
+             1.4000 m (70.0 % of the free length 2.0000 m): mode 1 1.16"
+        ),
+        "{capped}"
+    );
+    assert!(!fit(&["--max-tip-deflection", "0.5"]).contains("rotation limit"));
+    assert!(
+        !fit(&["--max-tip-deflection", "0.7", "--max-rotation", "1.0"]).contains("rotation limit")
+    );
+    let o = flexrom(&["fit", d, "--modes", "1", "--out", r, "--max-rotation", "0"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--max-rotation 0:"));
     std::fs::remove_dir_all(&tmp).ok();
 }

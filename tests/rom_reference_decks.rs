@@ -1,13 +1,14 @@
 //! ROM validation on the reference decks of `../shared/` (the 16 m wing and the X-HALE, both
 //! clamped): held-out load cases (other amplitudes and mode combinations, tip force, uniform
-//! and elliptic loads, gravity) solved with the corotational solver and the ROM. Required:
-//! tip-displacement error below 1 % at 10 % of the free length and below 3 % at 30 %.
-//! The deflection bands are the ROM report's (`tip_error_threshold`): cases up to 15 % of the free length use the
-//! 1 % bound, larger ones up to 30 % the 3 % bound. The requirement ends at 30 %: the single-mode cases at 0.9 of
-//! their design amplitude deflect 33 to 34 % and are held only to [`BEYOND_REQUIRED`], a guard against a breakdown;
-//! their errors are printed (the X-HALE bent up there: 3.1 and 3.3 %, bent down 0.8 and 0.9 %). The fitted ROM's mass points, flying free, must also reproduce the first two free-free
-//! frequencies of the full model from above (Rayleigh-Ritz), within bounds that are the figures quoted with a
-//! margin of 2 to 3:
+//! and elliptic loads at 10 to 40 % of the free length, gravity) solved with the corotational solver and
+//! the ROM. Required: the ROM report's tip-error bands (`tip_error_threshold`): 1 % up to 15 % of the free
+//! length, 2 % up to 40 % ([`REQUIRED_UP_TO`]), which covers every case here (the single-mode cases at 0.9
+//! of their design amplitude deflect 33 to 34 %, gravity on the X-HALE 39 %). Cases beyond 40 % would be held
+//! only to [`BEYOND_REQUIRED`], a guard against a breakdown. With the cubic stiffness tensors the X-HALE's
+//! single-mode cases bent up at 0.9 were off by 3.1 and 3.3 % (bent down 0.8 and 0.9 %); the quartic tensors
+//! (`rom::fit`) bring them to about 0.3 %. The fitted ROM's mass points, flying free, must also reproduce the
+//! first two free-free frequencies of the full model from above (Rayleigh-Ritz), within bounds that are the
+//! figures quoted with a margin of 2 to 3:
 //! * X-HALE: the README's first mode, 0.95919 Hz against 0.95918 Hz, is a relative excess of at most 2.1e-5 in
 //!   its five digits (8e-6 here; the second mode 5e-6): bound 5e-5 for both;
 //! * 16 m wing (no README figure): 3.0e-4 and 1.9e-3 here, bounds 1e-3 and 5e-3.
@@ -26,7 +27,7 @@ use std::path::PathBuf;
 mod rom_common;
 
 /// The largest deflection, as a fraction of the free length, that the accuracy requirement covers.
-const REQUIRED_UP_TO: f64 = 0.30;
+const REQUIRED_UP_TO: f64 = 0.40;
 /// Tip-error bound of the cases beyond [`REQUIRED_UP_TO`].
 const BEYOND_REQUIRED: f64 = 0.05;
 
@@ -55,7 +56,7 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm, free_flight
         modes: modes.clone(),
         columns: (0..nmodes).collect(),
     };
-    let held = held_out_cases(s, sys, &owned, &[0.1, 0.2, 0.3]).unwrap();
+    let held = held_out_cases(s, sys, &owned, &[0.1, 0.2, 0.3, 0.4]).unwrap();
     let reports = validate(
         s,
         &rom,
@@ -66,8 +67,12 @@ fn check_deck(files: &[PathBuf], nmodes: usize, form: StiffnessForm, free_flight
     .unwrap();
     let mut bad = Vec::new();
     println!(
-        "{} modes, {} fit cases",
-        nmodes, rom.provenance.load_cases_used
+        "{} modes, {} fit cases, residuals: mode components {:.2e}, stiffness {:.2e}, strain energy {:.2e}",
+        nmodes,
+        rom.provenance.load_cases_used,
+        rom.fit.displacement_residual_relative,
+        rom.fit.stiffness_residual_relative,
+        rom.fit.energy_residual_relative
     );
     for r in &reports {
         let e = r

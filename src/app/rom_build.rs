@@ -5,7 +5,6 @@
 
 use crate::fe::assembly::LinearSystem;
 use crate::fe::structure::Structure;
-use crate::model::loads::LoadCase;
 use crate::progress::Progress;
 use crate::rom::design::{DesignOptions, design, reference_length, solve_cases};
 use crate::rom::fit::{FitCase, FitError, fit};
@@ -47,8 +46,7 @@ pub fn build(
     let cases = design(s, sys, retained, design_options, need + need / 2);
     progress.set_length(cases.len() as u64);
     let t = std::time::Instant::now();
-    let loads: Vec<LoadCase> = cases.iter().map(|c| c.load.clone()).collect();
-    let sols = solve_cases(s, &loads, solver, progress);
+    let sols = solve_cases(s, &cases, solver, progress);
     let solve_seconds = t.elapsed().as_secs_f64();
     let tip = reference_length(s).map(|r| r.1);
     let mut fit_cases = Vec::with_capacity(cases.len());

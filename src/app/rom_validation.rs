@@ -23,15 +23,36 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// The accuracy a ROM is held to on the held-out cases: (largest tip deflection as a fraction of the
-/// free length, largest relative tip error): 1 % up to 15 % of the free length, 3 % beyond.
-pub const TIP_ERROR_BANDS: [(f64, f64); 2] = [(0.15, 0.01), (f64::INFINITY, 0.03)];
+/// free length, largest relative tip error): 1 % up to 15 % of the free length, 2 % up to 40 % (the range
+/// the default fit design covers, [`crate::rom::design::DesignOptions`]), 3 % beyond (extrapolation).
+pub const TIP_ERROR_BANDS: [(f64, f64); 3] = [(0.15, 0.01), (0.40, 0.02), (f64::INFINITY, 0.03)];
 
 /// The tip-error threshold of a case deflecting `fraction` of the free length ([`TIP_ERROR_BANDS`]).
 pub fn tip_error_threshold(fraction: f64) -> f64 {
     TIP_ERROR_BANDS
         .iter()
         .find(|(upto, _)| fraction <= *upto)
-        .map_or(TIP_ERROR_BANDS[1].1, |b| b.1)
+        .map_or(TIP_ERROR_BANDS[TIP_ERROR_BANDS.len() - 1].1, |b| b.1)
+}
+
+/// The bands of [`TIP_ERROR_BANDS`] in words: "at most 1 % up to 15 % of the free length, 2 % up to 40 %, 3 %
+/// beyond".
+pub fn tip_error_bands_text() -> String {
+    let mut parts = Vec::new();
+    for (k, (upto, err)) in TIP_ERROR_BANDS.iter().enumerate() {
+        let e = 100.0 * err;
+        parts.push(if upto.is_infinite() {
+            format!("{e:.0} % beyond")
+        } else if k == 0 {
+            format!(
+                "at most {e:.0} % up to {:.0} % of the free length",
+                100.0 * upto
+            )
+        } else {
+            format!("{e:.0} % up to {:.0} %", 100.0 * upto)
+        });
+    }
+    parts.join(", ")
 }
 
 /// Whether a compared quantity is good.
@@ -101,11 +122,8 @@ pub fn summary(cases: &[CaseReport], ff: &FreeFlight) -> ValidationSummary {
         Verdict::Pass
     };
     let thresholds = format!(
-        "tip error at most {:.0} % up to {:.0} % of the free length, {:.0} % beyond; free-flight \
-         frequencies within {:.0} % of the full model",
-        100.0 * TIP_ERROR_BANDS[0].1,
-        100.0 * TIP_ERROR_BANDS[0].0,
-        100.0 * TIP_ERROR_BANDS[1].1,
+        "tip error {}; free-flight frequencies within {:.0} % of the full model",
+        tip_error_bands_text(),
         100.0 * FREE_FLIGHT_THRESHOLD
     );
     let mut text = format!(
@@ -283,6 +301,12 @@ mod tests {
     fn thresholds_follow_the_deflection_bands() {
         assert_eq!(tip_error_threshold(0.1), 0.01);
         assert_eq!(tip_error_threshold(0.15), 0.01);
-        assert_eq!(tip_error_threshold(0.3), 0.03);
+        assert_eq!(tip_error_threshold(0.3), 0.02);
+        assert_eq!(tip_error_threshold(0.4), 0.02);
+        assert_eq!(tip_error_threshold(0.45), 0.03);
+        assert_eq!(
+            tip_error_bands_text(),
+            "at most 1 % up to 15 % of the free length, 2 % up to 40 %, 3 % beyond"
+        );
     }
 }

@@ -7,7 +7,10 @@ use crate::app::rom_file::write_rom;
 use crate::fe::assembly::assemble;
 use crate::fe::modes::lowest_modes;
 use crate::fe::structure::{Structure, StructureOptions};
-use crate::rom::design::{Deflection, DesignOptions, reference_length};
+use crate::rom::design::{
+    DEFAULT_MAX_ROTATION_RAD, Deflection, DesignOptions, reference_length, rotation_cap_message,
+    rotation_caps, target_metres,
+};
 use crate::rom::model::{Provenance, StiffnessForm};
 use crate::rom::retained::RetainedModes;
 use crate::statics::SolverOptions;
@@ -29,9 +32,17 @@ pub struct FitArgs {
     #[arg(long, value_name = "ROM")]
     pub out: PathBuf,
     /// Largest deflection of the fit cases: a fraction of the largest free length (0.4) or
-    /// metres (1.2m).
+    /// metres (1.2m). A mode reaches it unless the rotation limit (--max-rotation) or its stiffness
+    /// holds it lower; fit says on stderr which modes the rotation limit holds and what they reach.
     #[arg(long, default_value = "0.4", allow_hyphen_values = true)]
     pub max_tip_deflection: Deflection,
+    /// Largest rotation of the fit cases (rad): no mode is driven beyond this rotation of any grid.
+    /// Default 0.8 rad (46 deg): enough for the first bending modes of slender wings to reach the default
+    /// 40 % deflection (at 0.6 rad they stop at 32-37 %), while torsion modes are held where the quartic
+    /// field polynomial still reproduces the finite rotations; raise it with --max-tip-deflection for
+    /// larger deflections.
+    #[arg(long, value_name = "RAD", default_value_t = DEFAULT_MAX_ROTATION_RAD)]
+    pub max_rotation: f64,
     /// Use the conservative strain-energy form for static solves (both forms are stored).
     #[arg(long)]
     pub conservative: bool,
@@ -48,6 +59,12 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     let t0 = std::time::Instant::now();
     if args.modes == 0 {
         bail!("--modes must be at least 1");
+    }
+    if !(args.max_rotation > 0.0 && args.max_rotation.is_finite()) {
+        bail!(
+            "--max-rotation {}: the rotation limit must be a positive angle in rad",
+            args.max_rotation
+        );
     }
     super::create_output_folder("--out", &args.out)?;
     let model = load_model(&args.decks)?;
@@ -73,6 +90,7 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     };
     let opts = DesignOptions {
         max_deflection: args.max_tip_deflection,
+        max_rotation_rad: args.max_rotation,
         ..Default::default()
     };
     eprintln!(
@@ -83,6 +101,11 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
         length,
         model.grids[tip.0].id
     );
+    let target = target_metres(opts.max_deflection, length);
+    let caps = rotation_caps(&s, &retained, target, opts.max_rotation_rad);
+    if let Some(msg) = rotation_cap_message(&caps, target, length, opts.max_rotation_rad) {
+        eprintln!("warning: {msg}");
+    }
     let pb = crate::app::progress::bar(
         "solving load cases {bar:40} {pos}/{len} {elapsed_precise} eta {eta}",
     );
@@ -152,6 +175,9 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     );
     for n in &f.notes {
         eprintln!("note: {n}");
+    }
+    for w in &f.warnings {
+        eprintln!("warning: {w}");
     }
     Ok(())
 }

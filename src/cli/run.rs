@@ -141,6 +141,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         modes: args.rom_modes,
         out: rom.clone(),
         max_tip_deflection: crate::rom::design::Deflection::Fraction(0.4),
+        max_rotation: crate::rom::design::DEFAULT_MAX_ROTATION_RAD,
         conservative: false,
         spc: None,
         steps: 8,

@@ -45,8 +45,9 @@ pub struct ValidateArgs {
     /// Folder for the report (validation.json) and the plot (validation.svg, .png).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Deflection levels of the distributed and tip loads (fractions of the free length).
-    #[arg(long, value_delimiter = ',', default_values_t = vec![0.1, 0.2, 0.3], allow_hyphen_values = true)]
+    /// Deflection levels of the distributed and tip loads (fractions of the free length, linear tip
+    /// deflection); the default reaches 40 %, the range of the default fit design.
+    #[arg(long, value_delimiter = ',', default_values_t = vec![0.1, 0.2, 0.3, 0.4], allow_hyphen_values = true)]
     pub levels: Vec<f64>,
 }
 
@@ -226,17 +227,16 @@ fn plot_data(cases: &[CaseReport]) -> (Vec<String>, Vec<Vec<(f64, f64)>>) {
     }
     let xmax = data.iter().flatten().map(|p| p.0).fold(0.0, f64::max);
     if xmax > 0.0 {
-        let (b0, b1) = (TIP_ERROR_BANDS[0], TIP_ERROR_BANDS[1]);
-        let corner = 100.0 * b0.0;
-        let mut bound = vec![(0.0, 100.0 * b0.1)];
-        if xmax > corner {
-            bound.extend([
-                (corner, 100.0 * b0.1),
-                (corner, 100.0 * b1.1),
-                (xmax, 100.0 * b1.1),
-            ]);
-        } else {
-            bound.push((xmax, 100.0 * b0.1));
+        // A staircase: each band's bound from the previous corner to its own, up to the largest deflection.
+        let mut bound = Vec::new();
+        let mut from = 0.0;
+        for &(upto, err) in &TIP_ERROR_BANDS {
+            let to = (100.0 * upto).min(xmax);
+            bound.extend([(from, 100.0 * err), (to, 100.0 * err)]);
+            if to >= xmax {
+                break;
+            }
+            from = to;
         }
         names.push("threshold".into());
         data.push(bound);

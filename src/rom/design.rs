@@ -50,8 +50,11 @@ impl std::str::FromStr for Deflection {
 /// Options of the design.
 #[derive(Debug, Clone)]
 pub struct DesignOptions {
+    /// Target deflection of the cases (largest grid translation of a mode at its amplitude).
     pub max_deflection: Deflection,
-    /// Largest rotation a mode is driven to (rad).
+    /// Largest rotation a mode is driven to (rad, largest grid rotation of the mode at its amplitude);
+    /// [`DEFAULT_MAX_ROTATION_RAD`] by default. It caps the amplitude below `max_deflection` where the mode
+    /// rotates much for its deflection ([`rotation_caps`]).
     pub max_rotation_rad: f64,
     pub single_amplitudes: Vec<f64>,
     pub pair_amplitudes: Vec<f64>,
@@ -62,7 +65,7 @@ impl Default for DesignOptions {
     fn default() -> Self {
         DesignOptions {
             max_deflection: Deflection::Fraction(0.4),
-            max_rotation_rad: 0.6,
+            max_rotation_rad: DEFAULT_MAX_ROTATION_RAD,
             single_amplitudes: vec![0.1, 0.25, 0.5, 0.75, 1.0],
             pair_amplitudes: vec![0.5, 1.0],
             triple_amplitudes: vec![0.8],
@@ -76,6 +79,9 @@ pub struct DesignedCase {
     pub name: String,
     /// Linear modal amplitudes c (the linear response q).
     pub coefficients: Vec<f64>,
+    /// Size of the case as a fraction of the design amplitudes (root sum square of `c_p / a_p`, 1 at the
+    /// design limit); [`solve_cases`] takes load increments in proportion.
+    pub level: f64,
     pub load: LoadCase,
 }
 
@@ -185,6 +191,58 @@ pub fn modal_load(
     load_from_free_vector(s, &fv)
 }
 
+/// The largest rotation (rad) the default design drives a mode to: 0.8 rad (46 deg). At the earlier 0.6 rad the
+/// first bending modes of the 16 m wing and of the X-HALE stopped at 32 and 37 % of the free length, short of
+/// the default 40 % target, so the held-out loads at 40 % (a tip force deflecting the 16 m wing 34 %) were
+/// extrapolated (2.1 % tip error); at 0.8 rad those modes reach the target and the rotation limit only stops
+/// modes that rotate much more for their deflection (torsion), where the quartic field polynomial of the
+/// rotation vectors would otherwise be driven far beyond the range it reproduces.
+pub const DEFAULT_MAX_ROTATION_RAD: f64 = 0.8;
+
+/// The bounds of one mode's design amplitude (see [`mode_amplitudes`]).
+#[derive(Debug, Clone, Copy)]
+struct AmplitudeBounds {
+    /// Largest grid translation of the mode shape (m per unit q).
+    translation: f64,
+    /// Target deflection / `translation`.
+    by_deflection: f64,
+    /// Largest rotation / largest grid rotation of the mode shape.
+    by_rotation: f64,
+}
+
+fn amplitude_bounds(
+    s: &Structure,
+    retained: &RetainedModes,
+    target_m: f64,
+    max_rotation: f64,
+) -> Vec<AmplitudeBounds> {
+    retained
+        .columns
+        .iter()
+        .map(|&c| {
+            let x: Vec<f64> = (0..s.n_free())
+                .map(|i| retained.modes.shapes[(i, c)])
+                .collect();
+            let e = expand_linear(s, &x);
+            let ut = e.iter().map(|v| v[0].norm()).fold(0.0, f64::max);
+            let ur = e.iter().map(|v| v[1].norm()).fold(0.0, f64::max);
+            AmplitudeBounds {
+                translation: ut,
+                by_deflection: if ut > 0.0 {
+                    target_m / ut
+                } else {
+                    f64::INFINITY
+                },
+                by_rotation: if ur > 0.0 {
+                    max_rotation / ur
+                } else {
+                    f64::INFINITY
+                },
+            }
+        })
+        .collect()
+}
+
 /// Amplitude of each retained mode: the smallest of (target deflection / largest grid
 /// translation of the mode), (largest rotation / largest grid rotation of the mode) and twice
 /// the static response of the mode to the generalized force that drives the first retained
@@ -197,28 +255,9 @@ pub fn mode_amplitudes(
     target_m: f64,
     max_rotation: f64,
 ) -> Vec<f64> {
-    let own: Vec<f64> = retained
-        .columns
+    let own: Vec<f64> = amplitude_bounds(s, retained, target_m, max_rotation)
         .iter()
-        .map(|&c| {
-            let x: Vec<f64> = (0..s.n_free())
-                .map(|i| retained.modes.shapes[(i, c)])
-                .collect();
-            let e = expand_linear(s, &x);
-            let ut = e.iter().map(|v| v[0].norm()).fold(0.0, f64::max);
-            let ur = e.iter().map(|v| v[1].norm()).fold(0.0, f64::max);
-            let a = if ut > 0.0 {
-                target_m / ut
-            } else {
-                f64::INFINITY
-            };
-            let b = if ur > 0.0 {
-                max_rotation / ur
-            } else {
-                f64::INFINITY
-            };
-            a.min(b)
-        })
+        .map(|b| b.by_deflection.min(b.by_rotation))
         .collect();
     let (Some(&c1), Some(&a1)) = (retained.columns.first(), own.first()) else {
         return own;
@@ -230,6 +269,80 @@ pub fn mode_amplitudes(
         .zip(&own)
         .map(|(&c, &a)| a.min(2.0 * a1 * w1 / retained.modes.eigenvalues[c]))
         .collect()
+}
+
+/// A retained mode whose design amplitude the rotation limit holds below the target deflection.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RotationCap {
+    /// Mode number in the clamped spectrum (1-based).
+    pub mode: usize,
+    /// Largest grid translation of the mode at its capped amplitude (linear, m, basic frame).
+    pub deflection_m: f64,
+}
+
+/// The retained modes whose amplitude ([`mode_amplitudes`]) is set by the rotation limit `max_rotation` (rad)
+/// rather than by the target deflection `target_m` (m), with the deflection they reach: the modes a larger
+/// `--max-tip-deflection` does not drive further. Modes held lower still by the static-response bound (stiff
+/// modes) are not listed: the rotation limit does not decide their amplitude.
+pub fn rotation_caps(
+    s: &Structure,
+    retained: &RetainedModes,
+    target_m: f64,
+    max_rotation: f64,
+) -> Vec<RotationCap> {
+    let bounds = amplitude_bounds(s, retained, target_m, max_rotation);
+    let amp = mode_amplitudes(s, retained, target_m, max_rotation);
+    retained
+        .columns
+        .iter()
+        .zip(bounds.iter().zip(&amp))
+        .filter(|(_, (b, a))| b.by_rotation < b.by_deflection && **a >= b.by_rotation)
+        .map(|(&c, (b, a))| RotationCap {
+            mode: c + 1,
+            deflection_m: a * b.translation,
+        })
+        .collect()
+}
+
+/// The warning `flexrom fit` prints when the rotation limit caps modes ([`rotation_caps`]) below the requested
+/// deflection `target_m` (m; `length` m is the free length, `max_rotation` rad the limit); `None` when nothing
+/// is capped.
+pub fn rotation_cap_message(
+    caps: &[RotationCap],
+    target_m: f64,
+    length: f64,
+    max_rotation: f64,
+) -> Option<String> {
+    if caps.is_empty() {
+        return None;
+    }
+    let pct = |v: f64| 100.0 * v / length;
+    let reached: Vec<String> = caps
+        .iter()
+        .map(|c| {
+            format!(
+                "mode {} {:.4} m ({:.1} %)",
+                c.mode,
+                c.deflection_m,
+                pct(c.deflection_m)
+            )
+        })
+        .collect();
+    Some(format!(
+        "the rotation limit {max_rotation} rad (--max-rotation) holds {} below the requested deflection \
+         {target_m:.4} m ({:.1} % of the free length {length:.4} m): {}; raise --max-rotation to reach it",
+        if caps.len() == 1 { "one mode" } else { "modes" },
+        pct(target_m),
+        reached.join(", ")
+    ))
+}
+
+/// The target deflection (m) of `d` for a free length `length` (m).
+pub fn target_metres(d: Deflection, length: f64) -> f64 {
+    match d {
+        Deflection::Fraction(f) => f * length,
+        Deflection::Metres(v) => v,
+    }
 }
 
 fn combos(m: usize, k: usize) -> Vec<Vec<usize>> {
@@ -260,10 +373,7 @@ pub fn design(
 ) -> Vec<DesignedCase> {
     let m = retained.columns.len();
     let length = reference_length(s).map(|r| r.0).unwrap_or(1.0);
-    let target = match opt.max_deflection {
-        Deflection::Fraction(f) => f * length,
-        Deflection::Metres(v) => v,
-    };
+    let target = target_metres(opt.max_deflection, length);
     let amp = mode_amplitudes(s, retained, target, opt.max_rotation_rad);
     let mut specs: Vec<(String, Vec<f64>)> = Vec::new();
     let add_group = |k: usize, levels: &[f64], specs: &mut Vec<(String, Vec<f64>)>| {
@@ -306,26 +416,74 @@ pub fn design(
         .into_iter()
         .map(|(name, c)| DesignedCase {
             load: modal_load(s, sys, retained, &c),
+            level: c
+                .iter()
+                .zip(&amp)
+                .map(|(cp, ap)| if *ap > 0.0 { (cp / ap).powi(2) } else { 0.0 })
+                .sum::<f64>()
+                .sqrt(),
             name,
             coefficients: c,
         })
         .collect()
 }
 
-/// Solve load cases with the corotational solver in parallel (one case per task; results in
-/// input order), ticking `progress` after each.
+/// Solve the designed cases with the corotational solver in parallel (one case per task; results in input
+/// order), ticking `progress` after each. A case of level `l` ([`DesignedCase::level`]) starts with
+/// `ceil(l * options.steps)` load increments (at least 2, at most `options.steps`; the solver cuts back where
+/// it must): a case at a tenth of the design amplitude is nearly linear and needs no ten increments. The
+/// converged equilibrium is the same (to the solver tolerance); the solves of the X-HALE's 12-mode design take
+/// about a fifth less time.
 pub fn solve_cases(
     s: &Structure,
-    loads: &[LoadCase],
+    cases: &[DesignedCase],
     options: &SolverOptions,
     progress: &dyn Progress,
 ) -> Vec<Result<StaticSolution, StaticsError>> {
-    loads
+    cases
         .par_iter()
-        .map(|lc| {
-            let r = crate::statics::solve(s, lc, options);
+        .map(|c| {
+            let full = options.steps.max(1);
+            let steps = ((c.level * full as f64).ceil() as usize).clamp(2.min(full), full);
+            let opt = SolverOptions { steps, ..*options };
+            let r = crate::statics::solve(s, &c.load, &opt);
             progress.inc(1);
             r
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_cap_message_names_the_modes_and_what_they_reach() {
+        assert_eq!(rotation_cap_message(&[], 1.2, 3.0, 0.6), None);
+        let caps = [
+            RotationCap {
+                mode: 1,
+                deflection_m: 1.1,
+            },
+            RotationCap {
+                mode: 2,
+                deflection_m: 1.05,
+            },
+        ];
+        let msg = rotation_cap_message(&caps, 1.8, 3.0, 0.6).unwrap();
+        assert_eq!(
+            msg,
+            "the rotation limit 0.6 rad (--max-rotation) holds modes below the requested deflection 1.8000 m \
+             (60.0 % of the free length 3.0000 m): mode 1 1.1000 m (36.7 %), mode 2 1.0500 m (35.0 %); raise \
+             --max-rotation to reach it"
+        );
+        let one = rotation_cap_message(&caps[..1], 1.8, 3.0, 0.6).unwrap();
+        assert!(one.contains("holds one mode below"), "{one}");
+    }
+
+    #[test]
+    fn target_in_metres() {
+        assert_eq!(target_metres(Deflection::Fraction(0.4), 2.5), 1.0);
+        assert_eq!(target_metres(Deflection::Metres(1.2), 2.5), 1.2);
+    }
 }

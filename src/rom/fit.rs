@@ -6,9 +6,26 @@
 //!    `s_p` = largest |q_p| of the cases), one SVD shared by every field row.
 //! 3. Generalized forces `Q_p = (du/dq_p)^T f` of each case with the fitted field (forces,
 //!    moments through the rotation tangent, gravity on every mass point).
-//! 4. Stiffness tensors: least squares of `Q_p - omega_p^2 q_p` on the monomials of degree 2-3,
+//! 4. Stiffness tensors: least squares of `Q_p - omega_p^2 q_p` on the monomials of degree 2-4,
 //!    and the conservative variant: coefficients of a strain-energy polynomial of degree 3-4
 //!    whose gradient matches the same forces (all modes in one system).
+//!
+//! Why quartic stiffness terms. On the X-HALE (12 modes) the single-mode cases bent up to 33 % of the
+//! free length were off by 3.1-3.3 % in tip displacement, bent down by 0.8-0.9 %. Splitting the error
+//! showed where it is: the fitted field at the projected coordinates of the full solution reproduces the
+//! tip to 0.006 %, but the ROM's equilibrium residual there was 18 % of the generalized force (0.14 % with
+//! 4 modes): the cubic stiffness polynomial could not follow the force along a single-mode path. Along
+//! such a path the stiff modes (torsion, in-plane bending) respond like `q_k ~ q_1^2`, so their
+//! condensed effect on mode 1 has terms `q_1^4` and beyond, even in `q_1` (hence one-sided: the wing's
+//! pods and dihedral make bending up and down differ); with every mode retained the fit must carry
+//! them itself. The quartic terms (1,324 for 12 modes, identified by the triples, as the quartic mode
+//! components are) took the error at 0.9 of the design amplitude to 0.27 %, the stiffness residual
+//! from 4.0e-2 to 5.6e-3. The strain energy is left at degree 4: its quintic terms of one and two
+//! modes (276 more unknowns for 12 modes, a third more least-squares time) took its residual only from
+//! 8.2e-2 to 7.8e-2, and all of them would triple its system.
+//!
+//! The residuals are checked against [`FIELD_RESIDUAL_WARNING`] and [`STIFFNESS_RESIDUAL_WARNING`]
+//! ([`residual_warnings`]); what exceeds them is kept in the fit report's `warnings`.
 //!
 //! Each case is weighted by `1/|q/s|^2` (relative least squares, the fitted parts grow like
 //! `|q|^2`). Coefficients are returned for the physical `q`. The factorizations and products run
@@ -30,6 +47,51 @@ use rayon::prelude::*;
 /// The parallelism of every faer call of the fit: sequential, so that the fit is reproducible
 /// bit for bit whatever the thread count.
 const FIT_PAR: Par = Par::Seq;
+
+/// The mode-component residual (RMS of the field residual relative to the RMS field of the cases) above
+/// which the fit warns: 1e-3, a tenth of the tightest tip-error band of the validation (1 %), since the
+/// field residual passes one to one into the displacements. Measured: 2.8e-5 (X-HALE, 4 modes) to
+/// 6.7e-5 (12 modes).
+pub const FIELD_RESIDUAL_WARNING: f64 = 1e-3;
+
+/// The stiffness and strain-energy residual (relative to the RMS nonlinear generalized force
+/// `Q - omega^2 q` of the cases) above which the fit warns: 2e-2. The fitted force is the nonlinear part
+/// only, at most about half of the whole at 40 % of the free length, so a relative error `r` in it moves
+/// `q` by about `r / 2`: 2e-2 is 1 %, half of the 2 % tip-error band. Measured on the X-HALE (12 modes):
+/// 5.6e-3 for the quartic tensors (4.0e-2 with cubic tensors only, which gave the 3 % errors).
+pub const STIFFNESS_RESIDUAL_WARNING: f64 = 2e-2;
+
+/// The warnings of a fit report: each residual above its threshold ([`FIELD_RESIDUAL_WARNING`],
+/// [`STIFFNESS_RESIDUAL_WARNING`]) in words.
+pub fn residual_warnings(report: &FitReport) -> Vec<String> {
+    let mut out = Vec::new();
+    for (what, value, limit) in [
+        (
+            "mode components",
+            report.displacement_residual_relative,
+            FIELD_RESIDUAL_WARNING,
+        ),
+        (
+            "stiffness tensors",
+            report.stiffness_residual_relative,
+            STIFFNESS_RESIDUAL_WARNING,
+        ),
+        (
+            "strain energy",
+            report.energy_residual_relative,
+            STIFFNESS_RESIDUAL_WARNING,
+        ),
+    ] {
+        if !(value <= limit) {
+            out.push(format!(
+                "{what}: relative residual {value:.3e} exceeds {limit:.0e}: the model does not follow the \
+                 fitted cases closely; validate it (flexrom validate) before use, or fit fewer modes or a \
+                 smaller deflection"
+            ));
+        }
+    }
+    out
+}
 
 /// Errors of the fit.
 #[derive(Debug, thiserror::Error)]
@@ -187,7 +249,7 @@ fn solve_part(
     groups: usize,
     group_rows: usize,
     (cols, rhs): (usize, usize),
-    fill: impl FnMut(usize, MatMut<'_, f64>),
+    fill: impl Fn(usize, MatMut<'_, f64>) + Sync,
     what: &'static str,
 ) -> Result<Lstsq, FitError> {
     lstsq_rows(groups, group_rows, cols, rhs, fill, FIT_PAR).map_err(|e| match e {
@@ -282,7 +344,8 @@ pub fn fit(
     };
     let field_monomials = Monomials::new(m, 2..=4, 3);
     let phi_higher = fit_mode_components(&pr, &phi, &field_monomials, &mut report)?;
-    let stiffness_monomials = Monomials::new(m, 2..=3, 3);
+    // Quartic stiffness terms of up to three modes (see the module notes), identified by the triples.
+    let stiffness_monomials = Monomials::new(m, 2..=4, 3);
     // All quartic energy terms: a product of four different modes still has a gradient of
     // three excited modes in the fourth equation, so triples identify it.
     let energy_monomials = Monomials::new(m, 3..=4, 4);
@@ -319,6 +382,7 @@ pub fn fit(
     rom.energy = energy;
     (report.energy_condition, report.energy_residual_relative) =
         ls.note(&mut report, "strain energy", rom.energy_monomials.len());
+    report.warnings = residual_warnings(&report);
     rom.fit = report;
     Ok(rom)
 }
@@ -519,4 +583,29 @@ fn fit_strain_energy(
     let escale = monomials.scale_factors(scale);
     let energy = (0..ne).map(|be| ls.x[(be, 0)] / escale[be]).collect();
     Ok((energy, FitDiagnostics::from(&ls)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn residuals_above_their_thresholds_warn() {
+        let mut r = FitReport {
+            displacement_residual_relative: 6.7e-5,
+            stiffness_residual_relative: 5.6e-3,
+            energy_residual_relative: 1.9e-2,
+            ..Default::default()
+        };
+        assert!(residual_warnings(&r).is_empty());
+        r.stiffness_residual_relative = 3.5e-2;
+        r.displacement_residual_relative = 2e-3;
+        let w = residual_warnings(&r);
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert!(w[0].starts_with("mode components: relative residual 2.000e-3 exceeds 1e-3"));
+        assert!(w[1].starts_with("stiffness tensors: relative residual 3.500e-2 exceeds 2e-2"));
+        // a residual that is not a number warns too
+        r.energy_residual_relative = f64::NAN;
+        assert_eq!(residual_warnings(&r).len(), 3);
+    }
 }

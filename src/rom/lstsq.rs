@@ -8,7 +8,9 @@
 //! a block of rows and the triangle are held: the strain-energy fit of a 12-mode model has about
 //! 29,000 rows of 1,729 unknowns, 400 MB as one dense matrix. The SVD of `R` has the singular
 //! values and right vectors of `A`'s: this is what a dense SVD of a tall matrix computes (QR
-//! first), without forming `A` or its left vectors.
+//! first), without forming `A` or its left vectors. Tall problems are factored in two halves in
+//! parallel and their triangles merged (see [`lstsq_in_blocks`]); the split depends on the sizes
+//! only, so the result does not depend on the thread count.
 
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
@@ -113,42 +115,36 @@ fn qr_in_place(a: MatMut<'_, f64>, par: Par) {
 /// Least squares `min |A X - B|` (A: `groups * group_rows` x `cols`, B: same rows x `rhs`) by the
 /// truncated SVD at [`RANK_TOLERANCE`] (minimum-norm solution when A is rank deficient), the rows
 /// given a group at a time: `fill(g, rows)` writes the `group_rows` rows of group `g` into `rows`
-/// (`group_rows` x `cols + rhs`, zeros on entry: A's columns, then B's). The groups are asked for
-/// in order, each once.
+/// (`group_rows` x `cols + rhs`, zeros on entry: A's columns, then B's). Each group is asked for once.
 pub(crate) fn lstsq_rows(
     groups: usize,
     group_rows: usize,
     cols: usize,
     rhs: usize,
-    fill: impl FnMut(usize, MatMut<'_, f64>),
+    fill: impl Fn(usize, MatMut<'_, f64>) + Sync,
     par: Par,
 ) -> Result<Lstsq, LstsqError> {
     lstsq_in_blocks(groups, group_rows, (cols, rhs), fill, par, BLOCK_NUMBERS)
 }
 
-/// [`lstsq_rows`] with blocks of new rows of about `block_numbers` numbers.
-fn lstsq_in_blocks(
-    groups: usize,
+/// The triangular factor of the rows of groups `range` of `[A | B]` (width `width`, at most `width` rows)
+/// and the squared norm of their B part, a block of about `block_numbers` numbers at a time.
+fn triangle(
+    range: std::ops::Range<usize>,
     group_rows: usize,
-    (cols, rhs): (usize, usize),
-    mut fill: impl FnMut(usize, MatMut<'_, f64>),
+    (cols, width): (usize, usize),
+    fill: &(impl Fn(usize, MatMut<'_, f64>) + Sync),
     par: Par,
     block_numbers: usize,
-) -> Result<Lstsq, LstsqError> {
-    let rows = groups * group_rows;
-    if rows < cols || cols == 0 {
-        return Err(LstsqError::Underdetermined { rows, cols });
-    }
-    let width = cols + rhs;
-    // Groups per block: a block at least as tall as the triangle and within BLOCK_NUMBERS.
+) -> (Mat<f64>, f64) {
+    // Groups per block: a block at least as tall as the triangle and within block_numbers.
     let block_rows = (block_numbers / width).max(width);
     let per_block = (block_rows / group_rows.max(1)).max(1);
-    // The triangular factor of [A | B] so far (its rows below `width` are zero and not kept).
     let mut tri = Mat::<f64>::zeros(0, width);
     let mut b_squared = 0.0;
-    let mut g = 0;
-    while g < groups {
-        let ng = per_block.min(groups - g);
+    let mut g = range.start;
+    while g < range.end {
+        let ng = per_block.min(range.end - g);
         let top = tri.nrows();
         let mut stack = Mat::<f64>::zeros(top + ng * group_rows, width);
         stack.as_mut().subrows_mut(0, top).copy_from(&tri);
@@ -160,12 +156,73 @@ fn lstsq_in_blocks(
             );
         }
         let new_rows = stack.as_ref().subrows(top, ng * group_rows);
-        b_squared += new_rows.subcols(cols, rhs).squared_norm_l2();
-        qr_in_place(stack.as_mut(), par);
-        let kept = stack.nrows().min(width);
-        tri = Mat::<f64>::from_fn(kept, width, |i, j| if j >= i { stack[(i, j)] } else { 0.0 });
+        b_squared += new_rows.subcols(cols, width - cols).squared_norm_l2();
+        tri = upper_triangle(stack, par);
         g += ng;
     }
+    (tri, b_squared)
+}
+
+/// The upper triangle (at most as many rows as columns) of the QR of `stack`.
+fn upper_triangle(mut stack: Mat<f64>, par: Par) -> Mat<f64> {
+    let width = stack.ncols();
+    qr_in_place(stack.as_mut(), par);
+    let kept = stack.nrows().min(width);
+    Mat::<f64>::from_fn(kept, width, |i, j| if j >= i { stack[(i, j)] } else { 0.0 })
+}
+
+/// [`lstsq_rows`] with blocks of new rows of about `block_numbers` numbers.
+///
+/// A problem of at least four times as many rows as columns is factored in two halves side by side (rayon),
+/// whose triangles are then stacked and factored once more: a two-leaf tree QR. The split depends only on the
+/// sizes, never on the thread count, so the result is the same bit for bit on one thread or many; on two
+/// cores the strain-energy fit of a 12-mode model takes about half the time.
+fn lstsq_in_blocks(
+    groups: usize,
+    group_rows: usize,
+    (cols, rhs): (usize, usize),
+    fill: impl Fn(usize, MatMut<'_, f64>) + Sync,
+    par: Par,
+    block_numbers: usize,
+) -> Result<Lstsq, LstsqError> {
+    let rows = groups * group_rows;
+    if rows < cols || cols == 0 {
+        return Err(LstsqError::Underdetermined { rows, cols });
+    }
+    let width = cols + rhs;
+    // The triangular factor of [A | B] (its rows below `width` are zero and not kept).
+    let (tri, b_squared) = if rows >= 4 * width && groups >= 2 {
+        let mid = groups / 2;
+        let ((t1, b1), (t2, b2)) = rayon::join(
+            || triangle(0..mid, group_rows, (cols, width), &fill, par, block_numbers),
+            || {
+                triangle(
+                    mid..groups,
+                    group_rows,
+                    (cols, width),
+                    &fill,
+                    par,
+                    block_numbers,
+                )
+            },
+        );
+        let mut stack = Mat::<f64>::zeros(t1.nrows() + t2.nrows(), width);
+        stack.as_mut().subrows_mut(0, t1.nrows()).copy_from(&t1);
+        stack
+            .as_mut()
+            .subrows_mut(t1.nrows(), t2.nrows())
+            .copy_from(&t2);
+        (upper_triangle(stack, par), b1 + b2)
+    } else {
+        triangle(
+            0..groups,
+            group_rows,
+            (cols, width),
+            &fill,
+            par,
+            block_numbers,
+        )
+    };
     // tri = [R  C; 0  E]: A = Q R, Q^T B = [C; E], |E| is the part of B no X reaches.
     let r = tri.as_ref().submatrix(0, 0, cols, cols);
     let c = tri.as_ref().submatrix(0, cols, cols, rhs);

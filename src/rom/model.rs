@@ -170,12 +170,16 @@ pub struct FitReport {
     pub q_scale: Vec<f64>,
     /// Notes (regularization, excluded cases, ...).
     pub notes: Vec<String>,
+    /// Residuals above their thresholds (`rom::fit::FIELD_RESIDUAL_WARNING`,
+    /// `rom::fit::STIFFNESS_RESIDUAL_WARNING`), in words; empty in files written before the check.
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
 
 /// Which elastic force the static solve uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum StiffnessForm {
-    /// Quadratic and cubic stiffness tensors fitted per mode.
+    /// Quadratic, cubic and quartic stiffness tensors fitted per mode.
     Tensors,
     /// Gradient of a fitted strain-energy polynomial (conservative by construction).
     Energy,
@@ -196,7 +200,7 @@ pub struct ReducedModel {
     pub field_monomials: Monomials,
     /// Higher-order mode components (rows x monomials).
     pub phi_higher: Matrix,
-    /// Monomials of the stiffness tensors (degree 2-3).
+    /// Monomials of the stiffness tensors (degree 2-4).
     pub stiffness_monomials: Monomials,
     /// Stiffness tensors `G^p_a` (m x monomials).
     pub stiffness: Matrix,

@@ -92,6 +92,11 @@ fn distributed(s: &Structure, length: f64, weight: impl Fn(f64) -> f64) -> LoadC
     load_from_free_vector(s, &f)
 }
 
+/// The rotation limit (rad) of the reference amplitudes of the held-out single-mode cases (with 40 % of the free
+/// length): "mode 1 at 0.9" is 0.9 of the amplitude [`mode_amplitudes`] gives with it. Kept at 0.6 rad, the fit
+/// design's earlier default, so the held-out cases stay the same whatever the fit's own limit is.
+pub const HELD_OUT_ROTATION_RAD: f64 = 0.6;
+
 /// The held-out cases for a model with the given retained modes.
 pub fn held_out_cases(
     s: &Structure,
@@ -107,7 +112,7 @@ pub fn held_out_cases(
     let r = retained.as_ref();
     let m = r.columns.len();
     let mut out = Vec::new();
-    let amp = mode_amplitudes(s, &r, 0.4 * length, 0.6);
+    let amp = mode_amplitudes(s, &r, 0.4 * length, HELD_OUT_ROTATION_RAD);
     // both signs: the response to a mode-shaped load is not odd in the load (a wing bent up is not the mirror
     // image of one bent down once its pods, dihedral and offsets count)
     for p in 0..m.min(2) {
