@@ -6,7 +6,9 @@
 //! of their design amplitude deflect 33 to 34 %, gravity on the X-HALE 39 %). Cases beyond 40 % would be held
 //! only to [`BEYOND_REQUIRED`], a guard against a breakdown. With the cubic stiffness tensors the X-HALE's
 //! single-mode cases bent up at 0.9 were off by 3.1 and 3.3 % (bent down 0.8 and 0.9 %); the quartic tensors
-//! (`rom::fit`) bring them to about 0.3 %. The fitted ROM's mass points, flying free, must also reproduce the
+//! (`rom::fit`) bring them to 0.27 and 0.22 %. The largest error left is the 16 m wing's tip force at 40 %
+//! (34 % deflection): 1.7 %, with the fit design reaching 40 % (rotation limit 0.8 rad; at 0.6 rad the wing's
+//! first mode stopped short and this case, extrapolated, was 2.1 %). The fitted ROM's mass points, flying free, must also reproduce the
 //! first two free-free frequencies of the full model from above (Rayleigh-Ritz), within bounds that are the
 //! figures quoted with a margin of 2 to 3:
 //! * X-HALE: the README's first mode, 0.95919 Hz against 0.95918 Hz, is a relative excess of at most 2.1e-5 in

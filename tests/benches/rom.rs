@@ -53,7 +53,7 @@ fn main() {
         modes: modes.clone(),
         columns: (0..nmodes).collect(),
     };
-    let held = held_out_cases(s, sys, &owned, &[0.1, 0.2, 0.3]).unwrap();
+    let held = held_out_cases(s, sys, &owned, &[0.1, 0.2, 0.3, 0.4]).unwrap();
     let mut rows = String::new();
     let mut ratios: Vec<(f64, f64)> = Vec::new();
     for c in &held {
