@@ -40,7 +40,9 @@ fn main() {
     let (s, sys, modes) = (&clamped.s, &clamped.sys, &clamped.modes);
     let t_modes = t0.elapsed().as_secs_f64();
     let prov = Provenance::new(vec![], Some(1001), 0.0, 0);
+    let cpu0 = process_cpu_seconds();
     let (rom, summary) = rom_common::fit(&clamped, prov, StiffnessForm::Tensors);
+    let cpu_fit = process_cpu_seconds() - cpu0;
     assert!(
         summary.failures.len() * 10 <= summary.cases_designed,
         "{} of {} fit cases failed",
@@ -125,7 +127,13 @@ fn main() {
         "| corotational solves of the cases (parallel) | {t_solve:.2} s |"
     );
     let _ = writeln!(md, "| least-squares fit | {t_fit:.2} s |");
-    let _ = writeln!(md, "| load cases + fit | {:.2} s |\n", t_solve + t_fit);
+    let _ = writeln!(md, "| load cases + fit | {:.2} s |", t_solve + t_fit);
+    let _ = writeln!(
+        md,
+        "| CPU time of load cases + fit (all threads; wall time on {} idle cores would be about this / {}) | {cpu_fit:.2} s |\n",
+        rayon::current_num_threads(),
+        rayon::current_num_threads()
+    );
     let _ = writeln!(
         md,
         "ROM static solve against the full corotational solve of the same held-out case: the modal Newton solve alone, and with the reconstruction of the field of every grid and mass point ({} rows x {} coefficients):\n",
@@ -153,4 +161,19 @@ fn main() {
     let out = root.join("outputs/benchmarks/rom.md");
     flexrom::output::write_atomic(&out, md.as_bytes()).unwrap();
     println!("{md}");
+}
+
+/// CPU time (user + system, s) of this process so far, all threads (`/proc/self/stat`, 100 ticks per second);
+/// 0 where it cannot be read. On a shared machine it measures the work independently of the load.
+fn process_cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    // fields after the command name (which is in parentheses): utime and stime are the 12th and 13th
+    let Some(rest) = stat.rsplit_once(')').map(|r| r.1) else {
+        return 0.0;
+    };
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |i: usize| f.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    (ticks(11) + ticks(12)) / 100.0
 }
