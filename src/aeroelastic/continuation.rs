@@ -409,7 +409,7 @@ pub fn follow<E: Equilibrium>(
                             };
                             progress.note(&pt.describe());
                             points.push(pt);
-                            older = Some(std::mem::replace(&mut newer, (lt, st.state)));
+                            newer = (lt, st.state);
                             (l0, mu0) = (lt, lo.ratio);
                             mode = lo;
                         } else {
