@@ -20,6 +20,14 @@ pub enum AeroelasticError {
         /// Why.
         source: CouplingError,
     },
+    /// The finite-element structure of a full-order solve failed (assembly, modes, a beam element).
+    #[error("full-order structure: {what}: {message}")]
+    Structure {
+        /// What was being done ("assembly", "modes", "tangent").
+        what: String,
+        /// Why.
+        message: String,
+    },
     /// The inputs do not fit together (names, sizes, ranges).
     #[error("{0}")]
     Input(String),

@@ -1,6 +1,7 @@
 //! The aeroelastic model: the reduced-order model's flexible aircraft (`flight`) and the vortex lattice (`aero`)
 //! joined through rigid bars, with thrust, structural damping, the static aeroelastic solve of a clamped wing
-//! (`steady`), the trim of the free aircraft (`steady`) and the coupled time loop (`time_loop`).
+//! (`steady`), the trim of the free aircraft (`steady`), the same
+//! two on the deck's corotational finite-element structure (`full_order`) and the coupled time loop (`time_loop`).
 //!
 //! Inputs are plain typed values (a ROM, surface specs with their carrying grids, motors, air); progress goes
 //! through [`crate::progress::Progress`]; case files, reports and output files belong to the application layer.
@@ -11,6 +12,7 @@ pub mod air;
 pub mod continuation;
 pub mod controls;
 pub mod error;
+pub mod full_order;
 pub mod model;
 pub mod newton;
 pub mod steady;

@@ -122,9 +122,7 @@ impl<'r> Aircraft<'r> {
         air: &dyn AirField,
         t: f64,
     ) -> AeroLoads {
-        let drag = strip_drag(lattice, &panel, &self.polars, self.air, air, t);
-        let mut corner_force = panel.corner_force.clone();
-        add_to_corners(lattice, &drag, &mut corner_force);
+        let (drag, corner_force) = corner_loads(lattice, &panel, &self.polars, self.air, air, t);
         let generalized = self.surfaces.generalized_force(ls, &corner_force);
         let real = self.surfaces.real_corners();
         let force_inviscid_b: Vec3 = panel.corner_force[..real].iter().sum();
@@ -147,4 +145,21 @@ impl<'r> Aircraft<'r> {
             moment_b,
         }
     }
+}
+
+/// The viscous strip drag of `polars` (one per real surface) on the lattice solution `panel` of `lattice` in the air
+/// field `air` at time `t` [s], and the lattice corner forces [N, `b`] with that drag added (global corner order):
+/// what every solver, reduced or full order, applies to the structure.
+pub fn corner_loads(
+    lattice: &Lattice,
+    panel: &PanelLoads,
+    polars: &[Option<Polar>],
+    air_props: ViscousAir,
+    air: &dyn AirField,
+    t: f64,
+) -> (Vec<StripDrag>, Vec<Vec3>) {
+    let drag = strip_drag(lattice, panel, polars, air_props, air, t);
+    let mut corner_force = panel.corner_force.clone();
+    add_to_corners(lattice, &drag, &mut corner_force);
+    (drag, corner_force)
 }

@@ -149,17 +149,7 @@ impl AeroSurfaces {
     /// Undeformed corners and their velocities of surface `k` at hinge deflection `delta` [rad] turning at
     /// `rate` [rad/s] (no hinge: the rest corners at rest).
     fn hinged(&self, k: usize, delta: f64, rate: f64) -> (Vec<Vec3>, Vec<Vec3>) {
-        let rest = &self.rest[k].corners;
-        match &self.surfaces[k].spec.hinge {
-            Some(h) if delta != 0.0 || rate != 0.0 => {
-                let axis = nalgebra::Unit::new_normalize(h.b - h.a);
-                let rot = UnitQuaternion::from_axis_angle(&axis, delta);
-                let x: Vec<Vec3> = rest.iter().map(|p| h.a + rot * (p - h.a)).collect();
-                let v = x.iter().map(|p| axis.cross(&(p - h.a)) * rate).collect();
-                (x, v)
-            }
-            _ => (rest.clone(), vec![Vec3::zeros(); rest.len()]),
-        }
+        hinged_corners(&self.surfaces[k].spec, &self.rest[k].corners, delta, rate)
     }
 
     /// The lattice at modal state (q, qdot) with hinge deflections `delta` [rad] and rates `delta_rate`
@@ -252,8 +242,29 @@ impl AeroSurfaces {
     }
 }
 
+/// Undeformed corners `rest` [m, `b`] of the surface `spec` turned about its hinge line by `delta` [rad] at
+/// `rate` [rad/s], with their velocities [m/s] (no hinge, or at rest with zero deflection: `rest` at rest):
+/// x0(delta) = a + R(e, delta) (x0(0) - a), dx0/dt = rate e x (x0(delta) - a).
+pub fn hinged_corners(
+    spec: &SurfaceSpec,
+    rest: &[Vec3],
+    delta: f64,
+    rate: f64,
+) -> (Vec<Vec3>, Vec<Vec3>) {
+    match &spec.hinge {
+        Some(h) if delta != 0.0 || rate != 0.0 => {
+            let axis = nalgebra::Unit::new_normalize(h.b - h.a);
+            let rot = UnitQuaternion::from_axis_angle(&axis, delta);
+            let x: Vec<Vec3> = rest.iter().map(|p| h.a + rot * (p - h.a)).collect();
+            let v = x.iter().map(|p| axis.cross(&(p - h.a)) * rate).collect();
+            (x, v)
+        }
+        _ => (rest.to_vec(), vec![Vec3::zeros(); rest.len()]),
+    }
+}
+
 /// The mirror image in y = 0 of a corner grid, its columns reversed so that its normals still point up.
-fn image(g: &SurfaceGrid) -> SurfaceGrid {
+pub fn image(g: &SurfaceGrid) -> SurfaceGrid {
     let w = g.n_span + 1;
     let mut corners = Vec::with_capacity(g.corners.len());
     let mut velocities = Vec::with_capacity(g.corners.len());

@@ -590,16 +590,7 @@ impl AeroelasticCase {
         if !self.gravity {
             body.gravity_g = Vec3::zeros();
         }
-        let lattice = crate::aero::SolverSettings {
-            density_kg_m3: self.air.density_kg_m3,
-            wake: WakeModel::Prescribed,
-            max_wake_rows: self.wake_rows,
-            far_field_theta: self.aero.numerics.far_field_theta,
-            wake_on_surface_core_radius_m: self.aero.numerics.wake_on_surface_core_radius_m,
-            solve_tolerance: 1e-13,
-            shed_fraction: self.shed_fraction,
-            ..Default::default()
-        };
+        let lattice = self.lattice_settings();
         let ac = Aircraft {
             rom,
             body,
@@ -612,6 +603,21 @@ impl AeroelasticCase {
         };
         ac.check().map_err(err)?;
         Ok(ac)
+    }
+
+    /// The vortex-lattice settings of the case (prescribed wake of `wake_rows` rows, the aero case's numerics, the
+    /// case's density).
+    pub fn lattice_settings(&self) -> crate::aero::SolverSettings {
+        crate::aero::SolverSettings {
+            density_kg_m3: self.air.density_kg_m3,
+            wake: WakeModel::Prescribed,
+            max_wake_rows: self.wake_rows,
+            far_field_theta: self.aero.numerics.far_field_theta,
+            wake_on_surface_core_radius_m: self.aero.numerics.wake_on_surface_core_radius_m,
+            solve_tolerance: 1e-13,
+            shed_fraction: self.shed_fraction,
+            ..Default::default()
+        }
     }
 
     /// Fly at `speed` [m/s] instead (a default time step follows: U dt stays the panel length).

@@ -122,7 +122,14 @@ pub struct StaticReport {
 
 /// The tip grids of a case (ROM grid indices): `tips`, else the riding grids with the smallest and largest y.
 pub fn tip_grids(case: &AeroelasticCase, rom: &ReducedModel) -> Vec<usize> {
-    let by_id = |id: u32| rom.grids.iter().position(|g| g.id == id);
+    let grids: Vec<(u32, f64)> = rom.grids.iter().map(|g| (g.id, g.x[1])).collect();
+    tip_grids_in(case, &grids)
+}
+
+/// The rule of [`tip_grids`] on any grid list (id, undeformed y [m]) — the ROM's or the deck's: indices into
+/// `grids` of the case's `tips`, else of the riding grids with the smallest and largest y.
+pub fn tip_grids_in(case: &AeroelasticCase, grids: &[(u32, f64)]) -> Vec<usize> {
+    let by_id = |id: u32| grids.iter().position(|g| g.0 == id);
     if !case.tips.is_empty() {
         return case.tips.iter().filter_map(|&id| by_id(id)).collect();
     }
@@ -131,7 +138,7 @@ pub fn tip_grids(case: &AeroelasticCase, rom: &ReducedModel) -> Vec<usize> {
         .iter()
         .flat_map(|(_, ids)| ids.iter().filter_map(|&id| by_id(id)))
         .collect();
-    let y = |g: usize| rom.grids[g].x[1];
+    let y = |g: usize| grids[g].1;
     let lo = ride.iter().copied().min_by(|&a, &b| y(a).total_cmp(&y(b)));
     let hi = ride.iter().copied().max_by(|&a, &b| y(a).total_cmp(&y(b)));
     match (lo, hi) {

@@ -11,6 +11,7 @@ pub mod aeroelastic_case;
 pub mod aeroelastic_case_toml;
 pub mod aeroelastic_run;
 pub mod free_flight_check;
+pub mod full_order_run;
 pub mod modes_report;
 pub mod progress;
 pub mod rom_build;

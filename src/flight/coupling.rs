@@ -70,21 +70,41 @@ pub fn nearest_grids(
     points: &[Vec3],
     candidates: &[usize],
 ) -> Result<Vec<usize>, CouplingError> {
+    let positions: Vec<Vec3> = rom.grids.iter().map(|g| Vec3::from(g.x)).collect();
+    nearest_of(&positions, points, candidates)
+}
+
+/// The rule of [`nearest_grids`] on any grid set (the reduced-order model's or the finite-element structure's):
+/// for each of `points` [m, `b`], the index of the nearest of the `candidates` among the grid positions
+/// `positions` [m, `b`] (all of them when empty; ties go to the first candidate).
+pub fn nearest_of(
+    positions: &[Vec3],
+    points: &[Vec3],
+    candidates: &[usize],
+) -> Result<Vec<usize>, CouplingError> {
     let all: Vec<usize>;
     let cand = if candidates.is_empty() {
-        all = (0..rom.grids.len()).collect();
+        all = (0..positions.len()).collect();
         &all
     } else {
         candidates
     };
-    check_indices(rom, cand)?;
-    let gx = |g: usize| Vec3::from(rom.grids[g].x);
+    if let Some(&index) = cand.iter().find(|&&g| g >= positions.len()) {
+        return Err(CouplingError::GridIndex {
+            index,
+            grids: positions.len(),
+        });
+    }
     points
         .iter()
         .map(|p| {
             cand.iter()
                 .copied()
-                .min_by(|&a, &b| (gx(a) - p).norm().total_cmp(&(gx(b) - p).norm()))
+                .min_by(|&a, &b| {
+                    (positions[a] - p)
+                        .norm()
+                        .total_cmp(&(positions[b] - p).norm())
+                })
                 .ok_or(CouplingError::NoGrid)
         })
         .collect()

@@ -14,6 +14,7 @@ pub mod system;
 
 pub use linear::solve_linear;
 pub use loads::{PointLoad, PreparedLoads};
+pub use newton::Solver as TangentSolver;
 pub use state::State;
 pub use system::{ElementFailure, Evaluation, System};
 

@@ -29,8 +29,9 @@ struct Failure {
     singular: bool,
 }
 
-/// Sparse LU with the symbolic analysis done once and the numeric storage reused.
-struct Solver {
+/// Sparse LU of the tangent of a [`System`] with the symbolic analysis done once and the numeric storage reused
+/// (also for the full-order aeroelastic Newton, which solves several right-hand sides per factorization).
+pub struct Solver {
     symbolic: SymbolicLu<usize>,
     numeric: NumericLu<usize, f64>,
     scratch: MemBuffer,
@@ -38,7 +39,8 @@ struct Solver {
 }
 
 impl Solver {
-    fn new(system: &System) -> Result<Self, StaticsError> {
+    /// The symbolic analysis of the tangent pattern of `system`.
+    pub fn new(system: &System) -> Result<Self, StaticsError> {
         let symbolic =
             factorize_symbolic_lu(system.pattern().as_ref(), LuSymbolicParams::default())
                 .map_err(|_| StaticsError::Singular { load_factor: 0.0 })?;
@@ -62,6 +64,28 @@ impl Solver {
 
     /// Solve `K dx = rhs` in place; false when the factorization fails or the result is not finite.
     fn solve(&mut self, system: &System, ev: &Evaluation, rhs: &mut [f64]) -> bool {
+        self.solve_columns(system, ev, rhs, 1)
+    }
+
+    /// Solve `K X = B` in place for the `ncols` columns of `rhs` (column-major, `n_free` rows each) with the tangent
+    /// of `ev` factored once; false when the factorization fails or the result is not finite.
+    pub fn solve_columns(
+        &mut self,
+        system: &System,
+        ev: &Evaluation,
+        rhs: &mut [f64],
+        ncols: usize,
+    ) -> bool {
+        if ncols > 1 {
+            let req = StackReq::any_of(&[
+                self.symbolic
+                    .factorize_numeric_lu_scratch::<f64>(self.par, Default::default()),
+                self.symbolic.solve_in_place_scratch::<f64>(ncols, self.par),
+            ]);
+            if req.size_bytes() > self.scratch.len() {
+                self.scratch = MemBuffer::new(req);
+            }
+        }
         let stack = MemStack::new(&mut self.scratch);
         let lu = match self.symbolic.factorize_numeric_lu(
             &mut self.numeric,
@@ -73,11 +97,11 @@ impl Solver {
             Ok(lu) => lu,
             Err(_) => return false,
         };
-        let n = rhs.len();
+        let n = rhs.len() / ncols.max(1);
         let stack = MemStack::new(&mut self.scratch);
         lu.solve_in_place_with_conj(
             Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, n, 1),
+            MatMut::from_column_major_slice_mut(rhs, n, ncols.max(1)),
             self.par,
             stack,
         );

@@ -1,0 +1,19 @@
+//! Full-order steady aeroelasticity: the vortex lattice and its rigid-bar coupling of the reduced-order model's
+//! solvers (`aeroelastic::steady`) on the deck's corotational finite-element structure (`statics`) instead of the
+//! ROM, as a reference for the ROM at large deflection.
+//!
+//! * [`riding`]: the lattice corners on the finite-element grids and the corner forces back as nodal loads;
+//! * [`aircraft`]: the full-order aircraft (structure, lattice, polars, air, gravity, the modal basis of the
+//!   aerodynamic stiffness) and its steady lattice evaluation;
+//! * [`clamped`]: the static aeroelastic equilibrium of a clamped wing by Newton with the aerodynamic stiffness in
+//!   the modal basis, and its continuation in the dynamic pressure.
+//!
+//! Frames: body `b` = the deck's basic frame; SI units, radians.
+
+pub mod aircraft;
+pub mod clamped;
+pub mod riding;
+
+pub use aircraft::{FullOrderAircraft, FullPoint, ModalBasis};
+pub use clamped::{FullClamped, FullClampedSetup, FullNewtonReport, FullSolution};
+pub use riding::{RidingLattice, RidingState};
