@@ -17,7 +17,8 @@ use crate::aeroelastic::{
 use crate::app::aero_case::{AeroCase, gust_from_raw};
 use crate::app::aero_case_toml::RawGust;
 use crate::app::aeroelastic_case_toml::{
-    RawCase, RawControl, RawDamping, RawForm, RawMotor, RawRide, RawSchedule, RawTime, RawTrim,
+    RawCase, RawControl, RawDamping, RawForm, RawMotor, RawRide, RawSchedule, RawStructure, RawTime,
+    RawTrim,
 };
 use crate::app::rom_file::{RomFileError, read_rom};
 use crate::flight::FreeFlexibleBody;
@@ -64,6 +65,14 @@ pub enum CaseError {
         path: PathBuf,
         /// The aero error (names its own file and key).
         source: AeroError,
+    },
+    /// The deck of the full-order structure could not be read or modelled.
+    #[error("{path}: the full-order structure: {message}")]
+    Deck {
+        /// The case file.
+        path: PathBuf,
+        /// What failed (names the deck file and card).
+        message: String,
     },
     /// The model could not be built.
     #[error("{path}")]
@@ -122,6 +131,16 @@ pub type Ride = (Vec<String>, Vec<u32>);
 /// A motor as the case file gives it: (name, grid id, thrust point [m] or the grid's, thrust direction, share).
 pub type MotorSpec = (String, u32, Option<Vec3>, Vec3, f64);
 
+/// Which structure the steady solves use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StructureKind {
+    /// The reduced-order model (`rom` key).
+    Rom,
+    /// The deck's corotational finite-element structure (`deck` key, else the ROM's provenance).
+    Full,
+}
+
 /// A validated aeroelastic case.
 #[derive(Debug, Clone)]
 pub struct AeroelasticCase {
@@ -167,6 +186,12 @@ pub struct AeroelasticCase {
     pub tips: Vec<u32>,
     /// Wake rows kept in time runs.
     pub wake_rows: usize,
+    /// The structure of the steady solves (`structure = "rom" | "full"`, default the ROM).
+    pub structure: StructureKind,
+    /// The decks of the full-order structure (`deck`, relative to the case; empty: the ROM's provenance).
+    pub decks: Vec<PathBuf>,
+    /// The SPC set clamping the full-order structure (`spc_set`; default: the ROM's provenance).
+    pub spc_set: Option<u32>,
     /// Fraction of its first step's travel by which the newest wake row moves (see
     /// `aero::SolverSettings::shed_fraction`), in time runs.
     pub shed_fraction: f64,
@@ -497,6 +522,12 @@ impl AeroelasticCase {
             controls,
             gusts,
             tips: raw.tips.clone(),
+            structure: match raw.structure {
+                Some(RawStructure::Full) => StructureKind::Full,
+                _ => StructureKind::Rom,
+            },
+            decks: raw.deck.iter().map(|d| dir.join(d)).collect(),
+            spc_set: raw.spc_set,
             wake_rows,
             shed_fraction,
             aero,

@@ -30,6 +30,19 @@ pub(crate) struct RawCase {
     pub(crate) gust: Vec<RawGust>,
     #[serde(default)]
     pub(crate) tips: Vec<u32>,
+    #[serde(default)]
+    pub(crate) structure: Option<RawStructure>,
+    #[serde(default)]
+    pub(crate) deck: Vec<PathBuf>,
+    #[serde(default)]
+    pub(crate) spc_set: Option<u32>,
+}
+
+#[derive(Debug, Deserialize, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum RawStructure {
+    Rom,
+    Full,
 }
 
 #[derive(Debug, Deserialize, Clone, Copy)]

@@ -657,18 +657,29 @@ pub fn steady_vtk(title: &str, rom: &ReducedModel, p: &SteadyPoint) -> (String, 
 /// VTK text of the ROM's grids displaced by u(q) (points with the displacement and the grid id).
 pub fn structure_vtk(title: &str, rom: &ReducedModel, q: &[f64]) -> String {
     let u = rom.displacement(q);
-    let n = rom.grids.len();
+    let x0: Vec<[f64; 3]> = rom.grids.iter().map(|g| g.x).collect();
+    let u: Vec<[f64; 3]> = (0..rom.grids.len())
+        .map(|i| [u[6 * i], u[6 * i + 1], u[6 * i + 2]])
+        .collect();
+    let ids: Vec<u32> = rom.grids.iter().map(|g| g.id).collect();
+    points_vtk(title, &ids, &x0, &u)
+}
+
+/// VTK text of grids `ids` at their undeformed positions `x0` [m] displaced by `u` [m] (points with the
+/// displacement and the grid id): the ROM's and the full order's deformed structures.
+pub fn points_vtk(title: &str, ids: &[u32], x0: &[[f64; 3]], u: &[[f64; 3]]) -> String {
+    let n = ids.len();
     let mut s = format!(
         "# vtk DataFile Version 3.0\n{}\nASCII\nDATASET POLYDATA\nPOINTS {n} double\n",
         title.replace('\n', " ")
     );
-    for (i, g) in rom.grids.iter().enumerate() {
+    for (x, d) in x0.iter().zip(u) {
         let _ = writeln!(
             s,
             "{:.9e} {:.9e} {:.9e}",
-            g.x[0] + u[6 * i],
-            g.x[1] + u[6 * i + 1],
-            g.x[2] + u[6 * i + 2]
+            x[0] + d[0],
+            x[1] + d[1],
+            x[2] + d[2]
         );
     }
     let _ = writeln!(s, "VERTICES {n} {}", 2 * n);
@@ -676,18 +687,12 @@ pub fn structure_vtk(title: &str, rom: &ReducedModel, q: &[f64]) -> String {
         let _ = writeln!(s, "1 {i}");
     }
     let _ = writeln!(s, "POINT_DATA {n}\nVECTORS displacement double");
-    for i in 0..n {
-        let _ = writeln!(
-            s,
-            "{:.9e} {:.9e} {:.9e}",
-            u[6 * i],
-            u[6 * i + 1],
-            u[6 * i + 2]
-        );
+    for d in u {
+        let _ = writeln!(s, "{:.9e} {:.9e} {:.9e}", d[0], d[1], d[2]);
     }
     let _ = writeln!(s, "SCALARS grid_id int 1\nLOOKUP_TABLE default");
-    for g in &rom.grids {
-        let _ = writeln!(s, "{}", g.id);
+    for id in ids {
+        let _ = writeln!(s, "{id}");
     }
     s
 }

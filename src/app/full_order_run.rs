@@ -3,12 +3,25 @@
 //! continuation of the clamped wing in the dynamic pressure, and the comparison of the ROM with the full order.
 //! Tips, lift and root bending as in `app::aeroelastic_run` (the tips by [`tip_grids_in`]).
 
-use crate::aeroelastic::full_order::{FullOrderAircraft, ModalBasis, RidingLattice};
-use crate::aeroelastic::{AeroelasticError, CarriedSurface, Carrier};
+use crate::aeroelastic::continuation::{ContinuationOptions, Path, PathSummary, follow};
+use crate::aeroelastic::full_order::{
+    FullClamped, FullClampedSetup, FullOrderAircraft, FullSolution, ModalBasis, RidingLattice,
+};
+use crate::aeroelastic::steady::ClampedSolution;
+use crate::aeroelastic::{AeroelasticError, Aircraft, CarriedSurface, Carrier};
 use crate::app::aeroelastic_case::{AeroelasticCase, CaseError};
-use crate::app::aeroelastic_run::tip_grids_in;
-use crate::fe::structure::Structure;
+use crate::app::aeroelastic_run::{
+    StaticReport, TipReport, coefficients, points_vtk, static_report, steady_dt, tip_grids_in,
+};
+use crate::fe::structure::{Structure, StructureOptions};
 use crate::math::Vec3;
+use crate::math::rotation::rotvec_from_quat;
+use crate::model::Model;
+use crate::progress::Progress;
+use crate::rom::model::ReducedModel;
+use crate::statics::State;
+use std::fmt::Write as _;
+use std::path::{Path as FsPath, PathBuf};
 
 /// The full-order aircraft of `case` on the structure `s` (its SPC set clamps it) with the `modes` lowest
 /// clamped modes as the basis of the aerodynamic stiffness. Surfaces ride on the case's grids (by id, looked up
@@ -80,4 +93,269 @@ pub fn full_order_aircraft<'s, 'm>(
 pub fn full_tip_grids(case: &AeroelasticCase, s: &Structure) -> Vec<usize> {
     let grids: Vec<(u32, f64)> = s.model.grids.iter().map(|g| (g.id.0, g.x.y)).collect();
     tip_grids_in(case, &grids)
+}
+
+/// The decks of the full-order structure: the case's `deck` key, else the ROM's provenance (relative to the ROM
+/// file).
+pub fn deck_paths(
+    case: &AeroelasticCase,
+    rom: Option<&ReducedModel>,
+) -> Result<Vec<PathBuf>, CaseError> {
+    if !case.decks.is_empty() {
+        return Ok(case.decks.clone());
+    }
+    let dir = case.rom_path.parent().unwrap_or(FsPath::new("."));
+    match rom {
+        Some(r) if !r.provenance.decks.is_empty() => Ok(r
+            .provenance
+            .decks
+            .iter()
+            .map(|d| {
+                let p = PathBuf::from(d);
+                if p.is_absolute() || p.is_file() {
+                    p
+                } else {
+                    dir.join(p)
+                }
+            })
+            .collect()),
+        _ => Err(CaseError::Config {
+            path: case.path.clone(),
+            key: "deck".into(),
+            message: "the full-order structure needs its decks: give `deck` (no ROM provenance to take them from)"
+                .into(),
+        }),
+    }
+}
+
+/// The SPC set of the full-order structure: the case's `spc_set`, else the ROM's provenance.
+pub fn spc_of(case: &AeroelasticCase, rom: Option<&ReducedModel>) -> Result<u32, CaseError> {
+    case.spc_set
+        .or_else(|| rom.and_then(|r| r.provenance.spc_set))
+        .ok_or_else(|| CaseError::Config {
+            path: case.path.clone(),
+            key: "spc_set".into(),
+            message: "the full-order structure needs the SPC set that clamps it (none in the ROM's provenance)".into(),
+        })
+}
+
+/// The model of the decks `paths` (errors name the case, the deck and the card).
+pub fn load_model(case: &AeroelasticCase, paths: &[PathBuf]) -> Result<Model, CaseError> {
+    let err = |message: String| CaseError::Deck {
+        path: case.path.clone(),
+        message,
+    };
+    let deck = crate::bdf::parse_files(paths).map_err(|e| err(e.to_string()))?;
+    Model::from_deck(&deck).map_err(|e| err(e.to_string()))
+}
+
+/// The structure of `model` clamped by SPC set `spc`.
+pub fn clamped_structure<'m>(
+    case: &AeroelasticCase,
+    model: &'m Model,
+    spc: u32,
+) -> Result<Structure<'m>, CaseError> {
+    Structure::new(
+        model,
+        StructureOptions {
+            spc_set: Some(spc),
+            ..Default::default()
+        },
+    )
+    .map_err(|e| CaseError::Deck {
+        path: case.path.clone(),
+        message: format!("SPC set {spc}: {e}"),
+    })
+}
+
+/// The full-order clamped setup of `case` at its speed: tolerance 1e-8 of the load norm (two decades above the
+/// rounding of the lattice loads on deformed geometry seen on the Patil wing), 30 iterations.
+pub fn clamped_setup(case: &AeroelasticCase, s: &Structure) -> FullClampedSetup {
+    FullClampedSetup {
+        speed_m_s: case.speed_m_s,
+        alpha_rad: case.alpha_rad,
+        deflection: vec![],
+        dt_s: steady_dt(case, case.speed_m_s),
+        tolerance: 1e-8,
+        max_iterations: 30,
+        tips: full_tip_grids(case, s),
+    }
+}
+
+/// The tips of a full-order state as the ROM's reports give them.
+pub fn full_tips(case: &AeroelasticCase, s: &Structure, state: &State) -> Vec<TipReport> {
+    let sol = state.solution(s);
+    let half_span = 0.5 * case.aero.reference.span_m;
+    full_tip_grids(case, s)
+        .into_iter()
+        .map(|g| {
+            let u = sol.translations[g];
+            let x = s.model.grids[g].x;
+            TipReport {
+                grid: s.model.grids[g].id.0,
+                side: if x.y < 0.0 { "left" } else { "right" }.into(),
+                displacement_m: u.into(),
+                deflection_m: u.z,
+                deflection_percent_half_span: 100.0 * u.z / half_span,
+                twist_deg: rotvec_from_quat(&sol.rotations[g]).y.to_degrees(),
+            }
+        })
+        .collect()
+}
+
+/// The static report (the ROM's fields) of a full-order clamped solution; `q` holds the modal coordinates
+/// Phi^T M u of the deflection in the Newton's basis.
+pub fn full_static_report(
+    case: &AeroelasticCase,
+    ac: &FullOrderAircraft,
+    sol: &FullSolution,
+) -> StaticReport {
+    let s = ac.structure;
+    let x = sol.state.solution(s).free_dof_vector(s);
+    let ms = &ac.basis.mass_shapes;
+    let q = (0..ac.basis.len())
+        .map(|j| (0..x.len()).map(|i| ms[(i, j)] * x[i]).sum())
+        .collect();
+    let a = case.alpha_rad;
+    let air_b = Vec3::new(a.cos(), 0.0, a.sin()) * case.speed_m_s;
+    StaticReport {
+        title: case.title.clone(),
+        speed_m_s: case.speed_m_s,
+        alpha_deg: a.to_degrees(),
+        tips: full_tips(case, s, &sol.state),
+        coefficients: coefficients(
+            case,
+            air_b,
+            sol.point.force_inviscid_b,
+            sol.point.force_viscous_b,
+        ),
+        root_force_n: sol.root_force_b.into(),
+        root_moment_nm: sol.root_moment_b.into(),
+        q,
+        iterations: sol.newton.iterations,
+        wall_time_s: sol.seconds,
+    }
+}
+
+/// The full-order clamped wing of `case` followed in the dynamic pressure to the case's speed, and the
+/// solution there.
+pub fn full_clamped_path(
+    ac: &FullOrderAircraft,
+    setup: FullClampedSetup,
+    progress: &dyn Progress,
+) -> Result<(Path<State>, FullSolution), AeroelasticError> {
+    let mut p = FullClamped::new(ac, setup)?;
+    let path = follow(&mut p, ContinuationOptions::clamped(), progress)?;
+    let sol = p.solve_at(1.0, &path.last.state, &crate::progress::Silent)?;
+    Ok((path, sol))
+}
+
+/// What the path reports of a ROM clamped solution (the same quantities as the full order's).
+pub fn rom_summary(case: &AeroelasticCase, ac: &Aircraft<'_>, sol: &ClampedSolution) -> PathSummary {
+    let rep = static_report(case, ac, sol);
+    let a = case.alpha_rad;
+    let d = Vec3::new(a.cos(), 0.0, a.sin());
+    let lift_dir = d.cross(&Vec3::y()).normalize();
+    PathSummary {
+        tip_deflection_m: rep.tips.iter().map(|t| t.deflection_m).collect(),
+        tip_twist_deg: rep.tips.iter().map(|t| t.twist_deg).collect(),
+        lift_n: (sol.point.loads.force_inviscid_b + sol.point.loads.force_viscous_b).dot(&lift_dir),
+        root_bending_n_m: sol.root_moment_b.dot(&d),
+    }
+}
+
+/// One speed of a ROM-against-full comparison.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct CompareRow {
+    /// Stream speed [m/s].
+    pub speed_m_s: f64,
+    /// The ROM's quantities (`None`: its Newton failed, with the reason in `rom_error`).
+    pub rom: Option<PathSummary>,
+    /// Why the ROM failed.
+    pub rom_error: Option<String>,
+    /// The full order's.
+    pub full: PathSummary,
+    /// ROM minus full: tip deflection [% of the full order's], per tip.
+    pub tip_deflection_difference_percent: Vec<f64>,
+    /// ROM minus full: tip twist [deg], per tip.
+    pub tip_twist_difference_deg: Vec<f64>,
+    /// ROM minus full: lift [% of the full order's].
+    pub lift_difference_percent: f64,
+    /// ROM minus full: root bending moment [% of the full order's].
+    pub root_bending_difference_percent: f64,
+}
+
+/// The comparison row of the ROM's `rom` and the full order's `full` at `speed`.
+pub fn compare_row(
+    speed: f64,
+    rom: Result<PathSummary, String>,
+    full: PathSummary,
+) -> CompareRow {
+    let pct = |a: f64, b: f64| 100.0 * (a - b) / b.abs().max(1e-300);
+    let (rom, rom_error) = match rom {
+        Ok(r) => (Some(r), None),
+        Err(e) => (None, Some(e)),
+    };
+    let nan = f64::NAN;
+    CompareRow {
+        speed_m_s: speed,
+        tip_deflection_difference_percent: full
+            .tip_deflection_m
+            .iter()
+            .enumerate()
+            .map(|(k, f)| rom.as_ref().map_or(nan, |r| pct(r.tip_deflection_m[k], *f)))
+            .collect(),
+        tip_twist_difference_deg: full
+            .tip_twist_deg
+            .iter()
+            .enumerate()
+            .map(|(k, f)| rom.as_ref().map_or(nan, |r| r.tip_twist_deg[k] - f))
+            .collect(),
+        lift_difference_percent: rom.as_ref().map_or(nan, |r| pct(r.lift_n, full.lift_n)),
+        root_bending_difference_percent: rom
+            .as_ref()
+            .map_or(nan, |r| pct(r.root_bending_n_m, full.root_bending_n_m)),
+        rom,
+        rom_error,
+        full,
+    }
+}
+
+/// CSV text of a comparison (first tip; header with units).
+pub fn compare_csv(rows: &[CompareRow]) -> String {
+    let mut s = String::from(
+        "speed_m_s,rom_tip_z_m,full_tip_z_m,tip_z_diff_pct,rom_tip_twist_deg,full_tip_twist_deg,tip_twist_diff_deg,rom_lift_n,full_lift_n,lift_diff_pct,rom_root_bending_n_m,full_root_bending_n_m,root_bending_diff_pct\n",
+    );
+    for r in rows {
+        let nan = f64::NAN;
+        let rt = |f: &dyn Fn(&PathSummary) -> f64| r.rom.as_ref().map_or(nan, f);
+        let first = |v: &[f64]| v.first().copied().unwrap_or(nan);
+        let _ = writeln!(
+            s,
+            "{},{:.9e},{:.9e},{:.6},{:.9e},{:.9e},{:.6},{:.9e},{:.9e},{:.6},{:.9e},{:.9e},{:.6}",
+            r.speed_m_s,
+            rt(&|p| first(&p.tip_deflection_m)),
+            first(&r.full.tip_deflection_m),
+            first(&r.tip_deflection_difference_percent),
+            rt(&|p| first(&p.tip_twist_deg)),
+            first(&r.full.tip_twist_deg),
+            first(&r.tip_twist_difference_deg),
+            rt(&|p| p.lift_n),
+            r.full.lift_n,
+            r.lift_difference_percent,
+            rt(&|p| p.root_bending_n_m),
+            r.full.root_bending_n_m,
+            r.root_bending_difference_percent
+        );
+    }
+    s
+}
+
+/// VTK text of the deformed structure of a full-order state (points with the displacement and the grid id).
+pub fn full_structure_vtk(title: &str, s: &Structure, state: &State) -> String {
+    let sol = state.solution(s);
+    let x0: Vec<[f64; 3]> = s.model.grids.iter().map(|g| g.x.into()).collect();
+    let u: Vec<[f64; 3]> = sol.translations.iter().map(|v| (*v).into()).collect();
+    let ids: Vec<u32> = s.model.grids.iter().map(|g| g.id.0).collect();
+    points_vtk(title, &ids, &x0, &u)
 }

@@ -187,6 +187,10 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             speed: None,
             json: false,
             no_sweep: args.no_sweep,
+            structure: None,
+            compare_full: false,
+            speeds: None,
+            modes: None,
         });
         if trim.is_err() {
             stop.store(true, Ordering::SeqCst);

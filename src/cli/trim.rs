@@ -1,8 +1,11 @@
-//! `flexrom trim CASE.toml [--rom FILE] [--out DIR] [--speed U] [--json] [--no-sweep]`: the steady aeroelastic solution of a case. A free
+//! `flexrom trim CASE.toml [--rom FILE] [--out DIR] [--speed U] [--json] [--no-sweep] [--structure rom|full]
+//! [--compare-full [--speeds A:B:STEP]] [--modes M]`: the steady aeroelastic solution of a case. A free
 //! aircraft is trimmed in level flight (and over the case's speed sweep); a clamped wing gets its static
-//! aeroelastic equilibrium and, with a `[time]` table, its time response from a perturbation.
+//! aeroelastic equilibrium and, with a `[time]` table, its time response from a perturbation. `--structure full` solves a clamped
+//! wing on the deck's corotational structure (continuation in the dynamic pressure); `--compare-full` solves it
+//! with both and writes compare.json and compare.csv.
 
-use crate::app::aeroelastic_case::AeroelasticCase;
+use crate::app::aeroelastic_case::{AeroelasticCase, StructureKind};
 use crate::app::aeroelastic_run::{
     TrimReport, clamped, history_csv, static_report, steady_vtk, time_run, trim_at, trim_report,
 };
@@ -32,6 +35,204 @@ pub struct TrimArgs {
     /// Trim at the case's speed only, without its speed sweep.
     #[arg(long)]
     pub no_sweep: bool,
+    /// The structure of the steady solve: `rom` (the reduced-order model) or `full` (the deck's corotational
+    /// finite-element structure); default: the case's `structure` key, else `rom`.
+    #[arg(long)]
+    pub structure: Option<String>,
+    /// Solve a clamped case with the ROM and the full-order structure, at the target and at the speeds of
+    /// `--speeds` (else the points of the full order's continuation); writes compare.json and compare.csv.
+    #[arg(long)]
+    pub compare_full: bool,
+    /// Speeds of `--compare-full` [m/s] as A:B:STEP.
+    #[arg(long)]
+    pub speeds: Option<String>,
+    /// Modes of the full-order Newton's aerodynamic stiffness (default: the ROM's mode count, else 6).
+    #[arg(long)]
+    pub modes: Option<usize>,
+}
+
+/// The speeds of `--speeds A:B:STEP` [m/s], A to B inclusive.
+fn parse_speeds(text: &str) -> anyhow::Result<Vec<f64>> {
+    let v: Vec<f64> = text
+        .split(':')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .with_context(|| format!("--speeds {text}: expected A:B:STEP in m/s"))?;
+    let [a, b, h] = v[..] else {
+        anyhow::bail!("--speeds {text}: expected A:B:STEP in m/s");
+    };
+    if !(a > 0.0 && b >= a && h > 0.0 && a.is_finite() && b.is_finite()) {
+        anyhow::bail!("--speeds {text}: need 0 < A <= B and STEP > 0");
+    }
+    let n = ((b - a) / h + 1e-9).floor() as usize;
+    Ok((0..=n).map(|k| a + k as f64 * h).collect())
+}
+
+/// `--structure full` and `--compare-full` on a clamped case.
+fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> anyhow::Result<()> {
+    use crate::aeroelastic::continuation::PathSummary;
+    use crate::app::full_order_run as fo;
+    if !case.clamped {
+        anyhow::bail!(
+            "the full-order solve is available for clamped cases (flight.clamped = true); the free aircraft's \
+             full-order trim is not implemented"
+        );
+    }
+    let rom = case.read_rom();
+    let rom = match (rom, args.compare_full || case.decks.is_empty()) {
+        (Ok(r), _) => Some(r),
+        (Err(e), true) => return Err(e.into()),
+        (Err(_), false) => None,
+    };
+    let decks = fo::deck_paths(case, rom.as_ref())?;
+    let spc = fo::spc_of(case, rom.as_ref())?;
+    let model = fo::load_model(case, &decks)?;
+    let s = fo::clamped_structure(case, &model, spc)?;
+    let m = args
+        .modes
+        .or_else(|| rom.as_ref().map(|r| r.m()))
+        .unwrap_or(6);
+    let ac = fo::full_order_aircraft(case, &s, m)?;
+    crate::app::progress::note(&format!(
+        "full-order structure: {} (SPC set {spc}, {} free DOFs), Newton basis of {m} modes: {}",
+        decks
+            .iter()
+            .map(|d| d.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
+        s.n_free(),
+        ac.basis.names.join(", ")
+    ));
+    let pb = bar("full-order continuation {bar:30} {pos} points {elapsed_precise} {msg}");
+    let (path, sol) = fo::full_clamped_path(&ac, fo::clamped_setup(case, &s), &pb)?;
+    pb.finish_and_clear();
+    let rep = fo::full_static_report(case, &ac, &sol);
+    write_json(&out.join("static.json"), &rep)?;
+    write_json(&out.join("path.json"), &path.points)?;
+    let snap = crate::app::aero_run::Snapshot {
+        step: 0,
+        surfaces: sol.point.lattice.surfaces.surfaces.clone(),
+        gamma: sol.point.panel.gamma.clone(),
+        wakes: vec![],
+    };
+    write_atomic(
+        &out.join("static_lattice.vtk"),
+        crate::app::aero_vtk::snapshot_vtk(&snap, &case.title).as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("static_structure.vtk"),
+        fo::full_structure_vtk(&case.title, &s, &sol.state).as_bytes(),
+    )?;
+    if args.json && !args.compare_full {
+        let doc = serde_json::json!({ "static": rep, "path": path.points });
+        println!("{}", serde_json::to_string_pretty(&doc)?);
+    } else if !args.json {
+        println!(
+            "full-order static aeroelastic solution of {} at {:.3} m/s, alpha {:.3} deg",
+            rep.title, rep.speed_m_s, rep.alpha_deg
+        );
+        for t in &rep.tips {
+            println!(
+                "  {} tip (grid {}): deflection {:.5} m ({:.2} % of the half span), twist {:.4} deg",
+                t.side, t.grid, t.deflection_m, t.deflection_percent_half_span, t.twist_deg
+            );
+        }
+        println!(
+            "  root force ({:.4}, {:.4}, {:.4}) N, root moment ({:.4}, {:.4}, {:.4}) N m",
+            rep.root_force_n[0],
+            rep.root_force_n[1],
+            rep.root_force_n[2],
+            rep.root_moment_nm[0],
+            rep.root_moment_nm[1],
+            rep.root_moment_nm[2]
+        );
+        println!(
+            "  path: {} points, {} Newton iterations, {} lattice solves in all, {} cutbacks, {:.2} s",
+            path.points.len(),
+            path.points.iter().map(|p| p.iterations).sum::<usize>(),
+            path.points.iter().map(|p| p.evaluations).sum::<usize>(),
+            path.cutbacks,
+            path.points.iter().map(|p| p.seconds).sum::<f64>()
+        );
+        for p in &path.points {
+            println!(
+                "    U {:7.3} m/s: tip {:?} m, twist {:?} deg, lift {:.3} N, root bending {:.3} N m, stiffness ratio {}",
+                p.condition.speed_m_s,
+                p.summary.tip_deflection_m,
+                p.summary.tip_twist_deg,
+                p.summary.lift_n,
+                p.summary.root_bending_n_m,
+                p.lowest_stiffness
+                    .as_ref()
+                    .map_or("-".into(), |l| format!("{:.4} ({})", l.ratio, l.describe()))
+            );
+        }
+    }
+    if !args.compare_full {
+        return Ok(());
+    }
+    let rom = rom.context("--compare-full needs the ROM")?;
+    // the speeds: the list, else the path's points; the full order at each by the continuation's guesses
+    let speeds: Vec<f64> = match &args.speeds {
+        Some(t) => parse_speeds(t)?,
+        None => path.points.iter().map(|p| p.condition.speed_m_s).collect(),
+    };
+    let mut rows = Vec::new();
+    let mut full = crate::aeroelastic::full_order::FullClamped::new(&ac, fo::clamped_setup(case, &s))?;
+    let mut guess = crate::statics::State::reference(&s);
+    let pb = bar("ROM against full {bar:30} {pos}/{len} {elapsed_precise}");
+    pb.set_length(speeds.len() as u64);
+    for &u in &speeds {
+        let lambda = (u / case.speed_m_s).powi(2);
+        let f = full
+            .solve_at(lambda, &guess, &crate::progress::Silent)
+            .with_context(|| format!("full order at {u} m/s"))?;
+        guess = f.state.clone();
+        let mut c = case.clone();
+        c.set_speed(u);
+        let rac = c.aircraft(&rom)?;
+        let r: Result<PathSummary, String> =
+            crate::app::aeroelastic_run::clamped(&c, &rac, &crate::progress::Silent)
+                .map(|(sol, _)| fo::rom_summary(&c, &rac, &sol))
+                .map_err(|e| e.to_string());
+        rows.push(fo::compare_row(u, r, f.summary));
+        pb.inc(1);
+    }
+    pb.finish_and_clear();
+    write_json(&out.join("compare.json"), &rows)?;
+    write_atomic(&out.join("compare.csv"), fo::compare_csv(&rows).as_bytes())?;
+    if args.json {
+        let doc = serde_json::json!({ "static": rep, "path": path.points, "compare": rows });
+        println!("{}", serde_json::to_string_pretty(&doc)?);
+    } else {
+        println!("\nROM against full order (first tip; differences ROM - full):");
+        println!(
+            "{:>8} {:>11} {:>11} {:>8} {:>10} {:>10} {:>9} {:>10} {:>8} {:>12} {:>8}",
+            "U_m_s", "rom_tip_m", "full_tip_m", "diff_%", "rom_tw_deg", "full_tw_deg", "diff_deg", "full_lift_N",
+            "diff_%", "full_root_Nm", "diff_%"
+        );
+        for r in &rows {
+            let nan = f64::NAN;
+            let rz = r.rom.as_ref().map_or(nan, |p| p.tip_deflection_m[0]);
+            let rt = r.rom.as_ref().map_or(nan, |p| p.tip_twist_deg[0]);
+            println!(
+                "{:>8.3} {:>11.5} {:>11.5} {:>8.3} {:>10.4} {:>10.4} {:>9.4} {:>10.3} {:>8.3} {:>12.3} {:>8.3}{}",
+                r.speed_m_s,
+                rz,
+                r.full.tip_deflection_m[0],
+                r.tip_deflection_difference_percent[0],
+                rt,
+                r.full.tip_twist_deg[0],
+                r.tip_twist_difference_deg[0],
+                r.full.lift_n,
+                r.lift_difference_percent,
+                r.full.root_bending_n_m,
+                r.root_bending_difference_percent,
+                r.rom_error.as_ref().map_or(String::new(), |e| format!("  ROM failed: {e}"))
+            );
+        }
+    }
+    Ok(())
 }
 
 fn out_dir(case: &Path, out: &Option<PathBuf>) -> PathBuf {
@@ -98,9 +299,23 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
         }
         case.set_speed(u);
     }
+    let full = match args.structure.as_deref() {
+        Some("full") => true,
+        Some("rom") => false,
+        Some(other) => anyhow::bail!("--structure {other}: expected `rom` or `full`"),
+        None => case.structure == StructureKind::Full,
+    };
+    if args.speeds.is_some() && !args.compare_full {
+        anyhow::bail!("--speeds is for --compare-full");
+    }
+    let out = out_dir(&args.case, &args.out);
+    if full || args.compare_full {
+        std::fs::create_dir_all(&out)
+            .with_context(|| format!("cannot create {}", out.display()))?;
+        return run_full(args, &case, &out);
+    }
     let rom = case.read_rom()?;
     let ac = case.aircraft(&rom)?;
-    let out = out_dir(&args.case, &args.out);
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     if case.clamped {
         let pb = bar("static aeroelastic Newton {bar:30} {pos}/{len} {elapsed_precise}");

@@ -9,10 +9,13 @@
 //! [`ModalBasis::steps`]), so that J ~ K_T - F_q Phi^T M. The step solves J du = -r exactly by the Woodbury
 //! identity with one sparse factorization of K_T and the m x m reduced matrix S = I - Phi^T M K_T^-1 F_q:
 //!   z = K_T^-1 (-r),  Y = K_T^-1 F_q,  S a = Phi^T M z,  du = z + Y a,
-//! applied as the statics state's multiplicative update (spatial spins), with a backtracking line search on the
-//! residual norm. The aerodynamic stiffness outside the modal basis is left out of J: that part converges as a
+//! applied as the statics state's multiplicative update (spatial spins), as full steps: a backtracking line search
+//! on |r| was tried and stalls on slender beams of large axial stiffness (the first step's second-order stretching
+//! raises |r| before the quadratic convergence), so a step is halved only when a beam fails, and the solve stops
+//! when |r| grew three times in a row. The aerodynamic stiffness outside the modal basis is left out of J: that part converges as a
 //! fixed point, linearly and fast (the air's stiffness on the higher modes is small against theirs).
-//! Converged when |r| <= tolerance |f_ext| (|f_ext|^2 = |f_aero|^2 + |f_gravity|^2, free DOFs).
+//! Converged when |r| <= tolerance |f_ext|, or when |r| stops halving below the
+//! rounding floor of the beams' internal forces (`statics::System::residual_floor`) (|f_ext|^2 = |f_aero|^2 + |f_gravity|^2, free DOFs).
 //!
 //! Continuation ([`crate::aeroelastic::continuation::Equilibrium`]): lambda is the fraction of the target
 //! dynamic pressure (speed sqrt(lambda) U, the wake laid for the time step that keeps its length); the
@@ -44,7 +47,8 @@ pub struct FullClampedSetup {
     pub deflection: Vec<f64>,
     /// Time step [s] the steady wake is laid for at the target speed (scaled by U / U(lambda) on the path).
     pub dt_s: f64,
-    /// Converged when |r| <= tolerance |f_ext|.
+    /// Converged when |r| <= tolerance |f_ext|, or when |r| stops halving below the
+    /// rounding floor of the beams' internal forces (`statics::System::residual_floor`).
     pub tolerance: f64,
     /// Newton iterations allowed.
     pub max_iterations: usize,
@@ -294,7 +298,9 @@ impl<'a, 's, 'm> FullClamped<'a, 's, 'm> {
                     sm[(a, b)] -= (0..n).map(|i| ms[(i, a)] * y[b * n + i]).sum::<f64>();
                 }
             }
-            if rel <= tol {
+            // converged, or stalled at the rounding floor of the beams' internal forces (as the statics Newton)
+            let stalled = history.len() >= 2 && rel > 0.5 * history[history.len() - 2];
+            if rel <= tol || (stalled && norm <= self.system.residual_floor) {
                 let (root_force_b, root_moment_b) = self.reaction(&state, &p);
                 let summary = self.summary(&state, &p, u, root_moment_b);
                 return Ok(FullSolution {
@@ -332,7 +338,9 @@ impl<'a, 's, 'm> FullClamped<'a, 's, 'm> {
                     iteration: it,
                 });
             }
-            // backtracking on |r|
+            // full Newton steps, halved only when a beam fails or the residual is not finite: a line search on
+            // |r| rejects the steps that the stiff axial response of a slender beam first overshoots (second-order
+            // stretching, EA/l (dw^2 / 2 l)), and stalls the quadratic convergence that follows them
             let mut step = 1.0;
             let mut halvings = 0;
             loop {
@@ -341,35 +349,40 @@ impl<'a, 's, 'm> FullClamped<'a, 's, 'm> {
                 trial.apply_increment(s, &dx, length);
                 let pt = self.point(&trial, u)?;
                 evaluations += usize::from(u > 0.0);
-                let ok_struct = self.structure_at(&trial).is_ok();
-                let (rt, st) = if ok_struct {
-                    self.residual(&pt)
-                } else {
-                    (vec![f64::INFINITY; n], scale)
-                };
+                let fine = self.structure_at(&trial).is_ok();
+                let (rt, st) = self.residual(&pt);
                 let nt = rt.iter().map(|v| v * v).sum::<f64>().sqrt();
-                let rel_t = if st > 0.0 { nt / st } else { nt };
-                if (nt.is_finite() && nt <= (1.0 - 1e-4 * step) * norm)
-                    || halvings == LINE_SEARCH_HALVINGS
-                {
-                    if !nt.is_finite() {
-                        return Err(AeroelasticError::DidNotConverge {
-                            problem: "full-order static aeroelastic solve",
-                            iterations: it,
-                            worst: "equilibrium of the free DOFs |r| / |f_ext| (line search)"
-                                .into(),
-                            residual: rel_t,
-                            tolerance: tol,
-                        });
-                    }
+                if fine && nt.is_finite() {
                     state = trial;
                     p = pt;
                     r = rt;
                     scale = st;
                     break;
                 }
+                if halvings == LINE_SEARCH_HALVINGS {
+                    return Err(AeroelasticError::DidNotConverge {
+                        problem: "full-order static aeroelastic solve",
+                        iterations: it,
+                        worst: "equilibrium of the free DOFs |r| / |f_ext| (a beam failed along the step)"
+                            .into(),
+                        residual: rel,
+                        tolerance: tol,
+                    });
+                }
                 step *= 0.5;
                 halvings += 1;
+            }
+            // diverging: the residual grew three times in a row
+            let grown = history.len() >= 3
+                && history[history.len() - 3..].windows(2).all(|w| w[1] > w[0]);
+            if grown && norm < r.iter().map(|v| v * v).sum::<f64>().sqrt() {
+                return Err(AeroelasticError::DidNotConverge {
+                    problem: "full-order static aeroelastic solve",
+                    iterations: it,
+                    worst: "equilibrium of the free DOFs |r| / |f_ext| (diverging)".into(),
+                    residual: rel,
+                    tolerance: tol,
+                });
             }
             it += 1;
             progress.inc(1);
