@@ -17,8 +17,8 @@ use crate::aeroelastic::{
 use crate::app::aero_case::{AeroCase, gust_from_raw};
 use crate::app::aero_case_toml::RawGust;
 use crate::app::aeroelastic_case_toml::{
-    RawCase, RawControl, RawDamping, RawForm, RawMotor, RawRide, RawSchedule, RawStructure, RawTime,
-    RawTrim,
+    RawCase, RawControl, RawDamping, RawForm, RawMotor, RawRide, RawSchedule, RawStructure,
+    RawTime, RawTrim,
 };
 use crate::app::rom_file::{RomFileError, read_rom};
 use crate::flight::FreeFlexibleBody;

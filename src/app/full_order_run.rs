@@ -251,7 +251,11 @@ pub fn full_clamped_path(
 }
 
 /// What the path reports of a ROM clamped solution (the same quantities as the full order's).
-pub fn rom_summary(case: &AeroelasticCase, ac: &Aircraft<'_>, sol: &ClampedSolution) -> PathSummary {
+pub fn rom_summary(
+    case: &AeroelasticCase,
+    ac: &Aircraft<'_>,
+    sol: &ClampedSolution,
+) -> PathSummary {
     let rep = static_report(case, ac, sol);
     let a = case.alpha_rad;
     let d = Vec3::new(a.cos(), 0.0, a.sin());
@@ -286,11 +290,7 @@ pub struct CompareRow {
 }
 
 /// The comparison row of the ROM's `rom` and the full order's `full` at `speed`.
-pub fn compare_row(
-    speed: f64,
-    rom: Result<PathSummary, String>,
-    full: PathSummary,
-) -> CompareRow {
+pub fn compare_row(speed: f64, rom: Result<PathSummary, String>, full: PathSummary) -> CompareRow {
     let pct = |a: f64, b: f64| 100.0 * (a - b) / b.abs().max(1e-300);
     let (rom, rom_error) = match rom {
         Ok(r) => (Some(r), None),

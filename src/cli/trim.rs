@@ -162,9 +162,11 @@ fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> anyhow::Resu
                 p.summary.tip_twist_deg,
                 p.summary.lift_n,
                 p.summary.root_bending_n_m,
-                p.lowest_stiffness
-                    .as_ref()
-                    .map_or("-".into(), |l| format!("{:.4} ({})", l.ratio, l.describe()))
+                p.lowest_stiffness.as_ref().map_or("-".into(), |l| format!(
+                    "{:.4} ({})",
+                    l.ratio,
+                    l.describe()
+                ))
             );
         }
     }
@@ -178,7 +180,8 @@ fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> anyhow::Resu
         None => path.points.iter().map(|p| p.condition.speed_m_s).collect(),
     };
     let mut rows = Vec::new();
-    let mut full = crate::aeroelastic::full_order::FullClamped::new(&ac, fo::clamped_setup(case, &s))?;
+    let mut full =
+        crate::aeroelastic::full_order::FullClamped::new(&ac, fo::clamped_setup(case, &s))?;
     let mut guess = crate::statics::State::reference(&s);
     let pb = bar("ROM against full {bar:30} {pos}/{len} {elapsed_precise}");
     pb.set_length(speeds.len() as u64);
@@ -208,8 +211,17 @@ fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> anyhow::Resu
         println!("\nROM against full order (first tip; differences ROM - full):");
         println!(
             "{:>8} {:>11} {:>11} {:>8} {:>10} {:>10} {:>9} {:>10} {:>8} {:>12} {:>8}",
-            "U_m_s", "rom_tip_m", "full_tip_m", "diff_%", "rom_tw_deg", "full_tw_deg", "diff_deg", "full_lift_N",
-            "diff_%", "full_root_Nm", "diff_%"
+            "U_m_s",
+            "rom_tip_m",
+            "full_tip_m",
+            "diff_%",
+            "rom_tw_deg",
+            "full_tw_deg",
+            "diff_deg",
+            "full_lift_N",
+            "diff_%",
+            "full_root_Nm",
+            "diff_%"
         );
         for r in &rows {
             let nan = f64::NAN;
@@ -228,7 +240,9 @@ fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> anyhow::Resu
                 r.lift_difference_percent,
                 r.full.root_bending_n_m,
                 r.root_bending_difference_percent,
-                r.rom_error.as_ref().map_or(String::new(), |e| format!("  ROM failed: {e}"))
+                r.rom_error
+                    .as_ref()
+                    .map_or(String::new(), |e| format!("  ROM failed: {e}"))
             );
         }
     }

@@ -373,8 +373,8 @@ impl<'a, 's, 'm> FullClamped<'a, 's, 'm> {
                 halvings += 1;
             }
             // diverging: the residual grew three times in a row
-            let grown = history.len() >= 3
-                && history[history.len() - 3..].windows(2).all(|w| w[1] > w[0]);
+            let grown =
+                history.len() >= 3 && history[history.len() - 3..].windows(2).all(|w| w[1] > w[0]);
             if grown && norm < r.iter().map(|v| v * v).sum::<f64>().sqrt() {
                 return Err(AeroelasticError::DidNotConverge {
                     problem: "full-order static aeroelastic solve",
