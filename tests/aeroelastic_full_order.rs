@@ -301,18 +301,30 @@ fn rom_against_full_order_along_the_dynamic_pressure() {
         );
         case.alpha_rad = alpha.to_radians();
         let mut last_tip = 0.0;
+        let mut rom_failed = false;
         for pt in &path.points {
             let u = pt.condition.speed_m_s;
             case.set_speed(u);
             let rac = case.aircraft(&rom).unwrap();
-            let rom_sol =
-                flexrom::app::aeroelastic_run::clamped(&case, &rac, &flexrom::progress::Silent);
-            let (rz, rt) = match &rom_sol {
-                Ok((sol, _)) => {
-                    let r = flexrom::app::full_order_run::rom_summary(&case, &rac, sol);
-                    (r.tip_deflection_m[0], r.tip_twist_deg[0])
+            // the ROM from rest at each speed, until its Newton first fails (it does not recover at higher speeds)
+            let (rz, rt) = if rom_failed {
+                (f64::NAN, f64::NAN)
+            } else {
+                match flexrom::app::aeroelastic_run::clamped(
+                    &case,
+                    &rac,
+                    &flexrom::progress::Silent,
+                ) {
+                    Ok((sol, _)) => {
+                        let r = flexrom::app::full_order_run::rom_summary(&case, &rac, &sol);
+                        (r.tip_deflection_m[0], r.tip_twist_deg[0])
+                    }
+                    Err(e) => {
+                        println!("  ROM at {u:.2} m/s: {e}");
+                        rom_failed = true;
+                        (f64::NAN, f64::NAN)
+                    }
                 }
-                Err(_) => (f64::NAN, f64::NAN),
             };
             let fz = pt.summary.tip_deflection_m[0];
             let ft = pt.summary.tip_twist_deg[0];

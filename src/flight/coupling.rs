@@ -266,3 +266,24 @@ impl CouplingPoints {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nearest_of_picks_the_nearest_candidate_and_names_a_bad_index() {
+        let grids = [
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::new(0.0, 2.0, 0.0),
+        ];
+        let pts = [Vec3::new(0.3, 0.4, 0.0), Vec3::new(-0.2, 1.7, 0.1)];
+        assert_eq!(nearest_of(&grids, &pts, &[]).unwrap(), vec![0, 2]);
+        assert_eq!(nearest_of(&grids, &pts, &[1, 2]).unwrap(), vec![1, 2]);
+        assert_eq!(
+            nearest_of(&grids, &pts, &[5]),
+            Err(CouplingError::GridIndex { index: 5, grids: 3 })
+        );
+    }
+}

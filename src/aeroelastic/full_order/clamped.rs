@@ -173,13 +173,8 @@ impl<'a, 's, 'm> FullClamped<'a, 's, 'm> {
             wind_g: Vec3::new(a.cos(), 0.0, a.sin()) * u,
             gusts: &[],
         };
-        // the wake keeps the target's length at every speed; no air: a tiny stream gives zero loads
-        let u_eff = u.max(1e-9 * self.setup.speed_m_s);
-        let dt = self.setup.dt_s * self.setup.speed_m_s / u_eff;
-        let air = AircraftAir {
-            wind_g: if u > 0.0 { air.wind_g } else { Vec3::zeros() },
-            ..air
-        };
+        // the wake keeps the target's length at every speed
+        let dt = self.setup.dt_s * self.setup.speed_m_s / u.max(1e-300);
         if u > 0.0 {
             self.ac
                 .evaluate(&mut self.uvlm, state, &self.setup.deflection, &air, dt)
@@ -302,7 +297,7 @@ impl<'a, 's, 'm> FullClamped<'a, 's, 'm> {
             let stalled = history.len() >= 2 && rel > 0.5 * history[history.len() - 2];
             if rel <= tol || (stalled && norm <= self.system.residual_floor) {
                 let (root_force_b, root_moment_b) = self.reaction(&state, &p);
-                let summary = self.summary(&state, &p, u, root_moment_b);
+                let summary = self.summary(&state, &p, root_moment_b);
                 return Ok(FullSolution {
                     state,
                     point: p,
@@ -405,12 +400,11 @@ impl<'a, 's, 'm> FullClamped<'a, 's, 'm> {
     }
 
     /// What the path reports at a solution (see [`PathSummary`]); `root_moment_b` is the clamp's moment.
-    fn summary(&self, state: &State, p: &FullPoint, u: f64, root_moment_b: Vec3) -> PathSummary {
+    fn summary(&self, state: &State, p: &FullPoint, root_moment_b: Vec3) -> PathSummary {
         let a = self.setup.alpha_rad;
         let d = Vec3::new(a.cos(), 0.0, a.sin());
         let lift_dir = d.cross(&Vec3::y()).normalize();
         let sol = state.solution(self.ac.structure);
-        let _ = u;
         PathSummary {
             tip_deflection_m: self
                 .setup
