@@ -140,7 +140,14 @@ pub struct StaticReport {
 
 /// The tip grids of a case (ROM grid indices): `tips`, else the riding grids with the smallest and largest y.
 pub fn tip_grids(case: &AeroelasticCase, rom: &ReducedModel) -> Vec<usize> {
-    let by_id = |id: u32| rom.grids.iter().position(|g| g.id == id);
+    let grids: Vec<(u32, f64)> = rom.grids.iter().map(|g| (g.id, g.x[1])).collect();
+    tip_grids_in(case, &grids)
+}
+
+/// The rule of [`tip_grids`] on any grid list (id, undeformed y [m]) — the ROM's or the deck's: indices into
+/// `grids` of the case's `tips`, else of the riding grids with the smallest and largest y.
+pub fn tip_grids_in(case: &AeroelasticCase, grids: &[(u32, f64)]) -> Vec<usize> {
+    let by_id = |id: u32| grids.iter().position(|g| g.0 == id);
     if !case.tips.is_empty() {
         return case.tips.iter().filter_map(|&id| by_id(id)).collect();
     }
@@ -149,7 +156,7 @@ pub fn tip_grids(case: &AeroelasticCase, rom: &ReducedModel) -> Vec<usize> {
         .iter()
         .flat_map(|(_, ids)| ids.iter().filter_map(|&id| by_id(id)))
         .collect();
-    let y = |g: usize| rom.grids[g].x[1];
+    let y = |g: usize| grids[g].1;
     let lo = ride.iter().copied().min_by(|&a, &b| y(a).total_cmp(&y(b)));
     let hi = ride.iter().copied().max_by(|&a, &b| y(a).total_cmp(&y(b)));
     match (lo, hi) {
@@ -767,18 +774,29 @@ pub fn steady_vtk(title: &str, rom: &ReducedModel, p: &SteadyPoint) -> (String, 
 /// VTK text of the ROM's grids displaced by u(q) (points with the displacement and the grid id).
 pub fn structure_vtk(title: &str, rom: &ReducedModel, q: &[f64]) -> String {
     let u = rom.displacement(q);
-    let n = rom.grids.len();
+    let x0: Vec<[f64; 3]> = rom.grids.iter().map(|g| g.x).collect();
+    let u: Vec<[f64; 3]> = (0..rom.grids.len())
+        .map(|i| [u[6 * i], u[6 * i + 1], u[6 * i + 2]])
+        .collect();
+    let ids: Vec<u32> = rom.grids.iter().map(|g| g.id).collect();
+    points_vtk(title, &ids, &x0, &u)
+}
+
+/// VTK text of grids `ids` at their undeformed positions `x0` [m] displaced by `u` [m] (points with the
+/// displacement and the grid id): the ROM's and the full order's deformed structures.
+pub fn points_vtk(title: &str, ids: &[u32], x0: &[[f64; 3]], u: &[[f64; 3]]) -> String {
+    let n = ids.len();
     let mut s = format!(
         "# vtk DataFile Version 3.0\n{}\nASCII\nDATASET POLYDATA\nPOINTS {n} double\n",
         title.replace('\n', " ")
     );
-    for (i, g) in rom.grids.iter().enumerate() {
+    for (x, d) in x0.iter().zip(u) {
         let _ = writeln!(
             s,
             "{:.9e} {:.9e} {:.9e}",
-            g.x[0] + u[6 * i],
-            g.x[1] + u[6 * i + 1],
-            g.x[2] + u[6 * i + 2]
+            x[0] + d[0],
+            x[1] + d[1],
+            x[2] + d[2]
         );
     }
     let _ = writeln!(s, "VERTICES {n} {}", 2 * n);
@@ -786,18 +804,12 @@ pub fn structure_vtk(title: &str, rom: &ReducedModel, q: &[f64]) -> String {
         let _ = writeln!(s, "1 {i}");
     }
     let _ = writeln!(s, "POINT_DATA {n}\nVECTORS displacement double");
-    for i in 0..n {
-        let _ = writeln!(
-            s,
-            "{:.9e} {:.9e} {:.9e}",
-            u[6 * i],
-            u[6 * i + 1],
-            u[6 * i + 2]
-        );
+    for d in u {
+        let _ = writeln!(s, "{:.9e} {:.9e} {:.9e}", d[0], d[1], d[2]);
     }
     let _ = writeln!(s, "SCALARS grid_id int 1\nLOOKUP_TABLE default");
-    for g in &rom.grids {
-        let _ = writeln!(s, "{}", g.id);
+    for id in ids {
+        let _ = writeln!(s, "{id}");
     }
     s
 }

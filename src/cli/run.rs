@@ -189,6 +189,10 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             json: false,
             no_sweep: args.no_sweep,
             allow_unstable: false,
+            structure: None,
+            compare_full: false,
+            speeds: None,
+            modes: None,
         });
         if trim.is_err() {
             stop.store(true, Ordering::SeqCst);

@@ -70,21 +70,41 @@ pub fn nearest_grids(
     points: &[Vec3],
     candidates: &[usize],
 ) -> Result<Vec<usize>, CouplingError> {
+    let positions: Vec<Vec3> = rom.grids.iter().map(|g| Vec3::from(g.x)).collect();
+    nearest_of(&positions, points, candidates)
+}
+
+/// The rule of [`nearest_grids`] on any grid set (the reduced-order model's or the finite-element structure's):
+/// for each of `points` [m, `b`], the index of the nearest of the `candidates` among the grid positions
+/// `positions` [m, `b`] (all of them when empty; ties go to the first candidate).
+pub fn nearest_of(
+    positions: &[Vec3],
+    points: &[Vec3],
+    candidates: &[usize],
+) -> Result<Vec<usize>, CouplingError> {
     let all: Vec<usize>;
     let cand = if candidates.is_empty() {
-        all = (0..rom.grids.len()).collect();
+        all = (0..positions.len()).collect();
         &all
     } else {
         candidates
     };
-    check_indices(rom, cand)?;
-    let gx = |g: usize| Vec3::from(rom.grids[g].x);
+    if let Some(&index) = cand.iter().find(|&&g| g >= positions.len()) {
+        return Err(CouplingError::GridIndex {
+            index,
+            grids: positions.len(),
+        });
+    }
     points
         .iter()
         .map(|p| {
             cand.iter()
                 .copied()
-                .min_by(|&a, &b| (gx(a) - p).norm().total_cmp(&(gx(b) - p).norm()))
+                .min_by(|&a, &b| {
+                    (positions[a] - p)
+                        .norm()
+                        .total_cmp(&(positions[b] - p).norm())
+                })
                 .ok_or(CouplingError::NoGrid)
         })
         .collect()
@@ -244,5 +264,26 @@ impl CouplingPoints {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nearest_of_picks_the_nearest_candidate_and_names_a_bad_index() {
+        let grids = [
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::new(0.0, 2.0, 0.0),
+        ];
+        let pts = [Vec3::new(0.3, 0.4, 0.0), Vec3::new(-0.2, 1.7, 0.1)];
+        assert_eq!(nearest_of(&grids, &pts, &[]).unwrap(), vec![0, 2]);
+        assert_eq!(nearest_of(&grids, &pts, &[1, 2]).unwrap(), vec![1, 2]);
+        assert_eq!(
+            nearest_of(&grids, &pts, &[5]),
+            Err(CouplingError::GridIndex { index: 5, grids: 3 })
+        );
     }
 }
