@@ -173,6 +173,10 @@ pub struct ContinuationOptions {
     pub easy_iterations: usize,
     /// Return an equilibrium past divergence (labelled unstable) instead of the divergence error.
     pub allow_unstable: bool,
+    /// Stop at a static divergence or a structural instability (a clamped wing). Off, the stiffness ratios are
+    /// only reported: in a trim the elastic block's stiffness holds the trim variables fixed, so its zero is not
+    /// the free aircraft's loss of a trim (whose stability is a dynamic question).
+    pub check_stability: bool,
 }
 
 impl ContinuationOptions {
@@ -185,6 +189,7 @@ impl ContinuationOptions {
             growth: 1.6,
             easy_iterations: 4,
             allow_unstable: false,
+            check_stability: true,
         }
     }
 
@@ -193,6 +198,7 @@ impl ContinuationOptions {
         Self {
             first_step: 1.0,
             max_step: 1.0,
+            check_stability: false,
             ..Self::clamped()
         }
     }
@@ -348,6 +354,7 @@ pub fn follow<E: Equilibrium>(
                 };
                 let structural = sol.structural.as_ref().and_then(|k| k.lowest());
                 if let Some(st) = structural.as_ref().filter(|l| l.ratio <= 0.0)
+                    && options.check_stability
                     && !options.allow_unstable
                 {
                     let last_stable = points.last().map(|p| p.condition);
@@ -360,7 +367,10 @@ pub fn follow<E: Equilibrium>(
                         last_stable_speed_m_s: last_stable.map_or(0.0, |c| c.speed_m_s),
                     });
                 }
-                if let Some(low) = lowest.as_ref().filter(|l| l.ratio <= 0.0) {
+                if let Some(low) = lowest
+                    .as_ref()
+                    .filter(|l| l.ratio <= 0.0 && options.check_stability)
+                {
                     // past divergence: locate the zero between the last stable point and this one by the linear
                     // trend of mu in lambda, tightening the bracket with stable points just short of the zero
                     let (mut l0, mut mu0) = points
@@ -485,6 +495,7 @@ pub fn follow<E: Equilibrium>(
                     })
                     .collect();
                 if let [(l1, mu1), (l0, mu0)] = trend[..]
+                    && options.check_stability
                     && let Some(ld) = zero_of(l0, mu0, l1, mu1)
                     && mu1 < 0.2
                     && ld <= tried + 4.0 * (tried - l1)
