@@ -88,26 +88,6 @@ fn case(speed: f64) -> AeroelasticCase {
     c
 }
 
-/// The full order at `to` (path parameter) from the state at `from`, through midpoints where Newton fails (the
-/// continuation's cut-back, on the ROM path's speeds).
-fn reach(
-    full: &mut FullClamped<'_, '_, '_>,
-    state: &State,
-    from: f64,
-    to: f64,
-    depth: usize,
-) -> flexrom::aeroelastic::full_order::FullSolution {
-    match full.solve_at(to, state, &flexrom::progress::Silent) {
-        Ok(f) => f,
-        Err(e) if depth == 0 => panic!("full order at lambda {to}: {e}"),
-        Err(_) => {
-            let mid = 0.5 * (from + to);
-            let h = reach(full, state, from, mid, depth - 1);
-            reach(full, &h.state, mid, to, depth - 1)
-        }
-    }
-}
-
 #[test]
 fn continuation_to_35_percent_and_the_rom_against_the_full_order() {
     let model = model();
@@ -145,7 +125,9 @@ fn continuation_to_35_percent_and_the_rom_against_the_full_order() {
         for p in &sol.path {
             let u = p.condition.speed_m_s;
             let to = (u / TARGET).powi(2);
-            let f = reach(&mut full, &guess, from, to, 4);
+            let f = full
+                .solve_between(from, to, &guess, 4, &flexrom::progress::Silent)
+                .unwrap_or_else(|e| panic!("full order at {u} m/s: {e}"));
             (guess, from) = (f.state.clone(), to);
             let (fz, ft) = (f.summary.tip_deflection_m[0], f.summary.tip_twist_deg[0]);
             let (rz, rt) = (p.summary.tip_deflection_m[0], p.summary.tip_twist_deg[0]);

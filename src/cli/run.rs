@@ -793,6 +793,8 @@ mod tests {
             jacobians: 1,
             evaluations: 1,
             residual_history: vec![],
+            path: vec![],
+            cutbacks: 0,
             stall: StallReport {
                 strips_checked: 10,
                 stalled: vec![strip.clone(); stalled],

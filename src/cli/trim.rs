@@ -195,14 +195,15 @@ fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> anyhow::Resu
     let mut full =
         crate::aeroelastic::full_order::FullClamped::new(&ac, fo::clamped_setup(case, &s))?;
     let mut guess = crate::statics::State::reference(&s);
+    let mut from = 0.0;
     let pb = bar("ROM against full {bar:30} {pos}/{len} {elapsed_precise}");
     pb.set_length(speeds.len() as u64);
     for &u in &speeds {
         let lambda = (u / case.speed_m_s).powi(2);
         let f = full
-            .solve_at(lambda, &guess, &crate::progress::Silent)
+            .solve_between(from, lambda, &guess, 5, &crate::progress::Silent)
             .with_context(|| format!("full order at {u} m/s"))?;
-        guess = f.state.clone();
+        (guess, from) = (f.state.clone(), lambda);
         let mut c = case.clone();
         c.set_speed(u);
         let rac = c.aircraft(&rom)?;

@@ -232,6 +232,27 @@ impl<'a, 's, 'm> FullClamped<'a, 's, 'm> {
         (r, (fa2 + self.ev.load_norm.powi(2)).sqrt())
     }
 
+    /// Solve at `to` from `state`, the solution at `from`, through midpoints in lambda where Newton fails (at most
+    /// `depth` halvings deep): the continuation's cut-back between two given points of a path.
+    pub fn solve_between(
+        &mut self,
+        from: f64,
+        to: f64,
+        state: &State,
+        depth: usize,
+        progress: &dyn Progress,
+    ) -> Result<FullSolution, AeroelasticError> {
+        match self.solve_at(to, state, progress) {
+            Ok(f) => Ok(f),
+            Err(e) if depth == 0 || !matches!(e, AeroelasticError::DidNotConverge { .. }) => Err(e),
+            Err(_) => {
+                let mid = 0.5 * (from + to);
+                let half = self.solve_between(from, mid, state, depth - 1, progress)?;
+                self.solve_between(mid, to, &half.state, depth - 1, progress)
+            }
+        }
+    }
+
     /// Solve at `lambda` from `guess` (see the module docs).
     pub fn solve_at(
         &mut self,
