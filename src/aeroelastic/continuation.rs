@@ -454,6 +454,7 @@ pub fn follow<E: Equilibrium>(
                             load_factor: at.load_factor,
                             mode_shape_summary: div.mode.describe(),
                             last_stable_speed_m_s: problem.condition(l0).speed_m_s,
+                            structure_alone: points.last().and_then(|p| p.structural_stiffness),
                             bracketed: true,
                         });
                     }
@@ -515,6 +516,7 @@ pub fn follow<E: Equilibrium>(
                         load_factor: at.load_factor,
                         mode_shape_summary: mode.describe(),
                         last_stable_speed_m_s: problem.condition(l1).speed_m_s,
+                        structure_alone: points.last().and_then(|p| p.structural_stiffness),
                         bracketed: false,
                     });
                 }

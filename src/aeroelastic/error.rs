@@ -62,7 +62,14 @@ pub enum AeroelasticError {
     #[error(
         "static aeroelastic divergence near U = {speed_m_s:.2} m/s (dynamic pressure {dynamic_pressure_pa:.1} Pa{lf}; \
          {how}): the lowest aeroelastic stiffness is {mode_shape_summary}; the last stable equilibrium is at \
-         {last_stable_speed_m_s:.2} m/s",
+         {last_stable_speed_m_s:.2} m/s{weak}",
+        weak = match structure_alone {
+            Some(r) if *r < 0.5 => format!(
+                ", where the structure's own stiffness ratio has fallen to {r:.3}: a reduced-order model may be past \
+                 the range it holds (compare with `flexrom trim --structure full`)"
+            ),
+            _ => String::new(),
+        },
         lf = if *load_factor < 1.0 { format!(", load factor {load_factor:.3} on the elastic loads") } else { String::new() },
         how = if *bracketed { "between two equilibria" } else { "extrapolated from the stiffness trend before Newton failed" }
     )]
@@ -77,6 +84,8 @@ pub enum AeroelasticError {
         mode_shape_summary: String,
         /// Speed [m/s] of the last equilibrium found stable.
         last_stable_speed_m_s: f64,
+        /// The lowest stiffness ratio of the structure alone (without the air) there, when known.
+        structure_alone: Option<f64>,
         /// The zero lies between two converged equilibria (else extrapolated).
         bracketed: bool,
     },
