@@ -22,6 +22,7 @@ pub mod steady;
 pub mod surfaces;
 pub mod thrust;
 pub mod time_loop;
+pub mod trim;
 
 pub use air::{AircraftAir, BodyMotion};
 pub use error::AeroelasticError;
