@@ -293,6 +293,15 @@ pub(crate) fn path_summary(
     }
 }
 
+/// The secant predictor of unknowns in a vector: `newer + ratio (newer - older)`.
+pub(crate) fn secant(older: &[f64], newer: &[f64], ratio: f64) -> Vec<f64> {
+    newer
+        .iter()
+        .zip(older)
+        .map(|(n, o)| n + ratio * (n - o))
+        .collect()
+}
+
 /// The clamped wing along the dynamic pressure: lambda q_target, speed sqrt(lambda) U.
 struct ClampedPath<'a, 'r> {
     ac: &'a Aircraft<'r>,
@@ -335,11 +344,7 @@ impl Equilibrium for ClampedPath<'_, '_> {
     }
 
     fn extrapolate(&self, older: &Vec<f64>, newer: &Vec<f64>, ratio: f64) -> Vec<f64> {
-        newer
-            .iter()
-            .zip(older)
-            .map(|(n, o)| n + ratio * (n - o))
-            .collect()
+        secant(older, newer, ratio)
     }
 
     fn solve(

@@ -14,7 +14,7 @@ use crate::aeroelastic::newton::{
 };
 use crate::aeroelastic::steady::{
     SteadyPoint, elastic_scales, evaluate, largest_chord, modal_unknowns, normalized_stiffness,
-    path_summary, structural_stiffness,
+    path_summary, secant, structural_stiffness,
 };
 use crate::flight::FlightState;
 use crate::math::{UnitQuaternion, Vec3};
@@ -162,11 +162,7 @@ impl Equilibrium for TrimPath<'_, '_> {
     }
 
     fn extrapolate(&self, older: &Vec<f64>, newer: &Vec<f64>, ratio: f64) -> Vec<f64> {
-        newer
-            .iter()
-            .zip(older)
-            .map(|(n, o)| n + ratio * (n - o))
-            .collect()
+        secant(older, newer, ratio)
     }
 
     fn solve(
