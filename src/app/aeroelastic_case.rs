@@ -543,6 +543,39 @@ impl AeroelasticCase {
         Ok(read_rom(&self.rom_path)?)
     }
 
+    /// The aero case's surfaces with where they ride: the grids of each `[[ride]]` by id, as indices from
+    /// `index_of` into the structure that carries them (the ROM's grids or the deck's, named `holder` in the
+    /// error when none of a ride's grids is there); surfaces in no ride ride on the body.
+    pub fn carried_surfaces(
+        &self,
+        index_of: impl Fn(u32) -> Option<usize>,
+        holder: &str,
+    ) -> Result<Vec<CarriedSurface>, AeroelasticError> {
+        let specs = &self.aero.geometry.surfaces;
+        let mut carriers = vec![Carrier::Body; specs.len()];
+        for (names, ids) in &self.rides {
+            let grids: Vec<usize> = ids.iter().filter_map(|&id| index_of(id)).collect();
+            if grids.is_empty() {
+                return Err(AeroelasticError::Input(format!(
+                    "none of the grids {ids:?} for {names:?} is in the {holder}"
+                )));
+            }
+            for n in names {
+                if let Some(k) = specs.iter().position(|x| &x.name == n) {
+                    carriers[k] = Carrier::Grids(grids.clone());
+                }
+            }
+        }
+        Ok(specs
+            .iter()
+            .zip(carriers)
+            .map(|(spec, carrier)| CarriedSurface {
+                spec: spec.clone(),
+                carrier,
+            })
+            .collect())
+    }
+
     /// Build the aeroelastic model on `rom`.
     pub fn aircraft<'r>(&self, rom: &'r ReducedModel) -> Result<Aircraft<'r>, CaseError> {
         let err = |source| CaseError::Model {
@@ -557,40 +590,9 @@ impl AeroelasticCase {
                 )))
             })
         };
-        let mut carriers = vec![Carrier::Body; self.aero.geometry.surfaces.len()];
-        for (names, ids) in &self.rides {
-            let grids: Vec<usize> = ids
-                .iter()
-                .filter_map(|&id| rom.grids.iter().position(|g| g.id == id))
-                .collect();
-            if grids.is_empty() {
-                return Err(err(AeroelasticError::Input(format!(
-                    "none of the grids {ids:?} for {names:?} is in the ROM"
-                ))));
-            }
-            for n in names {
-                if let Some(k) = self
-                    .aero
-                    .geometry
-                    .surfaces
-                    .iter()
-                    .position(|s| &s.name == n)
-                {
-                    carriers[k] = Carrier::Grids(grids.clone());
-                }
-            }
-        }
         let surfaces = self
-            .aero
-            .geometry
-            .surfaces
-            .iter()
-            .zip(carriers)
-            .map(|(spec, carrier)| CarriedSurface {
-                spec: spec.clone(),
-                carrier,
-            })
-            .collect();
+            .carried_surfaces(|id| rom.grids.iter().position(|g| g.id == id), "ROM")
+            .map_err(err)?;
         let surfaces = AeroSurfaces::new(rom, surfaces, self.symmetry_plane).map_err(err)?;
         let motors = self
             .motors

@@ -8,7 +8,7 @@ use crate::aeroelastic::full_order::{
     FullClamped, FullClampedSetup, FullOrderAircraft, FullSolution, ModalBasis, RidingLattice,
 };
 use crate::aeroelastic::steady::ClampedSolution;
-use crate::aeroelastic::{AeroelasticError, Aircraft, CarriedSurface, Carrier};
+use crate::aeroelastic::{AeroelasticError, Aircraft};
 use crate::app::aeroelastic_case::{AeroelasticCase, CaseError};
 use crate::app::aeroelastic_run::{
     StaticReport, TipReport, coefficients, points_vtk, static_report, steady_dt, tip_grids_in,
@@ -35,40 +35,9 @@ pub fn full_order_aircraft<'s, 'm>(
         path: case.path.clone(),
         source,
     };
-    let mut carriers = vec![Carrier::Body; case.aero.geometry.surfaces.len()];
-    for (names, ids) in &case.rides {
-        let grids: Vec<usize> = ids
-            .iter()
-            .filter_map(|&id| s.model.grids.iter().position(|g| g.id.0 == id))
-            .collect();
-        if grids.is_empty() {
-            return Err(err(AeroelasticError::Input(format!(
-                "none of the grids {ids:?} for {names:?} is in the deck"
-            ))));
-        }
-        for n in names {
-            if let Some(k) = case
-                .aero
-                .geometry
-                .surfaces
-                .iter()
-                .position(|x| &x.name == n)
-            {
-                carriers[k] = Carrier::Grids(grids.clone());
-            }
-        }
-    }
     let surfaces = case
-        .aero
-        .geometry
-        .surfaces
-        .iter()
-        .zip(carriers)
-        .map(|(spec, carrier)| CarriedSurface {
-            spec: spec.clone(),
-            carrier,
-        })
-        .collect();
+        .carried_surfaces(|id| s.model.grids.iter().position(|g| g.id.0 == id), "deck")
+        .map_err(err)?;
     let lattice = RidingLattice::new(s, surfaces, case.symmetry_plane).map_err(err)?;
     let basis = ModalBasis::lowest(s, modes).map_err(err)?;
     let settings = case.lattice_settings();
