@@ -36,6 +36,7 @@
 //! | [`aero`] | vortex-lattice aerodynamics | the stages below |
 //! | [`flight`] | the free-flying flexible body of a ROM | `rom`, `aero` and below |
 //! | [`aeroelastic`] | the ROM and the vortex lattice coupled | `flight`, `aero`, `rom` and below |
+//! | [`stability`] | stability about the nonlinear equilibrium: linearization, roots, flutter and divergence onsets | `aeroelastic` and below |
 //! | [`output`] | file writers: JSON, VTK, plots, solution tables | the stages |
 //! | [`app`] | the application layer: case files, drivers of whole runs, progress bars, reports, output files | everything but `cli` |
 //! | [`cli`] (and `main.rs`) | argument parsing, printing, exit codes | everything |
@@ -66,4 +67,5 @@ pub mod model;
 pub mod output;
 pub mod progress;
 pub mod rom;
+pub mod stability;
 pub mod statics;

@@ -19,18 +19,12 @@ use flexrom::aeroelastic::AeroelasticError;
 use flexrom::aeroelastic::steady::{evaluate, new_solver};
 use flexrom::app::aeroelastic_case::AeroelasticCase;
 use flexrom::app::aeroelastic_run::{clamped, steady_dt};
-use flexrom::app::rom_build::build;
-use flexrom::fe::assembly::assemble;
-use flexrom::fe::modes::lowest_modes;
-use flexrom::fe::structure::{Structure, StructureOptions};
 use flexrom::flight::FlightState;
 use flexrom::math::Vec3;
-use flexrom::model::Model;
-use flexrom::rom::design::{Deflection, DesignOptions};
-use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
-use flexrom::rom::retained::RetainedModes;
-use flexrom::statics::SolverOptions;
+use flexrom::rom::model::ReducedModel;
 use std::path::PathBuf;
+
+mod rom_common;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -38,41 +32,7 @@ fn root() -> PathBuf {
 
 /// The 5-mode ROM of the bending-stiff wing, fitted to 5 % of its span.
 fn rom() -> ReducedModel {
-    let deck =
-        flexrom::bdf::parse_files(&[root().join("bdf-examples/flight/stiff_wing.bdf")]).unwrap();
-    let model = Model::from_deck(&deck).unwrap();
-    let s = Structure::new(
-        &model,
-        StructureOptions {
-            spc_set: Some(1),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let sys = assemble(&s).unwrap();
-    let modes = lowest_modes(&sys.stiffness, &sys.mass, 5).unwrap();
-    let retained = RetainedModes {
-        modes: &modes,
-        columns: (0..5).collect(),
-    };
-    let design = DesignOptions {
-        max_deflection: Deflection::Fraction(0.05),
-        ..Default::default()
-    };
-    let prov = Provenance::new(vec!["stiff_wing.bdf".into()], Some(1), 16.0, 33);
-    let (rom, summary) = build(
-        &s,
-        &sys,
-        &retained,
-        &design,
-        &SolverOptions::default(),
-        prov,
-        StiffnessForm::Energy,
-        &flexrom::progress::Silent,
-    )
-    .unwrap();
-    assert!(summary.failures.is_empty(), "{:?}", summary.failures);
-    rom
+    rom_common::stiff_wing()
 }
 
 /// The case at `speed` with the stream at `alpha_deg`.

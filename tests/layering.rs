@@ -7,7 +7,7 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 /// Top-level modules from the bottom up; a module may import the ones before it.
-const LAYERS: [&str; 12] = [
+const LAYERS: [&str; 13] = [
     "math",
     "progress",
     "bdf",
@@ -18,6 +18,7 @@ const LAYERS: [&str; 12] = [
     "aero",
     "flight",
     "aeroelastic",
+    "stability",
     "output",
     "app",
 ];

@@ -83,9 +83,15 @@ pub(crate) struct LoadInputs<'a> {
     pub t: f64,
 }
 
-/// Compute the loads of every panel (see the module docs).
-pub(crate) fn panel_loads(lat: &Lattice, inp: &LoadInputs<'_>, air: &dyn AirField) -> PanelLoads {
-    let n = lat.len();
+/// The bound segments with a force share and, with `all` false, a nonzero circulation (the carrying ones),
+/// their midpoints [m] and the local velocity V_k [m/s] there (air minus surface velocity plus the velocity
+/// induced by every bound and wake ring; see the module docs): the velocities the Kutta-Joukowski forces use.
+pub(crate) fn segment_velocities(
+    lat: &Lattice,
+    inp: &LoadInputs<'_>,
+    air: &dyn AirField,
+    all: bool,
+) -> (Vec<usize>, Vec<Vec3>, Vec<Vec3>) {
     let topo = inp.topology;
     // vertex velocities in the extended array (wake rows: force-free, never used)
     let mut vvel = Vec::with_capacity(inp.vertices.len());
@@ -94,7 +100,7 @@ pub(crate) fn panel_loads(lat: &Lattice, inp: &LoadInputs<'_>, air: &dyn AirFiel
         vvel.extend(std::iter::repeat_n(Vec3::zeros(), s.n_span + 1));
     }
     let carrying: Vec<usize> = (0..topo.seg_vertices.len())
-        .filter(|&k| topo.seg_force[k] != ForceShare::None && inp.seg_gamma[k] != 0.0)
+        .filter(|&k| topo.seg_force[k] != ForceShare::None && (all || inp.seg_gamma[k] != 0.0))
         .collect();
     let mids: Vec<Vec3> = carrying
         .iter()
@@ -122,6 +128,14 @@ pub(crate) fn panel_loads(lat: &Lattice, inp: &LoadInputs<'_>, air: &dyn AirFiel
         add_induced_velocities(&mids, &[&wake_tied], inp.rc_wake, &mut vel);
         add_induced_velocities(&mids, &[&undo_tied], inp.rc, &mut vel);
     }
+    (carrying, mids, vel)
+}
+
+/// Compute the loads of every panel (see the module docs).
+pub(crate) fn panel_loads(lat: &Lattice, inp: &LoadInputs<'_>, air: &dyn AirField) -> PanelLoads {
+    let n = lat.len();
+    let topo = inp.topology;
+    let (carrying, mids, vel) = segment_velocities(lat, inp, air, false);
 
     let mut centroid = Vec::with_capacity(n);
     let mut force_unsteady = Vec::with_capacity(n);
@@ -205,24 +219,35 @@ fn corner_forces(lat: &Lattice, topo: &BoundTopology, vertex_force: &[Vec3]) -> 
         .map(|s| (s.n_chord + 1) * (s.n_span + 1))
         .sum();
     let mut out = vec![Vec3::zeros(); total];
+    vertex_to_corner(lat, topo, |v, c, w| out[c] += w * vertex_force[v]);
+    out
+}
+
+/// The linear map from ring-vertex forces to panel-corner forces of [`corner_forces`], as its entries: `each(v,
+/// c, w)` for ring vertex `v` (extended vertex array of `topo`), corner `c` (global corner order) and weight `w`.
+/// The wake point rows of the extended array carry no force and are not listed.
+pub(crate) fn vertex_to_corner(
+    lat: &Lattice,
+    topo: &BoundTopology,
+    mut each: impl FnMut(usize, usize, f64),
+) {
     let mut at = 0;
     for (s, surf) in lat.surfaces.iter().enumerate() {
         let (nc, w) = (surf.n_chord, surf.n_span + 1);
         let voff = topo.vertex_offsets[s];
         for i in 0..=nc {
             for j in 0..w {
-                let f = vertex_force[voff + i * w + j];
+                let v = voff + i * w + j;
                 let c = at + i * w + j;
                 if i < nc {
-                    out[c] += 0.75 * f;
-                    out[c + w] += 0.25 * f;
+                    each(v, c, 0.75);
+                    each(v, c + w, 0.25);
                 } else {
-                    out[c] += 1.25 * f;
-                    out[c - w] -= 0.25 * f;
+                    each(v, c, 1.25);
+                    each(v, c - w, -0.25);
                 }
             }
         }
         at += (nc + 1) * w;
     }
-    out
 }

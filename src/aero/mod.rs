@@ -15,6 +15,7 @@ pub mod biot_savart;
 pub mod error;
 pub mod far_field;
 pub mod flow;
+pub mod frozen;
 pub mod geometry;
 pub mod influence;
 pub mod lattice;

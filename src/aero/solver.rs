@@ -226,6 +226,19 @@ impl UvlmSolver {
     pub fn time(&self) -> f64 {
         self.time
     }
+    /// The lattice linearized about the current solution with its wake frozen (see `frozen`): for a
+    /// stability analysis about a steady state.
+    pub fn frozen(&self) -> crate::aero::frozen::FrozenLattice {
+        crate::aero::frozen::FrozenLattice::new(
+            self.settings.clone(),
+            self.topology.clone(),
+            self.lattice.clone(),
+            self.wakes.clone(),
+            self.gamma.clone(),
+            self.time,
+        )
+    }
+
     /// Work counters.
     pub fn stats(&self) -> SolverStats {
         self.stats

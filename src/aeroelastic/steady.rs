@@ -102,6 +102,12 @@ pub fn new_solver(ac: &Aircraft<'_>, t0: f64) -> Result<UvlmSolver, AeroelasticE
     Ok(UvlmSolver::new(&ls.surfaces, ac.lattice_settings(), t0)?)
 }
 
+/// The tunnel stream [m/s] in `g` (= `b` of the clamped wing) of speed `speed` [m/s] at angle of attack `alpha`
+/// [rad]: U (cos alpha, 0, sin alpha).
+pub fn tunnel_wind(alpha_rad: f64, speed: f64) -> Vec3 {
+    Vec3::new(alpha_rad.cos(), 0.0, alpha_rad.sin()) * speed
+}
+
 /// The clamped wing in a tunnel.
 #[derive(Debug, Clone)]
 pub struct ClampedSetup {
@@ -321,8 +327,7 @@ impl ClampedPath<'_, '_> {
     }
 
     fn wind(&self, speed: f64) -> Vec3 {
-        let a = self.setup.alpha_rad;
-        Vec3::new(a.cos(), 0.0, a.sin()) * speed
+        tunnel_wind(self.setup.alpha_rad, speed)
     }
 }
 

@@ -26,6 +26,20 @@ use crate::math::Vec3;
 use crate::rom::model::{ReducedModel, StiffnessForm};
 use std::path::{Path, PathBuf};
 
+/// The length [m] of a chordwise panel of the first surface of `aero` (its mean chord over its panels): U dt of
+/// the default time step.
+pub fn chordwise_panel_m(aero: &crate::app::aero_case::AeroCase) -> f64 {
+    let s = &aero.geometry.surfaces[0];
+    let c: f64 = s
+        .leading_edge
+        .iter()
+        .zip(&s.trailing_edge)
+        .map(|(a, b)| (b - a).norm())
+        .sum::<f64>()
+        / s.leading_edge.len() as f64;
+    c / s.panels_chord as f64
+}
+
 /// Why a case could not be read or built.
 #[derive(Debug, thiserror::Error)]
 pub enum CaseError {
@@ -343,17 +357,7 @@ impl Checks<'_> {
     /// `[time]`; the time step defaults to the time the air takes over one chordwise panel of the first surface
     /// (its mean chord over its panels) at `speed` [m/s].
     fn time(&self, t: &RawTime, speed: f64) -> Result<TimeCase, CaseError> {
-        let chord_panel = {
-            let s = &self.aero.geometry.surfaces[0];
-            let c: f64 = s
-                .leading_edge
-                .iter()
-                .zip(&s.trailing_edge)
-                .map(|(a, b)| (b - a).norm())
-                .sum::<f64>()
-                / s.leading_edge.len() as f64;
-            c / s.panels_chord as f64
-        };
+        let chord_panel = chordwise_panel_m(self.aero);
         Ok(TimeCase {
             duration_s: self.positive("time.duration_s", t.duration_s)?,
             dt_s: match t.dt_s {

@@ -18,3 +18,4 @@ pub mod progress;
 pub mod rom_build;
 pub mod rom_file;
 pub mod rom_validation;
+pub mod stability_run;

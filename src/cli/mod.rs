@@ -9,6 +9,7 @@ mod inspect;
 mod modes;
 mod run;
 mod solve;
+mod stability;
 mod trim;
 mod validate;
 
@@ -88,6 +89,13 @@ pub enum Command {
     /// held-out nonlinear solves, the steady aerodynamics of the rigid aircraft, its trim, and the four
     /// free-flight maneuvers (tail inputs, DARPA gusts; two at a time) with a summary.md to open first.
     Run(run::RunArgs),
+    /// Stability of a clamped wing about its static aeroelastic equilibrium over a list of speeds.
+    ///
+    /// At each speed the large-deflection equilibrium, then the reduced-order model and the vortex
+    /// lattice linearized about it (the lattice's exact discrete-time transfer with its wake frozen), and
+    /// the roots of every structural branch by the p-method; branches tracked by shape, flutter and
+    /// divergence onsets interpolated. stability.json, stability.csv, V-g, V-f and root-locus plots.
+    Stability(stability::StabilityArgs),
 }
 
 /// Create the missing folder of the output file `file` (given as option `option`), saying so on
@@ -137,5 +145,6 @@ pub fn run() -> anyhow::Result<()> {
         Command::Solve(args) => solve::run(&args),
         Command::Trim(args) => trim::run(&args),
         Command::Fly(args) => fly::run(&args),
+        Command::Stability(args) => stability::run(&args),
     }
 }

@@ -61,7 +61,7 @@ pub struct TrimArgs {
 }
 
 /// The speeds of `--speeds A:B:STEP` [m/s], A to B inclusive.
-fn parse_speeds(text: &str) -> anyhow::Result<Vec<f64>> {
+pub(crate) fn parse_speeds(text: &str) -> anyhow::Result<Vec<f64>> {
     let v: Vec<f64> = text
         .split(':')
         .map(|t| t.trim().parse::<f64>())
@@ -262,7 +262,7 @@ fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> anyhow::Resu
     Ok(())
 }
 
-fn out_dir(case: &Path, out: &Option<PathBuf>) -> PathBuf {
+pub(crate) fn out_dir(case: &Path, out: &Option<PathBuf>) -> PathBuf {
     out.clone().unwrap_or_else(|| {
         PathBuf::from("outputs").join("flight").join(
             case.file_stem()

@@ -39,6 +39,16 @@ pub fn fit(
     provenance: Provenance,
     form: StiffnessForm,
 ) -> (ReducedModel, BuildSummary) {
+    fit_design(c, provenance, form, &DesignOptions::default())
+}
+
+/// [`fit`] with the load-case design `design`.
+pub fn fit_design(
+    c: &Clamped,
+    provenance: Provenance,
+    form: StiffnessForm,
+    design: &DesignOptions,
+) -> (ReducedModel, BuildSummary) {
     let retained = RetainedModes {
         modes: &c.modes,
         columns: (0..c.modes.eigenvalues.len()).collect(),
@@ -47,13 +57,31 @@ pub fn fit(
         &c.s,
         &c.sys,
         &retained,
-        &DesignOptions::default(),
+        design,
         &SolverOptions::default(),
         provenance,
         form,
         &flexrom::progress::Silent,
     )
     .unwrap()
+}
+
+/// The 5-mode ROM of the bending-stiff, torsion-first wing `bdf-examples/flight/stiff_wing.bdf` (clamped by SPC
+/// 1), fitted to 5 % of its span (it diverges statically before it bends further).
+pub fn stiff_wing() -> ReducedModel {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let deck =
+        flexrom::bdf::parse_files(&[root.join("bdf-examples/flight/stiff_wing.bdf")]).unwrap();
+    let model = Model::from_deck(&deck).unwrap();
+    let c = clamped(&model, 1, 5);
+    let design = DesignOptions {
+        max_deflection: flexrom::rom::design::Deflection::Fraction(0.05),
+        ..Default::default()
+    };
+    let prov = Provenance::new(vec!["stiff_wing.bdf".into()], Some(1), 16.0, 33);
+    let (rom, summary) = fit_design(&c, prov, StiffnessForm::Energy, &design);
+    assert!(summary.failures.is_empty(), "{:?}", summary.failures);
+    rom
 }
 
 /// The X-HALE ROM of the project's deck (`bdf-examples/xhale.bdf`, clamped by SPC 1) with its lowest `nmodes`

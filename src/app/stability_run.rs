@@ -1,0 +1,232 @@
+//! `flexrom stability`: a clamped wing's stability over a list of speeds. At each speed the static aeroelastic
+//! equilibrium of the case (the continuation of `trim`), its linearization (`stability::linearized`, the lattice
+//! laid for the case's time step) and the roots of every structural branch; then the branches, the flutter and
+//! divergence onsets, and the files: `stability.json`, `stability.csv` (one row per branch and speed), V-g and
+//! V-f plots and the root locus.
+
+use crate::aeroelastic::AeroelasticError;
+use crate::aeroelastic::mode_labels::mode_labels;
+use crate::aeroelastic::steady::evaluate;
+use crate::app::aeroelastic_case::{AeroelasticCase, CaseError, chordwise_panel_m};
+use crate::app::aeroelastic_run::{clamped, steady_dt};
+use crate::output::plot::{PlotError, Series, plot_series};
+use crate::output::write_atomic;
+use crate::progress::Silent;
+use crate::rom::model::ReducedModel;
+use crate::stability::LinearizedWing;
+use crate::stability::sweep::{StabilityReport, report, sweep};
+use std::path::Path;
+
+/// Why a stability run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum StabilityError {
+    /// The case could not be built.
+    #[error(transparent)]
+    Case(#[from] CaseError),
+    /// An equilibrium or its linearization failed (the error says at which speed and why).
+    #[error("at {speed_m_s} m/s: {source}")]
+    Speed {
+        /// The speed [m/s].
+        speed_m_s: f64,
+        /// What failed.
+        source: AeroelasticError,
+    },
+    /// The case is not a clamped wing.
+    #[error(
+        "{0}: `flexrom stability` needs a clamped wing (`clamped = true` in [flight]); the free aircraft's flight modes are not built yet"
+    )]
+    NotClamped(String),
+    /// A file could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The file.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// A plot could not be drawn.
+    #[error("cannot draw {path}: {source}")]
+    Plot {
+        /// The file.
+        path: String,
+        /// The plotting error.
+        source: PlotError,
+    },
+}
+
+/// Wake length [chords of the first surface] of a linearization when the case has no `[time]` table.
+pub const WAKE_CHORDS: f64 = 20.0;
+
+/// The linearized wing of `case` with `rom` at `speed` [m/s]: the static aeroelastic equilibrium there, then its
+/// linearization with the lattice laid for the time step of the case's `[time]` table (as `fly` takes it), or
+/// without one for the default step (U dt one chordwise panel) and a wake of [`WAKE_CHORDS`] chords. The
+/// steady wake of a static case (a few long rows) resolves no motion, so the equilibrium's lattice is solved
+/// again with that wake before the linearization.
+pub fn linearize_at(
+    case: &AeroelasticCase,
+    rom: &ReducedModel,
+    speed: f64,
+) -> Result<LinearizedWing, StabilityError> {
+    let mut c = case.clone();
+    c.set_speed(speed);
+    let dt = match &c.time {
+        Some(_) => steady_dt(&c, speed),
+        None => {
+            let panel = chordwise_panel_m(&c.aero);
+            let chord = panel * c.aero.geometry.surfaces[0].panels_chord as f64;
+            c.wake_rows = c
+                .wake_rows
+                .max((WAKE_CHORDS * chord / panel).ceil() as usize);
+            panel / speed
+        }
+    };
+    let ac = c.aircraft(rom)?;
+    let at = |source| StabilityError::Speed {
+        speed_m_s: speed,
+        source,
+    };
+    let (sol, mut solver) = clamped(&c, &ac, &Silent).map_err(at)?;
+    let point = if c.time.is_some() {
+        sol.point
+    } else {
+        let p = sol.point;
+        evaluate(
+            &ac,
+            &mut solver,
+            p.state,
+            p.deflection,
+            p.thrust_n,
+            c.wind_g(),
+            dt,
+        )
+        .map_err(at)?
+    };
+    LinearizedWing::new(&ac, &solver, &point, c.wind_g(), dt).map_err(at)
+}
+
+/// The stability of the clamped wing of `case` with `rom` at each of `speeds` [m/s].
+pub fn stability(
+    case: &AeroelasticCase,
+    rom: &ReducedModel,
+    speeds: &[f64],
+) -> Result<StabilityReport, StabilityError> {
+    if !case.clamped {
+        return Err(StabilityError::NotClamped(case.path.display().to_string()));
+    }
+    let t0 = std::time::Instant::now();
+    let failed = std::sync::Mutex::new(None);
+    let roots = sweep(speeds, |u| {
+        linearize_at(case, rom, u).map_err(|e| {
+            let msg = e.to_string();
+            failed.lock().map(|mut f| *f = Some(e)).ok();
+            AeroelasticError::Input(msg)
+        })
+    });
+    let roots = match roots {
+        Ok(r) => r,
+        Err(e) => {
+            return Err(failed
+                .into_inner()
+                .ok()
+                .flatten()
+                .unwrap_or(StabilityError::Speed {
+                    speed_m_s: f64::NAN,
+                    source: e,
+                }));
+        }
+    };
+    let ac = case.aircraft(rom)?;
+    let labels = mode_labels(rom, crate::aeroelastic::steady::largest_chord(&ac));
+    Ok(report(
+        &case.title,
+        &roots,
+        &labels,
+        t0.elapsed().as_secs_f64(),
+    ))
+}
+
+/// The CSV of a report: one row per branch and speed.
+pub fn stability_csv(r: &StabilityReport) -> String {
+    let mut s = String::from(
+        "branch,speed_m_s,growth_rate_1_s,frequency_rad_s,frequency_hz,damping_ratio,converged,label\n",
+    );
+    for (b, br) in r.branches.iter().enumerate() {
+        for p in &br.points {
+            s.push_str(&format!(
+                "{},{},{:.9e},{:.9e},{:.9e},{:.9e},{},\"{}\"\n",
+                b + 1,
+                p.speed_m_s,
+                p.growth_rate_1_s,
+                p.frequency_rad_s,
+                p.frequency_hz,
+                p.damping_ratio,
+                p.converged,
+                p.label
+            ));
+        }
+    }
+    s
+}
+
+/// Write `stability.json`, `stability.csv`, `vg.png`, `vf.png` and `root_locus.png` into `out`.
+pub fn write_outputs(r: &StabilityReport, out: &Path) -> Result<(), StabilityError> {
+    let write = |name: &str, text: &[u8]| {
+        let p = out.join(name);
+        write_atomic(&p, text).map_err(|source| StabilityError::Write {
+            path: p.display().to_string(),
+            source,
+        })
+    };
+    std::fs::create_dir_all(out).map_err(|source| StabilityError::Write {
+        path: out.display().to_string(),
+        source,
+    })?;
+    let json = serde_json::to_string_pretty(r).unwrap_or_default();
+    write("stability.json", json.as_bytes())?;
+    write("stability.csv", stability_csv(r).as_bytes())?;
+    let names: Vec<String> = (0..r.branches.len())
+        .map(|b| format!("branch {}", b + 1))
+        .collect();
+    let curves =
+        |f: &dyn Fn(&crate::stability::sweep::BranchPoint) -> (f64, f64)| -> Vec<Vec<(f64, f64)>> {
+            r.branches
+                .iter()
+                .map(|b| b.points.iter().map(f).collect())
+                .collect()
+        };
+    for (file, title, xl, yl, pts) in [
+        (
+            "vg.png",
+            "V-g: damping ratio of each branch",
+            "speed [m/s]",
+            "damping ratio -Re s/|s|",
+            curves(&|p| (p.speed_m_s, p.damping_ratio)),
+        ),
+        (
+            "vf.png",
+            "V-f: frequency of each branch",
+            "speed [m/s]",
+            "frequency [Hz]",
+            curves(&|p| (p.speed_m_s, p.frequency_hz)),
+        ),
+        (
+            "root_locus.png",
+            "root locus over the speeds",
+            "growth rate Re s [1/s]",
+            "frequency Im s [rad/s]",
+            curves(&|p| (p.growth_rate_1_s, p.frequency_rad_s)),
+        ),
+    ] {
+        let series: Vec<Series> = pts
+            .iter()
+            .zip(&names)
+            .map(|(p, n)| Series { name: n, points: p })
+            .collect();
+        let p = out.join(file);
+        plot_series(&p, title, xl, yl, &series, false).map_err(|source| StabilityError::Plot {
+            path: p.display().to_string(),
+            source,
+        })?;
+    }
+    Ok(())
+}

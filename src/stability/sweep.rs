@@ -1,0 +1,342 @@
+//! Stability over a list of speeds: at each speed the equilibrium is linearized (by the caller) and every
+//! structural branch's root found by the p-method from the structure's own frequencies (speeds in parallel,
+//! rayon); branches are then linked across speeds by shape correlation (MAC), and the onsets interpolated:
+//! flutter where a branch of nonzero frequency starts to grow, divergence where the static aeroelastic stiffness
+//! (the lowest eigenvalue mu of K_T^-1 (K_T - G(0)), 1 without air) passes zero. Units: m/s, rad/s, Hz.
+
+use crate::aeroelastic::AeroelasticError;
+use crate::stability::linearized::LinearizedWing;
+use crate::stability::roots::{Root, mac, root_near};
+use faer::linalg::solvers::Solve;
+use faer::{Mat, c64};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// One branch at one speed.
+#[derive(Debug, Clone, Serialize)]
+pub struct BranchPoint {
+    /// Speed [m/s].
+    pub speed_m_s: f64,
+    /// Growth rate Re s [1/s] (negative: decaying).
+    pub growth_rate_1_s: f64,
+    /// Angular frequency Im s [rad/s].
+    pub frequency_rad_s: f64,
+    /// Frequency [Hz].
+    pub frequency_hz: f64,
+    /// Damping ratio -Re s / |s|.
+    pub damping_ratio: f64,
+    /// Share of each mode in the shape's strain energy (|x_p|^2 K_pp, summing to 1).
+    pub content: Vec<f64>,
+    /// The dominant modes in words ("mode 3 (torsion, 6.4 Hz) 82 %").
+    pub label: String,
+    /// p-method iterations, and whether they converged.
+    pub iterations: usize,
+    pub converged: bool,
+}
+
+/// A branch tracked across the speeds.
+#[derive(Debug, Clone, Serialize)]
+pub struct Branch {
+    /// Its name: the mode it starts from.
+    pub name: String,
+    /// One point per speed, in speed order.
+    pub points: Vec<BranchPoint>,
+}
+
+/// An instability onset between two speeds of the sweep (linear interpolation of the growth rate, or of mu).
+#[derive(Debug, Clone, Serialize)]
+pub struct Onset {
+    /// "flutter" or "divergence".
+    pub kind: String,
+    /// The branch (its name) that goes unstable; for divergence the static stiffness.
+    pub branch: String,
+    /// Onset speed [m/s].
+    pub speed_m_s: f64,
+    /// Frequency there [rad/s] (0 for divergence).
+    pub frequency_rad_s: f64,
+    /// The shape's dominant modes there.
+    pub label: String,
+}
+
+/// The static stiffness at one speed.
+#[derive(Debug, Clone, Serialize)]
+pub struct StaticStiffness {
+    /// Speed [m/s].
+    pub speed_m_s: f64,
+    /// Lowest real eigenvalue of K_T^-1 (K_T - G(0)).
+    pub mu: f64,
+}
+
+/// The stability of a wing over a list of speeds.
+#[derive(Debug, Clone, Serialize)]
+pub struct StabilityReport {
+    /// Title of the case.
+    pub title: String,
+    /// The speeds [m/s].
+    pub speeds_m_s: Vec<f64>,
+    /// The branches.
+    pub branches: Vec<Branch>,
+    /// The static stiffness along the speeds.
+    pub static_stiffness: Vec<StaticStiffness>,
+    /// Flutter and divergence onsets found between the speeds.
+    pub onsets: Vec<Onset>,
+    /// Wall time [s] in total and per speed (equilibrium, linearization, roots).
+    pub seconds: f64,
+    pub seconds_per_speed: Vec<f64>,
+}
+
+/// The roots at one speed.
+pub struct SpeedRoots {
+    /// Speed [m/s].
+    pub speed_m_s: f64,
+    /// One root per structural mode, started at its own frequency.
+    pub roots: Vec<Root>,
+    /// The static stiffness mu.
+    pub mu: f64,
+    /// The diagonal of K_T (weighs the modes' shares of a shape).
+    pub stiffness_diagonal: Vec<f64>,
+    /// Wall time [s].
+    pub seconds: f64,
+}
+
+/// Relative change of s at which the p-method stops.
+pub const TOLERANCE: f64 = 1e-9;
+/// Iterations allowed.
+pub const MAX_ITERATIONS: usize = 60;
+/// A branch's growth rate counts as a sign change of its damping only beyond this fraction of |s|.
+pub const GROWTH_BAND: f64 = 1e-5;
+
+/// The roots of linearized wing `w`, one per structural mode p, each started at i omega_p of the structure
+/// without air (K_T and M at the equilibrium).
+pub fn roots_of(w: &LinearizedWing) -> Vec<Root> {
+    let m = w.modes();
+    let vacuum = crate::stability::roots::frozen_roots(w, &Mat::<c64>::zeros(m, m));
+    let mut starts: Vec<(c64, Vec<c64>)> =
+        vacuum.into_iter().filter(|(s, _)| s.im >= 0.0).collect();
+    starts.sort_by(|a, b| a.0.im.total_cmp(&b.0.im));
+    starts
+        .iter()
+        .map(|(s, shape)| root_near(w, *s, Some(shape), TOLERANCE, MAX_ITERATIONS))
+        .collect()
+}
+
+/// The static stiffness mu of `w` (see the module docs).
+pub fn static_stiffness(w: &LinearizedWing) -> f64 {
+    let m = w.modes();
+    let ka = w.steady_aerodynamic_stiffness();
+    let lu = w.stiffness.partial_piv_lu();
+    let x = lu.solve(&ka);
+    let a = Mat::from_fn(m, m, |i, j| if i == j { 1.0 } else { 0.0 } + x[(i, j)]);
+    a.eigenvalues()
+        .map(|ev| {
+            ev.iter()
+                .filter(|e| e.im.abs() <= 1e-9 * e.norm().max(1.0))
+                .map(|e| e.re)
+                .fold(f64::INFINITY, f64::min)
+        })
+        .unwrap_or(f64::NAN)
+}
+
+/// The roots at every speed of `speeds` (in parallel), `linearize` giving the linearized wing at a speed.
+pub fn sweep<F>(speeds: &[f64], linearize: F) -> Result<Vec<SpeedRoots>, AeroelasticError>
+where
+    F: Fn(f64) -> Result<LinearizedWing, AeroelasticError> + Sync,
+{
+    speeds
+        .par_iter()
+        .with_max_len(1)
+        .map(|&u| {
+            let t0 = std::time::Instant::now();
+            let w = linearize(u)?;
+            let roots = roots_of(&w);
+            let mu = static_stiffness(&w);
+            Ok(SpeedRoots {
+                speed_m_s: u,
+                roots,
+                mu,
+                stiffness_diagonal: (0..w.modes()).map(|p| w.stiffness[(p, p)]).collect(),
+                seconds: t0.elapsed().as_secs_f64(),
+            })
+        })
+        .collect()
+}
+
+/// Share of each mode in the strain energy of `shape`, `stiffness` the diagonal K_pp of the modes.
+fn content(shape: &[c64], stiffness: &[f64]) -> Vec<f64> {
+    let e: Vec<f64> = shape
+        .iter()
+        .zip(stiffness)
+        .map(|(x, k)| x.norm_sqr() * k.abs())
+        .collect();
+    let total: f64 = e.iter().sum::<f64>().max(1e-300);
+    e.iter().map(|v| v / total).collect()
+}
+
+/// The dominant modes of a content vector, named by `labels`.
+fn describe(c: &[f64], labels: &[String]) -> String {
+    let mut idx: Vec<usize> = (0..c.len()).collect();
+    idx.sort_by(|a, b| c[*b].total_cmp(&c[*a]));
+    idx.iter()
+        .take(2)
+        .filter(|&&p| c[p] >= 0.1)
+        .map(|&p| {
+            format!(
+                "{} {:.0} %",
+                labels
+                    .get(p)
+                    .cloned()
+                    .unwrap_or_else(|| format!("mode {}", p + 1)),
+                100.0 * c[p]
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn point(u: f64, r: &Root, stiffness: &[f64], labels: &[String]) -> BranchPoint {
+    let c = content(&r.shape, stiffness);
+    BranchPoint {
+        speed_m_s: u,
+        growth_rate_1_s: r.s.re,
+        frequency_rad_s: r.s.im,
+        frequency_hz: r.frequency_hz(),
+        damping_ratio: r.damping_ratio(),
+        label: describe(&c, labels),
+        content: c,
+        iterations: r.iterations,
+        converged: r.converged,
+    }
+}
+
+/// Link the roots of consecutive speeds into branches (greedy by MAC with the previous speed's shapes) and find
+/// the onsets; `labels` name the modes.
+pub fn report(
+    title: &str,
+    roots: &[SpeedRoots],
+    labels: &[String],
+    seconds: f64,
+) -> StabilityReport {
+    let nb = roots.first().map_or(0, |r| r.roots.len());
+    let mut shapes: Vec<Vec<c64>> = roots
+        .first()
+        .map(|r| r.roots.iter().map(|x| x.shape.clone()).collect())
+        .unwrap_or_default();
+    let mut branches: Vec<Branch> = (0..nb)
+        .map(|b| Branch {
+            name: format!(
+                "branch {} ({})",
+                b + 1,
+                describe(
+                    &content(&roots[0].roots[b].shape, &roots[0].stiffness_diagonal),
+                    labels
+                )
+            ),
+            points: Vec::new(),
+        })
+        .collect();
+    for sr in roots {
+        let mut taken = vec![false; sr.roots.len()];
+        let mut assign = vec![usize::MAX; nb];
+        let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+        for (b, sh) in shapes.iter().enumerate() {
+            for (k, r) in sr.roots.iter().enumerate() {
+                pairs.push((mac(sh, &r.shape), b, k));
+            }
+        }
+        pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (_, b, k) in pairs {
+            if assign[b] == usize::MAX && !taken[k] {
+                assign[b] = k;
+                taken[k] = true;
+            }
+        }
+        for b in 0..nb {
+            if let Some(r) = sr.roots.get(assign[b]) {
+                branches[b]
+                    .points
+                    .push(point(sr.speed_m_s, r, &sr.stiffness_diagonal, labels));
+                shapes[b] = r.shape.clone();
+            }
+        }
+    }
+    let mut onsets = Vec::new();
+    for br in &branches {
+        for w in br.points.windows(2) {
+            let (a, b) = (&w[0], &w[1]);
+            // a crossing counts beyond rounding: an aerodynamically uncoupled branch (in-plane bending) has
+            // |Re s| of 1e-9 to 1e-6 |s| of either sign
+            let band = |p: &BranchPoint| GROWTH_BAND * p.frequency_rad_s.hypot(p.growth_rate_1_s);
+            if a.growth_rate_1_s < -band(a) && b.growth_rate_1_s > band(b) {
+                let f = -a.growth_rate_1_s / (b.growth_rate_1_s - a.growth_rate_1_s);
+                let freq = a.frequency_rad_s + f * (b.frequency_rad_s - a.frequency_rad_s);
+                let scale = a
+                    .frequency_rad_s
+                    .abs()
+                    .max(b.frequency_rad_s.abs())
+                    .max(1e-9);
+                onsets.push(Onset {
+                    kind: if freq.abs() > 1e-3 * scale {
+                        "flutter"
+                    } else {
+                        "divergence"
+                    }
+                    .into(),
+                    branch: br.name.clone(),
+                    speed_m_s: a.speed_m_s + f * (b.speed_m_s - a.speed_m_s),
+                    frequency_rad_s: freq,
+                    label: b.label.clone(),
+                });
+            }
+        }
+    }
+    let stiff: Vec<StaticStiffness> = roots
+        .iter()
+        .map(|r| StaticStiffness {
+            speed_m_s: r.speed_m_s,
+            mu: r.mu,
+        })
+        .collect();
+    for w in stiff.windows(2) {
+        if w[0].mu > 0.0 && w[1].mu <= 0.0 {
+            // mu is close to linear in the dynamic pressure
+            let (qa, qb) = (w[0].speed_m_s.powi(2), w[1].speed_m_s.powi(2));
+            let q = qa + w[0].mu / (w[0].mu - w[1].mu) * (qb - qa);
+            onsets.push(Onset {
+                kind: "divergence".into(),
+                branch: "static aeroelastic stiffness".into(),
+                speed_m_s: q.sqrt(),
+                frequency_rad_s: 0.0,
+                label: String::new(),
+            });
+        }
+    }
+    // no crossing: the zero of mu extrapolated linearly in the dynamic pressure from the last two speeds, when it
+    // falls within 1.5 times the last speed (the equilibrium beyond a static divergence does not exist, so a sweep
+    // at a vanishing incidence can only approach it)
+    if !onsets.iter().any(|o| o.kind.starts_with("divergence"))
+        && let [.., a, b] = &stiff[..]
+        && a.mu > b.mu
+        && b.mu > 0.0
+    {
+        let (qa, qb) = (a.speed_m_s.powi(2), b.speed_m_s.powi(2));
+        let q = qb + b.mu / (a.mu - b.mu) * (qb - qa);
+        if q.sqrt() <= 1.5 * b.speed_m_s {
+            onsets.push(Onset {
+                kind: "divergence (extrapolated)".into(),
+                branch: "static aeroelastic stiffness".into(),
+                speed_m_s: q.sqrt(),
+                frequency_rad_s: 0.0,
+                label: String::new(),
+            });
+        }
+    }
+    StabilityReport {
+        title: title.into(),
+        speeds_m_s: roots.iter().map(|r| r.speed_m_s).collect(),
+        branches,
+        static_stiffness: stiff,
+        onsets,
+        seconds,
+        seconds_per_speed: roots.iter().map(|r| r.seconds).collect(),
+    }
+}

@@ -1,0 +1,217 @@
+//! Stability about the equilibrium (`flexrom stability`, `stability::`): the linearized lattice and ROM of a
+//! clamped wing against what the nonlinear solvers of the same lattice and ROM give.
+//!
+//! 1. Patil-Hodges-Cesnik wing (`bdf-examples/flight/patil_flutter.toml`, 6 chordwise panels, wake 20 chords,
+//!    U dt one panel, 5-mode ROM): the roots at 33 and 36 m/s against the time responses of the same lattice and
+//!    ROM (`tests/aeroelastic_patil.rs`, `flutter_speed_and_frequency_from_the_time_response`, measured on this
+//!    machine: growth rate -0.8592 1/s at 22.371 rad/s and +0.2445 1/s at 20.834 rad/s). The time response's
+//!    frequency is the mean of 6 or more peak intervals (to 0.1 %); its growth rate a least-squares line through
+//!    the log of the peaks after 0.6 s, where the other branches (damped at 3-10 1/s) have not all died out: it
+//!    is good to about 5 %. Tolerances: frequency 0.5 %, growth rate 8 %. The flutter speed of a sweep (the
+//!    zero of the damping between its speeds) within 1 % of the time responses' (35.34 m/s, 21.17 rad/s, their
+//!    zero interpolated between the same two speeds: the 1 % is that interpolation's error, which the linearized
+//!    sweep measures by its own 33 and 36 m/s roots) and within 10 % / 10 % of the published strip-theory 32.2 m/s
+//!    and 22.6 rad/s (the coarse 6-panel lattice converges from above: 12 panels give 33.98 m/s in the time
+//!    domain).
+//! 2. The steady limit: -G(0) equals the derivative of the nonlinear steady lattice's generalized forces by
+//!    central differences (1e-6 relative: the differences' truncation).
+//! 3. Static divergence of the bending-stiff wing (`stiff_wing_static.toml` at 1e-3 deg): the zero of the static
+//!    stiffness mu, extrapolated from speeds below it, within 1 % of the dynamic pressure at which the
+//!    large-deflection continuation stops with `StaticDivergence`. The two lattices differ in their wakes (20
+//!    chords of panel-long rows here, the continuation's steady wake of a few long rows): measured 0.5 %.
+
+use flexrom::aeroelastic::AeroelasticError;
+use flexrom::aeroelastic::steady::{evaluate, new_solver};
+use flexrom::app::aeroelastic_case::AeroelasticCase;
+use flexrom::app::aeroelastic_run::{clamped, steady_dt};
+use flexrom::app::stability_run::{linearize_at, stability};
+use flexrom::flight::FlightState;
+use flexrom::model::Model;
+use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
+use flexrom::stability::sweep::roots_of;
+use std::path::PathBuf;
+
+mod rom_common;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The 5-mode ROM of the Patil wing (flap 1-2, torsion, in-plane, flap 3) of `tests/aeroelastic_patil.rs`.
+fn rom() -> ReducedModel {
+    let path = root().join("bdf-examples/flight/patil_wing.bdf");
+    let deck = flexrom::bdf::parse_files(&[path]).unwrap();
+    let model = Model::from_deck(&deck).unwrap();
+    let c = rom_common::clamped(&model, 1, 5);
+    let prov = Provenance::new(vec!["patil_wing.bdf".into()], Some(1), 16.0, 33);
+    let (rom, summary) = rom_common::fit(&c, prov, StiffnessForm::Energy);
+    assert!(summary.failures.is_empty(), "{:?}", summary.failures);
+    rom
+}
+
+/// The flutter case with `nc` chordwise panels, its wake 20 chords, the time step one panel over U.
+fn case(nc: usize) -> AeroelasticCase {
+    let mut c =
+        AeroelasticCase::from_file(&root().join("bdf-examples/flight/patil_flutter.toml"), None)
+            .unwrap();
+    c.aero.geometry.surfaces[0].panels_chord = nc;
+    c.wake_rows = 20 * nc;
+    let u = c.speed_m_s;
+    if let Some(t) = &mut c.time {
+        t.dt_s = 1.0 / nc as f64 / u;
+    }
+    c
+}
+
+#[test]
+fn patil_roots_and_flutter_against_the_time_response() {
+    let rom = rom();
+    let c = case(6);
+    // (speed, growth rate, frequency) of the time responses
+    let measured = [(33.0, -0.8592, 22.371), (36.0, 0.2445, 20.834)];
+    let mut flutter_branch = Vec::new();
+    for (u, sigma, omega) in measured {
+        let t0 = std::time::Instant::now();
+        let w = linearize_at(&c, &rom, u).unwrap();
+        let roots = roots_of(&w);
+        assert!(roots.iter().all(|r| r.converged), "{roots:?}");
+        // the branch nearest the time response's frequency
+        let r = roots
+            .iter()
+            .min_by(|a, b| (a.s.im - omega).abs().total_cmp(&(b.s.im - omega).abs()))
+            .unwrap();
+        println!(
+            "U {u} m/s: s = {:+.5} {:+.5}i against {sigma:+.4} {omega:+.3}i ({} iterations, {:.2} s)",
+            r.s.re,
+            r.s.im,
+            r.iterations,
+            t0.elapsed().as_secs_f64()
+        );
+        assert!(
+            (r.s.im / omega - 1.0).abs() < 0.005,
+            "{} against {omega}",
+            r.s.im
+        );
+        assert!(
+            (r.s.re / sigma - 1.0).abs() < 0.08,
+            "{} against {sigma}",
+            r.s.re
+        );
+        flutter_branch.push((u, r.s.re, r.s.im));
+    }
+    // the zero of the damping between the same two speeds, interpolated as the time-domain check does
+    let (a, b) = (flutter_branch[0], flutter_branch[1]);
+    let f = -a.1 / (b.1 - a.1);
+    let (u_lin, w_lin) = (a.0 + f * (b.0 - a.0), a.2 + f * (b.2 - a.2));
+    println!(
+        "interpolated between 33 and 36 m/s: {u_lin:.3} m/s, {w_lin:.3} rad/s (time domain 35.34, 21.17)"
+    );
+    assert!((u_lin / 35.34 - 1.0).abs() < 0.005 && (w_lin / 21.17 - 1.0).abs() < 0.005);
+    // the sweep: onset between close speeds
+    let t0 = std::time::Instant::now();
+    let speeds: Vec<f64> = (0..9).map(|k| 33.0 + 0.5 * k as f64).collect();
+    let r = stability(&c, &rom, &speeds).unwrap();
+    let secs = t0.elapsed().as_secs_f64();
+    let fl: Vec<_> = r.onsets.iter().filter(|o| o.kind == "flutter").collect();
+    println!("{} speeds in {secs:.1} s: {:#?}", speeds.len(), r.onsets);
+    assert_eq!(fl.len(), 1, "one flutter onset: {:?}", r.onsets);
+    let o = fl[0];
+    assert!(o.label.contains("torsion"), "{}", o.label);
+    assert!((o.speed_m_s / 35.34 - 1.0).abs() < 0.01, "{}", o.speed_m_s);
+    assert!(
+        (o.frequency_rad_s / 21.17 - 1.0).abs() < 0.01,
+        "{}",
+        o.frequency_rad_s
+    );
+    assert!(
+        (o.speed_m_s / 32.2 - 1.0).abs() < 0.10 && (o.frequency_rad_s / 22.6 - 1.0).abs() < 0.10
+    );
+}
+
+#[test]
+fn steady_limit_is_the_nonlinear_lattice_derivative() {
+    let rom = rom();
+    let mut c = case(6);
+    c.alpha_rad = 2f64.to_radians();
+    let u = 25.0;
+    c.set_speed(u);
+    let w = linearize_at(&c, &rom, u).unwrap();
+    let ka = w.steady_aerodynamic_stiffness();
+    let ac = c.aircraft(&rom).unwrap();
+    let m = rom.m();
+    let mut solver = new_solver(&ac, 0.0).unwrap();
+    let dt = steady_dt(&c, u);
+    let mut q_force = |q: &[f64]| {
+        let mut s = FlightState::at_rest(m);
+        s.q = q.to_vec();
+        evaluate(&ac, &mut solver, s, vec![], vec![], c.wind_g(), dt)
+            .unwrap()
+            .loads
+            .generalized[6..]
+            .to_vec()
+    };
+    let big = (0..m)
+        .flat_map(|i| (0..m).map(move |j| (i, j)))
+        .fold(0.0_f64, |a, (i, j)| a.max(ka[(i, j)].abs()));
+    for j in 0..m {
+        let h = 1e-4 * rom.fit.q_scale[j];
+        let (mut qp, mut qm) = (w.q0.clone(), w.q0.clone());
+        qp[j] += h;
+        qm[j] -= h;
+        let (fp, fm) = (q_force(&qp), q_force(&qm));
+        for i in 0..m {
+            let fd = -(fp[i] - fm[i]) / (2.0 * h);
+            assert!(
+                (fd - ka[(i, j)]).abs() <= 1e-5 * big,
+                "({i}, {j}): differences {fd:.6e}, linearization {:.6e}",
+                ka[(i, j)]
+            );
+        }
+    }
+}
+
+#[test]
+fn static_divergence_is_the_zero_of_the_static_stiffness() {
+    let rom = rom_common::stiff_wing();
+    let mut c = AeroelasticCase::from_file(
+        &root().join("bdf-examples/flight/stiff_wing_static.toml"),
+        None,
+    )
+    .unwrap();
+    c.alpha_rad = 1e-3f64.to_radians();
+    let r = stability(&c, &rom, &[36.0, 38.0, 39.0, 39.5]).unwrap();
+    for s in &r.static_stiffness {
+        println!("{} m/s: mu {:.5}", s.speed_m_s, s.mu);
+    }
+    for w in r.static_stiffness.windows(2) {
+        assert!(
+            w[1].mu < w[0].mu && w[1].mu > 0.0,
+            "{:?}",
+            r.static_stiffness
+        );
+    }
+    let d = r
+        .onsets
+        .iter()
+        .find(|o| o.kind.starts_with("divergence"))
+        .unwrap_or_else(|| panic!("no divergence: {:?}", r.onsets));
+    // the continuation's divergence
+    let mut past = c.clone();
+    past.set_speed(45.0);
+    let ac = past.aircraft(&rom).unwrap();
+    let qd = match clamped(&past, &ac, &flexrom::progress::Silent) {
+        Err(AeroelasticError::StaticDivergence {
+            dynamic_pressure_pa,
+            ..
+        }) => dynamic_pressure_pa,
+        Err(other) => panic!("expected a static divergence, got: {other}"),
+        Ok(_) => panic!("45 m/s is past divergence"),
+    };
+    let q_lin = 0.5 * c.air.density_kg_m3 * d.speed_m_s.powi(2);
+    println!(
+        "divergence: linearized {:.3} m/s ({q_lin:.3} Pa), continuation {qd:.3} Pa ({:+.2} %)",
+        d.speed_m_s,
+        100.0 * (q_lin / qd - 1.0)
+    );
+    assert!((q_lin / qd - 1.0).abs() < 0.01);
+}
