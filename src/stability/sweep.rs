@@ -1,12 +1,13 @@
-//! Stability over a list of speeds: at each speed the equilibrium is linearized (by the caller) and every
-//! structural branch's root found by the p-method from the structure's own frequencies (speeds in parallel,
-//! rayon); branches are then linked across speeds by shape correlation (MAC), and the onsets interpolated:
+//! Stability over a list of speeds: at each speed the equilibrium is linearized (by the caller; speeds in
+//! parallel, rayon); at the first speed every structural branch's root is found by the p-method from the
+//! structure's own frequencies, at each next speed from the branch's root at the speeds before (linear
+//! extrapolation) with its shape preferred (MAC), branches in parallel; then the onsets are interpolated:
 //! flutter where a branch of nonzero frequency starts to grow, divergence where the static aeroelastic stiffness
 //! (the lowest eigenvalue mu of K_T^-1 (K_T - G(0)), 1 without air) passes zero. Units: m/s, rad/s, Hz.
 
 use crate::aeroelastic::AeroelasticError;
 use crate::stability::linearized::LinearizedWing;
-use crate::stability::roots::{Root, mac, root_near};
+use crate::stability::roots::{Root, root_near};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
 use rayon::prelude::*;
@@ -137,28 +138,55 @@ pub fn static_stiffness(w: &LinearizedWing) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-/// The roots at every speed of `speeds` (in parallel), `linearize` giving the linearized wing at a speed.
+/// The roots at every speed of `speeds` (ascending), `linearize` giving the linearized wing at a speed: the
+/// linearizations in parallel, then the branches continued from speed to speed (see the module docs).
 pub fn sweep<F>(speeds: &[f64], linearize: F) -> Result<Vec<SpeedRoots>, AeroelasticError>
 where
     F: Fn(f64) -> Result<LinearizedWing, AeroelasticError> + Sync,
 {
-    speeds
+    let wings: Vec<(LinearizedWing, f64)> = speeds
         .par_iter()
         .with_max_len(1)
         .map(|&u| {
             let t0 = std::time::Instant::now();
             let w = linearize(u)?;
-            let roots = roots_of(&w);
-            let mu = static_stiffness(&w);
-            Ok(SpeedRoots {
-                speed_m_s: u,
-                roots,
-                mu,
-                stiffness_diagonal: (0..w.modes()).map(|p| w.stiffness[(p, p)]).collect(),
-                seconds: t0.elapsed().as_secs_f64(),
-            })
+            Ok((w, t0.elapsed().as_secs_f64()))
         })
-        .collect()
+        .collect::<Result<_, AeroelasticError>>()?;
+    let mut out: Vec<SpeedRoots> = Vec::with_capacity(wings.len());
+    for (k, (w, secs)) in wings.iter().enumerate() {
+        let t0 = std::time::Instant::now();
+        let roots = match k {
+            0 => roots_of(w),
+            _ => {
+                let prev = &out[k - 1];
+                let before = k.checked_sub(2).map(|j| &out[j]);
+                (0..prev.roots.len())
+                    .into_par_iter()
+                    .map(|b| {
+                        let r1 = &prev.roots[b];
+                        // linear extrapolation in the speed from the two speeds before
+                        let guess = match before {
+                            Some(p0) => {
+                                let (u0, u1, u2) = (p0.speed_m_s, prev.speed_m_s, speeds[k]);
+                                r1.s + (r1.s - p0.roots[b].s) * ((u2 - u1) / (u1 - u0))
+                            }
+                            None => r1.s,
+                        };
+                        root_near(w, guess, Some(&r1.shape), TOLERANCE, MAX_ITERATIONS)
+                    })
+                    .collect()
+            }
+        };
+        out.push(SpeedRoots {
+            speed_m_s: speeds[k],
+            roots,
+            mu: static_stiffness(w),
+            stiffness_diagonal: (0..w.modes()).map(|p| w.stiffness[(p, p)]).collect(),
+            seconds: secs + t0.elapsed().as_secs_f64(),
+        });
+    }
+    Ok(out)
 }
 
 /// Share of each mode in the strain energy of `shape`, `stiffness` the diagonal K_pp of the modes.
@@ -208,8 +236,7 @@ fn point(u: f64, r: &Root, stiffness: &[f64], labels: &[String]) -> BranchPoint 
     }
 }
 
-/// Link the roots of consecutive speeds into branches (greedy by MAC with the previous speed's shapes) and find
-/// the onsets; `labels` name the modes.
+/// The branches (root b of every speed is branch b) and their onsets; `labels` name the modes.
 pub fn report(
     title: &str,
     roots: &[SpeedRoots],
@@ -217,10 +244,6 @@ pub fn report(
     seconds: f64,
 ) -> StabilityReport {
     let nb = roots.first().map_or(0, |r| r.roots.len());
-    let mut shapes: Vec<Vec<c64>> = roots
-        .first()
-        .map(|r| r.roots.iter().map(|x| x.shape.clone()).collect())
-        .unwrap_or_default();
     let mut branches: Vec<Branch> = (0..nb)
         .map(|b| Branch {
             name: format!(
@@ -235,28 +258,10 @@ pub fn report(
         })
         .collect();
     for sr in roots {
-        let mut taken = vec![false; sr.roots.len()];
-        let mut assign = vec![usize::MAX; nb];
-        let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
-        for (b, sh) in shapes.iter().enumerate() {
-            for (k, r) in sr.roots.iter().enumerate() {
-                pairs.push((mac(sh, &r.shape), b, k));
-            }
-        }
-        pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
-        for (_, b, k) in pairs {
-            if assign[b] == usize::MAX && !taken[k] {
-                assign[b] = k;
-                taken[k] = true;
-            }
-        }
-        for b in 0..nb {
-            if let Some(r) = sr.roots.get(assign[b]) {
-                branches[b]
-                    .points
-                    .push(point(sr.speed_m_s, r, &sr.stiffness_diagonal, labels));
-                shapes[b] = r.shape.clone();
-            }
+        for (b, r) in sr.roots.iter().enumerate().take(nb) {
+            branches[b]
+                .points
+                .push(point(sr.speed_m_s, r, &sr.stiffness_diagonal, labels));
         }
     }
     let mut onsets = Vec::new();
