@@ -74,6 +74,12 @@ fn patil_roots_and_flutter_against_the_time_response() {
         let t0 = std::time::Instant::now();
         let w = linearize_at(&c, &rom, u).unwrap();
         let roots = roots_of(&w);
+        for r in &roots {
+            println!(
+                "  root {:+.5} {:+.5}i, {} iterations",
+                r.s.re, r.s.im, r.iterations
+            );
+        }
         assert!(roots.iter().all(|r| r.converged), "{roots:?}");
         // the branch nearest the time response's frequency
         let r = roots

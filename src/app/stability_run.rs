@@ -5,7 +5,6 @@
 //! V-f plots and the root locus.
 
 use crate::aeroelastic::AeroelasticError;
-use crate::aeroelastic::mode_labels::mode_labels;
 use crate::aeroelastic::steady::evaluate;
 use crate::app::aeroelastic_case::{AeroelasticCase, CaseError, chordwise_panel_m};
 use crate::app::aeroelastic_run::{clamped, steady_dt};
@@ -13,7 +12,7 @@ use crate::output::plot::{PlotError, Series, plot_series};
 use crate::output::write_atomic;
 use crate::progress::Silent;
 use crate::rom::model::ReducedModel;
-use crate::stability::LinearizedWing;
+use crate::stability::Linearized;
 use crate::stability::sweep::{StabilityReport, report, sweep};
 use std::path::Path;
 
@@ -66,7 +65,7 @@ pub fn linearize_at(
     case: &AeroelasticCase,
     rom: &ReducedModel,
     speed: f64,
-) -> Result<LinearizedWing, StabilityError> {
+) -> Result<Linearized, StabilityError> {
     let mut c = case.clone();
     c.set_speed(speed);
     let dt = match &c.time {
@@ -101,7 +100,7 @@ pub fn linearize_at(
         )
         .map_err(at)?
     };
-    LinearizedWing::new(&ac, &solver, &point, c.wind_g(), dt).map_err(at)
+    Linearized::new(&ac, &solver, &point, c.wind_g(), dt).map_err(at)
 }
 
 /// The stability of the clamped wing of `case` with `rom` at each of `speeds` [m/s].
@@ -135,14 +134,7 @@ pub fn stability(
                 }));
         }
     };
-    let ac = case.aircraft(rom)?;
-    let labels = mode_labels(rom, crate::aeroelastic::steady::largest_chord(&ac));
-    Ok(report(
-        &case.title,
-        &roots,
-        &labels,
-        t0.elapsed().as_secs_f64(),
-    ))
+    Ok(report(&case.title, &roots, t0.elapsed().as_secs_f64()))
 }
 
 /// The CSV of a report: one row per branch and speed.

@@ -7,5 +7,5 @@ pub mod linearized;
 pub mod roots;
 pub mod sweep;
 
-pub use linearized::LinearizedWing;
+pub use linearized::Linearized;
 pub use sweep::{StabilityReport, sweep};

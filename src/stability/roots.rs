@@ -1,12 +1,10 @@
-//! The roots s of det(M s^2 + C s + K_T - G(s)) = 0 of a linearized wing, one branch at a time: the p-method,
-//! a fixed point on s. At the iterate s_k, G(s_k) is frozen and the quadratic eigenproblem
-//! (M s^2 + C s + K_T - G(s_k)) x = 0 is solved through its first-order companion form; s_k+1 is its eigenvalue
-//! nearest to s_k. At convergence s is a root of the exact transfer G (no interpolation in a reduced frequency,
+//! The roots s of det(s I - A - B G(s)) = 0 of a linearized system, one branch at a time: the p-method, a fixed
+//! point on s. At the iterate s_k, G(s_k) is frozen and the eigenproblem of A + B G(s_k) solved; s_k+1 is its
+//! eigenvalue that continues the branch. At convergence s is a root of the exact transfer G (no interpolation in a reduced frequency,
 //! no rational approximation), so its real part is the true growth rate off the imaginary axis as well.
 //! Units: s in 1/s (growth rate, angular frequency).
 
-use crate::stability::linearized::LinearizedWing;
-use faer::linalg::solvers::Solve;
+use crate::stability::linearized::Linearized;
 use faer::{Mat, c64};
 
 /// One root of a branch.
@@ -14,7 +12,7 @@ use faer::{Mat, c64};
 pub struct Root {
     /// The eigenvalue s [1/s]: growth rate (real part) and angular frequency (imaginary part).
     pub s: c64,
-    /// The modal shape (m entries, largest entry 1).
+    /// The shape: the state vector (largest entry 1).
     pub shape: Vec<c64>,
     /// Fixed-point iterations taken.
     pub iterations: usize,
@@ -35,29 +33,32 @@ impl Root {
     }
 }
 
-/// The eigenvalues and modal shapes of M s^2 + C s + K - G for a frozen G (companion form, 2m roots).
-pub fn frozen_roots(w: &LinearizedWing, g: &Mat<c64>) -> Vec<(c64, Vec<c64>)> {
-    let m = w.modes();
-    let lu = w.mass.partial_piv_lu();
-    // M^-1 (K - G) and M^-1 C, real and imaginary parts solved apart (M is real)
-    let kg_re = Mat::from_fn(m, m, |i, j| w.stiffness[(i, j)] - g[(i, j)].re);
-    let kg_im = Mat::from_fn(m, m, |i, j| -g[(i, j)].im);
-    let (a_re, a_im, c) = (lu.solve(&kg_re), lu.solve(&kg_im), lu.solve(&w.damping));
-    let mut a = Mat::<c64>::zeros(2 * m, 2 * m);
-    for i in 0..m {
-        a[(i, m + i)] = c64::new(1.0, 0.0);
-        for j in 0..m {
-            a[(m + i, j)] = -c64::new(a_re[(i, j)], a_im[(i, j)]);
-            a[(m + i, m + j)] = -c64::new(c[(i, j)], 0.0);
+/// The eigenvalues and shapes (state vectors, largest entry 1) of A + B G for G frozen at `s`. For a clamped wing
+/// the force of the modal rates is taken as s G_qdot on the coordinates (the classical p-method, M s^2 + C s + K -
+/// G_q - s G_qdot): the same roots where s is one, and a frozen problem whose heavily damped roots stay on their
+/// branch (with the rates' force as a damping they jump to a neighbouring branch).
+pub fn frozen_roots(w: &Linearized, g: &Mat<c64>, s: c64) -> Vec<(c64, Vec<c64>)> {
+    let a = match w.layout {
+        crate::stability::linearized::StateLayout::Clamped { modes: m } => {
+            let gc = Mat::<c64>::from_fn(g.nrows(), g.ncols(), |i, j| {
+                if j < m {
+                    g[(i, j)] + s * g[(i, m + j)]
+                } else {
+                    c64::new(0.0, 0.0)
+                }
+            });
+            w.system_matrix(&gc)
         }
-    }
+        _ => w.system_matrix(g),
+    };
+    let n = a.nrows();
     let Ok(eig) = a.eigen() else {
         return Vec::new();
     };
     let (u, s) = (eig.U(), eig.S());
-    (0..2 * m)
+    (0..n)
         .map(|k| {
-            let mut shape: Vec<c64> = (0..m).map(|i| u[(i, k)]).collect();
+            let mut shape: Vec<c64> = (0..n).map(|i| u[(i, k)]).collect();
             normalize(&mut shape);
             (s.column_vector()[k], shape)
         })
@@ -89,10 +90,10 @@ pub fn mac(a: &[c64], b: &[c64]) -> f64 {
 /// The eigenvalue of the frozen problem at G(`s`) that continues the branch at `s` with shape `shape`: the
 /// nearest in s, weighed with the shape correlation (1 - MAC counts as a relative distance of 1, so that two
 /// branches of close frequency but different shape, a torsion and an in-plane bending, are told apart).
-fn continue_branch(w: &LinearizedWing, s: c64, shape: &[c64]) -> Option<(c64, Vec<c64>)> {
+fn continue_branch(w: &Linearized, s: c64, shape: &[c64]) -> Option<(c64, Vec<c64>)> {
     let g = w.aerodynamic_matrix(s);
     let scale = s.norm().max(1.0);
-    frozen_roots(w, &g)
+    frozen_roots(w, &g, s)
         .into_iter()
         .filter(|(r, _)| r.im >= -1e-9 * scale)
         .min_by(|a, b| {
@@ -103,7 +104,7 @@ fn continue_branch(w: &LinearizedWing, s: c64, shape: &[c64]) -> Option<(c64, Ve
                 } else {
                     1.0 - mac(v, shape)
                 };
-                d + shape_term
+                d + 3.0 * shape_term
             };
             cost(a).total_cmp(&cost(b))
         })
@@ -114,7 +115,7 @@ fn continue_branch(w: &LinearizedWing, s: c64, shape: &[c64]) -> Option<(c64, Ve
 /// [`continue_branch`], two plain iterations and then the secant on f(s) = lambda(s) - s (heavily damped
 /// branches, where the plain iteration does not contract).
 pub fn root_near(
-    w: &LinearizedWing,
+    w: &Linearized,
     guess: c64,
     like: Option<&[c64]>,
     tolerance: f64,

@@ -6,7 +6,7 @@
 //! (the lowest eigenvalue mu of K_T^-1 (K_T - G(0)), 1 without air) passes zero. Units: m/s, rad/s, Hz.
 
 use crate::aeroelastic::AeroelasticError;
-use crate::stability::linearized::LinearizedWing;
+use crate::stability::linearized::{Coordinate, Linearized, StateLayout};
 use crate::stability::roots::{Root, root_near};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
@@ -26,7 +26,7 @@ pub struct BranchPoint {
     pub frequency_hz: f64,
     /// Damping ratio -Re s / |s|.
     pub damping_ratio: f64,
-    /// Share of each mode in the shape's strain energy (|x_p|^2 K_pp, summing to 1).
+    /// Share of each coordinate of the state (`coordinates`) in the shape's energy (summing to 1).
     pub content: Vec<f64>,
     /// The dominant modes in words ("mode 3 (torsion, 6.4 Hz) 82 %").
     pub label: String,
@@ -94,8 +94,8 @@ pub struct SpeedRoots {
     pub roots: Vec<Root>,
     /// The static stiffness mu.
     pub mu: f64,
-    /// The diagonal of K_T (weighs the modes' shares of a shape).
-    pub stiffness_diagonal: Vec<f64>,
+    /// The coordinates of the state (name the content of a shape).
+    pub coordinates: Vec<Coordinate>,
     /// Wall time [s].
     pub seconds: f64,
 }
@@ -109,9 +109,13 @@ pub const GROWTH_BAND: f64 = 1e-5;
 
 /// The roots of linearized wing `w`, one per structural mode p, each started at i omega_p of the structure
 /// without air (K_T and M at the equilibrium).
-pub fn roots_of(w: &LinearizedWing) -> Vec<Root> {
-    let m = w.modes();
-    let vacuum = crate::stability::roots::frozen_roots(w, &Mat::<c64>::zeros(m, m));
+pub fn roots_of(w: &Linearized) -> Vec<Root> {
+    let start_g = match w.layout {
+        StateLayout::Clamped { .. } => Mat::<c64>::zeros(w.b.ncols(), w.states()),
+        // the rigid-body motions have no restoring force without air: start from the quasi-steady roots
+        StateLayout::Free { .. } => w.aerodynamic_matrix(c64::new(0.0, 0.0)),
+    };
+    let vacuum = crate::stability::roots::frozen_roots(w, &start_g, c64::new(0.0, 0.0));
     let mut starts: Vec<(c64, Vec<c64>)> =
         vacuum.into_iter().filter(|(s, _)| s.im >= 0.0).collect();
     starts.sort_by(|a, b| a.0.im.total_cmp(&b.0.im));
@@ -121,8 +125,12 @@ pub fn roots_of(w: &LinearizedWing) -> Vec<Root> {
         .collect()
 }
 
-/// The static stiffness mu of `w` (see the module docs).
-pub fn static_stiffness(w: &LinearizedWing) -> f64 {
+/// The static stiffness mu of `w` (see the module docs); NaN for the free aircraft (its trim holds the rigid
+/// motions: see the trim's own stiffness ratios).
+pub fn static_stiffness(w: &Linearized) -> f64 {
+    if !matches!(w.layout, StateLayout::Clamped { .. }) || w.modes() == 0 {
+        return f64::NAN;
+    }
     let m = w.modes();
     let ka = w.steady_aerodynamic_stiffness();
     let lu = w.stiffness.partial_piv_lu();
@@ -142,9 +150,9 @@ pub fn static_stiffness(w: &LinearizedWing) -> f64 {
 /// linearizations in parallel, then the branches continued from speed to speed (see the module docs).
 pub fn sweep<F>(speeds: &[f64], linearize: F) -> Result<Vec<SpeedRoots>, AeroelasticError>
 where
-    F: Fn(f64) -> Result<LinearizedWing, AeroelasticError> + Sync,
+    F: Fn(f64) -> Result<Linearized, AeroelasticError> + Sync,
 {
-    let wings: Vec<(LinearizedWing, f64)> = speeds
+    let wings: Vec<(Linearized, f64)> = speeds
         .par_iter()
         .with_max_len(1)
         .map(|&u| {
@@ -182,67 +190,57 @@ where
             speed_m_s: speeds[k],
             roots,
             mu: static_stiffness(w),
-            stiffness_diagonal: (0..w.modes()).map(|p| w.stiffness[(p, p)]).collect(),
+            coordinates: w.coordinates.clone(),
             seconds: secs + t0.elapsed().as_secs_f64(),
         });
     }
     Ok(out)
 }
 
-/// Share of each mode in the strain energy of `shape`, `stiffness` the diagonal K_pp of the modes.
-fn content(shape: &[c64], stiffness: &[f64]) -> Vec<f64> {
-    let e: Vec<f64> = shape
+/// Share of each coordinate in the energy of `shape`.
+pub fn content(shape: &[c64], coordinates: &[Coordinate]) -> Vec<f64> {
+    let e: Vec<f64> = coordinates
         .iter()
-        .zip(stiffness)
-        .map(|(x, k)| x.norm_sqr() * k.abs())
+        .map(|c| {
+            c.entries
+                .iter()
+                .map(|&(i, w)| shape.get(i).map_or(0.0, |x| x.norm_sqr()) * w)
+                .sum()
+        })
         .collect();
     let total: f64 = e.iter().sum::<f64>().max(1e-300);
     e.iter().map(|v| v / total).collect()
 }
 
-/// The dominant modes of a content vector, named by `labels`.
-fn describe(c: &[f64], labels: &[String]) -> String {
+/// The dominant coordinates of a content vector.
+pub fn describe(c: &[f64], coordinates: &[Coordinate]) -> String {
     let mut idx: Vec<usize> = (0..c.len()).collect();
     idx.sort_by(|a, b| c[*b].total_cmp(&c[*a]));
     idx.iter()
         .take(2)
         .filter(|&&p| c[p] >= 0.1)
-        .map(|&p| {
-            format!(
-                "{} {:.0} %",
-                labels
-                    .get(p)
-                    .cloned()
-                    .unwrap_or_else(|| format!("mode {}", p + 1)),
-                100.0 * c[p]
-            )
-        })
+        .map(|&p| format!("{} {:.0} %", coordinates[p].name, 100.0 * c[p]))
         .collect::<Vec<_>>()
         .join(", ")
 }
 
-fn point(u: f64, r: &Root, stiffness: &[f64], labels: &[String]) -> BranchPoint {
-    let c = content(&r.shape, stiffness);
+fn point(u: f64, r: &Root, coordinates: &[Coordinate]) -> BranchPoint {
+    let c = content(&r.shape, coordinates);
     BranchPoint {
         speed_m_s: u,
         growth_rate_1_s: r.s.re,
         frequency_rad_s: r.s.im,
         frequency_hz: r.frequency_hz(),
         damping_ratio: r.damping_ratio(),
-        label: describe(&c, labels),
+        label: describe(&c, coordinates),
         content: c,
         iterations: r.iterations,
         converged: r.converged,
     }
 }
 
-/// The branches (root b of every speed is branch b) and their onsets; `labels` name the modes.
-pub fn report(
-    title: &str,
-    roots: &[SpeedRoots],
-    labels: &[String],
-    seconds: f64,
-) -> StabilityReport {
+/// The branches (root b of every speed is branch b) and their onsets.
+pub fn report(title: &str, roots: &[SpeedRoots], seconds: f64) -> StabilityReport {
     let nb = roots.first().map_or(0, |r| r.roots.len());
     let mut branches: Vec<Branch> = (0..nb)
         .map(|b| Branch {
@@ -250,8 +248,8 @@ pub fn report(
                 "branch {} ({})",
                 b + 1,
                 describe(
-                    &content(&roots[0].roots[b].shape, &roots[0].stiffness_diagonal),
-                    labels
+                    &content(&roots[0].roots[b].shape, &roots[0].coordinates),
+                    &roots[0].coordinates
                 )
             ),
             points: Vec::new(),
@@ -261,7 +259,7 @@ pub fn report(
         for (b, r) in sr.roots.iter().enumerate().take(nb) {
             branches[b]
                 .points
-                .push(point(sr.speed_m_s, r, &sr.stiffness_diagonal, labels));
+                .push(point(sr.speed_m_s, r, &sr.coordinates));
         }
     }
     let mut onsets = Vec::new();
