@@ -1,5 +1,6 @@
-//! `flexrom stability`: a clamped wing's stability over a list of speeds. At each speed the static aeroelastic
-//! equilibrium of the case (the continuation of `trim`), its linearization (`stability::linearized`, the lattice
+//! `flexrom stability`: the stability of a clamped wing, or of the free aircraft, over a list of speeds. At each
+//! speed the static aeroelastic equilibrium (clamped) or the trim (free) of the case (the continuations of
+//! `trim`), its linearization (`stability::linearized`, the lattice
 //! laid for the case's time step) and the roots of every structural branch; then the branches, the flutter and
 //! divergence onsets, and the files: `stability.json`, `stability.csv` (one row per branch and speed), V-g and
 //! V-f plots and the root locus.
@@ -7,7 +8,7 @@
 use crate::aeroelastic::AeroelasticError;
 use crate::aeroelastic::steady::evaluate;
 use crate::app::aeroelastic_case::{AeroelasticCase, CaseError, chordwise_panel_m};
-use crate::app::aeroelastic_run::{clamped, steady_dt};
+use crate::app::aeroelastic_run::{clamped, steady_dt, trim_at};
 use crate::output::plot::{PlotError, Series, plot_series};
 use crate::output::write_atomic;
 use crate::progress::Silent;
@@ -30,11 +31,9 @@ pub enum StabilityError {
         /// What failed.
         source: AeroelasticError,
     },
-    /// The case is not a clamped wing.
-    #[error(
-        "{0}: `flexrom stability` needs a clamped wing (`clamped = true` in [flight]); the free aircraft's flight modes are not built yet"
-    )]
-    NotClamped(String),
+    /// A free aircraft's case without a `[trim]` table.
+    #[error("{0}: the free aircraft's stability is about its trim: the case needs a [trim] table")]
+    NoTrim(String),
     /// A file could not be written.
     #[error("cannot write {path}: {source}")]
     Write {
@@ -84,11 +83,20 @@ pub fn linearize_at(
         speed_m_s: speed,
         source,
     };
-    let (sol, mut solver) = clamped(&c, &ac, &Silent).map_err(at)?;
-    let point = if c.time.is_some() {
-        sol.point
+    let (p, mut solver) = if c.clamped {
+        let (sol, solver) = clamped(&c, &ac, &Silent).map_err(at)?;
+        (sol.point, solver)
     } else {
-        let p = sol.point;
+        let t = c
+            .trim
+            .as_ref()
+            .ok_or_else(|| StabilityError::NoTrim(c.path.display().to_string()))?;
+        let (sol, solver) = trim_at(&c, &ac, speed, t.guess, &Silent).map_err(at)?;
+        (sol.point, solver)
+    };
+    let point = if c.time.is_some() {
+        p
+    } else {
         evaluate(
             &ac,
             &mut solver,
@@ -103,15 +111,12 @@ pub fn linearize_at(
     Linearized::new(&ac, &solver, &point, c.wind_g(), dt).map_err(at)
 }
 
-/// The stability of the clamped wing of `case` with `rom` at each of `speeds` [m/s].
+/// The stability of the clamped wing or free aircraft of `case` with `rom` at each of `speeds` [m/s].
 pub fn stability(
     case: &AeroelasticCase,
     rom: &ReducedModel,
     speeds: &[f64],
 ) -> Result<StabilityReport, StabilityError> {
-    if !case.clamped {
-        return Err(StabilityError::NotClamped(case.path.display().to_string()));
-    }
     let t0 = std::time::Instant::now();
     let failed = std::sync::Mutex::new(None);
     let roots = sweep(speeds, |u| {

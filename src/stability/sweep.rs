@@ -7,7 +7,7 @@
 
 use crate::aeroelastic::AeroelasticError;
 use crate::stability::linearized::{Coordinate, Linearized, StateLayout};
-use crate::stability::roots::{Root, root_near};
+use crate::stability::roots::{Root, mac, root_near};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
 use rayon::prelude::*;
@@ -30,6 +30,9 @@ pub struct BranchPoint {
     pub content: Vec<f64>,
     /// The dominant modes in words ("mode 3 (torsion, 6.4 Hz) 82 %").
     pub label: String,
+    /// The flight mode of the free aircraft the root is ("phugoid", "short period", "Dutch roll", "roll",
+    /// "spiral", "heading"), by its content; None for an elastic root or a clamped wing.
+    pub flight_mode: Option<String>,
     /// p-method iterations, and whether they converged.
     pub iterations: usize,
     pub converged: bool,
@@ -116,13 +119,42 @@ pub fn roots_of(w: &Linearized) -> Vec<Root> {
         StateLayout::Free { .. } => w.aerodynamic_matrix(c64::new(0.0, 0.0)),
     };
     let vacuum = crate::stability::roots::frozen_roots(w, &start_g, c64::new(0.0, 0.0));
-    let mut starts: Vec<(c64, Vec<c64>)> =
-        vacuum.into_iter().filter(|(s, _)| s.im >= 0.0).collect();
-    starts.sort_by(|a, b| a.0.im.total_cmp(&b.0.im));
-    starts
-        .iter()
-        .map(|(s, shape)| root_near(w, *s, Some(shape), TOLERANCE, MAX_ITERATIONS))
-        .collect()
+    // one of each conjugate pair, and every real root (its imaginary part is rounding)
+    let mut starts: Vec<(c64, Vec<c64>)> = vacuum
+        .into_iter()
+        .filter(|(s, _)| s.im >= -1e-9 * s.norm().max(1.0))
+        .collect();
+    starts.sort_by(|a, b| a.0.im.total_cmp(&b.0.im).then(a.0.re.total_cmp(&b.0.re)));
+    let pick = |x: &[c64]| -> Vec<c64> { w.correlated.iter().map(|&i| x[i]).collect() };
+    let found: Vec<Root> = starts
+        .par_iter()
+        .map(|(s, shape)| {
+            let r = root_near(w, *s, Some(shape), TOLERANCE, MAX_ITERATIONS);
+            // a root that left its start's shape jumped to another branch: a heavily damped start (a roll
+            // subsidence at -8 1/s) weighs the wake shed long ago by z^-r = e^(-s r dt), hundreds of times, and
+            // the fixed point runs off; such a branch keeps its quasi-steady root, marked unconverged
+            if mac(&pick(&r.shape), &pick(shape)) < 0.5 {
+                Root {
+                    s: *s,
+                    shape: shape.clone(),
+                    iterations: r.iterations,
+                    change: f64::INFINITY,
+                    converged: false,
+                }
+            } else {
+                r
+            }
+        })
+        .collect();
+    // two starts that end on the same root make one branch
+    let mut out: Vec<Root> = Vec::with_capacity(found.len());
+    for r in found {
+        let same = |o: &Root| (o.s - r.s).norm() <= 1e-6 * r.s.norm().max(1e-3);
+        if !out.iter().any(same) {
+            out.push(r);
+        }
+    }
+    out
 }
 
 /// The static stiffness mu of `w` (see the module docs); NaN for the free aircraft (its trim holds the rigid
@@ -224,9 +256,70 @@ pub fn describe(c: &[f64], coordinates: &[Coordinate]) -> String {
         .join(", ")
 }
 
-fn point(u: f64, r: &Root, coordinates: &[Coordinate]) -> BranchPoint {
+/// The flight modes of the free aircraft's roots at one speed, by content: a root whose energy is mostly in the
+/// rigid-body coordinates is longitudinal or lateral by their shares; the longitudinal oscillations are the
+/// phugoid (the slowest) and the short period, the lateral one the Dutch roll, the lateral real roots the roll
+/// (the fastest), the heading (|s| ~ 0) and the spiral (the other).
+pub fn flight_modes(roots: &[Root], coordinates: &[Coordinate]) -> Vec<Option<String>> {
+    let share = |c: &[f64], long: Option<bool>| -> f64 {
+        c.iter()
+            .zip(coordinates)
+            .filter(|(_, k)| k.longitudinal == long)
+            .map(|(v, _)| v)
+            .sum()
+    };
+    let kinds: Vec<Option<(bool, bool)>> = roots
+        .iter()
+        .map(|r| {
+            let c = content(&r.shape, coordinates);
+            let (long, lat) = (share(&c, Some(true)), share(&c, Some(false)));
+            if long + lat < 0.5 {
+                return None;
+            }
+            let oscillatory = r.s.im.abs() > 1e-6 * r.s.norm() && r.s.norm() > 1e-6;
+            Some((long >= lat, oscillatory))
+        })
+        .collect();
+    let mut out = vec![None; roots.len()];
+    // longitudinal oscillations by frequency
+    let mut long_osc: Vec<usize> = (0..roots.len())
+        .filter(|&k| kinds[k] == Some((true, true)))
+        .collect();
+    long_osc.sort_by(|a, b| roots[*a].s.im.abs().total_cmp(&roots[*b].s.im.abs()));
+    for (n, &k) in long_osc.iter().enumerate() {
+        out[k] = Some(if n == 0 { "phugoid" } else { "short period" }.to_string());
+    }
+    for k in 0..roots.len() {
+        match kinds[k] {
+            Some((true, false)) => out[k] = Some("longitudinal (real)".into()),
+            Some((false, true)) => out[k] = Some("Dutch roll".into()),
+            _ => {}
+        }
+    }
+    let mut lat_real: Vec<usize> = (0..roots.len())
+        .filter(|&k| kinds[k] == Some((false, false)))
+        .collect();
+    lat_real.sort_by(|a, b| roots[*a].s.re.total_cmp(&roots[*b].s.re));
+    for (n, &k) in lat_real.iter().enumerate() {
+        let s = roots[k].s.norm();
+        out[k] = Some(
+            if s < 1e-6 {
+                "heading"
+            } else if n == 0 {
+                "roll"
+            } else {
+                "spiral"
+            }
+            .to_string(),
+        );
+    }
+    out
+}
+
+fn point(u: f64, r: &Root, coordinates: &[Coordinate], flight_mode: Option<String>) -> BranchPoint {
     let c = content(&r.shape, coordinates);
     BranchPoint {
+        flight_mode,
         speed_m_s: u,
         growth_rate_1_s: r.s.re,
         frequency_rad_s: r.s.im,
@@ -256,10 +349,21 @@ pub fn report(title: &str, roots: &[SpeedRoots], seconds: f64) -> StabilityRepor
         })
         .collect();
     for sr in roots {
-        for (b, r) in sr.roots.iter().enumerate().take(nb) {
+        let free = sr.coordinates.iter().any(|c| c.longitudinal.is_some());
+        let modes = if free {
+            flight_modes(&sr.roots, &sr.coordinates)
+        } else {
+            vec![None; sr.roots.len()]
+        };
+        for (b, (r, fm)) in sr.roots.iter().zip(modes).enumerate().take(nb) {
             branches[b]
                 .points
-                .push(point(sr.speed_m_s, r, &sr.coordinates));
+                .push(point(sr.speed_m_s, r, &sr.coordinates, fm));
+        }
+    }
+    for br in &mut branches {
+        if let Some(fm) = br.points.first().and_then(|p| p.flight_mode.clone()) {
+            br.name = format!("{fm}: {}", br.name);
         }
     }
     let mut onsets = Vec::new();
