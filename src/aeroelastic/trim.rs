@@ -70,8 +70,9 @@ pub struct TrimSolution {
     pub seconds: f64,
 }
 
-/// The deflections of every surface for elevator `de` [rad].
-fn with_elevator(n: usize, base: &[f64], elevator: &[usize], de: f64) -> Vec<f64> {
+/// The deflections of every surface (`n` of them) for elevator `de` [rad]: `base` (missing: zero) plus `de` on the
+/// surfaces `elevator`.
+pub(crate) fn with_elevator(n: usize, base: &[f64], elevator: &[usize], de: f64) -> Vec<f64> {
     let mut d: Vec<f64> = (0..n)
         .map(|k| base.get(k).copied().unwrap_or(0.0))
         .collect();
@@ -79,6 +80,44 @@ fn with_elevator(n: usize, base: &[f64], elevator: &[usize], de: f64) -> Vec<f64
         d[k] += de;
     }
     d
+}
+
+/// The elevator of a trim: at least one surface of `surfaces`, by a valid index, each with a hinge.
+pub(crate) fn check_elevator(
+    surfaces: &[crate::aeroelastic::CarriedSurface],
+    elevator: &[usize],
+) -> Result<(), AeroelasticError> {
+    if elevator.is_empty() || elevator.iter().any(|&k| k >= surfaces.len()) {
+        return Err(AeroelasticError::Input(
+            "trim needs an elevator: at least one surface, by a valid index".into(),
+        ));
+    }
+    if let Some(&k) = elevator.iter().find(|&&k| surfaces[k].spec.hinge.is_none()) {
+        return Err(AeroelasticError::Input(format!(
+            "elevator surface {} has no hinge",
+            surfaces[k].spec.name
+        )));
+    }
+    Ok(())
+}
+
+/// The three trim residuals of an aircraft of weight `weight` [N] whose largest chord is `chord` [m]: the body
+/// forces Fx, Fz [N] scaled by the weight and the pitching moment My [N m] by the weight times the chord.
+pub(crate) fn trim_residuals(weight: f64, chord: f64) -> Vec<Residual> {
+    vec![
+        Residual {
+            name: "body force Fx (thrust and drag)".into(),
+            scale: weight,
+        },
+        Residual {
+            name: "body force Fz (lift and weight)".into(),
+            scale: weight,
+        },
+        Residual {
+            name: "pitching moment My".into(),
+            scale: weight * chord.max(1e-3),
+        },
+    ]
 }
 
 /// The level-flight state at speed `u` and angle of attack `alpha` [rad] with modal coordinates `q`.
@@ -240,27 +279,12 @@ pub fn trim(
 ) -> Result<TrimSolution, AeroelasticError> {
     let t0 = std::time::Instant::now();
     let m = ac.modes();
-    let ns = ac.surfaces.len();
     if ac.body.clamped {
         return Err(AeroelasticError::Input(
             "trim needs a free body, not a clamped one".into(),
         ));
     }
-    if setup.elevator.is_empty() || setup.elevator.iter().any(|&k| k >= ns) {
-        return Err(AeroelasticError::Input(
-            "trim needs an elevator: at least one surface, by a valid index".into(),
-        ));
-    }
-    if let Some(&k) = setup
-        .elevator
-        .iter()
-        .find(|&&k| ac.surfaces.surfaces()[k].spec.hinge.is_none())
-    {
-        return Err(AeroelasticError::Input(format!(
-            "elevator surface {} has no hinge",
-            ac.surfaces.surfaces()[k].spec.name
-        )));
-    }
+    check_elevator(ac.surfaces.surfaces(), &setup.elevator)?;
     if ac.motors.is_empty() || setup.thrust_share.len() != ac.motors.len() {
         return Err(AeroelasticError::Input(format!(
             "trim needs motors and one thrust share per motor ({} motors, {} shares)",
@@ -276,20 +300,7 @@ pub fn trim(
     }
     let chord = largest_chord(ac);
     let labels = mode_labels(ac.rom, chord);
-    let mut residuals = vec![
-        Residual {
-            name: "body force Fx (thrust and drag)".into(),
-            scale: weight,
-        },
-        Residual {
-            name: "body force Fz (lift and weight)".into(),
-            scale: weight,
-        },
-        Residual {
-            name: "pitching moment My".into(),
-            scale: weight * chord.max(1e-3),
-        },
-    ];
+    let mut residuals = trim_residuals(weight, chord);
     let mut unknowns = vec![
         Unknown {
             name: "alpha".into(),

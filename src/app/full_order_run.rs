@@ -5,18 +5,20 @@
 
 use crate::aeroelastic::continuation::{ContinuationOptions, Path, PathSummary, follow};
 use crate::aeroelastic::full_order::{
-    FullClamped, FullClampedSetup, FullOrderAircraft, FullSolution, ModalBasis, RidingLattice,
+    FullClamped, FullClampedSetup, FullOrderAircraft, FullSolution, FullTrimSetup,
+    FullTrimSolution, ModalBasis, RidingLattice, full_trim,
 };
-use crate::aeroelastic::steady::ClampedSolution;
-use crate::aeroelastic::{AeroelasticError, Aircraft};
+use crate::aeroelastic::steady::{ClampedSolution, TrimSolution};
+use crate::aeroelastic::{AeroelasticError, Aircraft, Motor};
 use crate::app::aeroelastic_case::{AeroelasticCase, CaseError};
 use crate::app::aeroelastic_run::{
-    StaticReport, TipReport, coefficients, points_vtk, static_report, steady_dt, tip_grids_in,
+    StaticReport, TipReport, TrimReport, coefficients, points_vtk, static_report, steady_dt,
+    tip_grids_in,
 };
 use crate::fe::structure::{Structure, StructureOptions};
 use crate::math::Vec3;
 use crate::math::rotation::rotvec_from_quat;
-use crate::model::Model;
+use crate::model::{Model, NodeIndex};
 use crate::progress::Progress;
 use crate::rom::model::ReducedModel;
 use crate::statics::State;
@@ -268,6 +270,33 @@ pub struct CompareRow {
     pub lift_difference_percent: f64,
     /// ROM minus full: root bending moment [% of the full order's].
     pub root_bending_difference_percent: f64,
+    /// A trim's unknowns, the ROM's: alpha [deg], elevator [deg], total thrust [N] (`None`: not a trim, or the
+    /// ROM failed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rom_trim: Option<[f64; 3]>,
+    /// A trim's unknowns, the full order's: alpha [deg], elevator [deg], total thrust [N] (`None`: not a trim).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub full_trim: Option<[f64; 3]>,
+    /// ROM minus full of a trim: alpha [deg], elevator [deg], total thrust [% of the full order's].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trim_difference: Option<[f64; 3]>,
+}
+
+impl CompareRow {
+    /// The row with a trim's unknowns (alpha [deg], elevator [deg], total thrust [N]) of the ROM (`None`: it
+    /// failed) and of the full order, and their differences.
+    pub fn with_trim(mut self, rom: Option<[f64; 3]>, full: [f64; 3]) -> Self {
+        self.trim_difference = Some(rom.map_or([f64::NAN; 3], |r| {
+            [
+                r[0] - full[0],
+                r[1] - full[1],
+                100.0 * (r[2] - full[2]) / full[2].abs().max(1e-300),
+            ]
+        }));
+        self.rom_trim = rom;
+        self.full_trim = Some(full);
+        self
+    }
 }
 
 /// The comparison row of the ROM's `rom` and the full order's `full` at `speed`.
@@ -299,14 +328,23 @@ pub fn compare_row(speed: f64, rom: Result<PathSummary, String>, full: PathSumma
         rom,
         rom_error,
         full,
+        rom_trim: None,
+        full_trim: None,
+        trim_difference: None,
     }
 }
 
-/// CSV text of a comparison (first tip; header with units).
+/// CSV text of a comparison (first tip; header with units); with trims (any row's `full_trim`), the trim
+/// unknowns of both and their differences in nine more columns.
 pub fn compare_csv(rows: &[CompareRow]) -> String {
+    let trims = rows.iter().any(|r| r.full_trim.is_some());
     let mut s = String::from(
-        "speed_m_s,rom_tip_z_m,full_tip_z_m,tip_z_diff_pct,rom_tip_twist_deg,full_tip_twist_deg,tip_twist_diff_deg,rom_lift_n,full_lift_n,lift_diff_pct,rom_root_bending_n_m,full_root_bending_n_m,root_bending_diff_pct\n",
+        "speed_m_s,rom_tip_z_m,full_tip_z_m,tip_z_diff_pct,rom_tip_twist_deg,full_tip_twist_deg,tip_twist_diff_deg,rom_lift_n,full_lift_n,lift_diff_pct,rom_root_bending_n_m,full_root_bending_n_m,root_bending_diff_pct",
     );
+    if trims {
+        s.push_str(",rom_alpha_deg,full_alpha_deg,alpha_diff_deg,rom_elevator_deg,full_elevator_deg,elevator_diff_deg,rom_thrust_n,full_thrust_n,thrust_diff_pct");
+    }
+    s.push('\n');
     for r in rows {
         let nan = f64::NAN;
         let rt = |f: &dyn Fn(&PathSummary) -> f64| r.rom.as_ref().map_or(nan, f);
@@ -328,6 +366,20 @@ pub fn compare_csv(rows: &[CompareRow]) -> String {
             r.full.root_bending_n_m,
             r.root_bending_difference_percent
         );
+        if trims {
+            s.pop();
+            let nan = [f64::NAN; 3];
+            let (a, b, d) = (
+                r.rom_trim.unwrap_or(nan),
+                r.full_trim.unwrap_or(nan),
+                r.trim_difference.unwrap_or(nan),
+            );
+            let _ = writeln!(
+                s,
+                ",{:.9e},{:.9e},{:.6e},{:.9e},{:.9e},{:.6e},{:.9e},{:.9e},{:.6}",
+                a[0], b[0], d[0], a[1], b[1], d[1], a[2], b[2], d[2]
+            );
+        }
     }
     s
 }
@@ -339,4 +391,171 @@ pub fn full_structure_vtk(title: &str, s: &Structure, state: &State) -> String {
     let u: Vec<[f64; 3]> = sol.translations.iter().map(|v| (*v).into()).collect();
     let ids: Vec<u32> = s.model.grids.iter().map(|g| g.id.0).collect();
     points_vtk(title, &ids, &x0, &u)
+}
+
+/// The grids the full-order structure is held at: those with all six components fixed by its SPC set (the
+/// reference grid of the free aircraft's trim, where the ROM's modes are clamped), by id.
+pub fn reference_grids(s: &Structure) -> Vec<u32> {
+    (0..s.model.grids.len())
+        .filter(|&g| s.dofs().node_dofs(NodeIndex(g)).iter().all(|d| d.is_none()))
+        .filter(|&g| s.carried(NodeIndex(g)).0.0 == g)
+        .map(|g| s.model.grids[g].id.0)
+        .collect()
+}
+
+/// The case's motors on the deck's grids (grid ids looked up in the structure's model).
+pub fn full_motors(case: &AeroelasticCase, s: &Structure) -> Result<Vec<Motor>, CaseError> {
+    case.motors
+        .iter()
+        .enumerate()
+        .map(|(k, (name, id, point, dir, _))| {
+            let g = s
+                .model
+                .grids
+                .iter()
+                .position(|x| x.id.0 == *id)
+                .ok_or_else(|| CaseError::Config {
+                    path: case.path.clone(),
+                    key: format!("motor[{k}].grid"),
+                    message: format!("grid {id} is not in the deck"),
+                })?;
+            Ok(Motor {
+                name: name.clone(),
+                grid: g,
+                point_m: point.unwrap_or(s.model.grids[g].x),
+                direction: *dir,
+            })
+        })
+        .collect()
+}
+
+/// The full-order trim setup of `case` at `speed` [m/s] from `guess` (alpha, elevator [rad], thrust [N]): the
+/// case's elevator, motors and thrust shares, its trim tolerance on the trim residuals and 1e-8 of the load norm
+/// on the elastic equations (as [`clamped_setup`]), 30 iterations per continuation step, the ROM trim's
+/// continuation options.
+pub fn trim_setup(
+    case: &AeroelasticCase,
+    s: &Structure,
+    speed: f64,
+    guess: [f64; 3],
+) -> Result<FullTrimSetup, CaseError> {
+    let t = case.trim.as_ref().ok_or_else(|| CaseError::Config {
+        path: case.path.clone(),
+        key: "trim".into(),
+        message: "the free aircraft's trim needs a [trim] table".into(),
+    })?;
+    Ok(FullTrimSetup {
+        speed_m_s: speed,
+        elevator: t.elevator.clone(),
+        deflection: vec![],
+        motors: full_motors(case, s)?,
+        thrust_share: case.thrust_shares(),
+        guess,
+        dt_s: steady_dt(case, speed),
+        tolerance: 1e-8,
+        trim_tolerance: t.tolerance,
+        max_iterations: 30,
+        continuation: ContinuationOptions {
+            allow_unstable: case.allow_unstable,
+            ..ContinuationOptions::trim()
+        },
+        tips: full_tip_grids(case, s),
+    })
+}
+
+/// The report of a full-order trim: the ROM trim's fields ([`TrimReport`]) and the structure it was solved on.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct FullTrimReport {
+    /// The fields of the ROM's trim report (mass: the deck's lumped masses; iterations and lattice solves of the
+    /// last continuation step; `jacobians`: every iteration builds its bordered Jacobian).
+    #[serde(flatten)]
+    pub trim: TrimReport,
+    /// "full": the deck's corotational finite-element structure.
+    pub structure: String,
+    /// The grid(s) [id] the structure is held at (the SPC set's fully fixed grids): the body frame's reference.
+    pub reference_grids: Vec<u32>,
+    /// The SPC set that holds it.
+    pub spc_set: u32,
+    /// Free DOFs of the structure.
+    pub free_dofs: usize,
+    /// Modes of the Newton's aerodynamic stiffness.
+    pub newton_modes: usize,
+    /// |r| / |f_ext| of the elastic equations per iteration (of the last continuation step).
+    pub elastic_residual_history: Vec<f64>,
+}
+
+/// The report of the full-order trim `sol` of `case` at `speed` on `ac` (held by SPC set `spc`).
+pub fn full_trim_report(
+    case: &AeroelasticCase,
+    ac: &FullOrderAircraft,
+    sol: &FullTrimSolution,
+    speed: f64,
+    spc: u32,
+) -> FullTrimReport {
+    let s = ac.structure;
+    let air_b = -crate::aeroelastic::trim::level_flight(speed, sol.alpha_rad, &[]).velocity_b;
+    let names: Vec<&str> = ac
+        .lattice
+        .surfaces()
+        .iter()
+        .map(|c| c.spec.name.as_str())
+        .collect();
+    let trim = TrimReport {
+        title: case.title.clone(),
+        speed_m_s: speed,
+        density_kg_m3: case.air.density_kg_m3,
+        mass_kg: sol.mass_kg,
+        alpha_deg: sol.alpha_rad.to_degrees(),
+        elevator_deg: sol.elevator_rad.to_degrees(),
+        thrust_n: case
+            .motors
+            .iter()
+            .zip(&sol.motor_thrust_n)
+            .map(|(m, t)| (m.0.clone(), *t))
+            .collect(),
+        tips: full_tips(case, s, &sol.state),
+        coefficients: coefficients(
+            case,
+            air_b,
+            sol.point.force_inviscid_b,
+            sol.point.force_viscous_b,
+        ),
+        lateral_residuals: sol.lateral,
+        iterations: sol.newton.iterations,
+        jacobians: sol.newton.iterations,
+        evaluations: sol.newton.evaluations,
+        residual_history: sol.newton.trim_history.clone(),
+        path: sol.path.clone(),
+        cutbacks: sol.cutbacks,
+        stall: crate::aeroelastic::stall::check(&names, &ac.polars, &sol.point.drag),
+        wall_time_s: sol.seconds,
+    };
+    FullTrimReport {
+        trim,
+        structure: "full".into(),
+        reference_grids: reference_grids(s),
+        spc_set: spc,
+        free_dofs: s.n_free(),
+        newton_modes: ac.basis.len(),
+        elastic_residual_history: sol.newton.elastic_history.clone(),
+    }
+}
+
+/// The full-order trim of `case` at `speed` from `guess` (see [`trim_setup`]).
+pub fn full_trim_at(
+    case: &AeroelasticCase,
+    ac: &FullOrderAircraft,
+    speed: f64,
+    guess: [f64; 3],
+    progress: &dyn Progress,
+) -> anyhow::Result<FullTrimSolution> {
+    let setup = trim_setup(case, ac.structure, speed, guess)?;
+    Ok(full_trim(ac, setup, progress)?)
+}
+
+/// What the path reports of a ROM trim at `speed` (the quantities of the full order's [`FullTrimSolution::summary`]).
+pub fn rom_trim_summary(ac: &Aircraft<'_>, sol: &TrimSolution, tips: &[usize]) -> PathSummary {
+    let s = &sol.point.state;
+    let gravity_b = s.rot_g_from_b.inverse() * ac.body.gravity_g;
+    crate::aeroelastic::steady::path_summary(ac, &sol.point, tips, -s.velocity_b, gravity_b)
 }

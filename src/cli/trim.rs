@@ -4,8 +4,9 @@
 //! aeroelastic equilibrium and, with a `[time]` table, its time response from a perturbation. Each solution's
 //! stall check (`aeroelastic::stall`) goes into its report and one line per stalled surface onto stderr; the sweep
 //! reports the lowest speed that trims without stall. `--structure full` solves a clamped wing on the deck's
-//! corotational structure (continuation in the dynamic pressure); `--compare-full` solves it with both and writes
-//! compare.json and compare.csv.
+//! corotational structure (continuation in the dynamic pressure), or trims a free aircraft on it (held at the
+//! grid its SPC set fixes; no speed sweep); `--compare-full` solves it with both and writes compare.json and
+//! compare.csv.
 
 use crate::aeroelastic::stall::StallReport;
 use crate::app::aeroelastic_case::{AeroelasticCase, StructureKind};
@@ -49,7 +50,8 @@ pub struct TrimArgs {
     #[arg(long)]
     pub structure: Option<String>,
     /// Solve a clamped case with the ROM and the full-order structure, at the target and at the speeds of
-    /// `--speeds` (else the points of the full order's continuation); writes compare.json and compare.csv.
+    /// `--speeds` (else the points of the full order's continuation), or trim a free aircraft with both at the
+    /// case's speed; writes compare.json and compare.csv.
     #[arg(long)]
     pub compare_full: bool,
     /// Speeds of `--compare-full` [m/s] as A:B:STEP.
@@ -81,12 +83,6 @@ fn parse_speeds(text: &str) -> anyhow::Result<Vec<f64>> {
 fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> anyhow::Result<()> {
     use crate::aeroelastic::continuation::PathSummary;
     use crate::app::full_order_run as fo;
-    if !case.clamped {
-        anyhow::bail!(
-            "the full-order solve is available for clamped cases (flight.clamped = true); the free aircraft's \
-             full-order trim is not implemented"
-        );
-    }
     let rom = case.read_rom();
     let rom = match (rom, args.compare_full || case.decks.is_empty()) {
         (Ok(r), _) => Some(r),
@@ -112,6 +108,9 @@ fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> anyhow::Resu
         s.n_free(),
         ac.basis.names.join(", ")
     ));
+    if !case.clamped {
+        return run_full_trim(args, case, out, rom.as_ref(), &ac, spc);
+    }
     let pb = bar("full-order continuation {bar:30} {pos} points {elapsed_precise} {msg}");
     let (path, sol) = fo::full_clamped_path(&ac, fo::clamped_setup(case, &s), &pb)?;
     pb.finish_and_clear();
@@ -258,6 +257,136 @@ fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> anyhow::Resu
                     .map_or(String::new(), |e| format!("  ROM failed: {e}"))
             );
         }
+    }
+    Ok(())
+}
+
+/// `--structure full` and `--compare-full` on a free aircraft's trim case: the full-order trim at the case's
+/// speed (trim.json with the structure's fields, trim_path.csv, trim_lattice.vtk, trim_structure.vtk) and, with
+/// `--compare-full`, the ROM's trim beside it (compare.json, compare.csv).
+fn run_full_trim(
+    args: &TrimArgs,
+    case: &AeroelasticCase,
+    out: &Path,
+    rom: Option<&crate::rom::model::ReducedModel>,
+    ac: &crate::aeroelastic::full_order::FullOrderAircraft,
+    spc: u32,
+) -> anyhow::Result<()> {
+    use crate::app::full_order_run as fo;
+    if args.speeds.is_some() {
+        anyhow::bail!("--speeds is for a clamped case's --compare-full (a trim compares at the case's speed)");
+    }
+    let t = case
+        .trim
+        .as_ref()
+        .context("the case has no [trim] table (and is not clamped)")?;
+    let s = ac.structure;
+    let pb = bar("full-order trim {bar:30} {pos}/{len} {elapsed_precise}");
+    let sol = fo::full_trim_at(case, ac, case.speed_m_s, t.guess, &pb)?;
+    pb.finish_and_clear();
+    let rep = fo::full_trim_report(case, ac, &sol, case.speed_m_s, spc);
+    write_json(&out.join("trim.json"), &rep)?;
+    write_path(out, "trim", &rep.trim.path)?;
+    let snap = crate::app::aero_run::Snapshot {
+        step: 0,
+        surfaces: sol.point.lattice.surfaces.surfaces.clone(),
+        gamma: sol.point.panel.gamma.clone(),
+        wakes: vec![],
+    };
+    write_atomic(
+        &out.join("trim_lattice.vtk"),
+        crate::app::aero_vtk::snapshot_vtk(&snap, &case.title).as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("trim_structure.vtk"),
+        fo::full_structure_vtk(&case.title, s, &sol.state).as_bytes(),
+    )?;
+    if !args.json {
+        suspend(|| {
+            println!(
+                "full-order structure held at grid {:?} (SPC set {spc}, {} free DOFs)",
+                rep.reference_grids, rep.free_dofs
+            );
+            print_trim(&rep.trim);
+        });
+    }
+    note_stall("", &rep.trim.stall);
+    if !args.compare_full {
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&rep)?);
+        }
+        return Ok(());
+    }
+    let rom = rom.context("--compare-full needs the ROM")?;
+    let rac = case.aircraft(rom)?;
+    let pb = bar("ROM trim Newton {bar:30} {pos}/{len} {elapsed_precise}");
+    let r = trim_at(case, &rac, case.speed_m_s, t.guess, &pb);
+    pb.finish_and_clear();
+    let tips = crate::app::aeroelastic_run::tip_grids(case, rom);
+    let total = |v: &mut dyn Iterator<Item = f64>| v.sum::<f64>();
+    let full_trim = [
+        sol.alpha_rad.to_degrees(),
+        sol.elevator_rad.to_degrees(),
+        total(&mut sol.motor_thrust_n.iter().copied()),
+    ];
+    let (summary, rom_trim) = match &r {
+        Ok((rs, _)) => (
+            Ok(fo::rom_trim_summary(&rac, rs, &tips)),
+            Some([
+                rs.alpha_rad.to_degrees(),
+                rs.elevator_rad.to_degrees(),
+                total(&mut rs.point.thrust_n.iter().copied()),
+            ]),
+        ),
+        Err(e) => (Err(e.to_string()), None),
+    };
+    let rows =
+        vec![fo::compare_row(case.speed_m_s, summary, sol.summary.clone()).with_trim(rom_trim, full_trim)];
+    write_json(&out.join("compare.json"), &rows)?;
+    write_atomic(&out.join("compare.csv"), fo::compare_csv(&rows).as_bytes())?;
+    if args.json {
+        let doc = serde_json::json!({ "trim": rep, "compare": rows });
+        println!("{}", serde_json::to_string_pretty(&doc)?);
+        return Ok(());
+    }
+    let row = &rows[0];
+    let nan = [f64::NAN; 3];
+    let (a, b, d) = (
+        row.rom_trim.unwrap_or(nan),
+        full_trim,
+        row.trim_difference.unwrap_or(nan),
+    );
+    println!("\nROM against full order at {:.3} m/s (differences ROM - full):", case.speed_m_s);
+    println!("  alpha      ROM {:>9.4} deg  full {:>9.4} deg  diff {:>8.4} deg", a[0], b[0], d[0]);
+    println!("  elevator   ROM {:>9.4} deg  full {:>9.4} deg  diff {:>8.4} deg", a[1], b[1], d[1]);
+    println!("  thrust     ROM {:>9.4} N    full {:>9.4} N    diff {:>8.3} %", a[2], b[2], d[2]);
+    for (k, f) in row.full.tip_deflection_m.iter().enumerate() {
+        let rz = row.rom.as_ref().map_or(f64::NAN, |p| p.tip_deflection_m[k]);
+        let rt = row.rom.as_ref().map_or(f64::NAN, |p| p.tip_twist_deg[k]);
+        println!(
+            "  tip {}     ROM {:>9.5} m    full {:>9.5} m    diff {:>8.3} %; twist ROM {:.4} deg, full {:.4} deg",
+            k + 1,
+            rz,
+            f,
+            row.tip_deflection_difference_percent[k],
+            rt,
+            row.full.tip_twist_deg[k]
+        );
+    }
+    let (rl, rb) = row
+        .rom
+        .as_ref()
+        .map_or((f64::NAN, f64::NAN), |p| (p.lift_n, p.root_bending_n_m));
+    println!(
+        "  lift       ROM {rl:>9.3} N    full {:>9.3} N    diff {:>8.3} %",
+        row.full.lift_n, row.lift_difference_percent
+    );
+    println!(
+        "  root bending (half aircraft y > 0) ROM {rb:.3} N m, full {:.3} N m, diff {:.3} %",
+        row.full.root_bending_n_m, row.root_bending_difference_percent
+    );
+    if let Some(e) = &row.rom_error {
+        println!("  ROM failed: {e}");
     }
     Ok(())
 }

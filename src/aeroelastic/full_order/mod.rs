@@ -6,14 +6,20 @@
 //! * [`aircraft`]: the full-order aircraft (structure, lattice, polars, air, gravity, the modal basis of the
 //!   aerodynamic stiffness) and its steady lattice evaluation;
 //! * [`clamped`]: the static aeroelastic equilibrium of a clamped wing by Newton with the aerodynamic stiffness in
-//!   the modal basis, and its continuation in the dynamic pressure.
+//!   the modal basis, and its continuation in the dynamic pressure;
+//! * [`trim`]: the free aircraft's trim in level flight, the structure held at its reference grid, the three trim
+//!   unknowns bordered onto the clamped solve's Newton, and its continuation in the load factor.
 //!
 //! Frames: body `b` = the deck's basic frame; SI units, radians.
 
 pub mod aircraft;
 pub mod clamped;
 pub mod riding;
+pub mod trim;
 
 pub use aircraft::{FullOrderAircraft, FullPoint, ModalBasis};
 pub use clamped::{FullClamped, FullClampedSetup, FullNewtonReport, FullSolution};
 pub use riding::{RidingLattice, RidingState};
+pub use trim::{
+    FullTrim, FullTrimNewtonReport, FullTrimSetup, FullTrimSolution, FullTrimState, full_trim,
+};
