@@ -559,3 +559,41 @@ pub fn rom_trim_summary(ac: &Aircraft<'_>, sol: &TrimSolution, tips: &[usize]) -
     let gravity_b = s.rot_g_from_b.inverse() * ac.body.gravity_g;
     crate::aeroelastic::steady::path_summary(ac, &sol.point, tips, -s.velocity_b, gravity_b)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn summary(tip: f64, lift: f64) -> PathSummary {
+        PathSummary {
+            tip_deflection_m: vec![tip],
+            tip_twist_deg: vec![-0.5],
+            lift_n: lift,
+            root_bending_n_m: 2.0,
+        }
+    }
+
+    /// A trim's row carries both trims and their differences (thrust in % of the full order's), and its CSV the
+    /// nine trim columns; a clamped comparison's CSV keeps the thirteen columns.
+    #[test]
+    fn trim_rows_carry_the_trim_unknowns() {
+        let row = compare_row(16.0, Ok(summary(0.099, 101.0)), summary(0.1, 100.0))
+            .with_trim(Some([0.7, 2.5, 4.04]), [0.72, 2.45, 4.0]);
+        let d = row.trim_difference.unwrap();
+        // differences of numbers of a few units: rounding near 1e-15
+        assert!((d[0] + 0.02).abs() < 1e-12 && (d[1] - 0.05).abs() < 1e-12);
+        assert!((d[2] - 1.0).abs() < 1e-12, "{}", d[2]);
+        assert!((row.tip_deflection_difference_percent[0] + 1.0).abs() < 1e-9);
+        let csv = compare_csv(std::slice::from_ref(&row));
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines[0].split(',').count(), 22);
+        assert_eq!(lines[1].split(',').count(), 22);
+        assert!(lines[0].ends_with("rom_thrust_n,full_thrust_n,thrust_diff_pct"));
+        let failed = compare_row(16.0, Err("no".into()), summary(0.1, 100.0))
+            .with_trim(None, [0.72, 2.45, 4.0]);
+        assert!(failed.rom_trim.is_none() && failed.trim_difference.unwrap()[0].is_nan());
+        let clamped = compare_row(16.0, Ok(summary(0.099, 101.0)), summary(0.1, 100.0));
+        let csv = compare_csv(&[clamped]);
+        assert!(csv.lines().all(|l| l.split(',').count() == 13));
+    }
+}

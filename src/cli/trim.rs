@@ -274,7 +274,9 @@ fn run_full_trim(
 ) -> anyhow::Result<()> {
     use crate::app::full_order_run as fo;
     if args.speeds.is_some() {
-        anyhow::bail!("--speeds is for a clamped case's --compare-full (a trim compares at the case's speed)");
+        anyhow::bail!(
+            "--speeds is for a clamped case's --compare-full (a trim compares at the case's speed)"
+        );
     }
     let t = case
         .trim
@@ -340,8 +342,10 @@ fn run_full_trim(
         ),
         Err(e) => (Err(e.to_string()), None),
     };
-    let rows =
-        vec![fo::compare_row(case.speed_m_s, summary, sol.summary.clone()).with_trim(rom_trim, full_trim)];
+    let rows = vec![
+        fo::compare_row(case.speed_m_s, summary, sol.summary.clone())
+            .with_trim(rom_trim, full_trim),
+    ];
     write_json(&out.join("compare.json"), &rows)?;
     write_atomic(&out.join("compare.csv"), fo::compare_csv(&rows).as_bytes())?;
     if args.json {
@@ -356,10 +360,22 @@ fn run_full_trim(
         full_trim,
         row.trim_difference.unwrap_or(nan),
     );
-    println!("\nROM against full order at {:.3} m/s (differences ROM - full):", case.speed_m_s);
-    println!("  alpha      ROM {:>9.4} deg  full {:>9.4} deg  diff {:>8.4} deg", a[0], b[0], d[0]);
-    println!("  elevator   ROM {:>9.4} deg  full {:>9.4} deg  diff {:>8.4} deg", a[1], b[1], d[1]);
-    println!("  thrust     ROM {:>9.4} N    full {:>9.4} N    diff {:>8.3} %", a[2], b[2], d[2]);
+    println!(
+        "\nROM against full order at {:.3} m/s (differences ROM - full):",
+        case.speed_m_s
+    );
+    println!(
+        "  alpha      ROM {:>9.4} deg  full {:>9.4} deg  diff {:>8.4} deg",
+        a[0], b[0], d[0]
+    );
+    println!(
+        "  elevator   ROM {:>9.4} deg  full {:>9.4} deg  diff {:>8.4} deg",
+        a[1], b[1], d[1]
+    );
+    println!(
+        "  thrust     ROM {:>9.4} N    full {:>9.4} N    diff {:>8.3} %",
+        a[2], b[2], d[2]
+    );
     for (k, f) in row.full.tip_deflection_m.iter().enumerate() {
         let rz = row.rom.as_ref().map_or(f64::NAN, |p| p.tip_deflection_m[k]);
         let rt = row.rom.as_ref().map_or(f64::NAN, |p| p.tip_twist_deg[k]);

@@ -506,7 +506,8 @@ impl<'a, 's, 'm> FullTrim<'a, 's, 'm> {
             // F_q and C_q by differences along the modes
             let mut fq = vec![0.0; n * m];
             let mut cq = Mat::<f64>::zeros(3, m);
-            for j in 0..m {
+            // (at lambda = 0 the structure carries no load: the columns do not enter the step)
+            for j in (0..m).filter(|_| lambda > 0.0) {
                 let h = self.ac.basis.steps[j];
                 let mut sj = state.clone();
                 sj.apply_increment(s, &self.ac.basis.mode(j, h), length);
@@ -588,9 +589,7 @@ impl<'a, 's, 'm> FullTrim<'a, 's, 'm> {
                 (0..n)
                     .map(|i| {
                         rhs[col * n + i]
-                            + (0..m)
-                                .map(|bb| rhs[(1 + bb) * n + i] * a[bb])
-                                .sum::<f64>()
+                            + (0..m).map(|bb| rhs[(1 + bb) * n + i] * a[bb]).sum::<f64>()
                     })
                     .collect()
             };
@@ -633,7 +632,11 @@ impl<'a, 's, 'm> FullTrim<'a, 's, 'm> {
                 let mut trial = state.clone();
                 let dx: Vec<f64> = du.iter().map(|v| v * step).collect();
                 trial.apply_increment(s, &dx, length);
-                let pt = [p[0] + step * dp[0], p[1] + step * dp[1], p[2] + step * dp[2]];
+                let pt = [
+                    p[0] + step * dp[0],
+                    p[1] + step * dp[1],
+                    p[2] + step * dp[2],
+                ];
                 evaluations += 1;
                 match self.eval(&trial, &pt, lambda, true) {
                     Ok(et) if et.r.iter().all(|v| v.is_finite()) => {
@@ -677,7 +680,13 @@ impl<'a, 's, 'm> FullTrim<'a, 's, 'm> {
         let sol = state.solution(s);
         let mut bending = 0.0;
         let mut at = 0;
-        for g in p.lattice.surfaces.surfaces.iter().take(self.ac.lattice.len()) {
+        for g in p
+            .lattice
+            .surfaces
+            .surfaces
+            .iter()
+            .take(self.ac.lattice.len())
+        {
             for (x, f) in g.corners.iter().zip(&p.corner_force[at..]) {
                 if x.y > 0.0 {
                     bending += x.cross(f).x;
@@ -798,6 +807,9 @@ pub fn full_trim(
     let t0 = std::time::Instant::now();
     let options = setup.continuation;
     let mut problem = FullTrim::new(ac, setup)?;
+    // the rigid trim first (lambda 0, the structure undeformed): the path's start, and the flexible trim's guess
+    let rigid = problem.newton(0.0, &problem.unloaded(), progress)?;
+    problem.setup.guess = rigid.state.trim;
     let path = follow(&mut problem, options, progress)?;
     let sol = problem
         .last
