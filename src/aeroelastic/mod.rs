@@ -1,8 +1,9 @@
 //! The aeroelastic model: the reduced-order model's flexible aircraft (`flight`) and the vortex lattice (`aero`)
 //! joined through rigid bars, with thrust, structural damping, the static aeroelastic solve of a clamped wing
-//! (`steady`, by continuation: `continuation`), the trim of the free aircraft (`steady`), the clamped wing on the
-//! deck's corotational finite-element structure (`full_order`), the coupled time loop (`time_loop`) and the stall
-//! check of a solution's strips against their polars (`stall`: flagged, not modelled).
+//! (`steady`, by continuation: `continuation`), the trim of the free aircraft (`steady`), the clamped wing and the
+//! free aircraft's trim on the deck's corotational finite-element structure (`full_order`), the coupled time loop
+//! (`time_loop`) and the stall check of a solution's strips against their polars (`stall`: flagged, not
+//! modelled).
 //!
 //! Inputs are plain typed values (a ROM, surface specs with their carrying grids, motors, air); progress goes
 //! through [`crate::progress::Progress`]; case files, reports and output files belong to the application layer.

@@ -16,8 +16,11 @@
 //! reactions of the reference grid, c = the net external force Fx, Fz and pitching moment My about the body origin,
 //! all loads at the deformed positions, unscaled (the ROM's body-force and pitching-moment residuals). At lambda =
 //! 0 the structure stays undeformed and the trim is the rigid aircraft's; at lambda = 1 the flexible aircraft's.
-//! The continuation (`continuation::follow` with [`ContinuationOptions::trim`]) tries the target first and cuts
-//! back toward the rigid trim where Newton fails, as the ROM's trim does.
+//! [`full_trim`] solves the rigid trim first (lambda = 0, from the setup's guess) and starts the continuation
+//! (`continuation::follow` with [`ContinuationOptions::trim`]: the target first, cut back toward the rigid trim
+//! where Newton fails, as the ROM's trim does) from its alpha, elevator and thrust: on the X-HALE the difference
+//! Jacobian at alpha = elevator = 0 is 200 times the one a step away (the lift), and the first flexible step from
+//! there diverges.
 //!
 //! Newton: the bordered system
 //!   [ A  B ] [du]     [r]       A = K_T - lambda F_q W^T (the clamped solve's Woodbury matrix, W = M Phi),
@@ -26,7 +29,8 @@
 //! solved with one sparse factorization of K_T on the columns [-r | F_q | B]: A^-1 v = z + Y S^-1 W^T z with
 //! z = K_T^-1 v, Y = K_T^-1 lambda F_q, S = I - W^T Y; then the 3 x 3 Schur complement D - C A^-1 B gives dp and
 //! du = A^-1 (-r) - A^-1 B dp. The aerodynamic stiffness and the reactions' dependence on u outside the modal basis
-//! are left out of the Jacobian (they converge as a fixed point, as in the clamped solve). Full steps, halved only
+//! are left out of the Jacobian (they converge as a fixed point, as in the clamped solve: on the X-HALE at 16 m/s
+//! by about 0.3 per iteration with 12 modes, 0.64 with 6, so give it 12 or more). Full steps, halved only
 //! when a beam fails. Converged when |r| <= tolerance |f_ext| (or |r| stalls below the beams' rounding floor) and
 //! every trim residual is below `trim_tolerance` of its scale (weight, weight x largest chord).
 //! Frames: body `b` = the deck's basic frame; SI units, radians.
