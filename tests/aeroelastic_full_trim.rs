@@ -32,10 +32,9 @@ mod rom_common;
 /// Modes of the ROM (as `tests/aeroelastic_xhale.rs`: the first bending, torsion and in-plane pairs).
 const ROM_MODES: usize = 6;
 
-/// Modes of the full-order Newton's aerodynamic stiffness. The equilibrium does not depend on them, the
-/// convergence does: the aerodynamic stiffness outside the basis converges as a fixed point, at about a factor
-/// 0.64 per iteration with 6 modes (30 iterations do not reach 1e-8) and 0.3 with 12 (19 iterations).
-const NEWTON_MODES: usize = 12;
+/// Modes of the full-order Newton's aerodynamic stiffness: the CLI's default for a trim (the equilibrium does not
+/// depend on them, the convergence does).
+const NEWTON_MODES: usize = flexrom::app::full_order_run::TRIM_NEWTON_MODES;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

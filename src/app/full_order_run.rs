@@ -429,6 +429,11 @@ pub fn full_motors(case: &AeroelasticCase, s: &Structure) -> Result<Vec<Motor>, 
         .collect()
 }
 
+/// The fewest modes of the full-order trim's Newton basis by default: the aerodynamic stiffness outside the basis
+/// converges as a fixed point, on the X-HALE at 16 m/s by about 0.64 per iteration with 6 modes (30 iterations do
+/// not reach 1e-8 and the continuation stalls at load factor 0.95) and 0.3 with 12 (19 iterations).
+pub const TRIM_NEWTON_MODES: usize = 12;
+
 /// The full-order trim setup of `case` at `speed` [m/s] from `guess` (alpha, elevator [rad], thrust [N]): the
 /// case's elevator, motors and thrust shares, its trim tolerance on the trim residuals and 1e-8 of the load norm
 /// on the elastic equations (as [`clamped_setup`]), 30 iterations per continuation step, the ROM trim's

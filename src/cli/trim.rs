@@ -57,7 +57,8 @@ pub struct TrimArgs {
     /// Speeds of `--compare-full` [m/s] as A:B:STEP.
     #[arg(long)]
     pub speeds: Option<String>,
-    /// Modes of the full-order Newton's aerodynamic stiffness (default: the ROM's mode count, else 6).
+    /// Modes of the full-order Newton's aerodynamic stiffness (default: the ROM's mode count, else 6; for a
+    /// free aircraft's trim at least 12).
     #[arg(long)]
     pub modes: Option<usize>,
 }
@@ -93,10 +94,14 @@ fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> anyhow::Resu
     let spc = fo::spc_of(case, rom.as_ref())?;
     let model = fo::load_model(case, &decks)?;
     let s = fo::clamped_structure(case, &model, spc)?;
-    let m = args
-        .modes
-        .or_else(|| rom.as_ref().map(|r| r.m()))
-        .unwrap_or(6);
+    let m = args.modes.unwrap_or_else(|| {
+        let m = rom.as_ref().map_or(6, |r| r.m());
+        if case.clamped {
+            m
+        } else {
+            m.max(fo::TRIM_NEWTON_MODES)
+        }
+    });
     let ac = fo::full_order_aircraft(case, &s, m)?;
     crate::app::progress::note(&format!(
         "full-order structure: {} (SPC set {spc}, {} free DOFs), Newton basis of {m} modes: {}",
