@@ -268,11 +268,15 @@ pub fn flight_modes(roots: &[Root], coordinates: &[Coordinate]) -> Vec<Option<St
             .map(|(v, _)| v)
             .sum()
     };
+    let contents: Vec<Vec<f64>> = roots
+        .iter()
+        .map(|r| content(&r.shape, coordinates))
+        .collect();
     let kinds: Vec<Option<(bool, bool)>> = roots
         .iter()
-        .map(|r| {
-            let c = content(&r.shape, coordinates);
-            let (long, lat) = (share(&c, Some(true)), share(&c, Some(false)));
+        .zip(&contents)
+        .map(|(r, c)| {
+            let (long, lat) = (share(c, Some(true)), share(c, Some(false)));
             if long + lat < 0.5 {
                 return None;
             }
@@ -281,13 +285,27 @@ pub fn flight_modes(roots: &[Root], coordinates: &[Coordinate]) -> Vec<Option<St
         })
         .collect();
     let mut out = vec![None; roots.len()];
-    // longitudinal oscillations by frequency
+    // longitudinal oscillations: the slowest is the phugoid, the most rigid of the others the short period, the
+    // rest rigid-body motions coupled with the structure's (a body-freedom mode)
     let mut long_osc: Vec<usize> = (0..roots.len())
         .filter(|&k| kinds[k] == Some((true, true)))
         .collect();
     long_osc.sort_by(|a, b| roots[*a].s.im.abs().total_cmp(&roots[*b].s.im.abs()));
-    for (n, &k) in long_osc.iter().enumerate() {
-        out[k] = Some(if n == 0 { "phugoid" } else { "short period" }.to_string());
+    if let Some((&first, rest)) = long_osc.split_first() {
+        out[first] = Some("phugoid".to_string());
+        let sp = rest.iter().copied().max_by(|a, b| {
+            share(&contents[*a], Some(true)).total_cmp(&share(&contents[*b], Some(true)))
+        });
+        for &k in rest {
+            out[k] = Some(
+                if Some(k) == sp {
+                    "short period"
+                } else {
+                    "rigid-elastic (body freedom)"
+                }
+                .to_string(),
+            );
+        }
     }
     for k in 0..roots.len() {
         match kinds[k] {
@@ -295,6 +313,14 @@ pub fn flight_modes(roots: &[Root], coordinates: &[Coordinate]) -> Vec<Option<St
             Some((false, true)) => out[k] = Some("Dutch roll".into()),
             _ => {}
         }
+    }
+    // lateral oscillations beyond the Dutch roll's: the slowest is the Dutch roll
+    let mut lat_osc: Vec<usize> = (0..roots.len())
+        .filter(|&k| kinds[k] == Some((false, true)))
+        .collect();
+    lat_osc.sort_by(|a, b| roots[*a].s.im.abs().total_cmp(&roots[*b].s.im.abs()));
+    for &k in lat_osc.iter().skip(1) {
+        out[k] = Some("rigid-elastic (lateral)".into());
     }
     let mut lat_real: Vec<usize> = (0..roots.len())
         .filter(|&k| kinds[k] == Some((false, false)))
