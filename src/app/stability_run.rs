@@ -14,7 +14,7 @@ use crate::output::write_atomic;
 use crate::progress::Silent;
 use crate::rom::model::ReducedModel;
 use crate::stability::Linearized;
-use crate::stability::sweep::{StabilityReport, report, sweep};
+use crate::stability::sweep::{FailedSpeed, Onset, StabilityReport, report, sweep};
 use std::path::Path;
 
 /// Why a stability run failed.
@@ -118,28 +118,42 @@ pub fn stability(
     speeds: &[f64],
 ) -> Result<StabilityReport, StabilityError> {
     let t0 = std::time::Instant::now();
-    let failed = std::sync::Mutex::new(None);
-    let roots = sweep(speeds, |u| {
-        linearize_at(case, rom, u).map_err(|e| {
-            let msg = e.to_string();
-            failed.lock().map(|mut f| *f = Some(e)).ok();
-            AeroelasticError::Input(msg)
-        })
-    });
-    let roots = match roots {
-        Ok(r) => r,
-        Err(e) => {
-            return Err(failed
-                .into_inner()
-                .ok()
-                .flatten()
-                .unwrap_or(StabilityError::Speed {
-                    speed_m_s: f64::NAN,
-                    source: e,
-                }));
+    let (roots, failed) = sweep(speeds, |u| linearize_at(case, rom, u));
+    let mut failed = failed;
+    if roots.is_empty() && !failed.is_empty() {
+        // nothing to report: the first speed's error says why
+        return Err(failed.swap_remove(0).1);
+    }
+    let mut r = report(&case.title, &roots, t0.elapsed().as_secs_f64());
+    for (u, e) in failed {
+        if let StabilityError::Speed {
+            source:
+                AeroelasticError::StaticDivergence {
+                    speed_m_s,
+                    mode_shape_summary,
+                    ..
+                },
+            ..
+        } = &e
+            && !r
+                .onsets
+                .iter()
+                .any(|o| o.kind == "divergence (equilibrium)")
+        {
+            r.onsets.push(Onset {
+                kind: "divergence (equilibrium)".into(),
+                branch: "static aeroelastic continuation".into(),
+                speed_m_s: *speed_m_s,
+                frequency_rad_s: 0.0,
+                label: mode_shape_summary.clone(),
+            });
         }
-    };
-    Ok(report(&case.title, &roots, t0.elapsed().as_secs_f64()))
+        r.failed_speeds.push(FailedSpeed {
+            speed_m_s: u,
+            message: e.to_string(),
+        });
+    }
+    Ok(r)
 }
 
 /// The CSV of a report: one row per branch and speed.

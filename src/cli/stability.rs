@@ -71,6 +71,12 @@ pub fn run(args: &StabilityArgs) -> anyhow::Result<()> {
                 speeds[speeds.len() - 1]
             );
         }
+        for f in &r.failed_speeds {
+            eprintln!(
+                "warning: no equilibrium at {:.2} m/s: {}",
+                f.speed_m_s, f.message
+            );
+        }
         for o in &r.onsets {
             println!(
                 "{} near U = {:.3} m/s ({:.3} rad/s): {} [{}]",

@@ -5,7 +5,6 @@
 //! flutter where a branch of nonzero frequency starts to grow, divergence where the static aeroelastic stiffness
 //! (the lowest eigenvalue mu of K_T^-1 (K_T - G(0)), 1 without air) passes zero. Units: m/s, rad/s, Hz.
 
-use crate::aeroelastic::AeroelasticError;
 use crate::stability::linearized::{Coordinate, Linearized, StateLayout};
 use crate::stability::roots::{Root, mac, root_near};
 use faer::linalg::solvers::Solve;
@@ -62,6 +61,15 @@ pub struct Onset {
     pub label: String,
 }
 
+/// A speed of the sweep without an equilibrium.
+#[derive(Debug, Clone, Serialize)]
+pub struct FailedSpeed {
+    /// Speed [m/s].
+    pub speed_m_s: f64,
+    /// Why.
+    pub message: String,
+}
+
 /// The static stiffness at one speed.
 #[derive(Debug, Clone, Serialize)]
 pub struct StaticStiffness {
@@ -84,6 +92,9 @@ pub struct StabilityReport {
     pub static_stiffness: Vec<StaticStiffness>,
     /// Flutter and divergence onsets found between the speeds.
     pub onsets: Vec<Onset>,
+    /// Speeds [m/s] without an equilibrium to linearize about, and why (a static divergence, a ROM driven beyond
+    /// its range, a trim that does not converge).
+    pub failed_speeds: Vec<FailedSpeed>,
     /// Wall time [s] in total and per speed (equilibrium, linearization, roots).
     pub seconds: f64,
     pub seconds_per_speed: Vec<f64>,
@@ -178,21 +189,35 @@ pub fn static_stiffness(w: &Linearized) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-/// The roots at every speed of `speeds` (ascending), `linearize` giving the linearized wing at a speed: the
-/// linearizations in parallel, then the branches continued from speed to speed (see the module docs).
-pub fn sweep<F>(speeds: &[f64], linearize: F) -> Result<Vec<SpeedRoots>, AeroelasticError>
+/// The roots at every speed of `speeds` (ascending), `linearize` giving the linearized system at a speed: the
+/// linearizations in parallel, then the branches continued from speed to speed over the speeds whose
+/// linearization succeeded (see the module docs); the others returned with their errors.
+pub fn sweep<F, E>(speeds: &[f64], linearize: F) -> (Vec<SpeedRoots>, Vec<(f64, E)>)
 where
-    F: Fn(f64) -> Result<Linearized, AeroelasticError> + Sync,
+    F: Fn(f64) -> Result<Linearized, E> + Sync,
+    E: Send,
 {
-    let wings: Vec<(Linearized, f64)> = speeds
+    let all: Vec<(f64, Result<(Linearized, f64), E>)> = speeds
         .par_iter()
         .with_max_len(1)
         .map(|&u| {
             let t0 = std::time::Instant::now();
-            let w = linearize(u)?;
-            Ok((w, t0.elapsed().as_secs_f64()))
+            (u, linearize(u).map(|w| (w, t0.elapsed().as_secs_f64())))
         })
-        .collect::<Result<_, AeroelasticError>>()?;
+        .collect();
+    let mut failed = Vec::new();
+    let mut kept = Vec::new();
+    let mut wings: Vec<(Linearized, f64)> = Vec::new();
+    for (u, r) in all {
+        match r {
+            Ok(w) => {
+                kept.push(u);
+                wings.push(w);
+            }
+            Err(e) => failed.push((u, e)),
+        }
+    }
+    let speeds = &kept[..];
     let mut out: Vec<SpeedRoots> = Vec::with_capacity(wings.len());
     for (k, (w, secs)) in wings.iter().enumerate() {
         let t0 = std::time::Instant::now();
@@ -226,7 +251,7 @@ where
             seconds: secs + t0.elapsed().as_secs_f64(),
         });
     }
-    Ok(out)
+    (out, failed)
 }
 
 /// Share of each coordinate in the energy of `shape`.
@@ -469,6 +494,7 @@ pub fn report(title: &str, roots: &[SpeedRoots], seconds: f64) -> StabilityRepor
         branches,
         static_stiffness: stiff,
         onsets,
+        failed_speeds: Vec::new(),
         seconds,
         seconds_per_speed: roots.iter().map(|r| r.seconds).collect(),
     }
