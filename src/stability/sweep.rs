@@ -141,10 +141,14 @@ pub fn roots_of(w: &Linearized) -> Vec<Root> {
         .par_iter()
         .map(|(s, shape)| {
             let r = root_near(w, *s, Some(shape), TOLERANCE, MAX_ITERATIONS);
-            // a root that left its start's shape jumped to another branch: a heavily damped start (a roll
-            // subsidence at -8 1/s) weighs the wake shed long ago by z^-r = e^(-s r dt), hundreds of times, and
-            // the fixed point runs off; such a branch keeps its quasi-steady root, marked unconverged
-            if mac(&pick(&r.shape), &pick(shape)) < 0.5 {
+            // a free aircraft's real root that left its start's shape jumped to another branch: a heavily damped
+            // start (a roll subsidence at -8 1/s) weighs the wake shed long ago by z^-r = e^(-s r dt), hundreds
+            // of times, and the fixed point runs off; such a branch keeps its quasi-steady root, marked
+            // unconverged (a clamped wing's branches start from the structure without air: their shapes change
+            // by the coupling the air brings, which is the point)
+            let free = matches!(w.layout, StateLayout::Free { .. });
+            let real_start = s.im.abs() <= 1e-6 * s.norm();
+            if free && real_start && mac(&pick(&r.shape), &pick(shape)) < 0.5 {
                 Root {
                     s: *s,
                     shape: shape.clone(),
