@@ -140,12 +140,15 @@ fn perturbed(layout: StateLayout, s0: &FlightState, dx: &[f64]) -> FlightState {
     s
 }
 
+/// A vector function of a state perturbation.
+type StateFunction<'a> = dyn Fn(&[f64]) -> Result<Vec<f64>, AeroelasticError> + Sync + 'a;
+
 /// Central differences of `f` (vector valued) along each state variable with steps `h`.
 fn differences(
     n: usize,
     h: &[f64],
     rows: usize,
-    f: &(dyn Fn(&[f64]) -> Result<Vec<f64>, AeroelasticError> + Sync),
+    f: &StateFunction<'_>,
 ) -> Result<Mat<f64>, AeroelasticError> {
     use rayon::prelude::*;
     let cols: Vec<Vec<f64>> = (0..n)

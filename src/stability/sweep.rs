@@ -201,7 +201,8 @@ where
     F: Fn(f64) -> Result<Linearized, E> + Sync,
     E: Send,
 {
-    let all: Vec<(f64, Result<(Linearized, f64), E>)> = speeds
+    type Timed<E> = (f64, Result<(Linearized, f64), E>);
+    let all: Vec<Timed<E>> = speeds
         .par_iter()
         .with_max_len(1)
         .map(|&u| {
