@@ -272,3 +272,38 @@ fn flutter_speed_falls_with_the_angle_of_attack() {
     // enough that the coupling the deflection brings, linear in it, moves them at first order)
     assert!((u[1] / u[0] - 1.0).abs() < 0.005, "{out:?}");
 }
+
+/// The ParaView animation of the flutter root: one period of frames, the wing moving (its tip corner's
+/// excursion over the period is nonzero and returns to the start after a period).
+#[test]
+fn flutter_mode_animation() {
+    use flexrom::app::stability_run::{ANIMATION_FRAMES, mode_animation};
+    let rom = rom();
+    let c = case(6);
+    let w = linearize_at(&c, &rom, 36.0).unwrap();
+    let roots = roots_of(&w);
+    let r = roots
+        .iter()
+        .min_by(|a, b| (a.s.im - 20.8).abs().total_cmp(&(b.s.im - 20.8).abs()))
+        .unwrap();
+    let frames = mode_animation(&c, &rom, &w, r).unwrap();
+    assert_eq!(frames.len(), ANIMATION_FRAMES);
+    // the z of the last point of the first surface (the tip trailing edge) in each frame
+    let tip_z = |f: &str| -> f64 {
+        let lines: Vec<&str> = f.lines().collect();
+        let at = lines.iter().position(|l| l.starts_with("POINTS")).unwrap();
+        let n: usize = lines[at]
+            .split_whitespace()
+            .nth(1)
+            .unwrap()
+            .parse()
+            .unwrap();
+        let last = lines[at + n / 2];
+        last.split_whitespace().nth(2).unwrap().parse().unwrap()
+    };
+    let z: Vec<f64> = frames.iter().map(|f| tip_z(f)).collect();
+    let range = z.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        - z.iter().cloned().fold(f64::INFINITY, f64::min);
+    println!("tip z over the period: {z:.4?}");
+    assert!(range > 1e-3, "the wing moves: {range}");
+}

@@ -156,6 +156,74 @@ pub fn stability(
     Ok(r)
 }
 
+/// Frames of [`mode_animation`] over one period.
+pub const ANIMATION_FRAMES: usize = 24;
+
+/// The lattice of `case` moving in the root `root` of the linearized system `w` over one period, as VTK text
+/// (one file per frame, [`ANIMATION_FRAMES`] frames, body frame): the modal coordinates and the body's attitude
+/// of Re(a x e^(i phi)) about the equilibrium, the amplitude a such that the largest modal increment is 20 % of
+/// its mode's fitted range (or the largest rotation 0.05 rad when the root is a rigid-body motion).
+pub fn mode_animation(
+    case: &AeroelasticCase,
+    rom: &ReducedModel,
+    w: &Linearized,
+    root: &crate::stability::roots::Root,
+) -> Result<Vec<String>, StabilityError> {
+    let mut c = case.clone();
+    c.set_speed(w.speed_m_s);
+    let ac = c.aircraft(rom)?;
+    let m = rom.m();
+    let (q1, th1) = w.displacement(&root.shape, 0.0);
+    let (q2, th2) = w.displacement(&root.shape, std::f64::consts::FRAC_PI_2);
+    // the largest excursion of each part over the period (the two quadratures bound it)
+    let modal = (0..m)
+        .map(|p| {
+            let d = (q1[p] - w.q0[p]).hypot(q2[p] - w.q0[p]);
+            d / rom
+                .fit
+                .q_scale
+                .get(p)
+                .copied()
+                .filter(|v| *v > 0.0)
+                .unwrap_or(1.0)
+        })
+        .fold(0.0_f64, f64::max);
+    let rot = th1.norm().max(th2.norm());
+    let a = if modal > 1e-12 {
+        0.2 / modal
+    } else {
+        0.05 / rot.max(1e-12)
+    };
+    let scaled: Vec<faer::c64> = root.shape.iter().map(|x| x * a).collect();
+    let title = format!(
+        "{}: root {:+.4} {:+.4}i 1/s at {:.2} m/s",
+        case.title, root.s.re, root.s.im, w.speed_m_s
+    );
+    Ok((0..ANIMATION_FRAMES)
+        .map(|k| {
+            let phi = 2.0 * std::f64::consts::PI * k as f64 / ANIMATION_FRAMES as f64;
+            let (q, th) = w.displacement(&scaled, phi);
+            let ls = ac.surfaces.state(&q, &vec![0.0; m], &w.deflection, &[]);
+            let r = crate::math::UnitQuaternion::from_scaled_axis(th);
+            let mut surfaces = ls.surfaces.surfaces;
+            for g in &mut surfaces {
+                for p in &mut g.corners {
+                    *p = r * *p;
+                }
+            }
+            crate::app::aero_vtk::snapshot_vtk(
+                &crate::app::aero_run::Snapshot {
+                    step: k,
+                    surfaces,
+                    gamma: Vec::new(),
+                    wakes: Vec::new(),
+                },
+                &title,
+            )
+        })
+        .collect())
+}
+
 /// The CSV of a report: one row per branch and speed.
 pub fn stability_csv(r: &StabilityReport) -> String {
     let mut s = String::from(

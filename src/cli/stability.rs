@@ -2,7 +2,7 @@
 //! clamped wing about its static aeroelastic equilibrium at each speed (see `app::stability_run`).
 
 use crate::app::aeroelastic_case::AeroelasticCase;
-use crate::app::stability_run::{stability, write_outputs};
+use crate::app::stability_run::{linearize_at, mode_animation, stability, write_outputs};
 use crate::cli::trim::{out_dir, parse_speeds};
 use std::path::PathBuf;
 
@@ -23,6 +23,13 @@ pub struct StabilityArgs {
     /// Print the report as JSON on stdout (and nothing else there).
     #[arg(long)]
     pub json: bool,
+    /// Write a ParaView animation (mode_B_NN.vtk, one period) of branch B (1-based, as the report numbers
+    /// them) at the last speed of the sweep, or at `--animate-speed`.
+    #[arg(long)]
+    pub animate: Option<usize>,
+    /// The speed [m/s] of `--animate` (default: the sweep's last speed that has an equilibrium).
+    #[arg(long)]
+    pub animate_speed: Option<f64>,
 }
 
 /// Run `flexrom stability`.
@@ -83,6 +90,44 @@ pub fn run(args: &StabilityArgs) -> anyhow::Result<()> {
                 o.kind, o.speed_m_s, o.frequency_rad_s, o.branch, o.label
             );
         }
+    }
+    if let Some(b) = args.animate {
+        let br = r.branches.get(b.wrapping_sub(1)).ok_or_else(|| {
+            anyhow::anyhow!(
+                "--animate {b}: the report has {} branches",
+                r.branches.len()
+            )
+        })?;
+        let u = args
+            .animate_speed
+            .or_else(|| br.points.last().map(|p| p.speed_m_s))
+            .ok_or_else(|| anyhow::anyhow!("--animate {b}: the branch has no point"))?;
+        let w = linearize_at(&case, &rom, u)?;
+        // the root of this branch at that speed: continued from the report's nearest point
+        let near = br
+            .points
+            .iter()
+            .min_by(|x, y| (x.speed_m_s - u).abs().total_cmp(&(y.speed_m_s - u).abs()))
+            .ok_or_else(|| anyhow::anyhow!("--animate {b}: the branch has no point"))?;
+        let guess = faer::c64::new(near.growth_rate_1_s, near.frequency_rad_s);
+        let root = crate::stability::roots::root_near(
+            &w,
+            guess,
+            None,
+            crate::stability::sweep::TOLERANCE,
+            crate::stability::sweep::MAX_ITERATIONS,
+        );
+        let frames = mode_animation(&case, &rom, &w, &root)?;
+        for (k, f) in frames.iter().enumerate() {
+            crate::output::write_atomic(&out.join(format!("mode_{b}_{k:02}.vtk")), f.as_bytes())?;
+        }
+        eprintln!(
+            "wrote {} frames of branch {b} at {u:.2} m/s (root {:+.4} {:+.4}i 1/s) to {}",
+            frames.len(),
+            root.s.re,
+            root.s.im,
+            out.display()
+        );
     }
     eprintln!(
         "{:.2} s ({:.2} s per speed on average); wrote {}",

@@ -71,6 +71,8 @@ pub struct Linearized {
     pub layout: StateLayout,
     /// The equilibrium's modal coordinates.
     pub q0: Vec<f64>,
+    /// The equilibrium's hinge deflections [rad].
+    pub deflection: Vec<f64>,
     /// A (n x n).
     pub a: Mat<f64>,
     /// B (n x generalized forces).
@@ -354,6 +356,7 @@ impl Linearized {
             dt_s: dt,
             layout,
             q0: s0.q.clone(),
+            deflection: point.deflection.clone(),
             a,
             b,
             stiffness,
@@ -369,6 +372,26 @@ impl Linearized {
                 sens,
             },
         })
+    }
+
+    /// The modal coordinates and the body's small rotation theta [rad] (zero for a clamped wing) of the real
+    /// motion Re(x e^(i phi)) of a state vector `x` about the equilibrium.
+    pub fn displacement(&self, x: &[c64], phi: f64) -> (Vec<f64>, Vec3) {
+        let e = c64::new(phi.cos(), phi.sin());
+        let re = |i: usize| (x[i] * e).re;
+        match self.layout {
+            StateLayout::Clamped { modes } => (
+                (0..modes).map(|p| self.q0[p] + re(p)).collect(),
+                Vec3::zeros(),
+            ),
+            StateLayout::Free { modes } => {
+                let mut q = self.q0.clone();
+                for p in 0..modes {
+                    q[p] += re(3 + p);
+                }
+                (q, Vec3::new(re(0), re(1), re(2)))
+            }
+        }
     }
 
     /// Number of state variables.
