@@ -15,8 +15,7 @@ use flexrom::app::aeroelastic_case::AeroelasticCase;
 use flexrom::app::aeroelastic_run::{clamped, time_run};
 use flexrom::flight::FlightState;
 use flexrom::math::Vec3;
-use flexrom::model::Model;
-use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
+use flexrom::rom::model::ReducedModel;
 use std::path::PathBuf;
 
 mod rom_common;
@@ -26,16 +25,7 @@ fn root() -> PathBuf {
 }
 
 fn rom() -> ReducedModel {
-    let path = root().join("bdf-examples/flight/patil_wing.bdf");
-    let deck = flexrom::bdf::parse_files(&[path]).unwrap();
-    let model = Model::from_deck(&deck).unwrap();
-    let c = rom_common::clamped(&model, 1, 5);
-    let w: Vec<f64> = c.modes.eigenvalues.iter().map(|l| l.sqrt()).collect();
-    println!("clamped frequencies [rad/s]: {w:.3?}");
-    let prov = Provenance::new(vec!["patil_wing.bdf".into()], Some(1), 16.0, 33);
-    let (rom, summary) = rom_common::fit(&c, prov, StiffnessForm::Energy);
-    assert!(summary.failures.is_empty(), "{:?}", summary.failures);
-    rom
+    rom_common::patil_wing()
 }
 
 fn case(name: &str) -> AeroelasticCase {

@@ -30,8 +30,7 @@ use flexrom::app::aeroelastic_case::AeroelasticCase;
 use flexrom::app::aeroelastic_run::{clamped, steady_dt};
 use flexrom::app::stability_run::{linearize_at, stability};
 use flexrom::flight::FlightState;
-use flexrom::model::Model;
-use flexrom::rom::model::{Provenance, ReducedModel, StiffnessForm};
+use flexrom::rom::model::ReducedModel;
 use flexrom::stability::sweep::roots_of;
 use std::path::PathBuf;
 
@@ -43,14 +42,7 @@ fn root() -> PathBuf {
 
 /// The 5-mode ROM of the Patil wing (flap 1-2, torsion, in-plane, flap 3) of `tests/aeroelastic_patil.rs`.
 fn rom() -> ReducedModel {
-    let path = root().join("bdf-examples/flight/patil_wing.bdf");
-    let deck = flexrom::bdf::parse_files(&[path]).unwrap();
-    let model = Model::from_deck(&deck).unwrap();
-    let c = rom_common::clamped(&model, 1, 5);
-    let prov = Provenance::new(vec!["patil_wing.bdf".into()], Some(1), 16.0, 33);
-    let (rom, summary) = rom_common::fit(&c, prov, StiffnessForm::Energy);
-    assert!(summary.failures.is_empty(), "{:?}", summary.failures);
-    rom
+    rom_common::patil_wing()
 }
 
 /// The flutter case with `nc` chordwise panels, its wake 20 chords, the time step one panel over U.

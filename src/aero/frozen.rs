@@ -422,15 +422,9 @@ impl FrozenLattice {
         let mut rate = Mat::<f64>::zeros(nq, n);
         let mut u = 0;
         for (s, surf) in self.lattice.surfaces.iter().enumerate() {
-            let (w, voff) = (surf.n_span + 1, topo.vertex_offsets[s]);
+            let voff = topo.vertex_offsets[s];
             for (r, area) in surf.ring_areas.iter().enumerate() {
-                let (i0, j0) = (r / surf.n_span, r % surf.n_span);
-                for vtx in [
-                    i0 * w + j0,
-                    i0 * w + j0 + 1,
-                    (i0 + 1) * w + j0,
-                    (i0 + 1) * w + j0 + 1,
-                ] {
+                for vtx in crate::aero::loads::ring_vertices(r, surf.n_span) {
                     for i in 0..nq {
                         rate[(i, u)] += 0.25 * rho * weights[i][voff + vtx].dot(area);
                     }

@@ -158,17 +158,11 @@ pub(crate) fn panel_loads(lat: &Lattice, inp: &LoadInputs<'_>, air: &dyn AirFiel
     let mut vertex_force = vec![Vec3::zeros(); inp.vertices.len()];
     let mut u = 0;
     for (s, surf) in lat.surfaces.iter().enumerate() {
-        let (w, voff) = (surf.n_span + 1, topo.vertex_offsets[s]);
+        let voff = topo.vertex_offsets[s];
         for (r, area) in surf.ring_areas.iter().enumerate() {
             let f = inp.rho * inp.dgamma_dt[u] * area;
             force_unsteady.push(f);
-            let (i, j) = (r / surf.n_span, r % surf.n_span);
-            for v in [
-                i * w + j,
-                i * w + j + 1,
-                (i + 1) * w + j,
-                (i + 1) * w + j + 1,
-            ] {
+            for v in ring_vertices(r, surf.n_span) {
                 vertex_force[voff + v] += 0.25 * f;
             }
             u += 1;
@@ -207,6 +201,18 @@ pub(crate) fn panel_loads(lat: &Lattice, inp: &LoadInputs<'_>, air: &dyn AirFiel
         corner_force: corner_forces(lat, topo, &vertex_force),
         force_unsteady,
     }
+}
+
+/// The four vertices (indices into a surface's ring-vertex grid of `n_span + 1` columns) of its ring `r` (row-major,
+/// `n_span` rings per row), each of which takes a quarter of the ring's unsteady force.
+pub(crate) fn ring_vertices(r: usize, n_span: usize) -> [usize; 4] {
+    let (i, j, w) = (r / n_span, r % n_span, n_span + 1);
+    [
+        i * w + j,
+        i * w + j + 1,
+        (i + 1) * w + j,
+        (i + 1) * w + j + 1,
+    ]
 }
 
 /// Forces at the ring vertices (extended vertex array of `topo`) passed to the panel corners: ring vertex (i, j)

@@ -179,13 +179,7 @@ pub fn mode_animation(
     let modal = (0..m)
         .map(|p| {
             let d = (q1[p] - w.q0[p]).hypot(q2[p] - w.q0[p]);
-            d / rom
-                .fit
-                .q_scale
-                .get(p)
-                .copied()
-                .filter(|v| *v > 0.0)
-                .unwrap_or(1.0)
+            d / crate::stability::linearized::fitted_range(rom, p)
         })
         .fold(0.0_f64, f64::max);
     let rot = th1.norm().max(th2.norm());

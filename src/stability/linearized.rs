@@ -99,19 +99,20 @@ struct AeroOperator {
     sens: LoadSensitivities,
 }
 
+/// The fitted range of mode `p` of `rom` (its largest modal coordinate in the fit's cases; 1 when not recorded).
+pub fn fitted_range(rom: &crate::rom::model::ReducedModel, p: usize) -> f64 {
+    rom.fit
+        .q_scale
+        .get(p)
+        .copied()
+        .filter(|v| *v > 0.0)
+        .unwrap_or(1.0)
+}
+
 /// Difference steps [state units] of the modal coordinates: a small fraction of each mode's fitted range.
 fn modal_steps(ac: &Aircraft<'_>) -> Vec<f64> {
     (0..ac.modes())
-        .map(|p| {
-            1e-5 * ac
-                .rom
-                .fit
-                .q_scale
-                .get(p)
-                .copied()
-                .filter(|v| *v > 0.0)
-                .unwrap_or(1.0)
-        })
+        .map(|p| 1e-5 * fitted_range(ac.rom, p))
         .collect()
 }
 

@@ -49,7 +49,8 @@ pub struct Branch {
 /// An instability onset between two speeds of the sweep (linear interpolation of the growth rate, or of mu).
 #[derive(Debug, Clone, Serialize)]
 pub struct Onset {
-    /// "flutter" or "divergence".
+    /// "flutter", "divergence", "<flight mode> instability" (a free aircraft's phugoid, spiral, ...), or any of
+    /// these followed by " ends" where the branch turns stable again with speed.
     pub kind: String,
     /// The branch (its name) that goes unstable; for divergence the static stiffness.
     pub branch: String,
@@ -118,8 +119,10 @@ pub struct SpeedRoots {
 pub const TOLERANCE: f64 = 1e-9;
 /// Iterations allowed.
 pub const MAX_ITERATIONS: usize = 60;
-/// A branch's growth rate counts as a sign change of its damping only beyond this fraction of |s|.
+/// A branch's growth rate counts as a sign change of its damping only beyond this fraction of |s| ...
 pub const GROWTH_BAND: f64 = 1e-5;
+/// ... plus this growth rate [1/s] (a doubling in eight days).
+pub const GROWTH_FLOOR_1_S: f64 = 1e-6;
 
 /// The roots of linearized wing `w`, one per structural mode p, each started at i omega_p of the structure
 /// without air (K_T and M at the equilibrium).
@@ -427,29 +430,36 @@ pub fn report(title: &str, roots: &[SpeedRoots], seconds: f64) -> StabilityRepor
         for w in br.points.windows(2) {
             let (a, b) = (&w[0], &w[1]);
             // a crossing counts beyond rounding: an aerodynamically uncoupled branch (in-plane bending) has
-            // |Re s| of 1e-9 to 1e-6 |s| of either sign
-            let band = |p: &BranchPoint| GROWTH_BAND * p.frequency_rad_s.hypot(p.growth_rate_1_s);
-            if a.growth_rate_1_s < -band(a) && b.growth_rate_1_s > band(b) {
-                let f = -a.growth_rate_1_s / (b.growth_rate_1_s - a.growth_rate_1_s);
-                let freq = a.frequency_rad_s + f * (b.frequency_rad_s - a.frequency_rad_s);
-                let scale = a
-                    .frequency_rad_s
-                    .abs()
-                    .max(b.frequency_rad_s.abs())
-                    .max(1e-9);
-                onsets.push(Onset {
-                    kind: if freq.abs() > 1e-3 * scale {
-                        "flutter"
-                    } else {
-                        "divergence"
-                    }
-                    .into(),
-                    branch: br.name.clone(),
-                    speed_m_s: a.speed_m_s + f * (b.speed_m_s - a.speed_m_s),
-                    frequency_rad_s: freq,
-                    label: b.label.clone(),
-                });
+            // |Re s| of 1e-9 to 1e-6 |s| of either sign, a neutral heading |Re s| near 1e-10 1/s
+            let band = |p: &BranchPoint| {
+                GROWTH_BAND * p.frequency_rad_s.hypot(p.growth_rate_1_s) + GROWTH_FLOOR_1_S
+            };
+            let up = a.growth_rate_1_s < -band(a) && b.growth_rate_1_s > band(b);
+            let down = a.growth_rate_1_s > band(a) && b.growth_rate_1_s < -band(b);
+            if !(up || down) {
+                continue;
             }
+            let f = -a.growth_rate_1_s / (b.growth_rate_1_s - a.growth_rate_1_s);
+            let freq = a.frequency_rad_s + f * (b.frequency_rad_s - a.frequency_rad_s);
+            let scale = a
+                .frequency_rad_s
+                .abs()
+                .max(b.frequency_rad_s.abs())
+                .max(1e-9);
+            let oscillatory = freq.abs() > 1e-3 * scale;
+            // an elastic branch (or a clamped wing's) flutters or diverges; a flight mode turns unstable
+            let kind = match (&b.flight_mode, oscillatory) {
+                (Some(m), _) => format!("{m} instability"),
+                (None, true) => "flutter".into(),
+                (None, false) => "divergence".into(),
+            };
+            onsets.push(Onset {
+                kind: if up { kind } else { format!("{kind} ends") },
+                branch: br.name.clone(),
+                speed_m_s: a.speed_m_s + f * (b.speed_m_s - a.speed_m_s),
+                frequency_rad_s: freq,
+                label: b.label.clone(),
+            });
         }
     }
     let stiff: Vec<StaticStiffness> = roots

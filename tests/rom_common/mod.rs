@@ -66,6 +66,22 @@ pub fn fit_design(
     .unwrap()
 }
 
+/// The 5-mode ROM of the Patil-Hodges-Cesnik wing `bdf-examples/flight/patil_wing.bdf` (clamped by SPC 1; flap
+/// 1-2, torsion, in-plane bending, flap 3), fitted with the default design.
+pub fn patil_wing() -> ReducedModel {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let deck =
+        flexrom::bdf::parse_files(&[root.join("bdf-examples/flight/patil_wing.bdf")]).unwrap();
+    let model = Model::from_deck(&deck).unwrap();
+    let c = clamped(&model, 1, 5);
+    let w: Vec<f64> = c.modes.eigenvalues.iter().map(|l| l.sqrt()).collect();
+    println!("clamped frequencies [rad/s]: {w:.3?}");
+    let prov = Provenance::new(vec!["patil_wing.bdf".into()], Some(1), 16.0, 33);
+    let (rom, summary) = fit(&c, prov, StiffnessForm::Energy);
+    assert!(summary.failures.is_empty(), "{:?}", summary.failures);
+    rom
+}
+
 /// The 5-mode ROM of the bending-stiff, torsion-first wing `bdf-examples/flight/stiff_wing.bdf` (clamped by SPC
 /// 1), fitted to 5 % of its span (it diverges statically before it bends further).
 pub fn stiff_wing() -> ReducedModel {
