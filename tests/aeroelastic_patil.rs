@@ -12,13 +12,14 @@
 
 use flexrom::aeroelastic::steady::{evaluate, new_solver};
 use flexrom::app::aeroelastic_case::AeroelasticCase;
-use flexrom::app::aeroelastic_run::{clamped, time_run};
+use flexrom::app::aeroelastic_run::clamped;
 use flexrom::flight::FlightState;
 use flexrom::math::Vec3;
 use flexrom::rom::model::ReducedModel;
 use std::path::PathBuf;
 
 mod rom_common;
+mod time_response;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -112,36 +113,6 @@ fn static_deflection_grows_with_dynamic_pressure_and_matches_the_linear_answer()
 }
 
 /// Growth rate [1/s] and circular frequency [rad/s] of the peaks of `x(t)` after `t_start`.
-fn damping(t: &[f64], x: &[f64], t_start: f64) -> (f64, f64) {
-    let mean = x.iter().sum::<f64>() / x.len() as f64;
-    let mut peaks = Vec::new();
-    for k in 1..x.len() - 1 {
-        let (a, b, c) = (x[k - 1] - mean, x[k] - mean, x[k + 1] - mean);
-        if t[k] >= t_start && b.abs() > a.abs() && b.abs() >= c.abs() && a * b > 0.0 && b * c > 0.0
-        {
-            // parabola through the three samples for the peak time and value
-            let den = a - 2.0 * b + c;
-            let off = if den != 0.0 { 0.5 * (a - c) / den } else { 0.0 };
-            let dt = t[k + 1] - t[k];
-            peaks.push((t[k] + off * dt, (b - 0.25 * (a - c) * off).abs()));
-        }
-    }
-    assert!(peaks.len() >= 6, "too few peaks: {peaks:?}");
-    let n = peaks.len() as f64;
-    let (st, sy) = peaks
-        .iter()
-        .fold((0.0, 0.0), |s, p| (s.0 + p.0, s.1 + p.1.ln()));
-    let (mt, my) = (st / n, sy / n);
-    let (num, den) = peaks.iter().fold((0.0, 0.0), |s, p| {
-        (s.0 + (p.0 - mt) * (p.1.ln() - my), s.1 + (p.0 - mt).powi(2))
-    });
-    // successive peaks of |x| are half a period apart
-    let half = (peaks[peaks.len() - 1].0 - peaks[0].0) / (n - 1.0);
-    (num / den, std::f64::consts::PI / half)
-}
-
-/// Flutter speed and frequency of the wing with `nc` chordwise panels (time step and wake rows follow: U dt is
-/// one panel, the wake keeps 20 chords) from runs at `speeds`: the zero of the growth rate, linearly interpolated.
 fn flutter(rom: &ReducedModel, nc: usize, speeds: &[f64]) -> (f64, f64) {
     let mut base = case("patil_flutter.toml");
     base.aero.geometry.surfaces[0].panels_chord = nc;
@@ -157,19 +128,10 @@ fn flutter(rom: &ReducedModel, nc: usize, speeds: &[f64]) -> (f64, f64) {
                     if let Some(t) = &mut c.time {
                         t.dt_s = 1.0 / nc as f64 / u;
                     }
-                    let ac = c.aircraft(rom).unwrap();
-                    let (sol, solver) = clamped(&c, &ac, &flexrom::progress::Silent).unwrap();
-                    let rec = time_run(&c, &ac, solver, sol.point, &flexrom::progress::Silent).unwrap();
-                    assert!(rec.stopped.is_none(), "{:?}", rec.stopped);
-                    let t: Vec<f64> = rec.rows.iter().map(|r| r.t_s).collect();
-                    let x: Vec<f64> = rec.rows.iter().map(|r| r.q[2]).collect();
-                    let (sigma, omega) = damping(&t, &x, 0.6);
-                    let sub: f64 =
-                        rec.rows.iter().map(|r| r.subiterations as f64).sum::<f64>() / rec.rows.len() as f64;
+                    let (sigma, omega, steps, wall) = time_response::response_rate(&c, rom, 2, 0.6);
                     println!(
                         "{nc} chordwise panels, U = {u:4.1} m/s: growth rate {sigma:+.4} 1/s, frequency {omega:.3} \
-                         rad/s, {} steps, {sub:.1} sub-iterations per step, {:.1} s",
-                        rec.steps, rec.wall_time_s
+                         rad/s, {steps} steps, {wall:.1} s"
                     );
                     (u, sigma, omega)
                 })

@@ -13,6 +13,9 @@
 //!    sweep measures by its own 33 and 36 m/s roots) and within 10 % / 10 % of the published strip-theory 32.2 m/s
 //!    and 22.6 rad/s (the coarse 6-panel lattice converges from above: 12 panels give 33.98 m/s in the time
 //!    domain).
+//!    Richardson-extrapolated from 6 and 12 panels as the time-domain check does, within 1 % of its 32.62 m/s,
+//!    22.75 rad/s, and within 6 % / 10 % of strip theory; the damping at 29, 31 and 33 m/s within 10 % of the
+//!    time responses'.
 //! 2. The steady limit: -G(0) equals the derivative of the nonlinear steady lattice's generalized forces by
 //!    central differences (1e-6 relative: the differences' truncation).
 //! 4. Deformation matters: the Patil wing's flutter speed falls monotonically with the root angle of attack
@@ -35,6 +38,7 @@ use flexrom::stability::sweep::roots_of;
 use std::path::PathBuf;
 
 mod rom_common;
+mod time_response;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -298,4 +302,94 @@ fn flutter_mode_animation() {
         - z.iter().cloned().fold(f64::INFINITY, f64::min);
     println!("tip z over the period: {z:.4?}");
     assert!(range > 1e-3, "the wing moves: {range}");
+}
+
+/// The damping at three subcritical speeds against the time responses of the same lattice, ROM and time step (6
+/// chordwise panels): the growth rate of the flutter branch within 10 % of the time response's (whose peak fit is
+/// good to about 5 %: the other, faster-decaying branches have not all died out after 0.6 s), its frequency within
+/// 0.5 %. The time responses run here (two at a time, about 15 s each); 33 m/s is the first test's.
+#[test]
+fn subcritical_damping_against_the_time_response() {
+    let rom = rom();
+    let c = case(6);
+    let speeds = [29.0, 31.0];
+    let measured: Vec<(f64, f64, f64)> = std::thread::scope(|scope| {
+        let runs: Vec<_> = speeds
+            .iter()
+            .map(|&u| {
+                let mut c = c.clone();
+                let rom = &rom;
+                scope.spawn(move || {
+                    c.set_speed(u);
+                    if let Some(t) = &mut c.time {
+                        t.dt_s = 1.0 / 6.0 / u;
+                    }
+                    let (sigma, omega, steps, wall) = time_response::response_rate(&c, rom, 2, 0.6);
+                    println!("time response at {u} m/s: {sigma:+.4} 1/s, {omega:.3} rad/s ({steps} steps, {wall:.1} s)");
+                    (u, sigma, omega)
+                })
+            })
+            .collect();
+        runs.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for (u, sigma, omega) in measured.into_iter().chain([(33.0, -0.8592, 22.371)]) {
+        let w = linearize_at(&c, &rom, u).unwrap();
+        let roots = roots_of(&w);
+        let r = roots
+            .iter()
+            .min_by(|a, b| (a.s.im - omega).abs().total_cmp(&(b.s.im - omega).abs()))
+            .unwrap();
+        println!(
+            "U {u} m/s: linearized {:+.4} {:+.3}i against {sigma:+.4} {omega:.3}i ({:+.1} %)",
+            r.s.re,
+            r.s.im,
+            100.0 * (r.s.re / sigma - 1.0)
+        );
+        assert!(
+            (r.s.re / sigma - 1.0).abs() < 0.10,
+            "{u} m/s: {} against {sigma}",
+            r.s.re
+        );
+        assert!(
+            (r.s.im / omega - 1.0).abs() < 0.005,
+            "{u} m/s: {} against {omega}",
+            r.s.im
+        );
+    }
+}
+
+/// The time responses' flutter check extrapolates two lattices (6 and 12 chordwise panels, the zero of the damping
+/// interpolated between 33 and 36 m/s in each): 2 u12 - u6 = 32.62 m/s, 22.75 rad/s (`tests/aeroelastic_patil.rs`).
+/// The linearized roots, treated the same way, within 1 % of both; and against the published strip-theory
+/// 32.2 m/s and 22.6 rad/s within 6 % and 10 % (the issue's tolerances for the time-domain check).
+#[test]
+fn extrapolated_flutter_against_the_time_response() {
+    let rom = rom();
+    let interpolated = |nc: usize| -> (f64, f64) {
+        let c = case(nc);
+        let pts: Vec<(f64, f64, f64)> = [(33.0, 22.4), (36.0, 20.9)]
+            .iter()
+            .map(|&(u, omega)| {
+                let w = linearize_at(&c, &rom, u).unwrap();
+                let r = roots_of(&w)
+                    .into_iter()
+                    .min_by(|a, b| (a.s.im - omega).abs().total_cmp(&(b.s.im - omega).abs()))
+                    .unwrap();
+                (u, r.s.re, r.s.im)
+            })
+            .collect();
+        let (a, b) = (pts[0], pts[1]);
+        let f = -a.1 / (b.1 - a.1);
+        println!("{nc} panels: {pts:?}");
+        (a.0 + f * (b.0 - a.0), a.2 + f * (b.2 - a.2))
+    };
+    let (u6, w6) = interpolated(6);
+    let (u12, w12) = interpolated(12);
+    let (uf, wf) = (2.0 * u12 - u6, 2.0 * w12 - w6);
+    println!(
+        "linearized: {u6:.3} m/s, {w6:.3} rad/s (6 panels; time domain 35.34, 21.17); {u12:.3} m/s, {w12:.3} rad/s \
+         (12; 33.98, 21.96); extrapolated {uf:.3} m/s, {wf:.3} rad/s (32.62, 22.75)"
+    );
+    assert!((uf / 32.62 - 1.0).abs() < 0.01 && (wf / 22.75 - 1.0).abs() < 0.01);
+    assert!((uf / 32.2 - 1.0).abs() < 0.06 && (wf / 22.6 - 1.0).abs() < 0.10);
 }

@@ -77,6 +77,15 @@ pub enum Command {
     /// a speed sweep), or the static aeroelastic equilibrium of a clamped wing and its time
     /// response; JSON report, VTK of the deformed lattice and structure, CSV and plots.
     Trim(trim::TrimArgs),
+    /// Stability about the nonlinear equilibrium over a list of speeds: a clamped wing or the free aircraft.
+    ///
+    /// At each speed the large-deflection equilibrium (or the trim), then the reduced-order model, the
+    /// flight equations and the vortex lattice linearized about it (the lattice's exact discrete-time
+    /// transfer, its wake frozen), and the roots of every branch by the p-method; branches continued from
+    /// speed to speed, the free aircraft's flight modes named, flutter and divergence onsets
+    /// interpolated. stability.json, stability.csv, V-g, V-f and root-locus plots, a ParaView series of a
+    /// branch's motion (--animate).
+    Stability(stability::StabilityArgs),
     /// Free flight of the flexible aircraft in the time domain.
     ///
     /// The case's trim, then the coupled lattice and flight equations with its control inputs and
@@ -89,13 +98,6 @@ pub enum Command {
     /// held-out nonlinear solves, the steady aerodynamics of the rigid aircraft, its trim, and the four
     /// free-flight maneuvers (tail inputs, DARPA gusts; two at a time) with a summary.md to open first.
     Run(run::RunArgs),
-    /// Stability of a clamped wing about its static aeroelastic equilibrium over a list of speeds.
-    ///
-    /// At each speed the large-deflection equilibrium, then the reduced-order model and the vortex
-    /// lattice linearized about it (the lattice's exact discrete-time transfer with its wake frozen), and
-    /// the roots of every structural branch by the p-method; branches tracked by shape, flutter and
-    /// divergence onsets interpolated. stability.json, stability.csv, V-g, V-f and root-locus plots.
-    Stability(stability::StabilityArgs),
 }
 
 /// Create the missing folder of the output file `file` (given as option `option`), saying so on
