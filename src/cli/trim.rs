@@ -125,20 +125,7 @@ fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> anyhow::Resu
     write_json(&out.join("static.json"), &rep)?;
     write_json(&out.join("path.json"), &path.points)?;
     write_path(out, "static", &path.points)?;
-    let snap = crate::app::aero_run::Snapshot {
-        step: 0,
-        surfaces: sol.point.lattice.surfaces.surfaces.clone(),
-        gamma: sol.point.panel.gamma.clone(),
-        wakes: vec![],
-    };
-    write_atomic(
-        &out.join("static_lattice.vtk"),
-        crate::app::aero_vtk::snapshot_vtk(&snap, &case.title).as_bytes(),
-    )?;
-    write_atomic(
-        &out.join("static_structure.vtk"),
-        fo::full_structure_vtk(&case.title, &s, &sol.state).as_bytes(),
-    )?;
+    write_full_vtk(out, "static", &case.title, &sol.point, &s, &sol.state)?;
     if args.json && !args.compare_full {
         let doc = serde_json::json!({ "static": rep, "path": path.points });
         println!("{}", serde_json::to_string_pretty(&doc)?);
@@ -294,20 +281,7 @@ fn run_full_trim(
     let rep = fo::full_trim_report(case, ac, &sol, case.speed_m_s, spc);
     write_json(&out.join("trim.json"), &rep)?;
     write_path(out, "trim", &rep.trim.path)?;
-    let snap = crate::app::aero_run::Snapshot {
-        step: 0,
-        surfaces: sol.point.lattice.surfaces.surfaces.clone(),
-        gamma: sol.point.panel.gamma.clone(),
-        wakes: vec![],
-    };
-    write_atomic(
-        &out.join("trim_lattice.vtk"),
-        crate::app::aero_vtk::snapshot_vtk(&snap, &case.title).as_bytes(),
-    )?;
-    write_atomic(
-        &out.join("trim_structure.vtk"),
-        fo::full_structure_vtk(&case.title, s, &sol.state).as_bytes(),
-    )?;
+    write_full_vtk(out, "trim", &case.title, &sol.point, s, &sol.state)?;
     if !args.json {
         suspend(|| {
             println!(
@@ -409,6 +383,33 @@ fn run_full_trim(
     if let Some(e) = &row.rom_error {
         println!("  ROM failed: {e}");
     }
+    Ok(())
+}
+
+/// `<stem>_lattice.vtk` and `<stem>_structure.vtk` of a full-order solution: its lattice at `point` and the
+/// deformed structure `s` at `state`.
+fn write_full_vtk(
+    out: &Path,
+    stem: &str,
+    title: &str,
+    point: &crate::aeroelastic::full_order::aircraft::FullPoint,
+    s: &crate::fe::structure::Structure<'_>,
+    state: &crate::statics::State,
+) -> anyhow::Result<()> {
+    let snap = crate::app::aero_run::Snapshot {
+        step: 0,
+        surfaces: point.lattice.surfaces.surfaces.clone(),
+        gamma: point.panel.gamma.clone(),
+        wakes: vec![],
+    };
+    write_atomic(
+        &out.join(format!("{stem}_lattice.vtk")),
+        crate::app::aero_vtk::snapshot_vtk(&snap, title).as_bytes(),
+    )?;
+    write_atomic(
+        &out.join(format!("{stem}_structure.vtk")),
+        crate::app::full_order_run::full_structure_vtk(title, s, state).as_bytes(),
+    )?;
     Ok(())
 }
 
