@@ -6,7 +6,7 @@
 //! ```text
 //! BDF text --bdf::parse--> Deck --model::Model::from_deck--> Model --fe--> K, M, modes
 //!   --statics (corotational)--> nonlinear static solutions --rom--> reduced-order model
-//!   --aero (UVLM) + flight--> trim, maneuvers, gusts
+//!   --aero (UVLM) + flight--> trim, maneuvers, gusts --stability--> flutter, divergence, flight modes
 //! ```
 //!
 //! Units are SI throughout. The structural frame `b` is the basic coordinate system of the BDF.
