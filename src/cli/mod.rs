@@ -11,6 +11,7 @@ mod run;
 mod solve;
 mod stability;
 mod trim;
+mod trim_full;
 mod validate;
 
 use clap::{Parser, Subcommand};
