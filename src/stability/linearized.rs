@@ -221,10 +221,8 @@ impl Linearized {
                 (6, vec![true; n])
             }
             StateLayout::Free { modes } => {
-                for (k, hk) in h.iter_mut().enumerate().take(3) {
-                    let _ = k;
-                    *hk = 1e-6;
-                }
+                // the attitude [rad]
+                h[..3].fill(1e-6);
                 for p in 0..modes {
                     h[3 + p] = hq[p];
                     h[9 + modes + p] = hq[p] * speed / chord;
