@@ -60,6 +60,15 @@ pub fn full_order_aircraft<'s, 'm>(
     Ok(ac)
 }
 
+/// The names of the surfaces the lattice of `ac` carries, in its order.
+fn surface_names<'a>(ac: &'a FullOrderAircraft<'_, '_>) -> Vec<&'a str> {
+    ac.lattice
+        .surfaces()
+        .iter()
+        .map(|c| c.spec.name.as_str())
+        .collect()
+}
+
 /// The case's tip grids as indices into the deck's grids (see [`tip_grids_in`]).
 pub fn full_tip_grids(case: &AeroelasticCase, s: &Structure) -> Vec<usize> {
     let grids: Vec<(u32, f64)> = s.model.grids.iter().map(|g| (g.id.0, g.x.y)).collect();
@@ -207,15 +216,7 @@ pub fn full_static_report(
         path: Vec::new(),
         cutbacks: 0,
         unstable: None,
-        stall: {
-            let names: Vec<&str> = ac
-                .lattice
-                .surfaces()
-                .iter()
-                .map(|c| c.spec.name.as_str())
-                .collect();
-            crate::aeroelastic::stall::check(&names, &ac.polars, &sol.point.drag)
-        },
+        stall: crate::aeroelastic::stall::check(&surface_names(ac), &ac.polars, &sol.point.drag),
         wall_time_s: sol.seconds,
     }
 }
@@ -499,12 +500,7 @@ pub fn full_trim_report(
 ) -> FullTrimReport {
     let s = ac.structure;
     let air_b = -crate::aeroelastic::trim::level_flight(speed, sol.alpha_rad, &[]).velocity_b;
-    let names: Vec<&str> = ac
-        .lattice
-        .surfaces()
-        .iter()
-        .map(|c| c.spec.name.as_str())
-        .collect();
+    let names = surface_names(ac);
     let trim = TrimReport {
         title: case.title.clone(),
         speed_m_s: speed,

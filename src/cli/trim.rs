@@ -80,6 +80,14 @@ pub(crate) fn parse_speeds(text: &str) -> anyhow::Result<Vec<f64>> {
     Ok((0..=n).map(|k| a + k as f64 * h).collect())
 }
 
+/// One line of a clamped solution's root force [N] and moment [N m].
+pub(crate) fn print_root_loads(force: &[f64], moment: &[f64]) {
+    println!(
+        "  root force ({:.4}, {:.4}, {:.4}) N, root moment ({:.4}, {:.4}, {:.4}) N m",
+        force[0], force[1], force[2], moment[0], moment[1], moment[2]
+    );
+}
+
 pub(crate) fn out_dir(case: &Path, out: &Option<PathBuf>) -> PathBuf {
     out.clone().unwrap_or_else(|| {
         PathBuf::from("outputs").join("flight").join(
@@ -201,15 +209,7 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
                 "  CL {:.5}  CD_induced {:.6}  CD_viscous {:.6}",
                 c.cl, c.cd_induced, c.cd_viscous
             );
-            println!(
-                "  root force ({:.4}, {:.4}, {:.4}) N, root moment ({:.4}, {:.4}, {:.4}) N m",
-                rep.root_force_n[0],
-                rep.root_force_n[1],
-                rep.root_force_n[2],
-                rep.root_moment_nm[0],
-                rep.root_moment_nm[1],
-                rep.root_moment_nm[2]
-            );
+            print_root_loads(&rep.root_force_n, &rep.root_moment_nm);
             println!(
                 "  {} Newton iterations, {:.2} s",
                 rep.iterations, rep.wall_time_s

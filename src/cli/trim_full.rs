@@ -7,7 +7,7 @@ use crate::app::aeroelastic_case::AeroelasticCase;
 use crate::app::aeroelastic_path::write_path;
 use crate::app::aeroelastic_run::trim_at;
 use crate::app::progress::{bar, suspend};
-use crate::cli::trim::{TrimArgs, note_stall, parse_speeds, print_trim};
+use crate::cli::trim::{TrimArgs, note_stall, parse_speeds, print_root_loads, print_trim};
 use crate::output::{write_atomic, write_json};
 use anyhow::Context;
 use std::path::Path;
@@ -72,15 +72,7 @@ pub(crate) fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> a
                 t.side, t.grid, t.deflection_m, t.deflection_percent_half_span, t.twist_deg
             );
         }
-        println!(
-            "  root force ({:.4}, {:.4}, {:.4}) N, root moment ({:.4}, {:.4}, {:.4}) N m",
-            rep.root_force_n[0],
-            rep.root_force_n[1],
-            rep.root_force_n[2],
-            rep.root_moment_nm[0],
-            rep.root_moment_nm[1],
-            rep.root_moment_nm[2]
-        );
+        print_root_loads(&rep.root_force_n, &rep.root_moment_nm);
         println!(
             "  path: {} points, {} Newton iterations, {} lattice solves in all, {} cutbacks, {:.2} s",
             path.points.len(),
