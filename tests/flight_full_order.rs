@@ -13,7 +13,10 @@
 //!    increment (peak less start) within 3 %. Seen: static tip 0.88773 m (ROM) against 0.90349 m (full),
 //!    -1.75 %; peak 1.05948 against 1.07696 m, -1.62 %; increment 0.17175 against 0.17347 m, -1.0 %. The tip
 //!    twist is the ROM's weakest field (start 0.369 against 0.405 deg, -9 %; its changes differ by up to 0.20
-//!    deg): printed, not checked. About 12 s each flight in the test profile.
+//!    deg): printed, not checked. About 12 s each flight in the test profile. The energy balance of each
+//!    flight closes: the change of kinetic and strain energy against the aerodynamic work, within 1e-4 of the
+//!    work for the ROM (Runge-Kutta weights of the stage powers, the quadrature consistent with the step; seen
+//!    3.1e-6) and 1e-3 for the full order (generalized-alpha's numerical dissipation; seen 1.3e-4).
 //! 2. Energy bookkeeping of the full-order flight at 25 m/s (tip 3.29 m, 21 % of the span), 0.3 s: the change of
 //!    kinetic and strain energy equals the work of the aerodynamic loads (trapezoidal rule of Q . v at the steps'
 //!    ends) within 1 % of that work, and the residual shrinks when the step is halved. Seen: -1.09e-4 of the work
@@ -177,6 +180,16 @@ fn rom_against_full_order_gust_response_of_the_clamped_wing() {
     let inc = |r: &TimeRecord| peak(r).1 - r.rows[0].tip_m[0];
     let inc_error = (inc(&rom) / inc(&full) - 1.0).abs();
     assert!(inc_error < 0.03, "increment {inc_error}");
+    // both energy balances close: every step here takes more than one sub-iteration, so the ROM's work counts
+    // the first Runge-Kutta stage of a retried step (which reuses that stage's rates); without it the work was
+    // 1/6 short (residual 0.434 J of 2.60 J)
+    for (name, r, bound) in [("rom", &rom, 1e-4), ("full", &full, 1e-3)] {
+        let rel = (r.energy_residual_j() / r.work_j[0]).abs();
+        assert!(
+            rel < bound,
+            "{name}: energy residual {rel:.3e} of the aerodynamic work"
+        );
+    }
 }
 
 #[test]

@@ -130,7 +130,26 @@ impl FlyingStructure for RomFlight<'_, '_> {
         let weights = [1.0, 2.0, 2.0, 1.0];
         // stage powers of the aerodynamic force, thrust and damping
         let mut stage_power = [[0.0f64; 3]; 4];
+        // the applied force at a stage's state, and its powers
+        let stage_force = |st: &FlightState| -> (Vec<f64>, [f64; 3]) {
+            let tau = ((st.t_s - s0.t_s) / dt).clamp(0.0, 1.0);
+            let w = st.speeds();
+            let [qt, qd] = self.structural_forces(st, thrust);
+            let mut f = vec![0.0; w.len()];
+            let mut sp = [0.0; 3];
+            for i in 0..w.len() {
+                let qa = qa0[i] + tau * (qa1[i] - qa0[i]);
+                f[i] = qa + qt[i] + qd[i];
+                sp[0] += qa * w[i];
+                sp[1] += qt[i] * w[i];
+                sp[2] += qd[i] * w[i];
+            }
+            (f, sp)
+        };
+        // a retry of the step reuses the first stage's rates without calling for its force: that stage's power
+        // (at the step's start, where the force is qa0 whatever qa1 is) is taken here instead
         let mut stage = if first.as_ref().is_some_and(FirstStage::has_rates) {
+            stage_power[0] = stage_force(s0).1;
             1
         } else {
             0
@@ -138,19 +157,8 @@ impl FlyingStructure for RomFlight<'_, '_> {
         let s1 = ac
             .body
             .step_rk4_reusing(s0, dt, first, &mut |st| {
-                let tau = ((st.t_s - s0.t_s) / dt).clamp(0.0, 1.0);
-                let w = st.speeds();
-                let [qt, qd] = self.structural_forces(st, thrust);
-                let mut f = vec![0.0; w.len()];
-                let sp = &mut stage_power[stage.min(3)];
-                *sp = [0.0; 3];
-                for i in 0..w.len() {
-                    let qa = qa0[i] + tau * (qa1[i] - qa0[i]);
-                    f[i] = qa + qt[i] + qd[i];
-                    sp[0] += qa * w[i];
-                    sp[1] += qt[i] * w[i];
-                    sp[2] += qd[i] * w[i];
-                }
+                let (f, sp) = stage_force(st);
+                stage_power[stage.min(3)] = sp;
                 stage += 1;
                 f
             })
