@@ -4,19 +4,26 @@
 //!
 //! 1. At the trimmed state (the flight's first row) the external loads of the flight (its lattice, gravity and
 //!    thrust on its state) summed at every station equal the trim report's `monitor_loads`. The first row's
-//!    inertial loads are printed beside them, not asserted zero: the flight equations' accelerations at the
-//!    trimmed state are not the trim's residual. Measured: roll acceleration 2.08 rad/s^2 with antisymmetric
-//!    modal accelerations of +-7.2 (modes 1 and 2), which move the root loads by up to 2.6 % of their largest
-//!    component: the trim holds the longitudinal equations and the elastic ones of its own formulation, and
-//!    the flight starts with a small antisymmetric transient (0.8 deg/s of roll rate in the first step of the
-//!    symmetric tail manoeuvre, then damped).
+//!    inertial loads are printed beside them. They are not zero, and the check says why: the flight equations'
+//!    unbalanced force at the trimmed state is the trim's own lateral residual (side force, rolling and yawing
+//!    moment, which the longitudinal trim reports and does not balance: the deck's pods are not mirrored and its
+//!    centre fin is off the centreline) in the rigid rows, and zero to round-off in every row the trim balances
+//!    (longitudinal and elastic). Measured: Fy -0.087 N, Mx 0.127 N m, Mz -0.0016 N m; every other row below
+//!    4e-9. Those three alone give the whole first-row acceleration: roll 2.08 rad/s^2 with antisymmetric modal
+//!    accelerations of +-7.2 (modes 1 and 2), large for a 0.13 N m moment because the body rolling against
+//!    the wings' antisymmetric bending carries little inertia. They move the root loads by up to 2.6 % of
+//!    their largest component, and the flight starts with a small antisymmetric transient (0.8 deg/s of roll
+//!    rate in the first step of the symmetric tail manoeuvre, then damped). On the mirrored deck the same
+//!    residual is 5e-6 N m and the accelerations 1e-4 (`flight_xhale.rs` checks its symmetric flights).
 //! 2. A 0.2 s flight after a 2 deg nose-up step of the elevator (the eight half tails of the trim): summed over
 //!    the whole aircraft (every grid and the body), the aerodynamic, gravity, thrust and inertial loads are zero
 //!    to round-off at every row (Newton's law: the check that the inertial loads are the equations of motion's).
 //! 3. The wing-root bending moment follows the load factor: its change from trim against the quasi-steady
 //!    estimate (n - 1) M_0 (see [`root_moment_follows_the_load_factor`]).
 
+use faer::prelude::Solve;
 use flexrom::aeroelastic::controls::{ControlInput, Schedule};
+use flexrom::aeroelastic::flying::RomFlight;
 use flexrom::aeroelastic::time_loop::{CoupledOptions, Simulation};
 use flexrom::app::aeroelastic_case::AeroelasticCase;
 use flexrom::app::aeroelastic_run::{trim_at, trim_report};
@@ -34,6 +41,11 @@ mod rom_common;
 /// loads of the accelerations the flight equations give at the trimmed state, which are the trim's residual
 /// (its Newton tolerance, ~1e-10 of the weight), and by the order of the sums (round-off, ~1e-15).
 const TRIM_ROW_TOLERANCE: f64 = 1e-8;
+
+/// A row of the flight equations the trim balances is zero at the first row within this fraction of the weight
+/// [N, N m, modal]: the trim converges its scaled residual to 1e-9 (seen: below 4e-9 in every row, 3.5e-11 of
+/// the weight).
+const BALANCED: f64 = 1e-8;
 
 /// The whole aircraft's resultant over the sum of the magnitudes of its terms (the weight, lift and inertial
 /// loads, each ~10 N): the accelerations solve M wdot = Q with M and Q assembled from the same point loads, so
@@ -121,6 +133,57 @@ fn flight_summation_matches_trim_and_balances_the_whole_aircraft() {
             w = name.len()
         );
         assert!(d < TRIM_ROW_TOLERANCE, "{name}: {d:.3e}");
+    }
+
+    // the unbalanced force of the flight equations at the first row: the trim's lateral residual in the rigid
+    // rows y, roll and yaw, zero elsewhere; it alone gives the first row's accelerations
+    let rom_flight = RomFlight { ac: &ac };
+    let [qt, qd] = rom_flight.structural_forces(sim.state(), sim.thrust());
+    let applied: Vec<f64> = (sim.loads().generalized.iter().zip(&qt).zip(&qd))
+        .map(|((a, t), d)| a + t + d)
+        .collect();
+    let (unbalanced, mass) = ac.body.unbalanced_force(sim.state(), &applied).unwrap();
+    println!("unbalanced force at the first row: {unbalanced:.3?}");
+    for (row, lateral) in [
+        (1, sol.lateral[0]),
+        (3, sol.lateral[1]),
+        (5, sol.lateral[2]),
+    ] {
+        assert!(
+            (unbalanced[row] - lateral).abs() <= BALANCED * weight,
+            "row {row}: {} against the trim's lateral residual {lateral}",
+            unbalanced[row]
+        );
+    }
+    for (row, r) in unbalanced.iter().enumerate() {
+        if ![1, 3, 5].contains(&row) {
+            assert!(
+                r.abs() <= BALANCED * weight,
+                "row {row} unbalanced by {r:.3e}"
+            );
+        }
+    }
+    let lateral_only = faer::Col::<f64>::from_fn(unbalanced.len(), |i| {
+        if [1, 3, 5].contains(&i) {
+            unbalanced[i]
+        } else {
+            0.0
+        }
+    });
+    let wdot_lateral = mass
+        .as_ref()
+        .llt(faer::Side::Lower)
+        .unwrap()
+        .solve(lateral_only);
+    let wdot = sim.accelerations().unwrap();
+    let top = wdot.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    println!("first-row accelerations {wdot:.4?}");
+    for (i, a) in wdot.iter().enumerate() {
+        assert!(
+            (a - wdot_lateral[i]).abs() <= 1e-6 * top,
+            "acceleration {i}: {a} against {} from the lateral residual alone",
+            wdot_lateral[i]
+        );
     }
 
     // 2. and 3. the flight
