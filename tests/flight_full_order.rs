@@ -305,3 +305,74 @@ fn fly_structure_full_flies_the_free_xhale_from_its_full_order_trim() {
     assert!(ratio.abs() < 0.01, "{ratio}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The free X-HALE through the DARPA 2 m/s gust (`bdf-examples/flight/xhale_darpa_2.toml`, its first 2.5 s: the
+/// tip's rise to 36 % of the half span at 1.6 s and back), the 12-mode ROM (as `flexrom run` fits it) against the
+/// full-order structure, each from its own trim, compared column by column with `flexrom compare`'s comparison
+/// (`app::flight_compare`). The differences are the structures': the ROM's trimmed tip differs from the full
+/// order's by its static error (the small difference of the lift's and the weight's deflections, truncated), so
+/// the peak tip is bounded by that error plus 1 % (the gust's dynamic part, the two integrators); the pitch,
+/// which the whole aircraft's lift sets, within 0.5 deg; the lift coefficient within 2 % of its peak. A 6-mode
+/// ROM does not hold this: its trimmed tip happens to be within 0.02 % and its peak is 3.9 % high (the gust's
+/// response reaches the fourth bending pair). Over the whole 10 s (`flexrom run --full-reference`,
+/// outputs/xhale/summary.md) the 12-mode ROM's peak is 0.7 % low, pitch within 0.31 deg, CL within 0.7 %.
+#[test]
+fn xhale_gust_rom_against_full_order() {
+    let t0 = std::time::Instant::now();
+    let dir = std::env::temp_dir().join(format!("flexrom_xhale_rom_full_{}", std::process::id()));
+    let rom = rom_common::xhale(6);
+    let mut c =
+        AeroelasticCase::from_file(&root().join("bdf-examples/flight/xhale_darpa_2.toml"), None)
+            .unwrap();
+    c.decks = vec![root().join("bdf-examples/xhale.bdf")];
+    let t = c.time.as_mut().unwrap();
+    t.duration_s = 2.5;
+    t.vtk_every = 0;
+    let ac = c.aircraft(&rom).unwrap();
+    let guess = c.trim.as_ref().unwrap().guess;
+    let (sol, solver) =
+        flexrom::app::aeroelastic_run::trim_at(&c, &ac, c.speed_m_s, guess, &Silent).unwrap();
+    let rom_rec = time_run(&c, &ac, solver, sol.point, &Silent).unwrap();
+    let deck = flexrom::bdf::parse_files(&c.decks).unwrap();
+    let model = Model::from_deck(&deck).unwrap();
+    let (full_rec, _) =
+        full_time_run(&c, &model, 1, 12, DynamicsOptions::default(), &Silent).unwrap();
+    assert!(rom_rec.stopped.is_none() && full_rec.stopped.is_none());
+    let write = |name: &str, r: &TimeRecord| {
+        let p = dir.join(name);
+        std::fs::create_dir_all(&p).unwrap();
+        let text = flexrom::app::aeroelastic_run::history_csv(&c, &r.rows, &[]);
+        std::fs::write(p.join("history.csv"), text).unwrap();
+        p.join("history.csv")
+    };
+    let (a, b) = (write("rom", &rom_rec), write("full", &full_rec));
+    let cmp = flexrom::app::flight_compare::compare_histories(&a, &b, ["ROM", "full"]).unwrap();
+    println!("{}", flexrom::app::flight_compare::markdown(&cmp));
+    assert!(cmp.same_times);
+    let static_error = (rom_rec.rows[0].tip_m[1] / full_rec.rows[0].tip_m[1] - 1.0).abs();
+    let tip = cmp.column("right_tip_z_m").unwrap();
+    let peak_error = (tip.a_range[1] / tip.b_range[1] - 1.0).abs();
+    println!(
+        "trimmed tip ROM {:.4} full {:.4} m ({:.2} %); peak {:.4} against {:.4} m ({:.2} %); {:.1} s",
+        rom_rec.rows[0].tip_m[1],
+        full_rec.rows[0].tip_m[1],
+        100.0 * static_error,
+        tip.a_range[1],
+        tip.b_range[1],
+        100.0 * peak_error,
+        t0.elapsed().as_secs_f64()
+    );
+    assert!(
+        tip.b_range[1] > 0.3 * 3.0,
+        "the gust bends the wing: {tip:?}"
+    );
+    assert!(
+        peak_error <= static_error + 0.01,
+        "peak tip {peak_error} against the static error {static_error}"
+    );
+    let pitch = cmp.column("theta_deg").unwrap();
+    assert!(pitch.max_difference < 0.5, "{pitch:?}");
+    let cl = cmp.column("CL").unwrap();
+    assert!(cl.relative_to_peak < 0.02, "{cl:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -2,12 +2,14 @@
 //! progress and diagnostics go to stderr.
 
 mod aero;
+mod compare;
 mod deck;
 mod fit;
 mod fly;
 mod inspect;
 mod modes;
 mod run;
+mod run_reference;
 mod solve;
 mod stability;
 mod sweep;
@@ -94,6 +96,14 @@ pub enum Command {
     /// gusts; CSV history, plots (tip, pitch, position, roll and yaw), ParaView series of the
     /// lattice and wake.
     Fly(fly::FlyArgs),
+    /// Two flights side by side: a ROM flight against the full-order one, or any two histories.
+    ///
+    /// Every column the two history.csv files share (tips, pitch, angle of attack, lift coefficient,
+    /// monitor loads), the reference (the second) read at the first one's times: each column's ranges,
+    /// its largest difference and when, RMS, and that difference against the reference's peak and its
+    /// excursion from the start. A Markdown table on stdout (--json for JSON); --out DIR writes
+    /// compare.json, compare.md and a figure of the tips, pitch and lift coefficient of both.
+    Compare(compare::CompareArgs),
     /// The X-HALE pipeline on the bundled deck, results into outputs/xhale/.
     ///
     /// Deck summary, clamped modes (JSON, VTK), the reduced-order model, its validation against
@@ -156,6 +166,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Solve(args) => solve::run(&args),
         Command::Trim(args) => trim::run(&args),
         Command::Fly(args) => fly::run(&args),
+        Command::Compare(args) => compare::run(&args),
         Command::Stability(args) => stability::run(&args),
         Command::Sweep(args) => sweep::run(&args),
     }

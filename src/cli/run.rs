@@ -59,6 +59,11 @@ pub struct RunArgs {
     /// Trim at 16 m/s only, without the 10-19 m/s sweep (about 20 s less).
     #[arg(long)]
     pub no_sweep: bool,
+    /// Fly every maneuver again on the deck's full-order corotational structure (`fly --structure full`, into
+    /// OUT/<case name>_full/, its history and plots without a ParaView series) and compare the ROM flight with
+    /// it (compare.md there, a table in summary.md). About twice the flights' time.
+    #[arg(long)]
+    pub full_reference: bool,
     /// Print the summary as JSON on standard output.
     #[arg(long)]
     pub json: bool,
@@ -88,6 +93,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         maneuvers: args.maneuvers.iter().map(|p| input(p)).collect(),
         no_flight: args.no_flight,
         no_sweep: args.no_sweep,
+        full_reference: args.full_reference,
         json: args.json,
     };
     let args = &resolved;
@@ -113,7 +119,14 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     };
     let mut timings = Timings::default();
     let deck = vec![args.deck.clone()];
-    let steps = if args.no_flight { 6 } else { 7 };
+    let full_reference = args.full_reference && !maneuvers.is_empty();
+    let steps = if args.no_flight {
+        6
+    } else if full_reference {
+        8
+    } else {
+        7
+    };
     println!("[1/{steps}] reading {}", args.deck.display());
     timings.start();
     super::inspect::run(&super::inspect::InspectArgs {
@@ -181,8 +194,8 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let stop = AtomicBool::new(false);
     let flight_start = std::time::Instant::now();
     let (trim, flown) = std::thread::scope(|scope| {
-        let lanes_job =
-            (n > 0).then(|| scope.spawn(|| fly_maneuvers(&maneuvers, &args.out, lanes, &stop)));
+        let lanes_job = (n > 0)
+            .then(|| scope.spawn(|| fly_maneuvers(&maneuvers, &args.out, lanes, &stop, false)));
         let trim = super::trim::run(&super::trim::TrimArgs {
             case: args.trim.clone(),
             rom: Some(rom.clone()),
@@ -242,7 +255,42 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             flights.push((m.name, f));
         }
     }
-    let summary = summary(args, &flights)?;
+    let mut reference = Vec::new();
+    if full_reference {
+        println!(
+            "[8/{steps}] the same {n} maneuver{} on the full-order structure, {lanes} at a time, compared with the ROM's",
+            if n == 1 { "" } else { "s" }
+        );
+        let started = std::time::Instant::now();
+        let stop = AtomicBool::new(false);
+        let mut names = Vec::new();
+        for m in fly_maneuvers(&maneuvers, &args.out, lanes, &stop, true) {
+            let f = m.result?;
+            if let Some(why) = &f.stopped {
+                anyhow::bail!(
+                    "maneuver {} on the full-order structure stopped early: {why}",
+                    m.name
+                );
+            }
+            timings.maneuvers.push(ManeuverTiming {
+                name: format!("{}_full", m.name),
+                wall_s: m.wall_s,
+                flight_s: f.wall_time_s,
+                lattice_s: f.timing_s[0],
+                structure_s: f.timing_s[1],
+                coupling_s: f.timing_s[2],
+            });
+            names.push(m.name);
+        }
+        timings.step_since(
+            &format!("full-order reference flights ({n} maneuvers, {lanes} at a time)"),
+            started,
+        );
+        reference = super::run_reference::compare_with_full(&args.out, &names)?;
+        print!("{}", super::run_reference::reference_markdown(&reference));
+    }
+    let mut summary = summary(args, &flights)?;
+    summary.full_reference = reference;
     write_json(&args.out.join("summary.json"), &summary)?;
     write_atomic(
         &args.out.join("summary.md"),
@@ -282,12 +330,14 @@ struct Flown {
 }
 
 /// Fly the `cases` (each read from its path, each from its own trim) into `out/<case name>/`, `lanes` at a
-/// time, and return them in their order. No further maneuver is started once `stop` is set; a failure sets it.
+/// time, and return them in their order; with `full`, on the full-order structure into `out/<case name>_full/`.
+/// No further maneuver is started once `stop` is set; a failure sets it.
 fn fly_maneuvers(
     cases: &[(&PathBuf, AeroelasticCase)],
     out: &std::path::Path,
     lanes: usize,
     stop: &AtomicBool,
+    full: bool,
 ) -> Vec<Flown> {
     use crate::app::progress::note;
     use std::sync::Mutex;
@@ -314,8 +364,19 @@ fn fly_maneuvers(
                     let ((path, case), name) = (&cases[k], &names[k]);
                     note(&format!("  {name}: trim and flight started ({})", path.display()));
                     let t0 = std::time::Instant::now();
-                    let result = super::fly::fly_case(case, path, &out.join(name), &format!("{name}: "))
-                        .with_context(|| format!("maneuver {}", path.display()));
+                    let result = if full {
+                        // the reference flight's history is what is compared: no ParaView series (`flexrom fly
+                        // --structure full` writes one)
+                        let mut case = case.clone();
+                        if let Some(t) = case.time.as_mut() {
+                            t.vtk_every = 0;
+                        }
+                        let label = format!("{name} (full order): ");
+                        super::fly::fly_full_case(&case, path, &out.join(format!("{name}_full")), &label)
+                    } else {
+                        super::fly::fly_case(case, path, &out.join(name), &format!("{name}: "))
+                    }
+                    .with_context(|| format!("maneuver {}", path.display()));
                     let wall_s = t0.elapsed().as_secs_f64();
                     match &result {
                         Ok(f) => note(&format!(
@@ -464,6 +525,9 @@ pub struct Summary {
     pub free_flight_full_hz: Vec<f64>,
     /// The maneuvers, by case name.
     pub maneuvers: Vec<(String, FlightSummary)>,
+    /// With `--full-reference`: each maneuver's ROM flight against its full-order flight.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub full_reference: Vec<super::run_reference::ReferenceRow>,
 }
 
 /// The stall check of the trim sweep, for the summary.
@@ -544,6 +608,7 @@ fn summary(args: &RunArgs, flights: &[(String, FlightSummary)]) -> anyhow::Resul
         free_flight_rom_hz: hz("rom_hz"),
         free_flight_full_hz: hz("full_model_hz"),
         maneuvers: flights.to_vec(),
+        full_reference: Vec::new(),
     })
 }
 
@@ -729,6 +794,10 @@ fn summary_markdown(s: &Summary) -> String {
             );
         }
         let _ = writeln!(md);
+        md.push_str(&super::run_reference::reference_markdown(&s.full_reference));
+        if !s.full_reference.is_empty() {
+            let _ = writeln!(md);
+        }
         for (name, f) in &s.maneuvers {
             let _ = writeln!(md, "### {}\n", f.title);
             if let Some(why) = &f.stopped {
