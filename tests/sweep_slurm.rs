@@ -12,33 +12,6 @@ mod sweep_common;
 use std::path::PathBuf;
 use sweep_common::*;
 
-/// The cluster's `slurm.conf`, or `None` (with a notice) when it cannot be started.
-fn cluster() -> Option<PathBuf> {
-    let required = std::env::var("FLEXROM_REQUIRE_SLURM").is_ok_and(|v| v == "1");
-    let t0 = std::time::Instant::now();
-    let o = std::process::Command::new(root().join(".ci/slurm"))
-        .arg("start")
-        .output();
-    let why = match &o {
-        Ok(o) if o.status.success() => None,
-        Ok(o) => Some(String::from_utf8_lossy(&o.stderr).trim().to_string()),
-        Err(e) => Some(e.to_string()),
-    };
-    if let Some(why) = why {
-        assert!(
-            !required,
-            "no Slurm cluster (FLEXROM_REQUIRE_SLURM=1): .ci/slurm start: {why}"
-        );
-        eprintln!(
-            "NOTICE: skipped, no Slurm cluster: .ci/slurm start: {why}; set FLEXROM_REQUIRE_SLURM=1 to make this a failure"
-        );
-        return None;
-    }
-    eprintln!("cluster up in {:.1} s", t0.elapsed().as_secs_f64());
-    let dir = std::env::var("FLEXROM_SLURM_DIR").unwrap_or_else(|_| "/tmp/flexrom-slurm".into());
-    Some(PathBuf::from(dir).join("etc/slurm.conf"))
-}
-
 #[test]
 fn slurm_equals_local_and_resubmits_only_a_cancelled_and_a_killed_task() {
     let Some(conf) = cluster() else { return };

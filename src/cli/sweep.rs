@@ -33,21 +33,82 @@ pub struct RunArgs {
     pub jobs: usize,
     #[command(flatten)]
     pub out: OutArg,
-    /// Slurm: the partition (overrides the sweep file's `slurm.partition`).
+    #[command(flatten)]
+    pub slurm: SlurmArgs,
+}
+
+/// The Slurm options of `flexrom sweep` and `flexrom fit --backend slurm`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SlurmArgs {
+    /// Slurm: the partition (a sweep: over its file's `slurm.partition`).
     #[arg(long)]
     pub partition: Option<String>,
-    /// Slurm: the time limit of each task (`HH:MM:SS`; overrides `slurm.time`).
+    /// Slurm: the time limit of each task (`HH:MM:SS`; a sweep: over `slurm.time`).
     #[arg(long)]
     pub time: Option<String>,
-    /// Slurm: the memory of each task (`4G`; overrides `slurm.memory`).
+    /// Slurm: the memory of each task (`4G`; a sweep: over `slurm.memory`).
     #[arg(long)]
     pub memory: Option<String>,
-    /// Slurm: the CPUs of each task, also its rayon threads (overrides `slurm.cpus_per_task`).
+    /// Slurm: the CPUs of each task, also its rayon threads (a sweep: over `slurm.cpus_per_task`).
     #[arg(long)]
     pub cpus_per_task: Option<usize>,
     /// Slurm: seconds between two looks at the queue.
     #[arg(long, default_value_t = 1.0)]
     pub poll: f64,
+}
+
+impl Default for SlurmArgs {
+    fn default() -> SlurmArgs {
+        SlurmArgs {
+            partition: None,
+            time: None,
+            memory: None,
+            cpus_per_task: None,
+            poll: 1.0,
+        }
+    }
+}
+
+impl SlurmArgs {
+    /// The options of the job array: these flags over `file`'s (the sweep file's `[slurm]` table).
+    pub fn options(&self, file: &SlurmOptions) -> SlurmOptions {
+        SlurmOptions {
+            partition: self.partition.clone().or(file.partition.clone()),
+            time: self.time.clone().or(file.time.clone()),
+            memory: self.memory.clone().or(file.memory.clone()),
+            cpus_per_task: self.cpus_per_task.or(file.cpus_per_task),
+        }
+    }
+
+    /// The time between two looks at the queue (`--poll`, held within 0.05 s to 10 min).
+    pub fn poll(&self) -> std::time::Duration {
+        std::time::Duration::from_secs_f64(self.poll.clamp(0.05, 600.0))
+    }
+}
+
+/// Run the tasks of `store` that need a run as one Slurm job array of `job` (`slurm::run_array`) behind a
+/// progress bar, saying what `sacct` knows of the tasks that did not complete.
+pub fn run_on_slurm(
+    store: &Store,
+    tasks: &[Task],
+    job: &slurm::ArrayJob,
+    options: &SlurmOptions,
+    script_file: &str,
+    args: &SlurmArgs,
+) -> Result<slurm::ArrayRun, SweepError> {
+    let pb = labelled_bar(
+        "{prefix}slurm {bar:30} {pos}/{len} tasks {elapsed_precise} {msg}",
+        "",
+    );
+    let r = slurm::run_array(store, tasks, job, options, script_file, args.poll(), &pb);
+    pb.finish_and_clear();
+    let r = r?;
+    if let Some(a) = &r.accounting {
+        for (id, state) in a.iter().filter(|(_, s)| s != "COMPLETED") {
+            note(&format!("sacct: {id} {state}"));
+        }
+    }
+    Ok(r)
 }
 
 /// The output folder option shared by the actions.
@@ -106,18 +167,6 @@ fn open(path: &Path, out: &OutArg) -> Result<(SweepFile, Vec<Task>, Store), Swee
     let store = Store::open(&out_dir(path, out))?;
     store.write_tasks(&tasks)?;
     Ok((sweep, tasks, store))
-}
-
-/// Every task's state; running markers of Slurm jobs no longer queued are stale (when `squeue` answers).
-fn states(store: &Store, tasks: &[Task]) -> Vec<TaskState> {
-    let mut s: Vec<TaskState> = tasks.iter().map(|t| store.state(t)).collect();
-    let slurm_markers = s.iter().any(
-        |x| matches!(x, TaskState::Running { marker, alive: None } if marker.slurm_job.is_some()),
-    );
-    if slurm_markers && let Ok(q) = slurm::all_queued() {
-        slurm::refine(&mut s, &q);
-    }
-    s
 }
 
 /// Run one task's case with the function of its command, into `out`.
@@ -228,59 +277,20 @@ fn run_sweep_local(path: &Path, args: &RunArgs) -> anyhow::Result<()> {
 
 fn run_sweep_slurm(path: &Path, args: &RunArgs) -> anyhow::Result<()> {
     let (sweep, tasks, store) = open(path, &args.out)?;
-    let st = states(&store, &tasks);
-    let todo: Vec<Task> = tasks
-        .iter()
-        .zip(&st)
-        .filter(|(_, s)| s.needs_run())
-        .map(|(t, _)| t.clone())
-        .collect();
-    if todo.is_empty() {
+    let exe = std::env::current_exe()
+        .map_err(|e| anyhow::anyhow!("cannot find the path of the running flexrom: {e}"))?;
+    let job = slurm::ArrayJob::sweep(&sweep, &store, &exe);
+    let options = args.slurm.options(&sweep.slurm);
+    let r = run_on_slurm(&store, &tasks, &job, &options, "sweep.sbatch", &args.slurm)?;
+    if r.submitted.is_none() {
         println!(
             "{}: nothing to submit ({} tasks done, {} running)",
             sweep.title,
-            counts(&st)[0],
-            counts(&st)[1]
+            counts(&r.states)[0],
+            counts(&r.states)[1]
         );
-        return report(&sweep, &store, &tasks, &st);
     }
-    let o = &sweep.slurm;
-    let options = SlurmOptions {
-        partition: args.partition.clone().or(o.partition.clone()),
-        time: args.time.clone().or(o.time.clone()),
-        memory: args.memory.clone().or(o.memory.clone()),
-        cpus_per_task: args.cpus_per_task.or(o.cpus_per_task),
-    };
-    let exe = std::env::current_exe()
-        .map_err(|e| anyhow::anyhow!("cannot find the path of the running flexrom: {e}"))?;
-    let script = slurm::write_script(&sweep, &store, &exe, &options)?;
-    let indices: Vec<usize> = todo.iter().map(|t| t.index).collect();
-    let job = slurm::submit(&script, &indices)?;
-    note(&format!(
-        "submitted job {job}: {} of {} tasks ({}), script {}",
-        todo.len(),
-        tasks.len(),
-        indices
-            .iter()
-            .map(|i| i.to_string())
-            .collect::<Vec<_>>()
-            .join(","),
-        script.display()
-    ));
-    let pb = labelled_bar(
-        "{prefix}sweep (slurm) {bar:30} {pos}/{len} tasks {elapsed_precise} {msg}",
-        "",
-    );
-    let poll = std::time::Duration::from_secs_f64(args.poll.clamp(0.05, 600.0));
-    let (_, acct) = slurm::follow(&store, &todo, &job, &pb, poll)?;
-    pb.finish_and_clear();
-    if let Some(a) = acct {
-        for (id, state) in a.iter().filter(|(_, s)| s != "COMPLETED") {
-            note(&format!("sacct: {id} {state}"));
-        }
-    }
-    let st = states(&store, &tasks);
-    report(&sweep, &store, &tasks, &st)
+    report(&sweep, &store, &tasks, &r.states)
 }
 
 fn run_task(path: &Path, index: usize, out: &OutArg) -> anyhow::Result<()> {
@@ -293,7 +303,14 @@ fn run_task(path: &Path, index: usize, out: &OutArg) -> anyhow::Result<()> {
     let (kind, speeds) = (sweep.kind, sweep.speeds.clone());
     let runner =
         move |_: &Task, case: &Path, out: &Path| run_case(kind, speeds.as_deref(), case, out);
-    match store.run(task, &runner)? {
+    task_outcome(&store, task, store.run(task, &runner)?)
+}
+
+/// What one task's run ended in (`flexrom sweep run-task`, `flexrom fit --task`): a line on stdout when it is
+/// done, else an error naming the task.
+pub fn task_outcome(store: &Store, task: &Task, state: TaskState) -> anyhow::Result<()> {
+    let index = task.index;
+    match state {
         TaskState::Done(f) => {
             println!(
                 "task {} ({}) done in {:.2} s: {}",
@@ -324,7 +341,7 @@ fn run_task(path: &Path, index: usize, out: &OutArg) -> anyhow::Result<()> {
 
 fn status(path: &Path, out: &OutArg) -> anyhow::Result<()> {
     let (sweep, tasks, store) = open(path, out)?;
-    let st = states(&store, &tasks);
+    let st = slurm::states(&store, &tasks);
     for (t, s) in tasks.iter().zip(&st) {
         let info = match s {
             TaskState::Done(f) => format!("{:.2} s on {}", f.wall_time_s, f.host),
@@ -369,7 +386,7 @@ fn status(path: &Path, out: &OutArg) -> anyhow::Result<()> {
 
 fn collect(path: &Path, out: &OutArg) -> anyhow::Result<()> {
     let (sweep, tasks, store) = open(path, out)?;
-    let st = states(&store, &tasks);
+    let st = slurm::states(&store, &tasks);
     let r = envelope::collect(&sweep, &store, &tasks, &st)?;
     println!(
         "{}: envelope of {} columns over {} done tasks ({} failed, {} not run); {} plots; {}",

@@ -1,6 +1,6 @@
 //! Shared by the sweep tests: a 5-mode ROM of the clamped Patil wing written once per test binary, a sweep file of
 //! short time responses of that wing (a twentieth of a second, a 20-row wake: about 2 s a task in the test
-//! profile), running the binary, and comparing result folders.
+//! profile), running the binary, comparing result folders, and the one-node Slurm cluster of `.ci/slurm`.
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
@@ -167,4 +167,31 @@ pub fn assert_same_results(a: &Path, b: &Path) -> usize {
 /// A task marker (`done.json`, `failed.json`) as JSON.
 pub fn marker(task: &Path, name: &str) -> Option<serde_json::Value> {
     serde_json::from_str(&std::fs::read_to_string(task.join(name)).ok()?).ok()
+}
+
+/// The cluster's `slurm.conf`, or `None` (with a notice) when it cannot be started.
+pub fn cluster() -> Option<PathBuf> {
+    let required = std::env::var("FLEXROM_REQUIRE_SLURM").is_ok_and(|v| v == "1");
+    let t0 = std::time::Instant::now();
+    let o = std::process::Command::new(root().join(".ci/slurm"))
+        .arg("start")
+        .output();
+    let why = match &o {
+        Ok(o) if o.status.success() => None,
+        Ok(o) => Some(String::from_utf8_lossy(&o.stderr).trim().to_string()),
+        Err(e) => Some(e.to_string()),
+    };
+    if let Some(why) = why {
+        assert!(
+            !required,
+            "no Slurm cluster (FLEXROM_REQUIRE_SLURM=1): .ci/slurm start: {why}"
+        );
+        eprintln!(
+            "NOTICE: skipped, no Slurm cluster: .ci/slurm start: {why}; set FLEXROM_REQUIRE_SLURM=1 to make this a failure"
+        );
+        return None;
+    }
+    eprintln!("cluster up in {:.1} s", t0.elapsed().as_secs_f64());
+    let dir = std::env::var("FLEXROM_SLURM_DIR").unwrap_or_else(|_| "/tmp/flexrom-slurm".into());
+    Some(PathBuf::from(dir).join("etc/slurm.conf"))
 }

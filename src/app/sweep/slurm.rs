@@ -1,7 +1,9 @@
 //! The Slurm backend: one `sbatch` job-array script in the output folder, the tasks that need a run submitted
 //! as its array (`--array=1,4,7`), followed with `squeue` (and `sacct` where accounting is on) until none is
-//! queued. Each array task runs `flexrom sweep run-task SWEEP.toml --out DIR --index $SLURM_ARRAY_TASK_ID` with the
-//! absolute path of the running binary, so it writes the same task folders as the local backend.
+//! queued ([`run_array`]: the one function of every caller). Each array task of a sweep runs `flexrom sweep
+//! run-task SWEEP.toml --out DIR --index $SLURM_ARRAY_TASK_ID` with the absolute path of the running binary, so it
+//! writes the same task folders as the local backend; those of `flexrom fit --backend slurm` run `flexrom fit ...
+//! --task $SLURM_ARRAY_TASK_ID` ([`ArrayJob`] holds the command).
 
 use super::file::{SlurmOptions, SweepFile};
 use super::store::{Store, TaskState};
@@ -69,16 +71,53 @@ fn quote(s: &str) -> String {
     format!("'{}'", s.replace('\'', "'\\''"))
 }
 
-/// The job-array script's text: its `#SBATCH` lines from `options`, then `exe sweep run-task`.
-pub fn script(sweep: &SweepFile, store: &Store, exe: &Path, options: &SlurmOptions) -> String {
+/// What each array task of a job runs: the job's name (`flexrom-sweep-<title>`) and the command line (the
+/// absolute path of the program first), to which the script appends the array index (`"$SLURM_ARRAY_TASK_ID"`).
+#[derive(Debug, Clone)]
+pub struct ArrayJob {
+    /// The job name (`--job-name`; characters other than ASCII letters and digits become `_`, at most 64).
+    pub name: String,
+    /// The command line of one array task, without its index.
+    pub command: Vec<String>,
+}
+
+impl ArrayJob {
+    /// The array job of a sweep: `exe sweep run-task SWEEP --out DIR --index $SLURM_ARRAY_TASK_ID`.
+    pub fn sweep(sweep: &SweepFile, store: &Store, exe: &Path) -> ArrayJob {
+        ArrayJob {
+            name: format!("flexrom-sweep-{}", sweep.title),
+            command: [
+                exe.as_os_str(),
+                "sweep".as_ref(),
+                "run-task".as_ref(),
+                sweep.path.as_os_str(),
+                "--out".as_ref(),
+                store.dir.as_os_str(),
+                "--index".as_ref(),
+            ]
+            .iter()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect(),
+        }
+    }
+}
+
+/// The job-array script's text: its `#SBATCH` lines from `options`, then `job`'s command with the array index.
+pub fn script(job: &ArrayJob, store: &Store, options: &SlurmOptions) -> String {
     let mut s = String::from("#!/bin/sh\n");
-    let name: String = sweep
-        .title
+    let name: String = job
+        .name
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
-        .take(40)
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .take(64)
         .collect();
-    s.push_str(&format!("#SBATCH --job-name=flexrom-sweep-{name}\n"));
+    s.push_str(&format!("#SBATCH --job-name={name}\n"));
     s.push_str(&format!(
         "#SBATCH --output={}/slurm/%A_%a.out\n",
         store.dir.display()
@@ -96,26 +135,25 @@ pub fn script(sweep: &SweepFile, store: &Store, exe: &Path, options: &SlurmOptio
         s.push_str(&format!("#SBATCH --cpus-per-task={c}\n"));
         s.push_str(&format!("export RAYON_NUM_THREADS={c}\n"));
     }
+    let command: Vec<String> = job.command.iter().map(|a| quote(a)).collect();
     s.push_str(&format!(
-        "exec {} sweep run-task {} --out {} --index \"$SLURM_ARRAY_TASK_ID\"\n",
-        quote(&exe.to_string_lossy()),
-        quote(&sweep.path.to_string_lossy()),
-        quote(&store.dir.to_string_lossy())
+        "exec {} \"$SLURM_ARRAY_TASK_ID\"\n",
+        command.join(" ")
     ));
     s
 }
 
-/// Write the job-array script `DIR/sweep.sbatch`; returns its path.
+/// Write the job-array script `DIR/<file>` (`sweep.sbatch`, `fit.sbatch`); returns its path.
 pub fn write_script(
-    sweep: &SweepFile,
+    job: &ArrayJob,
     store: &Store,
-    exe: &Path,
     options: &SlurmOptions,
+    file: &str,
 ) -> Result<PathBuf, super::SweepError> {
-    let p = store.dir.join("sweep.sbatch");
+    let p = store.dir.join(file);
     let slurm_dir = store.dir.join("slurm");
     std::fs::create_dir_all(&slurm_dir).map_err(super::SweepError::io(&slurm_dir))?;
-    crate::output::write_atomic(&p, script(sweep, store, exe, options).as_bytes())
+    crate::output::write_atomic(&p, script(job, store, options).as_bytes())
         .map_err(super::SweepError::io(&p))?;
     Ok(p)
 }
@@ -205,6 +243,76 @@ pub fn refine(states: &mut [TaskState], queue: &[String]) {
             *alive = Some(false);
         }
     }
+}
+
+/// Every task's state; the running markers of Slurm jobs no longer queued are stale (when `squeue` answers).
+pub fn states(store: &Store, tasks: &[Task]) -> Vec<TaskState> {
+    let mut s: Vec<TaskState> = tasks.iter().map(|t| store.state(t)).collect();
+    let slurm_markers = s.iter().any(
+        |x| matches!(x, TaskState::Running { marker, alive: None } if marker.slurm_job.is_some()),
+    );
+    if slurm_markers && let Ok(q) = all_queued() {
+        refine(&mut s, &q);
+    }
+    s
+}
+
+/// What [`run_array`] did.
+#[derive(Debug, Clone)]
+pub struct ArrayRun {
+    /// The job id and the indices of the tasks it ran; `None` when every task was done or running already.
+    pub submitted: Option<(String, Vec<usize>)>,
+    /// What `sacct` says of the submitted tasks (where accounting is on).
+    pub accounting: Option<Accounting>,
+    /// Every task's state afterwards ([`states`]), in the order of the tasks.
+    pub states: Vec<TaskState>,
+}
+
+/// Run the tasks of `tasks` that [need a run](TaskState::needs_run) as one Slurm job array of `job`: the script
+/// `DIR/<script_file>`, `sbatch` of their indices (said through `progress`), followed until none is queued
+/// (every `poll`). The one way every caller (`flexrom sweep`, `flexrom fit`) runs tasks on Slurm.
+pub fn run_array(
+    store: &Store,
+    tasks: &[Task],
+    job: &ArrayJob,
+    options: &SlurmOptions,
+    script_file: &str,
+    poll: std::time::Duration,
+    progress: &dyn Progress,
+) -> Result<ArrayRun, super::SweepError> {
+    let todo: Vec<Task> = tasks
+        .iter()
+        .zip(states(store, tasks))
+        .filter(|(_, s)| s.needs_run())
+        .map(|(t, _)| t.clone())
+        .collect();
+    if todo.is_empty() {
+        return Ok(ArrayRun {
+            submitted: None,
+            accounting: None,
+            states: states(store, tasks),
+        });
+    }
+    let script = write_script(job, store, options, script_file)?;
+    let indices: Vec<usize> = todo.iter().map(|t| t.index).collect();
+    let id = submit(&script, &indices)?;
+    progress.note(&format!(
+        "submitted job {id}: {} of {} tasks ({}), script {}",
+        todo.len(),
+        tasks.len(),
+        indices
+            .iter()
+            .map(|i| i.to_string())
+            .collect::<Vec<_>>()
+            .join(","),
+        script.display()
+    ));
+    let (_, accounting) = follow(store, &todo, &id, progress, poll)?;
+    Ok(ArrayRun {
+        submitted: Some((id, indices)),
+        accounting,
+        states: states(store, tasks),
+    })
 }
 
 /// Follow job `job` (running `tasks`) until `squeue` lists none of it, every `poll`; `progress` counts the
