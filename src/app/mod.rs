@@ -21,6 +21,7 @@ pub mod monitor_loads;
 pub mod progress;
 pub mod rom_build;
 pub mod rom_file;
+pub mod rom_fit_tasks;
 pub mod rom_validation;
 pub mod stability_run;
 pub mod sweep;

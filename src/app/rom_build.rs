@@ -6,7 +6,9 @@
 use crate::fe::assembly::LinearSystem;
 use crate::fe::structure::Structure;
 use crate::progress::Progress;
-use crate::rom::design::{DesignOptions, design, reference_length, solve_cases};
+use crate::rom::design::{
+    DesignOptions, DesignedCase, SolvedCase, design, reference_length, solve_cases,
+};
 use crate::rom::fit::{FitCase, FitError, fit};
 use crate::rom::model::{Provenance, ReducedModel, StiffnessForm};
 use crate::rom::monomials::Monomials;
@@ -27,6 +29,18 @@ pub struct BuildSummary {
     pub fit_seconds: f64,
 }
 
+/// The load cases of the fit of `retained`: [`design`] with half as many cases again as the fit's monomials.
+pub fn design_cases(
+    s: &Structure,
+    sys: &LinearSystem,
+    retained: &RetainedModes,
+    design_options: &DesignOptions,
+) -> Vec<DesignedCase> {
+    let m = retained.columns.len();
+    let need = Monomials::new(m, 2..=4, 3).len();
+    design(s, sys, retained, design_options, need + need / 2)
+}
+
 /// The whole fit: design the load cases, solve them with the corotational solver in parallel
 /// (`progress` ticks per case), leave out the ones that fail, and fit. `provenance` is completed
 /// with the case counts and the largest tip deflection.
@@ -37,18 +51,48 @@ pub fn build(
     retained: &RetainedModes,
     design_options: &DesignOptions,
     solver: &SolverOptions,
-    mut provenance: Provenance,
+    provenance: Provenance,
     form: StiffnessForm,
     progress: &dyn Progress,
 ) -> Result<(ReducedModel, BuildSummary), FitError> {
-    let m = retained.columns.len();
-    let need = Monomials::new(m, 2..=4, 3).len();
-    let cases = design(s, sys, retained, design_options, need + need / 2);
+    let cases = design_cases(s, sys, retained, design_options);
     progress.set_length(cases.len() as u64);
     let t = std::time::Instant::now();
     let with_response = design_options.tangent_weight > 0.0;
-    let sols = solve_cases(s, sys, retained, &cases, solver, with_response, progress);
+    let sols = solve_cases(s, sys, retained, &cases, solver, with_response, progress)
+        .into_iter()
+        .map(|r| r.map_err(|e| e.to_string()))
+        .collect();
     let solve_seconds = t.elapsed().as_secs_f64();
+    fit_solved(
+        s,
+        sys,
+        retained,
+        design_options,
+        &cases,
+        sols,
+        solve_seconds,
+        provenance,
+        form,
+    )
+}
+
+/// The fit of the solved `cases` (`sols[k]` the solution of `cases[k]`, or why its solve failed: such cases are
+/// left out), whichever way they were solved (in this process or as the tasks of a Slurm job array);
+/// `solve_seconds` is the wall time of the solves. `provenance` is completed with the case counts and the
+/// largest tip deflection.
+#[allow(clippy::too_many_arguments)]
+pub fn fit_solved(
+    s: &Structure,
+    sys: &LinearSystem,
+    retained: &RetainedModes,
+    design_options: &DesignOptions,
+    cases: &[DesignedCase],
+    sols: Vec<Result<SolvedCase, String>>,
+    solve_seconds: f64,
+    mut provenance: Provenance,
+    form: StiffnessForm,
+) -> Result<(ReducedModel, BuildSummary), FitError> {
     let tip = reference_length(s).map(|r| r.1);
     let mut fit_cases = Vec::with_capacity(cases.len());
     let mut failures = Vec::new();
@@ -65,7 +109,7 @@ pub fn build(
                     modal_response,
                 });
             }
-            Err(e) => failures.push((c.name.clone(), e.to_string())),
+            Err(e) => failures.push((c.name.clone(), e)),
         }
     }
     provenance.load_cases_solved = cases.len();

@@ -63,6 +63,8 @@ pub struct FitArgs {
     /// Initial load steps of each corotational solve.
     #[arg(long, default_value_t = 8)]
     pub steps: usize,
+    #[command(flatten)]
+    pub backend: super::fit_slurm::FitBackend,
 }
 
 /// Run `flexrom fit`.
@@ -124,9 +126,6 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     if let Some(msg) = rotation_cap_message(&caps, target, length, opts.max_rotation_rad) {
         eprintln!("warning: {msg}");
     }
-    let pb = crate::app::progress::bar(
-        "solving load cases {bar:40} {pos}/{len} {elapsed_precise} eta {eta}",
-    );
     let solver = SolverOptions {
         steps: args.steps,
         ..Default::default()
@@ -142,9 +141,28 @@ pub fn run(args: &FitArgs) -> anyhow::Result<()> {
     } else {
         StiffnessForm::Tensors
     };
-    let (rom, summary) = build(&s, &sys, &retained, &opts, &solver, provenance, form, &pb)
-        .context("least-squares fit")?;
-    pb.finish_and_clear();
+    let problem = super::fit_slurm::FitProblem {
+        s: &s,
+        sys: &sys,
+        retained: &retained,
+        design: &opts,
+        solver: &solver,
+        spc,
+    };
+    if let Some(task) = args.backend.task {
+        return super::fit_slurm::run_task(args, &problem, task);
+    }
+    let (rom, summary) = if args.backend.backend == "slurm" {
+        super::fit_slurm::fit_on_slurm(args, &problem, provenance, form)?
+    } else {
+        let pb = crate::app::progress::bar(
+            "solving load cases {bar:40} {pos}/{len} {elapsed_precise} eta {eta}",
+        );
+        let r = build(&s, &sys, &retained, &opts, &solver, provenance, form, &pb)
+            .context("least-squares fit")?;
+        pb.finish_and_clear();
+        r
+    };
     for (name, why) in &summary.failures {
         eprintln!("warning: case '{name}' left out: {why}");
     }

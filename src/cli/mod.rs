@@ -4,6 +4,7 @@
 mod aero;
 mod deck;
 mod fit;
+mod fit_slurm;
 mod fly;
 mod inspect;
 mod modes;

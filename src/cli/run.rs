@@ -146,6 +146,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         tangent_weight: 0.0,
         spc: None,
         steps: 8,
+        backend: Default::default(),
     })?;
     timings.step("fit");
     println!("[4/{steps}] validation against held-out nonlinear solutions");

@@ -74,7 +74,7 @@ pub struct StaticSolution {
 }
 
 /// One converged load increment.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StepRecord {
     pub load_factor: f64,
     pub iterations: usize,
