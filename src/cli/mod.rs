@@ -58,9 +58,9 @@ pub enum Command {
     Solve(solve::SolveArgs),
     /// Fit the nonlinear reduced-order model (ROM) of a clamped deck.
     ///
-    /// Load cases shaped like the lowest N modes, corotational solves in parallel, least squares of
-    /// the quadratic to quartic mode components and the stiffness tensors (and a strain-energy
-    /// polynomial); writes the ROM file.
+    /// Load cases shaped like the lowest N modes, corotational solves in parallel (in this process, or
+    /// as one Slurm job array with --backend slurm), least squares of the quadratic to quartic mode
+    /// components and the stiffness tensors (and a strain-energy polynomial); writes the ROM file.
     Fit(fit::FitArgs),
     /// Validate a ROM against full nonlinear solutions it was not fitted on.
     ///

@@ -346,3 +346,55 @@ pub fn follow(
     refine(&mut states, &[]);
     Ok((states, accounting(job)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_script_runs_the_jobs_command_quoted_with_the_array_index() {
+        let store = Store {
+            dir: PathBuf::from("/runs/fit it"),
+        };
+        let job = ArrayJob {
+            name: "flexrom-fit-wing's rom".into(),
+            command: vec![
+                "/bin/flexrom".into(),
+                "fit".into(),
+                "/d/it's.bdf".into(),
+                "--task".into(),
+            ],
+        };
+        let options = SlurmOptions {
+            partition: Some("short".into()),
+            time: Some("00:05:00".into()),
+            memory: None,
+            cpus_per_task: Some(2),
+        };
+        let s = script(&job, &store, &options);
+        assert_eq!(
+            s,
+            "#!/bin/sh\n#SBATCH --job-name=flexrom-fit-wing_s_rom\n#SBATCH --output=/runs/fit it/slurm/%A_%a.out\n\
+             #SBATCH --partition=short\n#SBATCH --time=00:05:00\n#SBATCH --cpus-per-task=2\n\
+             export RAYON_NUM_THREADS=2\n\
+             exec '/bin/flexrom' 'fit' '/d/it'\\''s.bdf' '--task' \"$SLURM_ARRAY_TASK_ID\"\n"
+        );
+    }
+
+    #[test]
+    fn a_running_marker_of_a_job_gone_from_the_queue_is_stale() {
+        let running = |job: &str| TaskState::Running {
+            marker: super::super::store::Running {
+                host: "other".into(),
+                pid: 1,
+                slurm_job: Some(job.into()),
+                started_unix_s: 0.0,
+            },
+            alive: None,
+        };
+        let mut st = vec![running("7_1"), running("7_2")];
+        refine(&mut st, &["7_2".to_string()]);
+        assert_eq!(st[0].word(), "stale");
+        assert_eq!(st[1].word(), "running");
+    }
+}
