@@ -6,7 +6,8 @@
 //! magnitude of its array (the solutions come back bit for bit, so the fit repeats the local arithmetic and the
 //! difference found is 0; 1e-12 is the bound the fit must meet, far below the solver's tolerance), the rest of the
 //! file equal. A task whose folder is deleted is the only one submitted again and the ROM stays the same; a
-//! finished fit submits nothing. `flexrom fit --help` explains the backend.
+//! finished fit submits nothing. Without Slurm's commands the fit is an error naming `sbatch`; `flexrom fit --help`
+//! explains the backend.
 
 mod sweep_common;
 use std::path::Path;
@@ -142,6 +143,36 @@ fn a_fit_through_slurm_equals_the_local_fit_and_resubmits_only_a_lost_task() {
         err.contains("nothing to submit") && !err.contains("submitted job"),
         "{err}"
     );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Without Slurm's commands the fit stops with an error naming `sbatch`, after writing its task folders, and
+/// writes no ROM.
+#[test]
+fn a_fit_through_slurm_without_sbatch_is_an_error() {
+    let dir = scratch("fit-no-slurm");
+    let deck = root().join("bdf-examples/cantilever.bdf");
+    let rom = dir.join("rom.json");
+    let empty = dir.join("bin");
+    std::fs::create_dir_all(&empty).unwrap();
+    let o = flexrom_env(
+        &[
+            "fit",
+            deck.to_str().unwrap(),
+            "--modes",
+            "1",
+            "--out",
+            rom.to_str().unwrap(),
+            "--backend",
+            "slurm",
+        ],
+        &[("PATH", empty.to_str().unwrap())],
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("sbatch") && !err.contains("panicked"), "{err}");
+    assert!(!rom.exists(), "a ROM was written");
+    assert!(!task_dirs(&dir.join("rom.fit-tasks")).is_empty());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -16,7 +16,7 @@ use std::process::Command;
 #[derive(Debug, thiserror::Error)]
 pub enum SlurmError {
     /// The command could not be started (not installed, not on PATH).
-    #[error("cannot run `{command}`: {source} (is Slurm installed and on PATH?)")]
+    #[error("cannot run `{command}` (is Slurm installed and on PATH?)")]
     Spawn {
         /// The command line.
         command: String,
