@@ -389,6 +389,7 @@ mod tests {
                 pid: 1,
                 slurm_job: Some(job.into()),
                 started_unix_s: 0.0,
+                process_start: None,
             },
             alive: None,
         };

@@ -5,8 +5,9 @@
 //! - `DIR/tasks/<index>-<hash>/case.toml`: the resolved case file (runs alone: `flexrom fly case.toml`);
 //! - `DIR/tasks/<index>-<hash>/results/`: the results, renamed into place whole when the task ends well;
 //! - `done.json` (wall time, host, finish time) or `failed.json` (the error text) beside them;
-//! - `running.json` (pid, host, Slurm job id) while the task runs: a killed task leaves it behind with no
-//!   result (a `.results.tmp-*` folder at most, removed by the next run), which [`status`] names stale.
+//! - `running.json` (pid and its start time, host, Slurm job id) while the task runs: a killed task leaves it
+//!   behind with no result (a `.results.tmp-*` folder at most, removed by the next run), which [`status`] names
+//!   stale, and so does a later process given the same pid (another start time).
 //!
 //! A task is complete when `done.json` and `results/` are both there; nothing else is ever reused.
 
@@ -59,6 +60,10 @@ pub struct Running {
     pub slurm_job: Option<String>,
     /// When it started [s since the Unix epoch].
     pub started_unix_s: f64,
+    /// The process's start time on its host (`/proc/<pid>/stat`, clock ticks since boot), which tells it from a
+    /// later process given the same pid; absent in markers of earlier versions and where there is no `/proc`.
+    #[serde(default)]
+    pub process_start: Option<u64>,
 }
 
 /// The state of one task.
@@ -118,21 +123,32 @@ pub fn host_name() -> String {
         .unwrap_or_else(|| "unknown".into())
 }
 
-/// Whether process `pid` of this host is alive (`None` where it cannot be told: no `/proc`).
-pub fn process_alive(pid: u32) -> Option<bool> {
+/// The start time of process `pid` of this host (field 22 of `/proc/<pid>/stat`, clock ticks since boot) and
+/// whether it has ended (a zombie); `None` when it is not there.
+fn process_stat(pid: u32) -> Option<(u64, bool)> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // the fields after the command name in parentheses: state (3), ..., starttime (22)
+    let rest: Vec<&str> = stat.rsplit(')').next()?.split_whitespace().collect();
+    let start = rest.get(19)?.parse().ok()?;
+    Some((start, rest.first() == Some(&"Z")))
+}
+
+/// The start time of this process ([`process_stat`]).
+pub fn process_start_here() -> Option<u64> {
+    process_stat(std::process::id()).map(|(s, _)| s)
+}
+
+/// Whether process `pid` of this host, started at `start` (when known: a process given the same pid later is
+/// another one), is alive (`None` where it cannot be told: no `/proc`).
+pub fn process_alive(pid: u32, start: Option<u64>) -> Option<bool> {
     if !Path::new("/proc/self").exists() {
         return None;
     }
-    let stat = match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
-        Ok(s) => s,
-        Err(_) => return Some(false),
-    };
-    // a zombie (state Z after the command name in parentheses) has ended
-    let state = stat
-        .rsplit(')')
-        .next()
-        .and_then(|r| r.split_whitespace().next());
-    Some(state != Some("Z"))
+    Some(match process_stat(pid) {
+        None => false,
+        Some((_, true)) => false,
+        Some((s, false)) => start.is_none_or(|t| t == s),
+    })
 }
 
 fn now_unix_s() -> f64 {
@@ -228,7 +244,7 @@ impl Store {
             .and_then(|t| serde_json::from_str::<Running>(&t).ok())
         {
             let alive = if m.host == host_name() {
-                process_alive(m.pid)
+                process_alive(m.pid, m.process_start)
             } else {
                 None
             };
@@ -269,6 +285,7 @@ impl Store {
                 pid,
                 slurm_job: slurm_job.clone(),
                 started_unix_s: now_unix_s(),
+                process_start: process_start_here(),
             },
         )
         .map_err(SweepError::io(&running))?;
@@ -352,4 +369,26 @@ pub fn counts(states: &[TaskState]) -> [usize; 5] {
         c[k] += 1;
     }
     c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_process_is_alive_only_with_its_own_start_time() {
+        if !Path::new("/proc/self").exists() {
+            return;
+        }
+        let me = std::process::id();
+        let start = process_start_here().expect("a start time in /proc/self/stat");
+        assert_eq!(process_alive(me, Some(start)), Some(true));
+        assert_eq!(process_alive(me, None), Some(true));
+        // the same pid with another start time is a later process: the marker's one has ended
+        assert_eq!(process_alive(me, Some(start + 1)), Some(false));
+        let mut child = std::process::Command::new("true").spawn().unwrap();
+        let pid = child.id();
+        child.wait().unwrap();
+        assert_eq!(process_alive(pid, None), Some(false));
+    }
 }
