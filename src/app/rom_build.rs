@@ -1,7 +1,8 @@
 //! The ROM build driver: design the load cases of the fit, solve them with the corotational
 //! solver in parallel (reporting progress per case), leave out the ones that fail, fit, and
 //! complete the provenance. The computations are the library's ([`crate::rom::design`],
-//! [`crate::rom::fit`]); this module orders them and keeps the record of the run.
+//! [`crate::rom::fit`]); this module orders them and keeps the record of the run. [`fit_solved`]
+//! fits cases solved elsewhere (the tasks of a Slurm job array, `crate::app::rom_fit_tasks`).
 
 use crate::fe::assembly::LinearSystem;
 use crate::fe::structure::Structure;
