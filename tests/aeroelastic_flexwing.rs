@@ -40,6 +40,12 @@
 //!      loads as the full order its tip is within 0.7 %. Cases with one mode at its full amplitude and another
 //!      at half of its (unequal pairs) took the field's twist at 36 % to 0.026 deg and the first torsion mode's
 //!      residual to 0.09 of its q, but not the second's (2.1) nor the loop (-3.2 % at 27 %, -14 % at 36 %).
+//!      Other designs and modes, measured the same way: fitted to 60 % of the span (tangents 0.01) the loop
+//!      is -1.5 % at 27 % and -10 % at 36 %; without the chordwise mode 5 (modes 1-4, 6-9) the stiffness
+//!      residual is 4.7e-2 and the model diverges spuriously at 40 m/s; the lowest 9 (torsion 9 added) take
+//!      the field's twist at 36 % to 0.021 deg and the stiffness residual from 1.0e-2 to 4.8e-3, yet the loop
+//!      overshoots (+22 % at 36 %, stiffness ratio 0.025 at 45 m/s); the lowest 10 end within 0.3 % at 36 %
+//!      (+1.1 % at 27 %), but at a stiffness ratio of 0.03: near a divergence the structure does not have.
 
 use flexrom::aeroelastic::full_order::FullSolution;
 use flexrom::aeroelastic::full_order::{FullClamped, FullClampedSetup};
