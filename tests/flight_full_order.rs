@@ -314,13 +314,14 @@ fn fly_structure_full_flies_the_free_xhale_from_its_full_order_trim() {
 /// the peak tip is bounded by that error plus 1 % (the gust's dynamic part, the two integrators); the pitch,
 /// which the whole aircraft's lift sets, within 0.5 deg; the lift coefficient within 2 % of its peak. A 6-mode
 /// ROM does not hold this: its trimmed tip happens to be within 0.02 % and its peak is 3.9 % high (the gust's
-/// response reaches the fourth bending pair). Over the whole 10 s (`flexrom run --full-reference`,
+/// response reaches the fourth bending pair). Seen: trimmed tip 3.28 % high, peak 0.72 % low, pitch within
+/// 0.31 deg, CL within 0.81 % of its peak; about 80 s (the 12-mode fit most of it). Over the whole 10 s (`flexrom run --full-reference`,
 /// outputs/xhale/summary.md) the 12-mode ROM's peak is 0.7 % low, pitch within 0.31 deg, CL within 0.7 %.
 #[test]
 fn xhale_gust_rom_against_full_order() {
     let t0 = std::time::Instant::now();
     let dir = std::env::temp_dir().join(format!("flexrom_xhale_rom_full_{}", std::process::id()));
-    let rom = rom_common::xhale(6);
+    let rom = rom_common::xhale(12);
     let mut c =
         AeroelasticCase::from_file(&root().join("bdf-examples/flight/xhale_darpa_2.toml"), None)
             .unwrap();
