@@ -2,8 +2,8 @@
 //!
 //! Checks:
 //! 1. the corpus decks `aero_static_wing.bdf` and `aero_flutter.bdf` read (library and `flexrom inspect`) with
-//!    every aero card counted and none of the modelled ones unsupported; the cards flexrom reads past
-//!    (MKAERO1, FLUTTER, ...) are named in the warnings and refused by `--strict`;
+//!    every aero card counted and none of the modelled ones unsupported; their request cards (AESTAT, TRIM,
+//!    MKAERO1, FLUTTER, FLFACT) are read, not read past: no finding names them and `--strict` accepts both;
 //! 2. a CAERO1 referencing a missing PAERO1, AEFACT or CP, a spline over a missing SET1 or a SET1 naming a
 //!    missing grid, and a box range outside its CAERO1 are errors naming the file, line and card;
 //! 3. SPLINE1, SPLINE4 (plate) and SPLINE2 (beam) reproduce a rigid-body motion (translation and small rotation)
@@ -38,7 +38,7 @@ fn flexrom(args: &[&str], deck: &Path) -> (Option<i32>, String, String) {
 
 #[test]
 fn corpus_aero_decks_read_with_every_card_counted() {
-    for (name, cards, read_past) in [
+    for (name, cards, requests) in [
         (
             "aero_static_wing.bdf",
             &[
@@ -79,21 +79,21 @@ fn corpus_aero_decks_read_with_every_card_counted() {
             );
         }
         let warnings = j["warnings"].to_string();
-        for card in read_past {
+        for card in requests {
             assert!(
-                warnings.contains(&format!("{card}: an aerodynamic card flexrom reads past")),
+                j["unsupported"].get(card).is_none() && j["cards"][card].as_u64() >= Some(1),
+                "{name}: {card} read"
+            );
+            assert!(
+                !warnings.contains(&format!("{card}: an aerodynamic card flexrom reads past")),
                 "{name}: {warnings}"
             );
         }
         let (code, _, err) = flexrom(&["inspect", "--strict"], &path);
         assert_eq!(
             code,
-            Some(1),
-            "{name}: --strict must refuse the read-past cards: {err}"
-        );
-        assert!(
-            err.contains("reads past") && !err.contains("panicked"),
-            "{err}"
+            Some(0),
+            "{name}: --strict reads the request cards: {err}"
         );
     }
     // the flutter deck's chordwise AEFACT (0, 0.25, 0.5, 1) gives 3 boxes of unequal chord

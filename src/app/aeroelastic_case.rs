@@ -251,7 +251,13 @@ impl AeroelasticCase {
             path: path.to_path_buf(),
             source,
         })?;
-        let raw: RawCase = toml::from_str(&text).map_err(|e| CaseError::Toml {
+        Self::from_text(path, &text, rom)
+    }
+
+    /// Read and validate the case text `text` as if it were the file `path` (relative paths are relative to its
+    /// folder; messages name it); `rom` overrides its `rom` key.
+    pub fn from_text(path: &Path, text: &str, rom: Option<&Path>) -> Result<Self, CaseError> {
+        let raw: RawCase = toml::from_str(text).map_err(|e| CaseError::Toml {
             path: path.to_path_buf(),
             message: e.to_string(),
         })?;

@@ -13,6 +13,7 @@ pub mod aeroelastic_case_checks;
 pub mod aeroelastic_case_toml;
 pub mod aeroelastic_path;
 pub mod aeroelastic_run;
+pub mod deck_analysis;
 pub mod free_flight_check;
 pub mod full_flight_run;
 pub mod full_order_run;

@@ -1,5 +1,6 @@
 //! Executive and case control: `SOL`, `CEND`, `SUBCASE n` (or `SUBCASE = n`), `LOAD =`,
-//! `SPC =`, `MPC =`, `METHOD =`, `TITLE`, `SUBTITLE`, `LABEL`. Commands before the first SUBCASE apply to every subcase
+//! `SPC =`, `MPC =`, `METHOD =`, the aeroelastic requests `TRIM =`, `FMETHOD =`, `GUST =`, `DLOAD =` and
+//! `ANALYSIS =`, `TITLE`, `SUBTITLE`, `LABEL`. Commands before the first SUBCASE apply to every subcase
 //! unless a subcase sets its own. Other commands (output requests and the like) are kept and
 //! listed, but have no effect.
 
@@ -22,6 +23,16 @@ pub struct Subcase {
     /// Multipoint-constraint set (MPC/MPCADD cards, which flexrom does not model).
     pub mpc: Option<u32>,
     pub method: Option<u32>,
+    /// Static aeroelastic trim condition (TRIM card id).
+    pub trim: Option<u32>,
+    /// Flutter request (FLUTTER card id).
+    pub fmethod: Option<u32>,
+    /// Gust (GUST card id).
+    pub gust: Option<u32>,
+    /// Dynamic load set (TLOAD/DLOAD id).
+    pub dload: Option<u32>,
+    /// `ANALYSIS = SAERO | FLUTTER | ...`, upper case.
+    pub analysis: Option<String>,
     pub title: Option<String>,
     pub subtitle: Option<String>,
     pub label: Option<String>,
@@ -114,6 +125,19 @@ impl CaseControl {
             "SPC" => target.spc = Some(int_value(value)?),
             "MPC" => target.mpc = Some(int_value(value)?),
             "METHOD" | "METH" => target.method = Some(int_value(value)?),
+            "TRIM" => target.trim = Some(int_value(value)?),
+            "FMETHOD" | "FMETH" => target.fmethod = Some(int_value(value)?),
+            "GUST" => target.gust = Some(int_value(value)?),
+            "DLOAD" => target.dload = Some(int_value(value)?),
+            "ANALYSIS" | "ANAL" => {
+                let v = value.map(str::trim).unwrap_or("");
+                if v.is_empty() || !v.bytes().all(|b| b.is_ascii_alphanumeric()) {
+                    return Err(err(format!(
+                        "ANALYSIS needs a name (SAERO, FLUTTER, ...), found '{v}'"
+                    )));
+                }
+                target.analysis = Some(v.to_ascii_uppercase());
+            }
             "TITLE" => target.title = value.map(|v| v.trim().to_string()),
             "SUBTITLE" | "SUBT" => target.subtitle = value.map(|v| v.trim().to_string()),
             "LABEL" | "LABE" => target.label = value.map(|v| v.trim().to_string()),
@@ -133,12 +157,36 @@ impl CaseControl {
             return self.subcases.clone();
         }
         let g = &self.global;
-        if g.load.is_some() || g.spc.is_some() || g.mpc.is_some() || g.method.is_some() {
+        if g.load.is_some()
+            || g.spc.is_some()
+            || g.mpc.is_some()
+            || g.method.is_some()
+            || g.trim.is_some()
+            || g.fmethod.is_some()
+            || g.gust.is_some()
+            || g.dload.is_some()
+        {
             let mut s = self.global.clone();
             s.id = 1;
             return vec![s];
         }
         Vec::new()
+    }
+}
+
+impl CaseControl {
+    /// The solution sequence's number (`SOL 145`; the names SESTATIC, SEMODES, SEFLUTTR and SEAERO as 101, 103,
+    /// 145 and 146), if the executive section gives one.
+    pub fn sol_number(&self) -> Option<u32> {
+        let s = self.sol.as_deref()?.trim();
+        let word = s.split_whitespace().next()?.to_ascii_uppercase();
+        match word.as_str() {
+            "SESTATIC" => Some(101),
+            "SEMODES" => Some(103),
+            "SEFLUTTR" => Some(145),
+            "SEAERO" => Some(146),
+            w => w.parse().ok(),
+        }
     }
 }
 
@@ -180,5 +228,49 @@ mod tests {
         assert_eq!((cc.subcases[2].id, cc.subcases[2].mpc), (30, Some(4)));
         cc.line("= 3 THRU 7", &loc).unwrap();
         assert_eq!(cc.issues.len(), 1);
+    }
+
+    #[test]
+    fn aeroelastic_requests_per_subcase() {
+        let loc = Location {
+            file: PathBuf::from("x").into(),
+            line: 1,
+        };
+        let mut cc = CaseControl {
+            sol: Some("145".into()),
+            ..Default::default()
+        };
+        for l in [
+            "FMETHOD = 30",
+            "SUBCASE 1",
+            "TRIM = 1",
+            "ANALYSIS = saero",
+            "SUBCASE 2",
+            "GUST = 4",
+            "DLOAD=5",
+        ] {
+            cc.line(l, &loc).unwrap();
+        }
+        assert_eq!(cc.sol_number(), Some(145));
+        let (a, b) = (&cc.subcases[0], &cc.subcases[1]);
+        assert_eq!(
+            (a.fmethod, a.trim, a.analysis.as_deref()),
+            (Some(30), Some(1), Some("SAERO"))
+        );
+        assert_eq!(
+            (b.fmethod, b.trim, b.gust, b.dload),
+            (Some(30), None, Some(4), Some(5))
+        );
+        let e = cc.line("TRIM = one", &loc).unwrap_err().to_string();
+        assert!(e.contains("TRIM needs a positive set id"), "{e}");
+        assert!(cc.line("ANALYSIS =", &loc).is_err());
+        let only = CaseControl {
+            global: Subcase {
+                fmethod: Some(3),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        assert_eq!(only.effective_subcases()[0].fmethod, Some(3));
     }
 }

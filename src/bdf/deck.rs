@@ -204,6 +204,28 @@ impl Deck {
                 .push(Spline::read(&r, SplineCard::Spline4)?),
             "AESURF" => self.aero.aesurf.push(Aesurf::read(&r)?),
             "AELIST" => self.aero.aelist.push(Aelist::read(&r)?),
+            "FLUTTER" => self.aero.requests.flutter.push(Flutter::read(&r)?),
+            "FLFACT" => self.aero.requests.flfact.push(Flfact::read(&r)?),
+            "MKAERO1" => {
+                let m = Mkaero1::read(&r)?;
+                if m.machs.iter().any(|&x| x != 0.0) {
+                    self.issues.push(Issue::at(
+                        r.location(),
+                        Some(name),
+                        Scope::Reading,
+                        format!(
+                            "Mach numbers {:?}: flexrom's vortex lattice is incompressible (Mach 0 only); \
+                             a flutter analysis that uses them is refused",
+                            m.machs
+                        ),
+                    ));
+                }
+                self.aero.requests.mkaero1.push(m);
+            }
+            "TRIM" => self.aero.requests.trim.push(Trim::read(&r)?),
+            "AESTAT" => self.aero.requests.aestat.push(Aestat::read(&r)?),
+            "GUST" => self.aero.requests.gust.push(GustCard::read(&r)?),
+            "TABLED1" => self.aero.requests.tabled1.push(Tabled1::read(&r)?),
             _ => {
                 if name.is_empty()
                     || !name.as_bytes()[0].is_ascii_alphabetic()

@@ -1,5 +1,7 @@
 //! `flexrom stability CASE.toml [--rom FILE] [--speeds A:B:STEP] [--out DIR] [--json]`: the stability of a
 //! clamped wing about its static aeroelastic equilibrium at each speed (see `app::stability_run`).
+//! `flexrom stability DECK [--rom FILE] [--out DIR] [--json]`: the deck's flutter request (FMETHOD, SOL 145) at its
+//! FLFACT densities and velocities, with Nastran's flutter summary (see `app::deck_analysis`).
 
 use crate::app::aeroelastic_case::AeroelasticCase;
 use crate::app::stability_run::{linearize_at, mode_animation, stability, write_outputs};
@@ -9,7 +11,12 @@ use std::path::PathBuf;
 /// Arguments of `flexrom stability`.
 #[derive(Debug, clap::Args)]
 pub struct StabilityArgs {
-    /// The aeroelastic case of a clamped wing (TOML; format in bdf-examples/flight/README.md).
+    /// The aeroelastic case of a clamped wing (TOML; format in bdf-examples/flight/README.md), or a Nastran
+    /// deck with a flutter request (FMETHOD = / SOL 145: FLUTTER method PK or PKNL, its FLFACT densities, Mach 0
+    /// and velocities; a case TOML beside it, DECK.toml, may add what the deck lacks). A deck's run writes
+    /// flutter_summary.txt (Nastran's flutter summary: KFREQ, 1./KFREQ, VELOCITY, DAMPING g, FREQUENCY Hz and the
+    /// complex eigenvalue per branch and velocity), flutter_summary.csv and one folder of stability files per
+    /// density.
     pub case: PathBuf,
     /// The ROM file (overrides the case's `rom` key).
     #[arg(long)]
@@ -33,8 +40,57 @@ pub struct StabilityArgs {
     pub animate_speed: Option<f64>,
 }
 
+/// Run `flexrom stability` on a deck's flutter request.
+fn run_deck(args: &StabilityArgs) -> anyhow::Result<()> {
+    use crate::app::deck_analysis::{
+        deck_case, flutter_summary, run_deck_flutter, write_deck_flutter,
+    };
+    if args.speeds.is_some() || args.animate.is_some() || args.animate_speed.is_some() {
+        anyhow::bail!(
+            "{}: a deck's velocities are its FLFACT's: --speeds, --animate and --animate-speed are for a case TOML",
+            args.case.display()
+        );
+    }
+    // the request first: a deck flexrom cannot run is refused before the ROM is read
+    let deck = crate::bdf::parse_files(&[&args.case])?;
+    crate::app::deck_analysis::deck_flutter_requests(&args.case, &deck)?;
+    let case = deck_case(&args.case, args.rom.as_deref())?;
+    let rom = case.read_rom()?;
+    eprintln!(
+        "flutter requests of {} ({} modes, case {})",
+        args.case.display(),
+        rom.m(),
+        case.path.display()
+    );
+    let runs = run_deck_flutter(&args.case, &case, &rom)?;
+    let out = out_dir(&args.case, &args.out);
+    write_deck_flutter(&runs, &out)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&runs)?);
+    } else {
+        for f in &runs {
+            print!("{}", flutter_summary(f));
+        }
+    }
+    for f in &runs {
+        for r in &f.runs {
+            for s in &r.report.failed_speeds {
+                eprintln!(
+                    "warning: density ratio {}: no equilibrium at {:.2} m/s: {}",
+                    r.density_ratio, s.speed_m_s, s.message
+                );
+            }
+        }
+    }
+    eprintln!("wrote {}", out.join("flutter_summary.txt").display());
+    Ok(())
+}
+
 /// Run `flexrom stability`.
 pub fn run(args: &StabilityArgs) -> anyhow::Result<()> {
+    if crate::app::deck_analysis::is_deck(&args.case) {
+        return run_deck(args);
+    }
     let case = AeroelasticCase::from_file(&args.case, args.rom.as_deref())?;
     let speeds = match &args.speeds {
         Some(t) => parse_speeds(t)?,

@@ -24,7 +24,11 @@ use std::path::{Path, PathBuf};
 /// Arguments of `flexrom trim`.
 #[derive(Debug, clap::Args)]
 pub struct TrimArgs {
-    /// The aeroelastic case (TOML; format in bdf-examples/flight/README.md).
+    /// The aeroelastic case (TOML; format in bdf-examples/flight/README.md), or a Nastran deck with a static
+    /// aeroelastic request (TRIM = / SOL 144) of a clamped wing: the TRIM's dynamic pressure Q at the AERO density
+    /// gives the speed, ANGLEA the angle of attack; every other trim variable must be fixed at 0 (rates,
+    /// accelerations, AESURF deflections), Mach 0. A case TOML beside the deck (DECK.toml) may add what the deck
+    /// lacks; without one, give --rom.
     pub case: PathBuf,
     /// The ROM file (overrides the case's `rom` key).
     #[arg(long)]
@@ -188,7 +192,23 @@ pub(crate) fn print_trim(r: &TrimReport) {
 
 /// Run `flexrom trim`.
 pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
-    let mut case = AeroelasticCase::from_file(&args.case, args.rom.as_deref())?;
+    let mut case = if crate::app::deck_analysis::is_deck(&args.case) {
+        let (case, t) = crate::app::deck_analysis::deck_trim_case(&args.case, args.rom.as_deref())?;
+        eprintln!(
+            "{}: subcase {}, TRIM {} ({}): Q {} Pa at {} kg/m^3 = {:.6} m/s, alpha {:.6} deg",
+            args.case.display(),
+            t.subcase,
+            t.trim_id,
+            t.loc,
+            t.q_pa,
+            t.density_kg_m3,
+            t.speed_m_s,
+            t.alpha_rad.to_degrees()
+        );
+        case
+    } else {
+        AeroelasticCase::from_file(&args.case, args.rom.as_deref())?
+    };
     if let Some(u) = args.speed {
         if !(u > 0.0 && u.is_finite()) {
             anyhow::bail!("--speed {u}: must be a positive speed in m/s");

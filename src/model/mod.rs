@@ -12,6 +12,7 @@
 //! [`AeroModel::from_deck`] (`aero_deck`).
 
 pub mod aero_deck;
+pub mod aero_requests;
 mod beams;
 mod coords;
 mod dof_set;

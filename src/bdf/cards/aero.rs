@@ -20,6 +20,8 @@ pub struct AeroCards {
     pub splines: Vec<Spline>,
     pub aesurf: Vec<Aesurf>,
     pub aelist: Vec<Aelist>,
+    /// The analysis requests (FLUTTER, FLFACT, MKAERO1, TRIM, AESTAT, GUST, TABLED1).
+    pub requests: super::aero_requests::AeroRequestCards,
 }
 
 impl AeroCards {
@@ -40,6 +42,7 @@ impl AeroCards {
             splines,
             aesurf,
             aelist,
+            requests,
         } = other;
         self.caero1.extend(caero1);
         self.paero1.extend(paero1);
@@ -50,16 +53,18 @@ impl AeroCards {
         self.splines.extend(splines);
         self.aesurf.extend(aesurf);
         self.aelist.extend(aelist);
+        self.requests.append(requests);
     }
 }
 
 /// Aerodynamic cards flexrom reads past (the lattice has no bodies, no other panel kinds, no other splines,
-/// and the doublet-lattice, flutter and trim cards belong to analyses flexrom does not run): each is named
-/// as a finding of the reading ([`crate::bdf::Scope::Reading`]; an error under `--strict`).
+/// and the doublet-lattice, divergence and monitor cards belong to analyses flexrom does not run from a deck):
+/// each is named as a finding of the reading ([`crate::bdf::Scope::Reading`]; an error under `--strict`). The
+/// request cards FLUTTER, FLFACT, MKAERO1, TRIM, AESTAT, GUST and TABLED1 are read (`aero_requests`).
 pub const READ_PAST: &[&str] = &[
     "CAERO2", "CAERO3", "CAERO4", "CAERO5", "PAERO2", "PAERO3", "PAERO4", "PAERO5", "SPLINE3",
-    "SPLINE5", "SPLINE6", "SPLINE7", "MKAERO1", "MKAERO2", "FLUTTER", "FLFACT", "AESTAT", "TRIM",
-    "AELINK", "AEPARM", "AESURFS", "DIVERG", "GUST", "AELIST2", "SPLRELX", "MONPNT1", "UXVEC",
+    "SPLINE5", "SPLINE6", "SPLINE7", "MKAERO2", "AELINK", "AEPARM", "AESURFS", "DIVERG", "AELIST2",
+    "SPLRELX", "MONPNT1", "UXVEC",
 ];
 
 /// One of CAERO1's divisions: a count of equal boxes or the id of an AEFACT of fractions (0 to 1).

@@ -2,6 +2,7 @@
 //! BDF ids (cross-referencing happens in `model`).
 
 pub mod aero;
+pub mod aero_requests;
 pub mod control;
 pub mod elements;
 pub mod geometry;
@@ -11,6 +12,10 @@ pub mod properties;
 pub use aero::{
     Aefact, Aelist, Aero, AeroCards, Aeros, Aesurf, Caero1, Divisions, Paero1, Set1, Spline,
     SplineBoxes, SplineCard,
+};
+pub use aero_requests::{
+    AeroRequestCards, Aestat, Flfact, Flutter, FlutterMethod, GustCard, Mkaero1, Tabled1, Trim,
+    TrimVariable,
 };
 pub use control::{Eigrl, Param, ParamValue};
 pub use elements::{Beam, BeamCard, Conm2, OffsetFrame, Orientation, Rbar, Rbe2};
