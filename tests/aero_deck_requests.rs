@@ -127,15 +127,21 @@ fn request_cards_read_and_bad_fields_are_located() {
 /// The flutter deck with its structure written in place of the INCLUDE and `from` replaced by `to`, in a
 /// temporary folder; the line of the first line starting with `at`.
 fn flutter_variant(from: &str, to: &str, at: &str, tag: &str) -> (PathBuf, usize) {
+    flutter_variant_of(&[(from, to)], at, tag)
+}
+
+/// [`flutter_variant`] with several replacements.
+fn flutter_variant_of(changes: &[(&str, &str)], at: &str, tag: &str) -> (PathBuf, usize) {
     let text =
         std::fs::read_to_string(root().join("bdf-examples/aero_deck/patil_flutter_deck.bdf"))
             .unwrap();
     let structure =
         std::fs::read_to_string(root().join("bdf-examples/flight/patil_wing.bdf")).unwrap();
-    assert!(text.contains(from), "{from}");
-    let text = text
-        .replace("INCLUDE '../flight/patil_wing.bdf'\n", &structure)
-        .replace(from, to);
+    let mut text = text.replace("INCLUDE '../flight/patil_wing.bdf'\n", &structure);
+    for (from, to) in changes {
+        assert!(text.contains(from), "{from}");
+        text = text.replace(from, to);
+    }
     let line = 1 + text.lines().position(|l| l.starts_with(at)).unwrap();
     let dir = std::env::temp_dir().join(format!("flexrom_deck_requests_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -184,6 +190,42 @@ fn mach_above_zero_is_refused_with_file_line_and_card() {
         assert!(!err.contains("panicked"), "{err}");
         let _ = std::fs::remove_file(&path);
     }
+}
+
+#[test]
+fn deck_commands_refuse_by_name_what_they_do_not_run() {
+    // a gust request: read, not flown from a deck
+    let (path, line) = flutter_variant_of(
+        &[
+            ("  FMETHOD = 30\n", "  FMETHOD = 30\n  GUST = 7\n"),
+            (
+                "FLUTTER       30",
+                "GUST,7,8,0.01,0.0,30.0\nFLUTTER       30",
+            ),
+        ],
+        "GUST,7",
+        "gust",
+    );
+    let (code, err) = flexrom(&["fly"], &path);
+    println!("{err}");
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains(&format!("{}:{line}: GUST 7", path.display())),
+        "{err}"
+    );
+    assert!(
+        err.contains("not flown from a deck") && !err.contains("panicked"),
+        "{err}"
+    );
+    let _ = std::fs::remove_file(&path);
+    // the trim deck: no ROM without a case beside it; no flutter request in it
+    let deck = root().join("bdf-examples/aero_deck/patil_trim_deck.bdf");
+    let (code, err) = flexrom(&["trim"], &deck);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("needs a ROM: give --rom"), "{err}");
+    let (code, err) = flexrom(&["stability"], &deck);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("asks for no flutter analysis"), "{err}");
 }
 
 #[test]

@@ -74,6 +74,9 @@ pub enum DeckAnalysisError {
         /// The decks the case names.
         decks: Vec<PathBuf>,
     },
+    /// `flexrom fly DECK`: the deck's gust response is not flown from a deck.
+    #[error("{0}")]
+    NotFlown(String),
     /// The case beside a trim deck is a free aircraft's.
     #[error(
         "{0}: the case beside the deck is not clamped (flight.clamped): the deck's TRIM runs a clamped wing only"
@@ -405,6 +408,40 @@ pub fn deck_trim_case(
     case.air.density_kg_m3 = t.density_kg_m3;
     case.alpha_rad = t.alpha_rad;
     Ok((case, t))
+}
+
+/// Why `flexrom fly DECK` is refused: the deck's gust request (SOL 146, `GUST =`: GUST with its TABLED1) is read
+/// but not flown from a deck (the flight needs the free aircraft's trim and the gust as a case TOML's `[[gust]]`).
+/// The error names the GUST card and where it is; a deck that cannot be read gives its reading error.
+pub fn deck_flight_refusal(deck_path: &Path) -> DeckAnalysisError {
+    let deck = match crate::bdf::parse_files(&[deck_path]) {
+        Ok(d) => d,
+        Err(e) => return e.into(),
+    };
+    let asked = deck
+        .case_control
+        .effective_subcases()
+        .into_iter()
+        .find_map(|s| s.gust.map(|g| (s.id, g)));
+    let msg = match asked {
+        Some((sub, id)) => match deck.aero.requests.gust.iter().find(|g| g.id == id) {
+            Some(g) => format!(
+                "{}: GUST {id} (subcase {sub}, DLOAD {}, WG {}, V {} m/s): the deck's gust response (SOL 146) is \
+                 read but not flown from a deck; give the gust as a [[gust]] of a case TOML and run flexrom fly \
+                 CASE.toml",
+                g.loc, g.dload, g.wg, g.v_m_s
+            ),
+            None => format!(
+                "{}: subcase {sub} asks for GUST = {id}, and the deck has no GUST {id}",
+                deck_path.display()
+            ),
+        },
+        None => format!(
+            "{}: flexrom fly takes a case TOML (a deck's gust request, SOL 146 / GUST =, is not flown from a deck)",
+            deck_path.display()
+        ),
+    };
+    DeckAnalysisError::NotFlown(msg)
 }
 
 #[cfg(test)]

@@ -96,6 +96,9 @@ pub struct FlightSummary {
 
 /// Run `flexrom fly`.
 pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
+    if crate::app::deck_analysis::is_deck(&args.case) {
+        return Err(crate::app::deck_analysis::deck_flight_refusal(&args.case).into());
+    }
     let mut case = AeroelasticCase::from_file(&args.case, args.rom.as_deref())?;
     if let Some(u) = args.speed {
         if !(u > 0.0 && u.is_finite()) {

@@ -421,7 +421,7 @@ mod tests {
         for (bulk, words) in [
             (
                 "FLFACT,1,1.0\nFLFACT,2,0.5\nFLFACT,3,10.0\nFLUTTER,30,PK,1,2,3\n",
-                &["requests.bdf:8", "FLFACT 2", "Mach 0.5"][..],
+                &["requests.bdf:9", "FLFACT 2", "Mach 0.5"][..],
             ),
             (
                 "FLFACT,1,1.0\nFLFACT,2,0.0\nFLFACT,3,10.0\nFLUTTER,30,KE,1,2,3\n",
