@@ -145,7 +145,7 @@ fn flutter_variant_of(changes: &[(&str, &str)], at: &str, tag: &str) -> (PathBuf
     let line = 1 + text.lines().position(|l| l.starts_with(at)).unwrap();
     let dir = std::env::temp_dir().join(format!("flexrom_deck_requests_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(format!("mach_{tag}.bdf"));
+    let path = dir.join(format!("variant_{tag}.bdf"));
     std::fs::write(&path, text).unwrap();
     (path, line)
 }
@@ -311,6 +311,28 @@ fn flutter_request_equals_the_toml_stability_case() {
     assert_eq!(row.velocity_m_s, 36.0);
     assert!((row.kfreq - p.frequency_rad_s * 0.5 / 36.0).abs() < 1e-15);
     assert!(row.damping > 0.0, "unstable above the onset: {row:?}");
+
+    // the command writes the same summary
+    let dir = std::env::temp_dir().join(format!("flexrom_deck_flutter_{}", std::process::id()));
+    let rom_file = dir.join("patil.rom.json");
+    std::fs::create_dir_all(&dir).unwrap();
+    flexrom::app::rom_file::write_rom(&rom_file, &rom).unwrap();
+    let out = dir.join("out");
+    let (code, err) = flexrom(
+        &[
+            "stability",
+            "--rom",
+            rom_file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &deck,
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let written = std::fs::read_to_string(out.join("flutter_summary.txt")).unwrap();
+    assert_eq!(written, flutter_summary(f));
+    assert!(out.join("flutter30_density1/stability.json").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -347,4 +369,37 @@ fn trim_request_equals_the_toml_static_case() {
         );
         assert!(rel <= 1e-8, "quantity {k}: {} vs {}", got[k], want[k]);
     }
+
+    // the command: the same solution in its report
+    let dir = std::env::temp_dir().join(format!("flexrom_deck_trim_{}", std::process::id()));
+    let rom_file = dir.join("patil.rom.json");
+    std::fs::create_dir_all(&dir).unwrap();
+    flexrom::app::rom_file::write_rom(&rom_file, &rom).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_flexrom"))
+        .args([
+            "trim",
+            "--json",
+            "--rom",
+            rom_file.to_str().unwrap(),
+            "--out",
+        ])
+        .arg(dir.join("out"))
+        .arg(&deck)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let lift = j["root_force_n"][2].as_f64().unwrap();
+    println!("flexrom trim DECK: root force z {lift:.12e} N");
+    assert!(
+        (lift - got[2]).abs() <= 1e-12 * got[2].abs(),
+        "{lift} vs {}",
+        got[2]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }
