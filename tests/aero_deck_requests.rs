@@ -226,6 +226,14 @@ fn deck_commands_refuse_by_name_what_they_do_not_run() {
     let (code, err) = flexrom(&["stability"], &deck);
     assert_eq!(code, Some(1), "{err}");
     assert!(err.contains("asks for no flutter analysis"), "{err}");
+    // inspect names the subcase's request
+    let out = Command::new(env!("CARGO_BIN_EXE_flexrom"))
+        .arg("inspect")
+        .arg(&deck)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("aeroelastic requests: TRIM = 1"), "{text}");
 }
 
 #[test]

@@ -151,6 +151,22 @@ pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
             opt(s.spc),
             s.label.as_deref().or(s.title.as_deref()).unwrap_or("")
         );
+        let requests: Vec<String> = [
+            ("TRIM", s.trim),
+            ("FMETHOD", s.fmethod),
+            ("GUST", s.gust),
+            ("DLOAD", s.dload),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.map(|v| format!("{k} = {v}")))
+        .chain(s.analysis.iter().map(|a| format!("ANALYSIS = {a}")))
+        .collect();
+        if !requests.is_empty() {
+            println!(
+                "              aeroelastic requests: {}",
+                requests.join(", ")
+            );
+        }
     }
     let m = &report.mass;
     println!(
