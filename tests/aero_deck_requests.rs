@@ -11,13 +11,17 @@
 //!    34/35/36 m/s, 6 x 12 boxes; its case TOML beside it gives the ROM and the 20-chord wake) against the TOML
 //!    flutter case of `tests/stability_patil.rs` (`patil_flutter.toml` at 6 chordwise panels, wake 20 chords,
 //!    U dt one panel) swept at the same speeds: every root and the flutter onset equal to 1e-8 relative (the same
-//!    lattice corners, riding, wake and time step, the same sweep: they differ only by the time step's rounding,
-//!    (1/6/30)(30/U) against (1/6)/U, of order 1e-16); the onset itself within 1 % of the time responses' 35.34
-//!    m/s and 21.17 rad/s (`tests/stability_patil.rs`: the same interpolation error bound);
+//!    lattice corners, riding, wake, time step and sweep, so the same arithmetic: measured bit-identical; 1e-8
+//!    leaves room for summation order); the onset itself (35.345 m/s, 21.141 rad/s measured) within 1 % of the
+//!    time responses' 35.34 m/s and 21.17 rad/s (`tests/stability_patil.rs`: the same interpolation error bound);
+//!    the command (`flexrom stability DECK --rom`) writes the library's summary;
 //! 4. `bdf-examples/aero_deck/patil_trim_deck.bdf` (SOL 144, TRIM Q 27.78125 Pa, ANGLEA 2 deg, from the deck
 //!    alone) equals `bdf-examples/flight/patil_static.toml` to 1e-8 relative in tip deflection, twist and lift
 //!    (as `tests/aero_deck_patil.rs`: the same surface and equations; the speed sqrt(2 Q / rho) and the angle
-//!    agree with the TOML's to about 1e-16).
+//!    agree with the TOML's to about 1e-16; measured bit-identical), and `flexrom trim DECK --rom` reports the same
+//!    lift;
+//! 5. `flexrom fly DECK` names the deck's GUST card as not flown, `flexrom trim DECK` without a ROM asks for
+//!    `--rom`, `flexrom stability` on a trim deck says it has no flutter request, `inspect` lists the request.
 
 use flexrom::app::aeroelastic_case::AeroelasticCase;
 use flexrom::app::aeroelastic_run::clamped;
