@@ -23,9 +23,9 @@ fn is_compared(name: &str) -> bool {
 /// Why two flights cannot be compared.
 #[derive(Debug, thiserror::Error)]
 pub enum CompareError {
-    /// A history could not be read (the error names the file).
-    #[error(transparent)]
-    History(#[from] SweepError),
+    /// A history could not be read (the message names the file).
+    #[error("{0}")]
+    History(String),
     /// A history has no time column or no rows.
     #[error("{}: {why}", path.display())]
     Empty {
@@ -104,7 +104,7 @@ struct History {
 }
 
 fn history(path: &Path) -> Result<History, CompareError> {
-    let cols = read_history(path)?;
+    let cols = read_history(path).map_err(|e: SweepError| CompareError::History(e.to_string()))?;
     let empty = |why: &str| CompareError::Empty {
         path: path.to_path_buf(),
         why: why.into(),

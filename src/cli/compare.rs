@@ -42,6 +42,14 @@ fn label(p: &Path) -> String {
 
 /// Run `flexrom compare`.
 pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
+    for p in [&args.a, &args.b] {
+        if !p.exists() {
+            anyhow::bail!(
+                "{}: no such file or folder (a flight's history.csv, or the folder `flexrom fly` wrote it into)",
+                p.display()
+            );
+        }
+    }
     let (a, b) = (history_path(&args.a), history_path(&args.b));
     let labels = match &args.labels {
         Some(l) => [l[0].clone(), l[1].clone()],
