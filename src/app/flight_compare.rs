@@ -327,7 +327,9 @@ pub fn write_comparison(dir: &Path, c: &FlightComparison) -> Result<Vec<PathBuf>
         ("pitch [deg]", &["theta_deg"]),
         ("lift coefficient", &["CL"]),
     ];
-    let mut data: Vec<(&str, Vec<(String, Vec<(f64, f64)>)>)> = Vec::new();
+    // each panel's label and its named series
+    type Named = (String, Vec<(f64, f64)>);
+    let mut data: Vec<(&str, Vec<Named>)> = Vec::new();
     for (label, names) in wanted {
         let mut series = Vec::new();
         for name in names {

@@ -912,6 +912,7 @@ mod tests {
             free_flight_rom_hz: vec![],
             free_flight_full_hz: vec![],
             maneuvers: vec![],
+            full_reference: vec![],
         };
         let md = summary_markdown(&s);
         assert!(
