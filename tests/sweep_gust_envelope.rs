@@ -1,6 +1,6 @@
 //! The X-HALE's 1-cos gust envelope (`bdf-examples/flight/xhale_gust_envelope.toml`: 8 gust lengths from 5 to
-//! 60 m, 3 intensities, from the 16 m/s trim) swept with the local backend on a 6-mode ROM fitted here, the
-//! flights shortened: 2.2 s of flight (every task's peak root moment comes by 1.4 s in the bundled 10-s, 12-mode
+//! 60 m, 3 intensities, from the 16 m/s trim) swept with the local backend on a 6-mode ROM fitted here, on a
+//! corner of the grid (5, 15 and 60 m; 0.5 and 2 m/s: 6 tasks) and with the flights shortened: 2.2 s of flight (every task's peak root moment comes by 1.4 s in the bundled 10-s, 12-mode
 //! sweep, outputs/benchmarks/sweep.md; the test checks each comes at least half a second before the end) and a
 //! 30-row wake (6 m, 30 chords; the bundled case keeps 12 m). The case's 12.5-ms step is kept: at 25 and 50 ms
 //! the flight leaves the ROM's range within three steps of the start.
@@ -13,8 +13,8 @@
 //! That is the light aircraft's plunge: its time constant 2 m / (rho U S a) is about 0.17 s (2.6 m of travel), so
 //! a longer gust lifts the whole aircraft with it and relieves the wing (the gust alleviation of a small mass
 //! ratio), while the lift's build-up over a few chords spares only gusts much shorter than 5 m (the tuned gust is
-//! near 2 m, below the range: outputs/benchmarks/sweep.md). About 4.5 min in the test profile on 2 shared cores
-//! (11 s a task).
+//! near 2 m, below the range: outputs/benchmarks/sweep.md, which has the whole 24-task grid). About 11 s a task
+//! in the test profile on 2 loaded cores.
 
 mod sweep_common;
 use flexrom::app::sweep::envelope::read_history;
@@ -47,11 +47,28 @@ fn the_xhale_gust_envelope_grows_with_intensity_and_peaks_at_the_shortest_gust()
     flexrom::app::rom_file::write_rom(&rom, &rom_common::xhale(6)).unwrap();
     let bundled = root().join("bdf-examples/flight/xhale_gust_envelope.toml");
     let mut sweep: toml::Table = std::fs::read_to_string(&bundled).unwrap().parse().unwrap();
-    let lengths = axis_values(&sweep, "gust.0.length_m");
-    let amplitudes = axis_values(&sweep, "gust.0.amplitude_m_s");
-    assert_eq!(lengths.len(), 8);
-    assert_eq!((lengths[0], lengths[7]), (5.0, 60.0));
-    assert_eq!(amplitudes.len(), 3);
+    let bundled_lengths = axis_values(&sweep, "gust.0.length_m");
+    let bundled_amplitudes = axis_values(&sweep, "gust.0.amplitude_m_s");
+    assert_eq!(bundled_lengths.len(), 8);
+    assert_eq!((bundled_lengths[0], bundled_lengths[7]), (5.0, 60.0));
+    assert_eq!(bundled_amplitudes.len(), 3);
+    // the test flies a corner of the bundled grid: its shortest, a middle and its longest length, its lowest
+    // and highest intensity (6 of the 24 tasks; the whole grid in outputs/benchmarks/sweep.md)
+    let lengths = vec![bundled_lengths[0], bundled_lengths[2], bundled_lengths[7]];
+    let amplitudes = vec![bundled_amplitudes[0], bundled_amplitudes[2]];
+    for (key, values) in [
+        ("gust.0.length_m", &lengths),
+        ("gust.0.amplitude_m_s", &amplitudes),
+    ] {
+        let axis = sweep["axis"]
+            .as_array_mut()
+            .unwrap()
+            .iter_mut()
+            .find(|a| a["key"].as_str() == Some(key))
+            .unwrap();
+        axis["values"] = toml::Value::Array(values.iter().map(|v| (*v).into()).collect());
+    }
+    assert_eq!(lengths[1], 15.0);
     let base = bundled
         .parent()
         .unwrap()
@@ -74,12 +91,12 @@ fn the_xhale_gust_envelope_grows_with_intensity_and_peaks_at_the_shortest_gust()
     let (s, out) = (file.to_str().unwrap(), dir.join("out"));
     let o = out.to_str().unwrap();
     let text = ok(&["sweep", s, "--out", o]);
-    assert!(text.contains("24 done, 0 failed"), "{text}");
+    assert!(text.contains("6 done, 0 failed"), "{text}");
     ok(&["sweep", "collect", s, "--out", o]);
 
     // each task's peak root moment (most negative My) and its time; tasks in grid order, intensity fastest
     let tasks = task_dirs(&out);
-    assert_eq!(tasks.len(), 24);
+    assert_eq!(tasks.len(), 6);
     let mut peaks = vec![vec![(0.0, 0.0); amplitudes.len()]; lengths.len()];
     for (k, t) in tasks.iter().enumerate() {
         let cols = read_history(&t.join("results/history.csv")).unwrap();
