@@ -304,6 +304,12 @@ impl<'a> CardReader<'a> {
         Ok(Some(t.to_ascii_uppercase()))
     }
 
+    /// A required string (upper case).
+    pub fn string(&self, i: usize, name: &'static str) -> Result<String, BdfError> {
+        self.string_opt(i, name)?
+            .ok_or_else(|| self.error(i, name, FieldProblem::Missing))
+    }
+
     /// A component list (`123456`); blank gives `default`.
     pub fn components_or(
         &self,

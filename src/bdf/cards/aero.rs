@@ -519,9 +519,7 @@ pub struct Aesurf {
 impl Aesurf {
     pub fn read(r: &CardReader) -> Result<Self, BdfError> {
         let half_pi = std::f64::consts::FRAC_PI_2;
-        let label = r
-            .string_opt(2, "LABEL")?
-            .ok_or_else(|| r.error(2, "LABEL", FieldProblem::Missing))?;
+        let label = r.string(2, "LABEL")?;
         let a = Aesurf {
             id: r.id(1, "ID")?,
             label,

@@ -92,9 +92,7 @@ pub struct Flutter {
 
 impl Flutter {
     pub fn read(r: &CardReader) -> Result<Self, BdfError> {
-        let m = r
-            .string_opt(2, "METHOD")?
-            .ok_or_else(|| r.error(2, "METHOD", FieldProblem::Missing))?;
+        let m = r.string(2, "METHOD")?;
         let method = match m.as_str() {
             "PK" => FlutterMethod::Pk,
             "PKNL" => FlutterMethod::Pknl,
@@ -334,9 +332,7 @@ pub struct Aestat {
 
 impl Aestat {
     pub fn read(r: &CardReader) -> Result<Self, BdfError> {
-        let label = r
-            .string_opt(2, "LABEL")?
-            .ok_or_else(|| r.error(2, "LABEL", FieldProblem::Missing))?;
+        let label = r.string(2, "LABEL")?;
         r.no_fields_after(2)?;
         Ok(Aestat {
             id: r.id(1, "ID")?,

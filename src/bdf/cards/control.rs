@@ -24,9 +24,7 @@ pub enum ParamValue {
 
 impl Param {
     pub fn read(r: &CardReader) -> Result<Self, BdfError> {
-        let name = r
-            .string_opt(1, "N")?
-            .ok_or_else(|| r.error(1, "N", FieldProblem::Missing))?;
+        let name = r.string(1, "N")?;
         let t = r.text(2);
         let value = if t.is_empty() {
             ParamValue::Blank

@@ -363,9 +363,7 @@ impl PShape {
                 FieldProblem::Invalid(format!("user section library '{group}' is not supported")),
             ));
         }
-        let ty = r
-            .string_opt(4, "TYPE")?
-            .ok_or_else(|| r.error(4, "TYPE", FieldProblem::Missing))?;
+        let ty = r.string(4, "TYPE")?;
         let shape = ShapeType::parse(&ty).ok_or_else(|| {
             r.error(
                 4,
