@@ -119,23 +119,35 @@ fn flfact<'d>(
         })
 }
 
-/// The flutter requests of the deck's subcases (`FMETHOD =`); none when no subcase asks for one (a SOL 145 deck
-/// without FMETHOD is an error).
-pub fn flutter_requests(deck: &Deck) -> Result<Vec<FlutterRequest>, AeroRequestError> {
+/// The deck's subcases that request an analysis (`pick` gives the request's card id, `TRIM = 1`: 1) with that id;
+/// none when no subcase asks, which is an error when the executive's `SOL sol` is that analysis (`request` names
+/// the case-control entry, `card` the bulk card it selects).
+fn requesting(
+    deck: &Deck,
+    pick: impl Fn(&crate::bdf::case_control::Subcase) -> Option<u32>,
+    sol: u32,
+    request: &str,
+    card: &str,
+) -> Result<Vec<(crate::bdf::case_control::Subcase, u32)>, AeroRequestError> {
     let cc = &deck.case_control;
     let subcases: Vec<_> = cc
         .effective_subcases()
         .into_iter()
-        .filter(|s| s.fmethod.is_some())
+        .filter_map(|s| pick(&s).map(|id| (s, id)))
         .collect();
-    if subcases.is_empty() && cc.sol_number() == Some(145) {
-        return Err(AeroRequestError::NoRequest(
-            "SOL 145 without FMETHOD = in the case control: no FLUTTER card is selected".into(),
-        ));
+    if subcases.is_empty() && cc.sol_number() == Some(sol) {
+        return Err(AeroRequestError::NoRequest(format!(
+            "SOL {sol} without {request} = in the case control: no {card} card is selected"
+        )));
     }
+    Ok(subcases)
+}
+
+/// The flutter requests of the deck's subcases (`FMETHOD =`); none when no subcase asks for one (a SOL 145 deck
+/// without FMETHOD is an error).
+pub fn flutter_requests(deck: &Deck) -> Result<Vec<FlutterRequest>, AeroRequestError> {
     let mut out = Vec::new();
-    for s in subcases {
-        let id = s.fmethod.unwrap_or_default();
+    for (s, id) in requesting(deck, |s| s.fmethod, 145, "FMETHOD", "FLUTTER")? {
         let f = deck
             .aero
             .requests
@@ -276,21 +288,9 @@ const ZERO_ON_A_CLAMPED_WING: &[&str] = &[
 /// has none), the AESURF deflections zero (the deck's lattice has no hinged boxes), Mach 0, AEQR 1 (the elastic
 /// wing). None when no subcase asks for a trim (a SOL 144 deck without TRIM = is an error).
 pub fn trim_requests(deck: &Deck) -> Result<Vec<TrimRequest>, AeroRequestError> {
-    let cc = &deck.case_control;
-    let subcases: Vec<_> = cc
-        .effective_subcases()
-        .into_iter()
-        .filter(|s| s.trim.is_some())
-        .collect();
-    if subcases.is_empty() && cc.sol_number() == Some(144) {
-        return Err(AeroRequestError::NoRequest(
-            "SOL 144 without TRIM = in the case control: no TRIM card is selected".into(),
-        ));
-    }
     let req = &deck.aero.requests;
     let mut out = Vec::new();
-    for s in subcases {
-        let id = s.trim.unwrap_or_default();
+    for (s, id) in requesting(deck, |s| s.trim, 144, "TRIM", "TRIM")? {
         let t = req.trim.iter().find(|t| t.id == id).ok_or_else(|| {
             AeroRequestError::NoRequest(format!(
                 "subcase {}: TRIM = {id}, and the deck has no TRIM {id}",
