@@ -88,7 +88,18 @@ pub struct FlightComparison {
     /// Columns in only one of the two histories (not compared).
     pub only_in_a: Vec<String>,
     pub only_in_b: Vec<String>,
+    /// The histories of the figure's columns ([`FIGURE`]), each flight's (time [s], value) points, kept from the
+    /// reading for [`write_comparison`].
+    #[serde(skip)]
+    figure: Vec<(String, [Vec<(f64, f64)>; 2])>,
 }
+
+/// The figure's panels: each one's y label and the columns it draws for both flights.
+const FIGURE: [(&str, &[&str]); 3] = [
+    ("tip deflection [m]", &["right_tip_z_m", "left_tip_z_m"]),
+    ("pitch [deg]", &["theta_deg"]),
+    ("lift coefficient", &["CL"]),
+];
 
 impl FlightComparison {
     /// The comparison of a column, if both flights have it.
@@ -223,6 +234,16 @@ pub fn compare_histories(
             .map(|c| c.0.clone())
             .collect()
     };
+    let points = |h: &History, name: &str| -> Option<Vec<(f64, f64)>> {
+        let col = h.columns.iter().find(|x| x.0 == name)?;
+        Some(h.t.iter().copied().zip(col.1.iter().copied()).collect())
+    };
+    let figure = FIGURE
+        .iter()
+        .flat_map(|(_, names)| names.iter())
+        .filter(|name| columns.iter().any(|c| c.column == **name))
+        .filter_map(|name| Some((name.to_string(), [points(&ha, name)?, points(&hb, name)?])))
+        .collect();
     Ok(FlightComparison {
         a: a.to_path_buf(),
         b: b.to_path_buf(),
@@ -234,6 +255,7 @@ pub fn compare_histories(
         columns,
         only_in_a: only(&ha, &hb),
         only_in_b: only(&hb, &ha),
+        figure,
     })
 }
 
@@ -317,28 +339,15 @@ pub fn write_comparison(dir: &Path, c: &FlightComparison) -> Result<Vec<PathBuf>
     let text = format!("# {} against {}\n\n{}", c.a_label, c.b_label, markdown(c));
     crate::output::write_atomic(&md, text.as_bytes()).map_err(io(&md))?;
     let mut out = vec![json, md];
-    let (ha, hb) = (history(&c.a)?, history(&c.b)?);
-    let pts = |h: &History, name: &str| -> Option<Vec<(f64, f64)>> {
-        let col = h.columns.iter().find(|x| x.0 == name)?;
-        Some(h.t.iter().copied().zip(col.1.iter().copied()).collect())
-    };
-    let wanted: [(&str, &[&str]); 3] = [
-        ("tip deflection [m]", &["right_tip_z_m", "left_tip_z_m"]),
-        ("pitch [deg]", &["theta_deg"]),
-        ("lift coefficient", &["CL"]),
-    ];
     // each panel's label and its named series
-    type Named = (String, Vec<(f64, f64)>);
+    type Named<'p> = (String, &'p [(f64, f64)]);
     let mut data: Vec<(&str, Vec<Named>)> = Vec::new();
-    for (label, names) in wanted {
+    for (label, names) in FIGURE {
         let mut series = Vec::new();
         for name in names {
-            for (h, who) in [(&ha, &c.a_label), (&hb, &c.b_label)] {
-                if c.column(name).is_some()
-                    && let Some(p) = pts(h, name)
-                {
-                    series.push((format!("{who}: {name}"), p));
-                }
+            if let Some((_, [pa, pb])) = c.figure.iter().find(|f| f.0 == *name) {
+                series.push((format!("{}: {name}", c.a_label), pa.as_slice()));
+                series.push((format!("{}: {name}", c.b_label), pb.as_slice()));
             }
         }
         if !series.is_empty() {
