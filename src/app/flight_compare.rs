@@ -91,8 +91,11 @@ pub struct FlightComparison {
     /// The histories of the figure's columns ([`FIGURE`]), each flight's (time [s], value) points, kept from the
     /// reading for [`write_comparison`].
     #[serde(skip)]
-    figure: Vec<(String, [Vec<(f64, f64)>; 2])>,
+    figure: Vec<FigureColumn>,
 }
+
+/// A column of the figure and the two flights' (time [s], value) points.
+type FigureColumn = (String, [Vec<(f64, f64)>; 2]);
 
 /// The figure's panels: each one's y label and the columns it draws for both flights.
 const FIGURE: [(&str, &[&str]); 3] = [
