@@ -483,6 +483,7 @@ fn full_order_riding_corner_velocities_are_the_time_derivative_of_the_corners() 
             c.spec.hinge = Some(Hinge {
                 a: a + Vec3::new(0.25, 0.0, 0.0),
                 b: b + Vec3::new(0.25, 0.0, 0.0),
+                first_row: 0,
             });
         }
         RidingLattice::new(&s, surfaces, l.symmetry_plane()).unwrap()

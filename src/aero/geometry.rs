@@ -36,13 +36,18 @@ impl Spacing {
     }
 }
 
-/// A hinge axis through two points [m]; the whole surface rotates about it.
+/// A hinge axis through two points [m] and the part of the surface that turns about it: every chordwise corner
+/// row from `first_row` aft (0: the whole surface, an all-moving tail; `k > 0`: a trailing-edge flap hinged on
+/// the corner row `k`, whose axis lies on that row). A positive deflection turns the moving part by the right-hand
+/// rule about `b - a`.
 #[derive(Debug, Clone, Copy)]
 pub struct Hinge {
     /// First axis point [m].
     pub a: Vec3,
     /// Second axis point [m]; the axis direction is b - a.
     pub b: Vec3,
+    /// First chordwise corner row (0 at the leading edge) that turns with the hinge.
+    pub first_row: usize,
 }
 
 impl Hinge {
@@ -189,7 +194,7 @@ impl SurfaceSpec {
             for (i, &x) in xi.iter().enumerate() {
                 let z = self.camber.as_ref().map_or(0.0, |c| c.z(x));
                 let mut p = le + x * chord + chord.norm() * z * up;
-                if let Some(h) = &self.hinge {
+                if let Some(h) = self.hinge.as_ref().filter(|h| i >= h.first_row) {
                     p = h.rotate(&p, deflection);
                 }
                 corners[i * (ns + 1) + j] = p;
@@ -246,6 +251,7 @@ mod tests {
         s.hinge = Some(Hinge {
             a: Vec3::new(0.03, -1.0, 0.0),
             b: Vec3::new(0.03, 1.0, 0.0),
+            first_row: 0,
         });
         let g = s.grid(0.1);
         let te = g.corners[2 * 3];

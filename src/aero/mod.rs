@@ -17,6 +17,7 @@ pub mod far_field;
 pub mod flow;
 pub mod frozen;
 pub mod geometry;
+pub mod hinge_moment;
 pub mod influence;
 pub mod lattice;
 pub mod loads;

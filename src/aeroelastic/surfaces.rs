@@ -324,9 +324,11 @@ fn spline_rides(
         .collect())
 }
 
-/// Undeformed corners `rest` [m, `b`] of the surface `spec` turned about its hinge line by `delta` [rad] at
-/// `rate` [rad/s], with their velocities [m/s] (no hinge, or at rest with zero deflection: `rest` at rest):
-/// x0(delta) = a + R(e, delta) (x0(0) - a), dx0/dt = rate e x (x0(delta) - a).
+/// Undeformed corners `rest` [m, `b`; chordwise rows of `rest.len() / (panels_chord + 1)` corners] of the
+/// surface `spec` turned about its hinge line by `delta` [rad] at `rate` [rad/s], with their velocities [m/s]
+/// (no hinge, or at rest with zero deflection: `rest` at rest). The rows from the hinge's `first_row` aft turn
+/// (all of them for an all-moving surface): x0(delta) = a + R(e, delta) (x0(0) - a),
+/// dx0/dt = rate e x (x0(delta) - a); the rows ahead of a flap's hinge stay.
 pub fn hinged_corners(
     spec: &SurfaceSpec,
     rest: &[Vec3],
@@ -337,8 +339,13 @@ pub fn hinged_corners(
         Some(h) if delta != 0.0 || rate != 0.0 => {
             let axis = nalgebra::Unit::new_normalize(h.b - h.a);
             let rot = UnitQuaternion::from_axis_angle(&axis, delta);
-            let x: Vec<Vec3> = rest.iter().map(|p| h.a + rot * (p - h.a)).collect();
-            let v = x.iter().map(|p| axis.cross(&(p - h.a)) * rate).collect();
+            let first = h.first_row * (rest.len() / (spec.panels_chord + 1));
+            let mut x = rest.to_vec();
+            let mut v = vec![Vec3::zeros(); rest.len()];
+            for (p, w) in x[first..].iter_mut().zip(&mut v[first..]) {
+                *p = h.a + rot * (*p - h.a);
+                *w = axis.cross(&(*p - h.a)) * rate;
+            }
             (x, v)
         }
         _ => (rest.to_vec(), vec![Vec3::zeros(); rest.len()]),

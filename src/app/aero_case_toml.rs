@@ -177,4 +177,7 @@ pub(crate) struct RawHinge {
     pub(crate) history_t_s: Vec<f64>,
     #[serde(default)]
     pub(crate) history_deflection_deg: Vec<f64>,
+    /// A trailing-edge flap: the aft fraction of the chord that turns (the hinge row must be a chordwise panel
+    /// edge and the axis must lie on it); absent: the whole surface turns.
+    pub(crate) flap_chord_fraction: Option<f64>,
 }

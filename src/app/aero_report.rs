@@ -8,15 +8,20 @@ use crate::output::plot::{Series, plot_series};
 use crate::output::write_atomic;
 use std::path::{Path, PathBuf};
 
-/// CSV text of the rows.
-pub fn rows_csv(rows: &[Row], steady: bool) -> String {
+/// CSV text of the rows; `hinged` names the hinged surfaces, whose hinge moments close each row
+/// (`hinge_<surface>_Nm`).
+pub fn rows_csv(rows: &[Row], steady: bool, hinged: &[&str]) -> String {
     let mut s = String::new();
     s += if steady {
         "alpha_deg,CL,CD_induced,CD_viscous,CM,span_efficiency"
     } else {
         "t_s,CL,CD_induced,CD_viscous,CM"
     };
-    s += ",Fx_N,Fy_N,Fz_N,Mx_Nm,My_Nm,Mz_Nm\n";
+    s += ",Fx_N,Fy_N,Fz_N,Mx_Nm,My_Nm,Mz_Nm";
+    for name in hinged {
+        s += &format!(",hinge_{name}_Nm");
+    }
+    s += "\n";
     for r in rows {
         let first = if steady { r.alpha_deg } else { r.t_s };
         s += &format!(
@@ -26,7 +31,12 @@ pub fn rows_csv(rows: &[Row], steady: bool) -> String {
         if steady {
             s += &format!(",{:.9e}", r.span_efficiency);
         }
-        for v in r.force_n.iter().chain(&r.moment_nm) {
+        for v in r
+            .force_n
+            .iter()
+            .chain(&r.moment_nm)
+            .chain(&r.hinge_moment_nm)
+        {
             s += &format!(",{v:.9e}");
         }
         s += "\n";
@@ -58,7 +68,14 @@ pub fn write_outputs(
     let steady = case.schedule.mode == RunMode::Steady;
     let mut written = Vec::new();
     let csv = dir.join(if steady { "steady.csv" } else { "history.csv" });
-    write_atomic(&csv, rows_csv(&result.rows, steady).as_bytes())?;
+    let hinged: Vec<&str> = case
+        .geometry
+        .surfaces
+        .iter()
+        .filter(|s| s.hinge.is_some())
+        .map(|s| s.name.as_str())
+        .collect();
+    write_atomic(&csv, rows_csv(&result.rows, steady, &hinged).as_bytes())?;
     written.push(csv);
     let data = plot_data(&result.rows, steady);
     let series: Vec<Series> = data

@@ -7,6 +7,7 @@
 //! efficiency e = CL^2 / (pi AR CD_induced), AR = b^2 / S.
 
 use crate::aero::flow::{BodyFrameAir, RigidMotion};
+use crate::aero::hinge_moment::hinge_moment;
 use crate::aero::lattice::{Lattice, SurfaceGrid, SurfaceState};
 use crate::aero::solver::{AirField, SolverSettings, UvlmSolver};
 use crate::aero::viscous::{ViscousAir, strip_drag, totals};
@@ -15,7 +16,7 @@ use crate::app::aero_case::{AeroCase, RunMode};
 use crate::math::Vec3;
 
 /// One output row: coefficients and forces at one time (unsteady) or angle (steady).
-#[derive(Debug, Clone, Copy, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize)]
 pub struct Row {
     /// Time [s] (0 for steady rows).
     pub t_s: f64,
@@ -35,6 +36,9 @@ pub struct Row {
     pub force_n: [f64; 3],
     /// Total moment [N m] about the reference point, body frame.
     pub moment_nm: [f64; 3],
+    /// Hinge moment [N m] of each hinged surface, in surface order ([`crate::aero::hinge_moment`]: the moving
+    /// panels' inviscid loads about the hinge axis, positive in the sense of a positive deflection).
+    pub hinge_moment_nm: Vec<f64>,
 }
 
 /// A snapshot of the lattice and the wake for VTK output.
@@ -232,6 +236,13 @@ impl AeroCase {
             span_efficiency: f64::NAN,
             force_n: [f.x, f.y, f.z],
             moment_nm: [m.x, m.y, m.z],
+            hinge_moment_nm: self
+                .geometry
+                .surfaces
+                .iter()
+                .enumerate()
+                .filter_map(|(k, spec)| hinge_moment(spec, lat, k, loads))
+                .collect(),
         }
     }
 
