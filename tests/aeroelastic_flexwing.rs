@@ -46,6 +46,11 @@
 //!      the field's twist at 36 % to 0.021 deg and the stiffness residual from 1.0e-2 to 4.8e-3, yet the loop
 //!      overshoots (+22 % at 36 %, stiffness ratio 0.025 at 45 m/s); the lowest 10 end within 0.3 % at 36 %
 //!      (+1.1 % at 27 %), but at a stiffness ratio of 0.03: near a divergence the structure does not have.
+//!      Fitted with the full order's own aerodynamic loads at nine points of its path (20 to 55 m/s, 5 to 40 %)
+//!      added to the design as dead-load cases, the 8-mode loop holds within 0.4 % to 22 % (forces only) and
+//!      0.42 % to 27 % (tangents 0.01), and then stops at a spurious divergence, 41 and 46 m/s, of the in-plane
+//!      mode 5: the cases near the path move the failure from the torsion to the in-plane bending, whose
+//!      condensed stiffness at large bending the 8 modes' polynomial does not follow either (not kept).
 
 use flexrom::aeroelastic::full_order::FullSolution;
 use flexrom::aeroelastic::full_order::{FullClamped, FullClampedSetup};
