@@ -586,6 +586,7 @@ fn full_order_flight_through_the_splines_follows_the_rigid_bars() {
             &model,
             1,
             5,
+            None,
             DynamicsOptions::default(),
             &flexrom::progress::Silent,
         )

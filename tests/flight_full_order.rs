@@ -86,7 +86,8 @@ fn rom_flight(c: &AeroelasticCase) -> TimeRecord {
 }
 
 fn full_flight(c: &AeroelasticCase, model: &Model) -> TimeRecord {
-    let (rec, info) = full_time_run(c, model, 1, 5, DynamicsOptions::default(), &Silent).unwrap();
+    let (rec, info) =
+        full_time_run(c, model, 1, 5, None, DynamicsOptions::default(), &Silent).unwrap();
     println!(
         "full order: reference grid {}, {} free DOFs, start tip {:?}",
         info.reference_grid, info.free_dofs, info.start_tip_m
@@ -337,7 +338,7 @@ fn xhale_gust_rom_against_full_order() {
     let deck = flexrom::bdf::parse_files(&c.decks).unwrap();
     let model = Model::from_deck(&deck).unwrap();
     let (full_rec, _) =
-        full_time_run(&c, &model, 1, 12, DynamicsOptions::default(), &Silent).unwrap();
+        full_time_run(&c, &model, 1, 12, None, DynamicsOptions::default(), &Silent).unwrap();
     assert!(rom_rec.stopped.is_none() && full_rec.stopped.is_none());
     let write = |name: &str, r: &TimeRecord| {
         let p = dir.join(name);

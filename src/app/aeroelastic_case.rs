@@ -152,6 +152,33 @@ pub struct TimeCase {
     pub accept_unconverged: bool,
 }
 
+impl TimeCase {
+    /// The modal disturbance's key (`time.initial_q` or `time.initial_qdot`) that has more values than the
+    /// `modes` of the ROM it is given in, with what is wrong; `None` when both fit (missing values are zero).
+    pub fn excess_disturbance(&self, modes: usize) -> Option<(&'static str, String)> {
+        [
+            ("time.initial_q", &self.initial_q),
+            ("time.initial_qdot", &self.initial_qdot),
+        ]
+        .into_iter()
+        .find(|(_, v)| v.len() > modes)
+        .map(|(key, v)| {
+            (
+                key,
+                format!("{} values for the ROM's {modes} modes", v.len()),
+            )
+        })
+    }
+
+    /// Whether the case disturbs the steady start (a nonzero value in `initial_q` or `initial_qdot`).
+    pub fn is_disturbed(&self) -> bool {
+        self.initial_q
+            .iter()
+            .chain(&self.initial_qdot)
+            .any(|v| *v != 0.0)
+    }
+}
+
 /// Surfaces riding on grids: (surface names, grid ids).
 pub type Ride = (Vec<String>, Vec<u32>);
 /// A motor as the case file gives it: (name, grid id, thrust point [m] or the grid's, thrust direction, share).

@@ -821,6 +821,9 @@ pub fn time_run(
         case.wind_g(),
         coupled_options(tc),
     )?;
+    if let Some((key, message)) = tc.excess_disturbance(rom.m()) {
+        return Err(AeroelasticError::Input(format!("key `{key}`: {message}")));
+    }
     sim.perturb(&tc.initial_q, &tc.initial_qdot);
     let monitors =
         RomMonitors::new(case, rom).map_err(|e| AeroelasticError::Input(e.to_string()))?;

@@ -6,11 +6,13 @@
 
 use crate::aeroelastic::AeroelasticError;
 use crate::aeroelastic::air::{AircraftAir, BodyMotion};
-use crate::aeroelastic::full_order::{FullClamped, FullFlight, FullFlightState, FullOrderAircraft};
+use crate::aeroelastic::full_order::{
+    FullClamped, FullFlight, FullFlightState, FullOrderAircraft, modal_field,
+};
 use crate::aeroelastic::stall;
 use crate::aeroelastic::time_loop::CoupledLoop;
 use crate::aeroelastic::trim::level_flight;
-use crate::app::aeroelastic_case::{AeroelasticCase, CaseError};
+use crate::app::aeroelastic_case::{AeroelasticCase, CaseError, TimeCase};
 use crate::app::aeroelastic_run::{
     RecordHooks, TimeRecord, TipReport, coupled_options, record_run, steady_dt,
 };
@@ -24,6 +26,7 @@ use crate::flight::motion::STANDARD_GRAVITY;
 use crate::math::Vec3;
 use crate::model::Model;
 use crate::progress::Progress;
+use crate::rom::model::ReducedModel;
 use crate::statics::State;
 
 /// What a full-order flight records beside the time record.
@@ -73,17 +76,70 @@ fn structure_of<'m>(
     })
 }
 
+/// An initial disturbance over the free DOFs of the flying structure (DOF frames).
+struct Disturbance {
+    /// Translations [m] and spatial rotation vectors [rad].
+    displacement: Vec<f64>,
+    /// Translational [m/s] and angular [rad/s] velocities.
+    velocity: Vec<f64>,
+}
+
+/// The case's initial disturbance (`time.initial_q`, `time.initial_qdot`: modal coordinates and rates of the
+/// ROM) as the free-DOF displacement [m, rad] and velocity [m/s, rad/s] of the flying structure `s` through the
+/// mode shapes of `rom` (`Phi q`, `Phi qdot`: the linear clamped modes of the same deck, so that both structures
+/// start from the same physical disturbance); `None` without a disturbance. Refused by key without a ROM, with
+/// more values than it has modes, or with a ROM of another deck.
+fn modal_disturbance(
+    case: &AeroelasticCase,
+    tc: &TimeCase,
+    s: &Structure,
+    rom: Option<&ReducedModel>,
+) -> Result<Option<Disturbance>, CaseError> {
+    if !tc.is_disturbed() {
+        return Ok(None);
+    }
+    let key = if tc.initial_q.iter().any(|v| *v != 0.0) {
+        "time.initial_q"
+    } else {
+        "time.initial_qdot"
+    };
+    let cfg = |key: &str, message: String| CaseError::Config {
+        path: case.path.clone(),
+        key: key.into(),
+        message,
+    };
+    let rom = rom.ok_or_else(|| {
+        cfg(
+            key,
+            "the disturbance is in the ROM's modal coordinates: the full-order flight needs the ROM's mode \
+             shapes (the case's ROM file) to apply it"
+                .into(),
+        )
+    })?;
+    if let Some((key, message)) = tc.excess_disturbance(rom.m()) {
+        return Err(cfg(key, message));
+    }
+    let field = |q: &[f64]| modal_field(s, rom, q).map_err(|e| cfg(key, e.to_string()));
+    Ok(Some(Disturbance {
+        displacement: field(&tc.initial_q)?,
+        velocity: field(&tc.initial_qdot)?,
+    }))
+}
+
 /// Fly `case` with the full-order structure of `model` (clamped by SPC set `spc` for the static solve or trim,
 /// and in flight for a clamped wing), its Newton basis of `modes` clamped modes, integrated with `options`
 /// (their gravity replaced by the case's; without damping in them, the case's damping ratio of the first mode
 /// becomes stiffness-proportional Rayleigh damping a1 = 2 zeta / omega_1 on the lowest clamped mode, which damps
-/// no rigid-body motion and the higher modes more than the ROM's modal damping does). A clamped case starts from its full-order static solution, a free one
-/// from its full-order trim (the case's `[trim]` guess). A divergence stops the run (`stopped`).
+/// no rigid-body motion and the higher modes more than the ROM's modal damping does). A clamped case starts from
+/// its full-order static solution, a free one from its full-order trim (the case's `[trim]` guess), disturbed by
+/// the case's `initial_q` / `initial_qdot` through the mode shapes of `rom` (see [`modal_disturbance`]; a case
+/// with a disturbance needs it). A divergence stops the run (`stopped`).
 pub fn full_time_run(
     case: &AeroelasticCase,
     model: &Model,
     spc: u32,
     modes: usize,
+    rom: Option<&ReducedModel>,
     options: DynamicsOptions,
     progress: &dyn Progress,
 ) -> anyhow::Result<(TimeRecord, FullFlightInfo)> {
@@ -123,6 +179,15 @@ pub fn full_time_run(
         velocity_b: Vec3::zeros(),
         omega_b: Vec3::zeros(),
     };
+    let flying_s;
+    let s: &Structure = if case.clamped {
+        &clamped_s
+    } else {
+        flying_s = structure_of(case, model, None)?;
+        &flying_s
+    };
+    // the disturbance first: a case that cannot have it fails before the solve
+    let disturbance = modal_disturbance(case, tc, s, rom)?;
     // the starting solution: structure state, hinge deflections, motors and thrusts, flight state
     let (state, deflection, motors, thrust, flight0, trim): (
         State,
@@ -165,19 +230,12 @@ pub fn full_time_run(
             [sol.alpha_rad, sol.elevator_rad, sol.thrust_n],
         )
     };
-    let flying_s;
-    let s: &Structure = if case.clamped {
-        &clamped_s
-    } else {
-        flying_s = structure_of(case, model, None)?;
-        &flying_s
-    };
     let gravity_g = if case.gravity {
         Vec3::new(0.0, 0.0, -STANDARD_GRAVITY)
     } else {
         Vec3::zeros()
     };
-    let flight = FullFlight::new(
+    let mut flight = FullFlight::new(
         s,
         &ac.lattice,
         &ac.polars,
@@ -201,7 +259,10 @@ pub fn full_time_run(
     let s0 = flight.initial_state();
     let l0 = crate::aeroelastic::flying::FlyingStructure::lattice(&flight, &s0, &deflection, &[]);
     let panel = solver.solve_steady_start(&l0.surfaces, &air, dt_steady)?;
-    let start = flight.start(solver.lattice(), panel, &air, deflection, thrust);
+    let mut start = flight.start(solver.lattice(), panel, &air, deflection, thrust);
+    if let Some(d) = &disturbance {
+        flight.disturb(&mut start, &d.displacement, &d.velocity)?;
+    }
     let start_tip_m = body_tips(case, s, &s0)
         .iter()
         .map(|t| t.deflection_m)

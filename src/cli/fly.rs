@@ -244,6 +244,7 @@ pub fn fly_full_case(
         &model,
         spc,
         12,
+        rom.as_ref(),
         crate::dynamics::DynamicsOptions::default(),
         &pb,
     )?;

@@ -238,6 +238,41 @@ impl<'a, 's, 'm> FullFlight<'a, 's, 'm> {
         }
     }
 
+    /// Disturb the steady start `start` (of [`FullFlight::start`]) as the ROM's flight does its modal
+    /// coordinates: its configuration moved by the free-DOF field `dx` (translations [m] and spatial rotation
+    /// vectors [rad], DOF frames; composed as a Newton increment is, `u += du`, `R = exp(dw) R`) and `dv` [m/s,
+    /// rad/s, same frames] added to its velocities. Its loads and lattice stay the steady start's (the ROM's
+    /// disturbance leaves them too); the accelerations become those the equations of motion give under these
+    /// loads, the held thrust and gravity ([`StructuralDynamics::set_state`]; zero at an undisturbed equilibrium).
+    pub fn disturb(
+        &mut self,
+        start: &mut Start<Self>,
+        dx: &[f64],
+        dv: &[f64],
+    ) -> Result<(), AeroelasticError> {
+        let s = self.structure;
+        let n = s.n_free();
+        if dx.len() != n || dv.len() != n {
+            return Err(AeroelasticError::Input(format!(
+                "a disturbance of {} and {} values for {n} free DOFs",
+                dx.len(),
+                dv.len()
+            )));
+        }
+        let d = &start.state.dynamic;
+        let t = d.time;
+        let mut configuration = d.configuration.clone();
+        configuration.apply_increment(s, dx, 1.0);
+        let velocity: Vec<f64> = d.velocity.iter().zip(dv).map(|(v, w)| v + w).collect();
+        let mut loads = self.point_loads(&start.loads.generalized);
+        loads.extend(self.thrust_loads(&start.thrust_n));
+        self.dynamics
+            .set_state(t, configuration, velocity, None, &PreparedLoads { loads })
+            .map_err(|e| dynamics_error(e, t))?;
+        start.state = self.state_of(self.dynamics.state().clone());
+        Ok(())
+    }
+
     /// The body frame at configuration `q`.
     pub fn body_frame(&self, q: &State) -> BodyFrame {
         let n = &q.nodes[self.reference];

@@ -7,6 +7,8 @@
 //!   aerodynamic stiffness) and its steady lattice evaluation;
 //! * [`clamped`]: the static aeroelastic equilibrium of a clamped wing by Newton with the aerodynamic stiffness in
 //!   the modal basis, and its continuation in the dynamic pressure;
+//! * [`disturbance`]: a ROM's modal coordinates as a field over the structure's free DOFs (a flight's initial
+//!   disturbance given in the ROM's modes);
 //! * [`flight`]: the structure in the coupled time loop (`time_loop::CoupledLoop`), moving in absolute
 //!   coordinates by the generalized-alpha dynamics of `crate::dynamics`, the body frame carried by a reference grid;
 //! * [`trim`]: the free aircraft's trim in level flight, the structure held at its reference grid, the three trim
@@ -16,12 +18,14 @@
 
 pub mod aircraft;
 pub mod clamped;
+pub mod disturbance;
 pub mod flight;
 pub mod riding;
 pub mod trim;
 
 pub use aircraft::{FullOrderAircraft, FullPoint, ModalBasis};
 pub use clamped::{FullClamped, FullClampedSetup, FullNewtonReport, FullSolution};
+pub use disturbance::modal_field;
 pub use flight::{FullFlight, FullFlightState, FullLattice};
 pub use riding::{RidingLattice, RidingState};
 pub use trim::{
