@@ -112,7 +112,7 @@ fn static_deflection_grows_with_dynamic_pressure_and_matches_the_linear_answer()
     assert!(rel < 0.005, "{rel}");
 }
 
-/// Growth rate [1/s] and circular frequency [rad/s] of the peaks of `x(t)` after `t_start`.
+/// Flutter speed [m/s] and frequency [rad/s] of the ROM's time responses at `speeds` with `nc` chordwise panels.
 fn flutter(rom: &ReducedModel, nc: usize, speeds: &[f64]) -> (f64, f64) {
     let mut base = case("patil_flutter.toml");
     base.aero.geometry.surfaces[0].panels_chord = nc;
@@ -139,18 +139,7 @@ fn flutter(rom: &ReducedModel, nc: usize, speeds: &[f64]) -> (f64, f64) {
             .collect();
         runs.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    assert!(
-        rates[0].1 < 0.0,
-        "decays below the flutter speed: {rates:?}"
-    );
-    assert!(rates[rates.len() - 1].1 > 0.0, "grows above it: {rates:?}");
-    let k = rates
-        .windows(2)
-        .position(|w| w[0].1 < 0.0 && w[1].1 >= 0.0)
-        .unwrap();
-    let (a, b) = (rates[k], rates[k + 1]);
-    let f = -a.1 / (b.1 - a.1);
-    (a.0 + f * (b.0 - a.0), a.2 + f * (b.2 - a.2))
+    time_response::zero_crossing(&rates)
 }
 
 /// The lattice's flutter speed converges like 1 / n_chord (seen from 6 to 16 panels: 35.3, 34.7, 34.3, 34.0, 33.7
