@@ -9,7 +9,8 @@
 //!    stiffness and mass (`x^T M x = 1`, `|K x - omega^2 M x| <= 1e-6 omega^2 |M x|`, the eigensolver's
 //!    accuracy; a wrong row, frame or grid breaks both by order one).
 //! 2. A full-order flight with a modal disturbance and no ROM to give the mode shapes is refused by the key, and
-//!    so is a disturbance with more values than the ROM has modes.
+//!    so are a disturbance with more values than the ROM has modes (by the ROM's flight too) and a ROM whose
+//!    modes another SPC set clamps.
 //! 3. Both structures start from the same physical disturbance: after the first step the tip deflection and
 //!    twist agree within 2 % (seen: 1.1 % and 1.6 %; a wrong sign, scale or mode would be off by order one).
 //!    Over that step both move by Phi qdot dt; they differ by the response to the step's loads, which the
@@ -148,6 +149,36 @@ fn a_modal_disturbance_needs_the_rom_and_fits_its_modes() {
     println!("{err}");
     assert!(
         err.contains("time.initial_q`") && err.contains("6 values for the ROM's 5 modes"),
+        "{err}"
+    );
+    // the ROM's own flight refuses the extra value too, before it starts
+    let ac = c.aircraft(&rom).unwrap();
+    let (sol, solver) = clamped(&c, &ac, &Silent).unwrap();
+    let err = time_run(&c, &ac, solver, sol.point, &Silent)
+        .unwrap_err()
+        .to_string();
+    println!("{err}");
+    assert!(
+        err.contains("time.initial_q`") && err.contains("6 values for the ROM's 5 modes"),
+        "{err}"
+    );
+    // modes of another clamp are not this structure's
+    let mut other = rom.clone();
+    other.provenance.spc_set = Some(2);
+    let err = full_time_run(
+        &case(SPEEDS[0]),
+        &model,
+        1,
+        5,
+        Some(&other),
+        DynamicsOptions::default(),
+        &Silent,
+    )
+    .unwrap_err()
+    .to_string();
+    println!("{err}");
+    assert!(
+        err.contains("time.initial_qdot`") && err.contains("SPC set 2"),
         "{err}"
     );
 }

@@ -810,6 +810,9 @@ pub fn time_run(
         .as_ref()
         .ok_or_else(|| AeroelasticError::Input("the case has no [time] table".into()))?;
     let rom = ac.rom;
+    if let Some((key, message)) = tc.excess_disturbance(rom.m()) {
+        return Err(AeroelasticError::Input(format!("key `{key}`: {message}")));
+    }
     let tips = tip_grids(case, rom);
     let rows = tip_rows(rom, &tips);
     let mut sim = Simulation::from_steady(
@@ -821,9 +824,6 @@ pub fn time_run(
         case.wind_g(),
         coupled_options(tc),
     )?;
-    if let Some((key, message)) = tc.excess_disturbance(rom.m()) {
-        return Err(AeroelasticError::Input(format!("key `{key}`: {message}")));
-    }
     sim.perturb(&tc.initial_q, &tc.initial_qdot);
     let monitors =
         RomMonitors::new(case, rom).map_err(|e| AeroelasticError::Input(e.to_string()))?;

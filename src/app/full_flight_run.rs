@@ -88,11 +88,12 @@ struct Disturbance {
 /// ROM) as the free-DOF displacement [m, rad] and velocity [m/s, rad/s] of the flying structure `s` through the
 /// mode shapes of `rom` (`Phi q`, `Phi qdot`: the linear clamped modes of the same deck, so that both structures
 /// start from the same physical disturbance); `None` without a disturbance. Refused by key without a ROM, with
-/// more values than it has modes, or with a ROM of another deck.
+/// more values than it has modes, with a ROM of another deck or whose modes another SPC set than `spc` clamps.
 fn modal_disturbance(
     case: &AeroelasticCase,
     tc: &TimeCase,
     s: &Structure,
+    spc: u32,
     rom: Option<&ReducedModel>,
 ) -> Result<Option<Disturbance>, CaseError> {
     if !tc.is_disturbed() {
@@ -118,6 +119,14 @@ fn modal_disturbance(
     })?;
     if let Some((key, message)) = tc.excess_disturbance(rom.m()) {
         return Err(cfg(key, message));
+    }
+    if let Some(set) = rom.provenance.spc_set.filter(|set| *set != spc) {
+        return Err(cfg(
+            key,
+            format!(
+                "the ROM's modes are clamped by SPC set {set}, the flight's structure by SPC set {spc}"
+            ),
+        ));
     }
     let field = |q: &[f64]| modal_field(s, rom, q).map_err(|e| cfg(key, e.to_string()));
     Ok(Some(Disturbance {
@@ -187,7 +196,7 @@ pub fn full_time_run(
         &flying_s
     };
     // the disturbance first: a case that cannot have it fails before the solve
-    let disturbance = modal_disturbance(case, tc, s, rom)?;
+    let disturbance = modal_disturbance(case, tc, s, spc, rom)?;
     // the starting solution: structure state, hinge deflections, motors and thrusts, flight state
     let (state, deflection, motors, thrust, flight0, trim): (
         State,
