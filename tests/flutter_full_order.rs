@@ -273,3 +273,108 @@ fn flutter_speed_rom_against_full_order_from_the_time_response() {
         "{w_rom} against {w_full}"
     );
 }
+
+/// The column `name` of a history CSV, by its header.
+fn history_column(csv: &str, name: &str) -> Vec<f64> {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let k = header
+        .iter()
+        .position(|h| *h == name)
+        .unwrap_or_else(|| panic!("no column {name}: {header:?}"));
+    lines
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect()
+}
+
+/// `flexrom trim CASE --structure full` on a clamped case with a `[time]` table flies its time response on the
+/// full-order structure after the static solve, as the ROM's `trim` does: the flutter case (shortened to 0.1 s)
+/// with the ROM's disturbance through `--rom`. The full-order history equals the library's `full_time_run` of
+/// the same case to the CSV's digits (1e-8 of the twist's range); both CLI histories have the same times, and
+/// the full order's tip twist follows the ROM's within 5 % of its range over those 0.1 s (seen 2.8 %: 1.6 %
+/// after the first step, check 3, then the two structures' truncation and integrators; a disturbance left out
+/// would leave the full order at rest, 100 % off).
+#[test]
+fn trim_structure_full_flies_the_clamped_time_response() {
+    use std::process::Command;
+    let dir = std::env::temp_dir().join(format!("flexrom_flutter_cli_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bin = env!("CARGO_BIN_EXE_flexrom");
+    let rom = dir.join("patil.rom.json");
+    let st = Command::new(bin)
+        .args(["fit", "--modes", "5", "--out"])
+        .arg(&rom)
+        .arg(root().join("bdf-examples/flight/patil_wing.bdf"))
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let text =
+        std::fs::read_to_string(root().join("bdf-examples/flight/patil_flutter.toml")).unwrap();
+    let aero = root().join("bdf-examples/aero/patil_wing.toml");
+    let text = text
+        .replace(
+            "aero = \"../aero/patil_wing.toml\"",
+            &format!("aero = {:?}", aero.display().to_string()),
+        )
+        .replace("duration_s = 1.8", "duration_s = 0.1");
+    assert!(text.contains("duration_s = 0.1") && text.contains(&aero.display().to_string()));
+    let case = dir.join("flutter.toml");
+    std::fs::write(&case, text).unwrap();
+    let run = |structure: &str| {
+        let out = dir.join(structure);
+        let st = Command::new(bin)
+            .args(["trim", "--speed", "36", "--structure", structure, "--rom"])
+            .arg(&rom)
+            .arg("--out")
+            .arg(&out)
+            .arg(&case)
+            .output()
+            .unwrap();
+        assert!(
+            st.status.success(),
+            "{structure}: {}",
+            String::from_utf8_lossy(&st.stderr)
+        );
+        std::fs::read_to_string(out.join("history.csv")).unwrap()
+    };
+    let (rom_csv, full_csv) = (run("rom"), run("full"));
+    let (tr, tf) = (
+        history_column(&rom_csv, "t_s"),
+        history_column(&full_csv, "t_s"),
+    );
+    assert_eq!(tr.len(), tf.len());
+    assert!(tr.iter().zip(&tf).all(|(a, b)| (a - b).abs() < 1e-9));
+    assert!(*tf.last().unwrap() > 0.099, "{:?}", tf.last());
+    let tw = |csv: &str| history_column(csv, "tip1_tip_twist_deg");
+    let (wr, wf) = (tw(&rom_csv), tw(&full_csv));
+    let range = wr.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b))
+        - wr.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+    assert!(range > 0.0, "the disturbance moves the tip: {wr:?}");
+    let worst = wr
+        .iter()
+        .zip(&wf)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "tip twist over 0.1 s: range {range:.4e} deg, largest ROM - full difference {worst:.4e} deg"
+    );
+    assert!(worst < 0.05 * range, "{worst} against the range {range}");
+    // the CLI's full-order history is the library's
+    let rom_model = flexrom::app::rom_file::read_rom(&rom).unwrap();
+    let mut c = AeroelasticCase::from_file(&case, Some(&rom)).unwrap();
+    c.set_speed(36.0);
+    let lib = full_flight(&c, &model(), &rom_model, DynamicsOptions::default());
+    assert_eq!(lib.rows.len(), wf.len());
+    for (r, v) in lib.rows.iter().zip(&wf) {
+        assert!(
+            (r.tip_twist_deg[0] - v).abs() < 1e-8 * range,
+            "{} {v}",
+            r.tip_twist_deg[0]
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -4,7 +4,8 @@
 //! aeroelastic equilibrium and, with a `[time]` table, its time response from a perturbation. Each solution's
 //! stall check (`aeroelastic::stall`) goes into its report and one line per stalled surface onto stderr; the sweep
 //! reports the lowest speed that trims without stall. `--structure full` solves a clamped wing on the deck's
-//! corotational structure (continuation in the dynamic pressure), or trims a free aircraft on it (held at the
+//! corotational structure (continuation in the dynamic pressure; with a `[time]` table its time response on the
+//! same structure, the disturbance through the ROM's modes), or trims a free aircraft on it (held at the
 //! grid its SPC set fixes; no speed sweep); `--compare-full` solves it with both and writes compare.json and
 //! compare.csv.
 
@@ -49,8 +50,9 @@ pub struct TrimArgs {
     /// (labelled unstable, with its negative stiffness) instead of stopping with the divergence.
     #[arg(long)]
     pub allow_unstable: bool,
-    /// The structure of the steady solve: `rom` (the reduced-order model) or `full` (the deck's corotational
-    /// finite-element structure); default: the case's `structure` key, else `rom`.
+    /// The structure of the steady solve (and of a clamped case's time response): `rom` (the reduced-order
+    /// model) or `full` (the deck's corotational finite-element structure); default: the case's `structure` key,
+    /// else `rom`.
     #[arg(long)]
     pub structure: Option<String>,
     /// Solve a clamped case with the ROM and the full-order structure, at the target and at the speeds of

@@ -101,6 +101,28 @@ pub(crate) fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> a
         }
     }
     if !args.compare_full {
+        if case.time.is_some() {
+            // the case's time response on the same structure (the ROM's case flies it after its static solve
+            // too): from the static equilibrium, with the case's disturbance through the ROM's modes
+            let pb = bar("full-order time steps {bar:40} {pos}/{len} {elapsed_precise} eta {eta}");
+            let (rec, _) = crate::app::full_flight_run::full_time_run(
+                case,
+                &model,
+                spc,
+                m,
+                rom.as_ref(),
+                crate::dynamics::DynamicsOptions::default(),
+                &pb,
+            )?;
+            pb.finish_and_clear();
+            crate::cli::trim::write_history(case, out, &rec, "")?;
+            if let Some(why) = &rec.stopped {
+                anyhow::bail!(
+                    "{why} (history so far in {})",
+                    out.join("history.csv").display()
+                );
+            }
+        }
         return Ok(());
     }
     let rom = rom.context("--compare-full needs the ROM")?;
