@@ -24,7 +24,7 @@ pub enum SpanwiseShape {
 }
 
 /// Longitudinal gust profile.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum GustProfile {
     /// w = amplitude for xi >= 0.
@@ -32,10 +32,14 @@ pub enum GustProfile {
     /// w = (amplitude / 2) (1 - cos(2 pi xi / L)) for 0 <= xi <= L (`amplitude` is the peak; for the DARPA gust
     /// it is U_ds).
     OneMinusCosine,
+    /// w = amplitude f(xi) for every xi (ahead of the front too) with f the table of (xi [m], f) points, linear
+    /// between them and the end values held outside them ([`crate::math::table::held_linear`]; xi not decreasing).
+    /// A Nastran GUST's time function T(t) at the flight speed V: the points (V t_i, T(t_i)).
+    Tabulated(Vec<(f64, f64)>),
 }
 
 /// A gust field fixed in the inertial frame.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Gust {
     /// Longitudinal profile.
     pub profile: GustProfile,
@@ -57,10 +61,9 @@ impl Gust {
     /// Gust velocity [m/s] in `g` at the inertial point `x` [m].
     pub fn velocity(&self, x: &Vec3) -> Vec3 {
         let xi = self.front_x_m - x.x;
-        if xi < 0.0 {
-            return Vec3::zeros();
-        }
-        let long = match self.profile {
+        let long = match &self.profile {
+            GustProfile::Tabulated(points) => crate::math::table::held_linear(points, xi),
+            _ if xi < 0.0 => return Vec3::zeros(),
             GustProfile::SharpEdged => 1.0,
             GustProfile::OneMinusCosine if xi <= self.length_m => {
                 0.5 * (1.0 - (2.0 * std::f64::consts::PI * xi / self.length_m).cos())
@@ -223,5 +226,42 @@ mod tests {
             epsilon = 1e-12
         );
         assert_eq!(g.velocity(&Vec3::new(1.0, 0.0, 0.0)).z, 0.0);
+    }
+
+    #[test]
+    fn tabulated_gust_interpolates_its_table() {
+        // the 1-cos gust of length 4 m on 5 points: exact at the points (0, 1/2, 1, 1/2, 0), linear between
+        let l = 4.0;
+        let pts: Vec<(f64, f64)> = (0..=4)
+            .map(|k| {
+                let xi = l * k as f64 / 4.0;
+                (
+                    xi,
+                    0.5 * (1.0 - (2.0 * std::f64::consts::PI * xi / l).cos()),
+                )
+            })
+            .collect();
+        let g = Gust {
+            profile: GustProfile::Tabulated(pts),
+            amplitude_m_s: 2.0,
+            length_m: 0.0,
+            front_x_m: 1.0,
+            direction: Vec3::z(),
+            spanwise: SpanwiseShape::Uniform,
+            semi_span_m: 1.0,
+        };
+        // xi = 1 - x
+        assert_relative_eq!(
+            g.velocity(&Vec3::new(-1.0, 0.0, 0.0)).z,
+            2.0,
+            epsilon = 1e-12
+        );
+        assert_relative_eq!(
+            g.velocity(&Vec3::new(0.5, 0.0, 0.0)).z,
+            0.5,
+            epsilon = 1e-12
+        );
+        assert_eq!(g.velocity(&Vec3::new(3.0, 0.0, 0.0)).z, 0.0);
+        assert_eq!(g.velocity(&Vec3::new(-9.0, 0.0, 0.0)).z, 0.0);
     }
 }

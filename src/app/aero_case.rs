@@ -160,6 +160,32 @@ fn vec3(a: [f64; 3]) -> Vec3 {
     Vec3::new(a[0], a[1], a[2])
 }
 
+/// The points of a tabulated gust profile (`key`: its dotted key): at least two, finite, xi [m] not decreasing.
+fn gust_table(key: &str, points: &[[f64; 2]]) -> Result<Vec<(f64, f64)>, AeroError> {
+    if points.len() < 2 {
+        return Err(AeroError::config(
+            key,
+            "a tabulated gust needs at least two [xi_m, factor] points",
+        ));
+    }
+    for (k, p) in points.iter().enumerate() {
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            return Err(AeroError::config(key, format!("point {k} is not finite")));
+        }
+        if k > 0 && p[0] < points[k - 1][0] {
+            return Err(AeroError::config(
+                key,
+                format!(
+                    "point {k}: xi {} m is below the previous {} m",
+                    p[0],
+                    points[k - 1][0]
+                ),
+            ));
+        }
+    }
+    Ok(points.iter().map(|p| (p[0], p[1])).collect())
+}
+
 /// A gust table of a case file (`key`: its dotted key, e.g. `gust[0]`) checked and converted: the DARPA profile is
 /// the 1-cos profile with the cos(pi Y / b) spanwise form unless `spanwise` says otherwise.
 pub(crate) fn gust_from_raw(key: &str, g: &RawGust) -> Result<Gust, AeroError> {
@@ -168,7 +194,17 @@ pub(crate) fn gust_from_raw(key: &str, g: &RawGust) -> Result<Gust, AeroError> {
         RawProfile::SharpEdged => (GustProfile::SharpEdged, SpanwiseShape::Uniform),
         RawProfile::OneMinusCosine => (GustProfile::OneMinusCosine, SpanwiseShape::Uniform),
         RawProfile::Darpa => (GustProfile::OneMinusCosine, SpanwiseShape::CosPiYOverB),
+        RawProfile::Tabulated => (
+            GustProfile::Tabulated(gust_table(&key("points"), &g.points)?),
+            SpanwiseShape::Uniform,
+        ),
     };
+    if !g.points.is_empty() && g.profile != RawProfile::Tabulated {
+        return Err(AeroError::config(
+            key("points"),
+            "a table of points belongs to profile = \"tabulated\" only",
+        ));
+    }
     if profile == GustProfile::OneMinusCosine {
         positive(&key("length_m"), g.length_m)?;
     }

@@ -104,12 +104,13 @@ pub(crate) struct RawMotion {
     pub(crate) axis_point_m: [f64; 3],
 }
 
-#[derive(Debug, Deserialize, Clone, Copy)]
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq)]
 #[serde(rename_all = "snake_case")]
 pub(crate) enum RawProfile {
     SharpEdged,
     OneMinusCosine,
     Darpa,
+    Tabulated,
 }
 
 #[derive(Debug, Deserialize)]
@@ -128,6 +129,9 @@ pub(crate) struct RawGust {
     pub(crate) semi_span_m: f64,
     #[serde(default = "default_sign")]
     pub(crate) sign: f64,
+    /// `profile = "tabulated"`: the (xi [m], factor) points.
+    #[serde(default)]
+    pub(crate) points: Vec<[f64; 2]>,
 }
 fn default_dir() -> [f64; 3] {
     [0.0, 0.0, 1.0]

@@ -226,6 +226,8 @@ impl Deck {
             "AESTAT" => self.aero.requests.aestat.push(Aestat::read(&r)?),
             "GUST" => self.aero.requests.gust.push(GustCard::read(&r)?),
             "TABLED1" => self.aero.requests.tabled1.push(Tabled1::read(&r)?),
+            "TLOAD1" => self.aero.requests.tload1.push(Tload1::read(&r)?),
+            "DLOAD" => self.aero.requests.dload.push(DloadCard::read(&r)?),
             _ => {
                 if name.is_empty()
                     || !name.as_bytes()[0].is_ascii_alphabetic()

@@ -8,6 +8,7 @@ pub mod qp;
 pub mod quadrature;
 pub mod rotation;
 pub mod simd;
+pub mod table;
 pub mod xyz;
 
 pub use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};

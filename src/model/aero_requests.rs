@@ -26,7 +26,7 @@ pub enum AeroRequestError {
     NoRequest(String),
 }
 
-fn refused(loc: &Location, card: String, msg: String) -> AeroRequestError {
+pub(crate) fn refused(loc: &Location, card: String, msg: String) -> AeroRequestError {
     AeroRequestError::Refused {
         loc: loc.clone(),
         card,
@@ -84,7 +84,7 @@ pub struct TrimRequest {
 }
 
 /// The deck's AERO card (the densities' reference), or the refusal of `card` that needs it.
-fn aero_card<'d>(
+pub(crate) fn aero_card<'d>(
     deck: &'d Deck,
     loc: &Location,
     card: String,
@@ -122,7 +122,7 @@ fn flfact<'d>(
 /// The deck's subcases that request an analysis (`pick` gives the request's card id, `TRIM = 1`: 1) with that id;
 /// none when no subcase asks, which is an error when the executive's `SOL sol` is that analysis (`request` names
 /// the case-control entry, `card` the bulk card it selects).
-fn requesting(
+pub(crate) fn requesting(
     deck: &Deck,
     pick: impl Fn(&crate::bdf::case_control::Subcase) -> Option<u32>,
     sol: u32,

@@ -18,6 +18,7 @@ mod coords;
 mod dof_set;
 mod error;
 mod grids;
+pub mod gust_request;
 mod id_spaces;
 mod ids;
 pub mod loads;

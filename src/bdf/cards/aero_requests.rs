@@ -1,5 +1,5 @@
 //! The analysis request cards of a Nastran aeroelastic deck: FLUTTER, FLFACT, MKAERO1 (SOL 145), TRIM and AESTAT
-//! (SOL 144), GUST and TABLED1 (SOL 146). Ids are BDF ids; `model::aero_requests` resolves what a subcase asks
+//! (SOL 144), GUST with the dynamic loads it names (TLOAD1, DLOAD) and TABLED1 (SOL 146). Ids are BDF ids; `model::aero_requests` resolves what a subcase asks
 //! for and refuses what flexrom cannot run (a Mach number above 0, a K-method flutter solution, ...). Values in
 //! the deck's units (SI for flexrom).
 
@@ -19,6 +19,8 @@ pub struct AeroRequestCards {
     pub aestat: Vec<Aestat>,
     pub gust: Vec<GustCard>,
     pub tabled1: Vec<Tabled1>,
+    pub tload1: Vec<Tload1>,
+    pub dload: Vec<DloadCard>,
 }
 
 impl AeroRequestCards {
@@ -32,6 +34,8 @@ impl AeroRequestCards {
             aestat,
             gust,
             tabled1,
+            tload1,
+            dload,
         } = other;
         self.flutter.extend(flutter);
         self.flfact.extend(flfact);
@@ -40,6 +44,8 @@ impl AeroRequestCards {
         self.aestat.extend(aestat);
         self.gust.extend(gust);
         self.tabled1.extend(tabled1);
+        self.tload1.extend(tload1);
+        self.dload.extend(dload);
     }
 }
 
@@ -373,6 +379,114 @@ impl GustCard {
     }
 }
 
+/// The DELAY field of a TLOAD1: a time delay tau [s] (a real, 0 when blank) or the id of a DELAY card (an
+/// integer; not read by flexrom: refused where a gust uses it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Delay {
+    Time(f64),
+    Card(u32),
+}
+
+/// `TLOAD1 SID EXCITEID DELAY TYPE TID US0 VS0`: a transient dynamic load P(t) = A F(t - tau) with F the table TID
+/// (a TABLED1..4 id), A from the EXCITEID (DAREA) set, the delay tau (see [`Delay`]) and the excitation TYPE (0 or
+/// LOAD when blank; 1 DISP, 2 VELO, 3 ACCE: kept by name). The initial conditions US0 and VS0 (enforced motion)
+/// are refused when given.
+#[derive(Debug, Clone)]
+pub struct Tload1 {
+    pub id: u32,
+    pub excite_id: u32,
+    pub delay: Delay,
+    /// LOAD, DISP, VELO or ACCE.
+    pub excitation: &'static str,
+    pub table_id: u32,
+    pub loc: Location,
+}
+
+impl Tload1 {
+    pub fn read(r: &CardReader) -> Result<Self, BdfError> {
+        use crate::bdf::reader::IntOrReal;
+        let delay = match r.int_or_real(3, "DELAY")? {
+            None => Delay::Time(0.0),
+            Some(IntOrReal::Real(t)) => Delay::Time(t),
+            Some(IntOrReal::Int(0)) => Delay::Time(0.0),
+            Some(IntOrReal::Int(n)) if n > 0 => Delay::Card(n as u32),
+            Some(IntOrReal::Int(n)) => {
+                return Err(r.error(
+                    3,
+                    "DELAY",
+                    FieldProblem::Invalid(format!("{n}: a DELAY id must be positive")),
+                ));
+            }
+        };
+        let excitation = match r.text(4).to_ascii_uppercase().as_str() {
+            "" | "0" | "L" | "LO" | "LOA" | "LOAD" => "LOAD",
+            "1" | "D" | "DI" | "DIS" | "DISP" => "DISP",
+            "2" | "V" | "VE" | "VEL" | "VELO" => "VELO",
+            "3" | "A" | "AC" | "ACC" | "ACCE" => "ACCE",
+            t => {
+                return Err(r.error(
+                    4,
+                    "TYPE",
+                    FieldProblem::Invalid(format!("{t}: LOAD (0), DISP (1), VELO (2) or ACCE (3)")),
+                ));
+            }
+        };
+        for (i, name) in [(6, "US0"), (7, "VS0")] {
+            if !r.text(i).is_empty() {
+                return Err(r.error(
+                    i,
+                    name,
+                    FieldProblem::Invalid(
+                        "initial conditions of an enforced motion are not read by flexrom".into(),
+                    ),
+                ));
+            }
+        }
+        r.no_fields_after(7)?;
+        Ok(Tload1 {
+            id: r.id(1, "SID")?,
+            excite_id: r.id(2, "EXCITEID")?,
+            delay,
+            excitation,
+            table_id: r.id(5, "TID")?,
+            loc: r.location(),
+        })
+    }
+}
+
+/// `DLOAD SID S S1 L1 S2 L2 ...`: a combination of dynamic loads: S (S1 L1 + S2 L2 + ...) with Li the SIDs of
+/// TLOAD1/TLOAD2/RLOAD1/RLOAD2 cards.
+#[derive(Debug, Clone)]
+pub struct DloadCard {
+    pub id: u32,
+    pub scale: f64,
+    /// (Si, Li).
+    pub loads: Vec<(f64, u32)>,
+    pub loc: Location,
+}
+
+impl DloadCard {
+    pub fn read(r: &CardReader) -> Result<Self, BdfError> {
+        let mut loads = Vec::new();
+        let mut i = 3;
+        while i <= r.nfields() {
+            if !(r.text(i).is_empty() && r.text(i + 1).is_empty()) {
+                loads.push((r.real(i, "Si")?, r.id(i + 1, "Li")?));
+            }
+            i += 2;
+        }
+        if loads.is_empty() {
+            return Err(r.error(3, "S1", FieldProblem::Missing));
+        }
+        Ok(DloadCard {
+            id: r.id(1, "SID")?,
+            scale: r.real(2, "S")?,
+            loads,
+            loc: r.location(),
+        })
+    }
+}
+
 /// `TABLED1 TID XAXIS YAXIS; X1 Y1 X2 Y2 ... ENDT`: a tabulated function y(x) for dynamic loads (x the time
 /// [s]), linear in both axes (LOG axes, SKIP pairs and an extrapolation flag are refused by name). The x values
 /// must not decrease.
@@ -450,22 +564,8 @@ impl Tabled1 {
         })
     }
 
-    /// y at `x`, linear between the points, the end values outside them.
+    /// y at `x`, linear between the points, the end values outside them ([`crate::math::table::held_linear`]).
     pub fn at(&self, x: f64) -> f64 {
-        let p = &self.points;
-        if x <= p[0].0 {
-            return p[0].1;
-        }
-        for w in p.windows(2) {
-            let ((x0, y0), (x1, y1)) = (w[0], w[1]);
-            if x <= x1 {
-                return if x1 > x0 {
-                    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
-                } else {
-                    y1
-                };
-            }
-        }
-        p[p.len() - 1].1
+        crate::math::table::held_linear(&self.points, x)
     }
 }

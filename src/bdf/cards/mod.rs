@@ -14,8 +14,8 @@ pub use aero::{
     SplineBoxes, SplineCard,
 };
 pub use aero_requests::{
-    AeroRequestCards, Aestat, Flfact, Flutter, FlutterMethod, GustCard, Mkaero1, Tabled1, Trim,
-    TrimVariable,
+    AeroRequestCards, Aestat, Delay, DloadCard, Flfact, Flutter, FlutterMethod, GustCard, Mkaero1,
+    Tabled1, Tload1, Trim, TrimVariable,
 };
 pub use control::{Eigrl, Param, ParamValue};
 pub use elements::{Beam, BeamCard, Conm2, OffsetFrame, Orientation, Rbar, Rbe2};
