@@ -20,7 +20,8 @@
 //!    (as `tests/aero_deck_patil.rs`: the same surface and equations; the speed sqrt(2 Q / rho) and the angle
 //!    agree with the TOML's to about 1e-16; measured bit-identical), and `flexrom trim DECK --rom` reports the same
 //!    lift;
-//! 5. `flexrom fly DECK` names the deck's GUST card as not flown, `flexrom trim DECK` without a ROM asks for
+//! 5. `flexrom fly DECK` refuses a GUST whose dynamic load is in no card, naming it (the flight of a deck's gust:
+//!    `tests/aero_deck_gust.rs`), `flexrom trim DECK` without a ROM asks for
 //!    `--rom`, `flexrom stability` on a trim deck says it has no flutter request, `inspect` lists the request.
 
 use flexrom::app::aeroelastic_case::AeroelasticCase;
@@ -198,7 +199,7 @@ fn mach_above_zero_is_refused_with_file_line_and_card() {
 
 #[test]
 fn deck_commands_refuse_by_name_what_they_do_not_run() {
-    // a gust request: read, not flown from a deck
+    // a gust request whose DLOAD is in no card
     let (path, line) = flutter_variant_of(
         &[
             ("  FMETHOD = 30\n", "  FMETHOD = 30\n  GUST = 7\n"),
@@ -218,7 +219,7 @@ fn deck_commands_refuse_by_name_what_they_do_not_run() {
         "{err}"
     );
     assert!(
-        err.contains("not flown from a deck") && !err.contains("panicked"),
+        err.contains("dynamic load 8 is in no TLOAD1") && !err.contains("panicked"),
         "{err}"
     );
     let _ = std::fs::remove_file(&path);

@@ -1,7 +1,8 @@
 //! The analyses a Nastran aeroelastic deck asks for (`model::aero_requests`) run by flexrom's own: `flexrom
 //! stability DECK` (FMETHOD: the stability sweep of `stability_run` at each FLFACT density over its velocities,
-//! reported as Nastran's flutter summary) and `flexrom trim DECK` (TRIM: the clamped static aeroelastic solution
-//! at the TRIM's dynamic pressure and angle of attack).
+//! reported as Nastran's flutter summary), `flexrom trim DECK` (TRIM: the clamped static aeroelastic solution
+//! at the TRIM's dynamic pressure and angle of attack) and `flexrom fly DECK` (GUST: the time response to the
+//! deck's gust, `app::deck_gust`).
 //!
 //! The case: a case TOML beside the deck (the deck's name with `.toml`), read by the case reader
 //! ([`AeroelasticCase::from_file`]), adds what the deck lacks (the ROM, the wake length, tips, monitors); it must
@@ -74,9 +75,24 @@ pub enum DeckAnalysisError {
         /// The decks the case names.
         decks: Vec<PathBuf>,
     },
-    /// `flexrom fly DECK`: the deck's gust response is not flown from a deck.
-    #[error("{0}")]
-    NotFlown(String),
+    /// Several subcases ask for a gust response; flexrom flies one.
+    #[error(
+        "{deck}: subcases {subcases:?} each ask for a GUST: flexrom flies one gust per run; keep one subcase"
+    )]
+    SeveralGusts {
+        /// The deck.
+        deck: PathBuf,
+        /// Their ids.
+        subcases: Vec<u32>,
+    },
+    /// The deck's gust cannot be flown with the case (no time run, a gust of its own).
+    #[error("{case}: {msg}")]
+    GustCase {
+        /// The case file (beside the deck, or where it would be).
+        case: String,
+        /// Why.
+        msg: String,
+    },
     /// The case beside a trim deck is a free aircraft's.
     #[error(
         "{0}: the case beside the deck is not clamped (flight.clamped): the deck's TRIM runs a clamped wing only"
@@ -408,40 +424,6 @@ pub fn deck_trim_case(
     case.air.density_kg_m3 = t.density_kg_m3;
     case.alpha_rad = t.alpha_rad;
     Ok((case, t))
-}
-
-/// Why `flexrom fly DECK` is refused: the deck's gust request (SOL 146, `GUST =`: GUST with its TABLED1) is read
-/// but not flown from a deck (the flight needs the free aircraft's trim and the gust as a case TOML's `[[gust]]`).
-/// The error names the GUST card and where it is; a deck that cannot be read gives its reading error.
-pub fn deck_flight_refusal(deck_path: &Path) -> DeckAnalysisError {
-    let deck = match crate::bdf::parse_files(&[deck_path]) {
-        Ok(d) => d,
-        Err(e) => return e.into(),
-    };
-    let asked = deck
-        .case_control
-        .effective_subcases()
-        .into_iter()
-        .find_map(|s| s.gust.map(|g| (s.id, g)));
-    let msg = match asked {
-        Some((sub, id)) => match deck.aero.requests.gust.iter().find(|g| g.id == id) {
-            Some(g) => format!(
-                "{}: GUST {id} (subcase {sub}, DLOAD {}, WG {}, V {} m/s): the deck's gust response (SOL 146) is \
-                 read but not flown from a deck; give the gust as a [[gust]] of a case TOML and run flexrom fly \
-                 CASE.toml",
-                g.loc, g.dload, g.wg, g.v_m_s
-            ),
-            None => format!(
-                "{}: subcase {sub} asks for GUST = {id}, and the deck has no GUST {id}",
-                deck_path.display()
-            ),
-        },
-        None => format!(
-            "{}: flexrom fly takes a case TOML (a deck's gust request, SOL 146 / GUST =, is not flown from a deck)",
-            deck_path.display()
-        ),
-    };
-    DeckAnalysisError::NotFlown(msg)
 }
 
 #[cfg(test)]

@@ -1,11 +1,15 @@
 //! `flexrom fly CASE.toml [--rom FILE] [--speed U] [--out DIR] [--structure rom|full]`: the free flexible aircraft
 //! in the time domain: the trim of the case, then the coupled time loop with the case's control inputs and gusts,
-//! thrust held at its trim value; the history (CSV, plots) and a ParaView series of the lattice and wake. With
+//! thrust held at its trim value; the history (CSV, plots) and a ParaView series of the lattice and wake. A clamped
+//! wing flies from its static aeroelastic solution. `flexrom fly DECK` flies a Nastran deck's gust request (SOL
+//! 146, `GUST =`) through the same loop: the deck's case with its gust (`app::deck_gust`). With
 //! `--structure full` the same loop flies the deck's corotational finite-element structure from its full-order
 //! trim (`app::full_flight_run`), the body frame carried by the grid the ROM's SPC set clamps.
 
 use crate::app::aeroelastic_case::AeroelasticCase;
-use crate::app::aeroelastic_run::{HistoryRow, TimeRecord, time_run, trim_at, trim_report};
+use crate::app::aeroelastic_run::{
+    HistoryRow, TimeRecord, clamped, static_report, time_run, trim_at, trim_report,
+};
 use crate::app::progress::{labelled_bar, note};
 use crate::output::panels::{Panel, plot_panels};
 use crate::output::plot::Series;
@@ -16,7 +20,10 @@ use std::path::{Path, PathBuf};
 /// Arguments of `flexrom fly`.
 #[derive(Debug, clap::Args)]
 pub struct FlyArgs {
-    /// The aeroelastic case with `[trim]` and `[time]` tables (format in bdf-examples/flight/README.md).
+    /// The aeroelastic case with `[trim]` (a free aircraft) and `[time]` tables (format in
+    /// bdf-examples/flight/README.md), or a Nastran deck with a gust request (SOL 146, GUST = with its TLOAD1 or
+    /// DLOAD and TABLED1): flown at the GUST's V and the AERO density; the case TOML beside the deck (DECK.toml)
+    /// gives the [time] table and what else the deck lacks.
     pub case: PathBuf,
     /// The ROM file (overrides the case's `rom` key).
     #[arg(long)]
@@ -96,10 +103,28 @@ pub struct FlightSummary {
 
 /// Run `flexrom fly`.
 pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
-    if crate::app::deck_analysis::is_deck(&args.case) {
-        return Err(crate::app::deck_analysis::deck_flight_refusal(&args.case).into());
-    }
-    let mut case = AeroelasticCase::from_file(&args.case, args.rom.as_deref())?;
+    let mut case = if crate::app::deck_analysis::is_deck(&args.case) {
+        if args.speed.is_some() {
+            anyhow::bail!("--speed: the GUST card's V is the flight speed of `flexrom fly DECK`");
+        }
+        let (case, r) = crate::app::deck_gust::deck_gust_case(&args.case, args.rom.as_deref())?;
+        note(&format!(
+            "{}: GUST {} (subcase {}): WG {} rad, X0 {} m, V {} m/s, dynamic load {} ({} TLOAD1 time function{}),              density {} kg/m^3",
+            r.loc,
+            r.gust_id,
+            r.subcase,
+            r.wg,
+            r.x0_m,
+            r.speed_m_s,
+            r.dload,
+            r.functions.len(),
+            if r.functions.len() == 1 { "" } else { "s" },
+            r.density_kg_m3
+        ));
+        case
+    } else {
+        AeroelasticCase::from_file(&args.case, args.rom.as_deref())?
+    };
     if let Some(u) = args.speed {
         if !(u > 0.0 && u.is_finite()) {
             anyhow::bail!("--speed {u}: must be a positive speed in m/s");
@@ -152,11 +177,12 @@ pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// `fly` flies a free aircraft: a clamped case (read from `path`) is refused, with the command that runs it.
+/// `fly --structure full` flies a free aircraft: a clamped case (read from `path`) is refused, with the command
+/// that runs it.
 fn require_free_aircraft(case: &AeroelasticCase, path: &Path) -> anyhow::Result<()> {
     if case.clamped {
         anyhow::bail!(
-            "{}: `flexrom fly` is for a free aircraft (flight.clamped = false); `flexrom trim` runs clamped wings",
+            "{}: `flexrom fly --structure full` is for a free aircraft (flight.clamped = false); `flexrom trim              --structure full` runs clamped wings",
             path.display()
         );
     }
@@ -164,16 +190,20 @@ fn require_free_aircraft(case: &AeroelasticCase, path: &Path) -> anyhow::Result<
 }
 
 /// Trim the free aircraft of `case` (read from `path`), fly it for the case's duration and write the results into
-/// `out`: trim.json, history.csv, response and tip plots (SVG and PNG), the ParaView series. A divergence ends the
-/// flight early: the results so far are written and the summary says why (`stopped`). `label` heads the
-/// progress bars and the trim line (the case's name when several fly at once; may be empty).
+/// `out`: trim.json, history.csv, response and tip plots (SVG and PNG), the ParaView series. A clamped wing flies
+/// from its static aeroelastic solution instead (static.json in place of trim.json; the trim's alpha is the
+/// tunnel's, the elevator 0). A divergence ends the flight early: the results so far are written and the summary
+/// says why (`stopped`). `label` heads the progress bars and the trim line (the case's name when several fly at
+/// once; may be empty).
 pub fn fly_case(
     case: &AeroelasticCase,
     path: &Path,
     out: &Path,
     label: &str,
 ) -> anyhow::Result<FlightSummary> {
-    require_free_aircraft(case, path)?;
+    if case.clamped {
+        return fly_clamped(case, path, out, label);
+    }
     let t = case.trim.clone().with_context(|| {
         format!(
             "{}: the case has no [trim] table: `fly` starts from the trim",
@@ -214,6 +244,42 @@ pub fn fly_case(
         [rep.alpha_deg, rep.elevator_deg],
         label,
     )
+}
+
+/// [`fly_case`] of a clamped wing: its static aeroelastic solution, then the same time loop.
+fn fly_clamped(
+    case: &AeroelasticCase,
+    path: &Path,
+    out: &Path,
+    label: &str,
+) -> anyhow::Result<FlightSummary> {
+    let tc = case
+        .time
+        .clone()
+        .with_context(|| format!("{}: the case has no [time] table", path.display()))?;
+    let rom = case.read_rom()?;
+    let ac = case.aircraft(&rom)?;
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let pb = labelled_bar(
+        "{prefix}static aeroelastic Newton {bar:30} {pos}/{len} {elapsed_precise}",
+        label,
+    );
+    let (sol, solver) = clamped(case, &ac, &pb)?;
+    pb.finish_and_clear();
+    let rep = static_report(case, &ac, &sol);
+    write_json(&out.join("static.json"), &rep)?;
+    note(&format!(
+        "{label}clamped wing at {:.2} m/s, alpha {:.4} deg: static solution in {} iterations",
+        case.speed_m_s, rep.alpha_deg, rep.iterations
+    ));
+    super::trim::note_stall(&format!("{label}static solution: "), &rep.stall);
+    let pb = labelled_bar(
+        "{prefix}time steps {bar:40} {pos}/{len} {elapsed_precise} eta {eta}",
+        label,
+    );
+    let rec = time_run(case, &ac, solver, sol.point, &pb)?;
+    pb.finish_and_clear();
+    summarize(case, out, &rec, tc.dt_s, [rep.alpha_deg, 0.0], label)
 }
 
 /// [`fly_case`] with the deck's full-order structure (`app::full_flight_run`): the full-order trim (12 clamped
