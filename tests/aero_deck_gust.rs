@@ -19,7 +19,8 @@
 //!    a rectangular pulse of -c/2 over the gust's duration (whose response is at most about twice the 1-cos one's,
 //!    its area being twice); the wing's response to the error is then about 2 c = 2.7 eps of the excursion (the
 //!    response is linear in so small a gust), and the ripple within the intervals (zero mean, h = 1.6 ms against
-//!    the 50-ms first flap period) is filtered further; 10 eps leaves a factor near 4;
+//!    the 0.16-s period of the ROM's highest mode, 39.3 rad/s) is filtered further; 10 eps leaves a factor near 4
+//!    (measured: 7.7e-6 of the excursion, the gust field's error 2.466e-4 m/s against its bound 2.467e-4);
 //! 5. the command `flexrom fly DECK --rom` writes the same history (CSV at 10 significant digits: 1e-8 of the
 //!    excursion), and a TLOAD1 whose TABLED1 is missing is refused naming the card and line.
 

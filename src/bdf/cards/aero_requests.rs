@@ -511,7 +511,17 @@ impl Tabled1 {
                 ));
             }
         }
-        for i in 4..=8 {
+        if !r.text(4).is_empty() {
+            return Err(r.error(
+                4,
+                "EXTRAP",
+                FieldProblem::Invalid(format!(
+                    "{}: extrapolation flags are not read by flexrom (the end values are held outside the table)",
+                    r.text(4)
+                )),
+            ));
+        }
+        for i in 5..=8 {
             if !r.text(i).is_empty() {
                 return Err(r.error(i, "blank", FieldProblem::Unexpected(r.text(i).to_string())));
             }
