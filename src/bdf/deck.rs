@@ -227,6 +227,8 @@ impl Deck {
             "GUST" => self.aero.requests.gust.push(GustCard::read(&r)?),
             "TABLED1" => self.aero.requests.tabled1.push(Tabled1::read(&r)?),
             "TLOAD1" => self.aero.requests.tload1.push(Tload1::read(&r)?),
+            "MONPNT1" => self.aero.monpnt1.push(Monpnt1::read(&r)?),
+            "AECOMP" => self.aero.aecomp.push(Aecomp::read(&r)?),
             "DLOAD" => self.aero.requests.dload.push(DloadCard::read(&r)?),
             _ => {
                 if name.is_empty()

@@ -12,6 +12,7 @@
 //! [`AeroModel::from_deck`] (`aero_deck`).
 
 pub mod aero_deck;
+pub mod aero_monitors;
 pub mod aero_requests;
 mod beams;
 mod coords;

@@ -20,8 +20,11 @@ pub struct AeroCards {
     pub splines: Vec<Spline>,
     pub aesurf: Vec<Aesurf>,
     pub aelist: Vec<Aelist>,
-    /// The analysis requests (FLUTTER, FLFACT, MKAERO1, TRIM, AESTAT, GUST, TABLED1).
+    /// The analysis requests (FLUTTER, FLFACT, MKAERO1, TRIM, AESTAT, GUST, TLOAD1, DLOAD, TABLED1).
     pub requests: super::aero_requests::AeroRequestCards,
+    /// The monitor points (MONPNT1) and their components (AECOMP).
+    pub monpnt1: Vec<super::monitors::Monpnt1>,
+    pub aecomp: Vec<super::monitors::Aecomp>,
 }
 
 impl AeroCards {
@@ -43,6 +46,8 @@ impl AeroCards {
             aesurf,
             aelist,
             requests,
+            monpnt1,
+            aecomp,
         } = other;
         self.caero1.extend(caero1);
         self.paero1.extend(paero1);
@@ -54,17 +59,21 @@ impl AeroCards {
         self.aesurf.extend(aesurf);
         self.aelist.extend(aelist);
         self.requests.append(requests);
+        self.monpnt1.extend(monpnt1);
+        self.aecomp.extend(aecomp);
     }
 }
 
 /// Aerodynamic cards flexrom reads past (the lattice has no bodies, no other panel kinds, no other splines,
 /// and the doublet-lattice, divergence and monitor cards belong to analyses flexrom does not run from a deck):
 /// each is named as a finding of the reading ([`crate::bdf::Scope::Reading`]; an error under `--strict`). The
-/// request cards FLUTTER, FLFACT, MKAERO1, TRIM, AESTAT, GUST and TABLED1 are read (`aero_requests`).
+/// request cards FLUTTER, FLFACT, MKAERO1, TRIM, AESTAT, GUST, TLOAD1, DLOAD and TABLED1 are read
+/// (`aero_requests`), and the monitor point MONPNT1 with its AECOMP (`monitors`); MONPNT2, MONPNT3 and MONDSP1
+/// (the monitors of structural loads and of displacements) are named here.
 pub const READ_PAST: &[&str] = &[
     "CAERO2", "CAERO3", "CAERO4", "CAERO5", "PAERO2", "PAERO3", "PAERO4", "PAERO5", "SPLINE3",
     "SPLINE5", "SPLINE6", "SPLINE7", "MKAERO2", "AELINK", "AEPARM", "AESURFS", "DIVERG", "AELIST2",
-    "SPLRELX", "MONPNT1", "UXVEC",
+    "SPLRELX", "MONPNT2", "MONPNT3", "MONDSP1", "UXVEC",
 ];
 
 /// One of CAERO1's divisions: a count of equal boxes or the id of an AEFACT of fractions (0 to 1).

@@ -7,6 +7,7 @@ pub mod control;
 pub mod elements;
 pub mod geometry;
 pub mod loads;
+pub mod monitors;
 pub mod properties;
 
 pub use aero::{
@@ -21,4 +22,5 @@ pub use control::{Eigrl, Param, ParamValue};
 pub use elements::{Beam, BeamCard, Conm2, OffsetFrame, Orientation, Rbar, Rbe2};
 pub use geometry::{CoordKind, Cord1, Cord2, Grdset, Grid, GridBlanks};
 pub use loads::{Grav, LoadCombination, NodalLoad, NodalLoadKind, Spc, SpcEntry};
+pub use monitors::{Aecomp, ComponentList, Monpnt1};
 pub use properties::{Mat1, PBar, PBeam, PShape, Section, ShapeStation, ShapeType, Station};
