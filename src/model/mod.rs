@@ -12,12 +12,14 @@
 //! [`AeroModel::from_deck`] (`aero_deck`).
 
 pub mod aero_deck;
+pub mod aero_monitors;
 pub mod aero_requests;
 mod beams;
 mod coords;
 mod dof_set;
 mod error;
 mod grids;
+pub mod gust_request;
 mod id_spaces;
 mod ids;
 pub mod loads;
