@@ -166,7 +166,7 @@ fn rigid_loads(
         aero.geometry.deflections[k] = Some(DeflectionSchedule::constant(de));
     }
     let r = aero.run(false).unwrap();
-    let row = r.rows[0];
+    let row = &r.rows[0];
     (Vec3::from(row.force_n), Vec3::from(row.moment_nm))
 }
 
