@@ -288,7 +288,8 @@ fn history_column(csv: &str, name: &str) -> Vec<f64> {
 }
 
 /// `flexrom trim CASE --structure full` on a clamped case with a `[time]` table flies its time response on the
-/// full-order structure after the static solve, as the ROM's `trim` does: the flutter case (shortened to 0.1 s)
+/// full-order structure after the static solve, as the ROM's `trim` does, and `flexrom fly CASE --structure full`
+/// flies the same history: the flutter case (shortened to 0.1 s)
 /// with the ROM's disturbance through `--rom`. The full-order history equals the library's `full_time_run` of
 /// the same case to the CSV's digits (1e-8 of the twist's range); both CLI histories have the same times, and
 /// the full order's tip twist follows the ROM's within 5 % of its range over those 0.1 s (seen 2.8 %: 1.6 %
@@ -342,6 +343,26 @@ fn trim_structure_full_flies_the_clamped_time_response() {
         std::fs::read_to_string(out.join("history.csv")).unwrap()
     };
     let (rom_csv, full_csv) = (run("rom"), run("full"));
+    // `flexrom fly CASE --structure full` flies the same clamped time response
+    let out = dir.join("fly_full");
+    let st = Command::new(bin)
+        .args(["fly", "--speed", "36", "--structure", "full", "--rom"])
+        .arg(&rom)
+        .arg("--out")
+        .arg(&out)
+        .arg(&case)
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "fly --structure full: {}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let fly_csv = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    assert_eq!(
+        fly_csv, full_csv,
+        "fly and trim --structure full fly the same history"
+    );
     let (tr, tf) = (
         history_column(&rom_csv, "t_s"),
         history_column(&full_csv, "t_s"),

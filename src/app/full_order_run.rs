@@ -448,6 +448,17 @@ pub fn full_motors(case: &AeroelasticCase, s: &Structure) -> Result<Vec<Motor>, 
 /// not reach 1e-8 and the continuation stalls at load factor 0.95) and 0.3 with 12 (19 iterations).
 pub const TRIM_NEWTON_MODES: usize = 12;
 
+/// The Newton basis of the full-order solve of `case` by default: the ROM's mode count (6 without a ROM) for a
+/// clamped wing, at least [`TRIM_NEWTON_MODES`] for a free aircraft's trim.
+pub fn newton_modes(case: &AeroelasticCase, rom: Option<&ReducedModel>) -> usize {
+    let m = rom.map_or(6, |r| r.m());
+    if case.clamped {
+        m
+    } else {
+        m.max(TRIM_NEWTON_MODES)
+    }
+}
+
 /// The full-order trim setup of `case` at `speed` [m/s] from `guess` (alpha, elevator [rad], thrust [N]): the
 /// case's elevator, motors and thrust shares, its trim tolerance on the trim residuals and 1e-8 of the load norm
 /// on the elastic equations (as [`clamped_setup`]), 30 iterations per continuation step, the ROM trim's

@@ -4,7 +4,8 @@
 //! wing flies from its static aeroelastic solution. `flexrom fly DECK` flies a Nastran deck's gust request (SOL
 //! 146, `GUST =`) through the same loop: the deck's case with its gust (`app::deck_gust`). With
 //! `--structure full` the same loop flies the deck's corotational finite-element structure from its full-order
-//! trim (`app::full_flight_run`), the body frame carried by the grid the ROM's SPC set clamps.
+//! trim (`app::full_flight_run`), the body frame carried by the grid the ROM's SPC set clamps; a clamped wing from
+//! its full-order static solution, the case's disturbance through the ROM's modes.
 
 use crate::app::aeroelastic_case::AeroelasticCase;
 use crate::app::aeroelastic_run::{
@@ -177,18 +178,6 @@ pub fn run(args: &FlyArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// `fly --structure full` flies a free aircraft: a clamped case (read from `path`) is refused, with the command
-/// that runs it.
-fn require_free_aircraft(case: &AeroelasticCase, path: &Path) -> anyhow::Result<()> {
-    if case.clamped {
-        anyhow::bail!(
-            "{}: `flexrom fly --structure full` is for a free aircraft (flight.clamped = false); `flexrom trim              --structure full` runs clamped wings",
-            path.display()
-        );
-    }
-    Ok(())
-}
-
 /// Trim the free aircraft of `case` (read from `path`), fly it for the case's duration and write the results into
 /// `out`: trim.json, history.csv, response and tip plots (SVG and PNG), the ParaView series. A clamped wing flies
 /// from its static aeroelastic solution instead (static.json in place of trim.json; the trim's alpha is the
@@ -283,16 +272,16 @@ fn fly_clamped(
 }
 
 /// [`fly_case`] with the deck's full-order structure (`app::full_flight_run`): the full-order trim (12 clamped
-/// modes in its Newton basis) and flight, the same outputs, and `full_flight.json` (reference grid, free DOFs,
-/// trim).
+/// modes in its Newton basis) and flight, or for a clamped wing its full-order static solution and time response
+/// (the case's disturbance through the ROM's modes), the same outputs, and `full_flight.json` (reference grid,
+/// free DOFs, trim).
 pub fn fly_full_case(
     case: &AeroelasticCase,
     path: &Path,
     out: &Path,
     label: &str,
 ) -> anyhow::Result<FlightSummary> {
-    use crate::app::full_order_run::{deck_paths, load_model, spc_of};
-    require_free_aircraft(case, path)?;
+    use crate::app::full_order_run::{deck_paths, load_model, newton_modes, spc_of};
     let tc = case
         .time
         .clone()
@@ -309,31 +298,35 @@ pub fn fly_full_case(
         case,
         &model,
         spc,
-        12,
+        newton_modes(case, rom.as_ref()),
         rom.as_ref(),
         crate::dynamics::DynamicsOptions::default(),
         &pb,
     )?;
     pb.finish_and_clear();
     write_json(&out.join("full_flight.json"), &info)?;
-    note(&format!(
-        "{label}full-order trim at {:.2} m/s: alpha {:.4} deg, elevator {:.4} deg, thrust {:.4} N per unit share; \
-         body frame carried by grid {}, {} free DOFs",
-        case.speed_m_s,
-        info.trim[0].to_degrees(),
-        info.trim[1].to_degrees(),
-        info.trim[2],
-        info.reference_grid,
-        info.free_dofs
-    ));
-    summarize(
-        case,
-        out,
-        &rec,
-        tc.dt_s,
-        [info.trim[0].to_degrees(), info.trim[1].to_degrees()],
-        label,
-    )
+    let trim_deg = if case.clamped {
+        note(&format!(
+            "{label}full-order static solution at {:.2} m/s, alpha {:.4} deg; {} free DOFs",
+            case.speed_m_s,
+            case.alpha_rad.to_degrees(),
+            info.free_dofs
+        ));
+        [case.alpha_rad.to_degrees(), 0.0]
+    } else {
+        note(&format!(
+            "{label}full-order trim at {:.2} m/s: alpha {:.4} deg, elevator {:.4} deg, thrust {:.4} N per unit \
+             share; body frame carried by grid {}, {} free DOFs",
+            case.speed_m_s,
+            info.trim[0].to_degrees(),
+            info.trim[1].to_degrees(),
+            info.trim[2],
+            info.reference_grid,
+            info.free_dofs
+        ));
+        [info.trim[0].to_degrees(), info.trim[1].to_degrees()]
+    };
+    summarize(case, out, &rec, tc.dt_s, trim_deg, label)
 }
 
 /// Write the history and the response figure of a flight's record `rec` into `out` and sum it up (`trim_deg`:

@@ -28,14 +28,9 @@ pub(crate) fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> a
     let spc = fo::spc_of(case, rom.as_ref())?;
     let model = fo::load_model(case, &decks)?;
     let s = fo::clamped_structure(case, &model, spc)?;
-    let m = args.modes.unwrap_or_else(|| {
-        let m = rom.as_ref().map_or(6, |r| r.m());
-        if case.clamped {
-            m
-        } else {
-            m.max(fo::TRIM_NEWTON_MODES)
-        }
-    });
+    let m = args
+        .modes
+        .unwrap_or_else(|| fo::newton_modes(case, rom.as_ref()));
     let ac = fo::full_order_aircraft(case, &s, m)?;
     crate::app::progress::note(&format!(
         "full-order structure: {} (SPC set {spc}, {} free DOFs), Newton basis of {m} modes: {}",
