@@ -1,0 +1,276 @@
+//! The X-HALE written as a Nastran aeroelastic deck (`bdf-examples/aero_deck/xhale_aero.bdf`: the structure of
+//! `bdf-examples/xhale.bdf` with a CAERO1 for every surface of `bdf-examples/aero/xhale_steady.toml`, the wing one
+//! CAERO1 per 1 m segment, splines on the grids of `bdf-examples/flight/xhale_trim.toml`'s `[[ride]]` tables and an
+//! AESURF per all-moving tail) against the TOML lattice and trim case.
+//!
+//! Surface mapping (deck CAERO1 EID -> TOML surface): listed in [`MAPPING`]; the wing's three segments a side are
+//! the three outline segments of the TOML's `wing_right` / `wing_left`, in station order.
+//!
+//! Checks:
+//! 1. every pod, tail, centre-tail and fin surface built from the deck has the TOML surface's panel counts and
+//!    corner points to 1e-12 m (both are the same arithmetic on the same decimals, the CAERO1 written in large
+//!    field; the deck's AEFACT fractions carry 14 digits: about 1e-15 m);
+//! 2. the wing: CAERO1's chords run along the aerodynamic x axis, so its boxes are the TOML wing without its 5 deg
+//!    incidence and EMX-07 camber. Checked to 1e-12 m against the TOML wing's own outline with each station's
+//!    trailing edge put 0.19924 m (its chord's x extent) behind its leading edge and no camber; the leading edges
+//!    are the TOML's. The size of what the deck leaves out is printed (the incidence's 0.0174 m drop of the
+//!    trailing edge and the camber): this is why the trim of the TOML case cannot be reproduced from CAERO1 cards;
+//! 3. riding: each panel rides exactly the grids, in the same order, of the TOML `[[ride]]` table of its surface;
+//! 4. elevators: the AESURF boxes are all the boxes of the eight half-tails the TOML trim deflects (`[trim]
+//!    elevator`), and the hinge line (CID1's y axis) is the TOML hinge line x = 0.65 m, z = 0, along +y;
+//! 5. `flexrom aero --export-case` on the deck writes the lattice case, which reads back to the same corners, and
+//!    `flexrom aero` on it writes the lattice VTK with all 710 panels.
+
+use flexrom::aero::geometry::SurfaceSpec;
+use flexrom::app::aero_case::AeroCase;
+use flexrom::app::aero_case_deck::{DeckFlow, aero_case_from_deck, deck_rides, read_deck_aero};
+use flexrom::app::aeroelastic_case::AeroelasticCase;
+use flexrom::math::Vec3;
+use std::path::PathBuf;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn deck() -> PathBuf {
+    root().join("bdf-examples/aero_deck/xhale_aero.bdf")
+}
+
+/// TOML surface -> the CAERO1 EIDs that make it (outline segments in station order).
+const MAPPING: &[(&str, &[u32])] = &[
+    ("wing_right", &[10001, 10101, 10201]),
+    ("wing_left", &[20001, 20101, 20201]),
+    ("pod_centre", &[30001]),
+    ("pod_right_inboard", &[30101]),
+    ("pod_right_outboard", &[30201]),
+    ("pod_left_inboard", &[30301]),
+    ("pod_left_outboard", &[30401]),
+    ("tail_right_inboard", &[40001]),
+    ("tail_right_outboard", &[40101]),
+    ("tail_right2_inboard", &[40201]),
+    ("tail_right2_outboard", &[40301]),
+    ("tail_left_inboard", &[40401]),
+    ("tail_left_outboard", &[40501]),
+    ("tail_left2_inboard", &[40601]),
+    ("tail_left2_outboard", &[40701]),
+    ("centre_tail_lower", &[50001]),
+    ("centre_tail_upper", &[50101]),
+    ("fin_centre", &[60001]),
+    ("fin_right", &[60101]),
+    ("fin_left", &[60201]),
+];
+
+/// The TOML surface of CAERO1 `eid`.
+fn toml_name(eid: u32) -> &'static str {
+    MAPPING
+        .iter()
+        .find(|(_, ids)| ids.contains(&eid))
+        .map(|(n, _)| *n)
+        .unwrap_or_else(|| panic!("CAERO1 {eid} in no mapping"))
+}
+
+fn deck_case() -> AeroCase {
+    let (aero, _) = read_deck_aero(&[deck()]).unwrap();
+    let flow = DeckFlow {
+        speed_m_s: 16.0,
+        density_kg_m3: 1.22161,
+        alpha_deg: 0.0,
+    };
+    aero_case_from_deck(&aero, &flow, "deck", &root()).unwrap()
+}
+
+fn toml_case() -> AeroCase {
+    AeroCase::from_file(&root().join("bdf-examples/aero/xhale_steady.toml")).unwrap()
+}
+
+/// The corner points of the deck surfaces `eids` joined along the span (a shared station once), as
+/// (chordwise rows, spanwise panels, corners in the lattice's layout `i * (n_span + 1) + j`).
+fn joined(case: &AeroCase, eids: &[u32]) -> (usize, usize, Vec<Vec3>) {
+    let grids: Vec<_> = eids
+        .iter()
+        .map(|e| {
+            let name = format!("caero{e}");
+            let k = case
+                .geometry
+                .surfaces
+                .iter()
+                .position(|s| s.name == name)
+                .unwrap_or_else(|| panic!("{name}"));
+            case.geometry.surfaces[k].grid(0.0)
+        })
+        .collect();
+    let nc = grids[0].n_chord;
+    assert!(grids.iter().all(|g| g.n_chord == nc));
+    let ns: usize = grids.iter().map(|g| g.n_span).sum();
+    let mut out = Vec::with_capacity((nc + 1) * (ns + 1));
+    for i in 0..=nc {
+        for (k, g) in grids.iter().enumerate() {
+            let from = if k == 0 { 0 } else { 1 };
+            for j in from..=g.n_span {
+                out.push(g.corners[i * (g.n_span + 1) + j]);
+            }
+        }
+    }
+    (nc, ns, out)
+}
+
+fn largest_difference(a: &[Vec3], b: &[Vec3]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (p - q).norm())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn deck_lattice_is_the_toml_lattice() {
+    let from_deck = deck_case();
+    let toml = toml_case();
+    let nd: usize = MAPPING.iter().map(|(_, ids)| ids.len()).sum();
+    assert_eq!(from_deck.geometry.surfaces.len(), nd);
+    assert_eq!(toml.geometry.surfaces.len(), MAPPING.len());
+    let mut boxes = [0usize; 2];
+    for (name, eids) in MAPPING {
+        let spec: &SurfaceSpec = toml
+            .geometry
+            .surfaces
+            .iter()
+            .find(|s| s.name == *name)
+            .unwrap();
+        let want = spec.grid(0.0);
+        let (nc, ns, got) = joined(&from_deck, eids);
+        assert_eq!((nc, ns), (want.n_chord, want.n_span), "{name}");
+        boxes[0] += nc * ns;
+        boxes[1] += want.n_chord * want.n_span;
+        if name.starts_with("wing") {
+            // The TOML wing's outline with every chord along x (its x extent) and no camber: CAERO1's wing.
+            let mut flat = spec.clone();
+            flat.camber = None;
+            for (te, le) in flat.trailing_edge.iter_mut().zip(&spec.leading_edge) {
+                *te = le + Vec3::new(0.19924, 0.0, 0.0);
+            }
+            let worst = largest_difference(&got, &flat.grid(0.0).corners);
+            println!(
+                "{name}: against the TOML outline without incidence and camber {worst:e} m; against the TOML \
+                 wing {:.4} m (incidence and camber: not in CAERO1)",
+                largest_difference(&got, &want.corners)
+            );
+            assert!(worst <= 1e-12, "{name}: {worst}");
+            // the leading edges are the TOML's
+            let le = largest_difference(&got[..=ns], &want.corners[..=ns]);
+            assert!(le <= 1e-12, "{name} leading edge: {le}");
+        } else {
+            let worst = largest_difference(&got, &want.corners);
+            assert!(worst <= 1e-12, "{name}: {worst}");
+        }
+    }
+    assert_eq!(boxes, [710, 710]);
+    let (r, t) = (from_deck.reference, toml.reference);
+    assert_eq!(
+        (r.area_m2, r.chord_m, r.span_m),
+        (t.area_m2, t.chord_m, t.span_m)
+    );
+    assert_eq!(from_deck.flow.density_kg_m3, 1.22161);
+}
+
+#[test]
+fn deck_rides_and_elevators_are_the_trim_case_s() {
+    let (aero, _) = read_deck_aero(&[deck()]).unwrap();
+    assert!(!aero.reference.symmetric_xz, "the whole aircraft");
+    let trim = AeroelasticCase::from_file(&root().join("bdf-examples/flight/xhale_trim.toml"), None)
+        .unwrap();
+    // 3. riding
+    let rides = deck_rides(&aero);
+    assert_eq!(rides.len(), aero.panels.len(), "every panel rides");
+    for (names, ids) in &rides {
+        let eid: u32 = names[0].trim_start_matches("caero").parse().unwrap();
+        let surface = toml_name(eid);
+        let (_, want) = trim
+            .rides
+            .iter()
+            .find(|(n, _)| n.iter().any(|x| x == surface))
+            .unwrap_or_else(|| panic!("{surface} rides in the TOML case"));
+        assert_eq!(ids, want, "CAERO1 {eid} ({surface})");
+    }
+    // 4. elevators: the AESURF boxes are all the boxes of the trim's elevator surfaces
+    let elevator: Vec<&str> = trim
+        .trim
+        .as_ref()
+        .unwrap()
+        .elevator
+        .iter()
+        .map(|&k| trim.aero.geometry.surfaces[k].name.as_str())
+        .collect();
+    assert_eq!(elevator.len(), 8);
+    let mut covered: Vec<&str> = Vec::new();
+    assert_eq!(aero.control_surfaces.len(), 4);
+    for cs in &aero.control_surfaces {
+        let mut panels: Vec<usize> = cs.boxes.iter().map(|b| b.0).collect();
+        panels.dedup();
+        for &k in &panels {
+            let p = &aero.panels[k];
+            let n = cs.boxes.iter().filter(|b| b.0 == k).count();
+            assert_eq!(n, p.n_boxes(), "AESURF {} takes all of CAERO1 {}", cs.label, p.id);
+            covered.push(toml_name(p.id));
+        }
+        // CID1's y axis is the TOML hinge line (axis_a -> axis_b)
+        let s = &cs.hinge_system;
+        let y: Vec3 = s.axes.column(1).into();
+        let name = toml_name(aero.panels[panels[0]].id);
+        let tail = trim
+            .aero
+            .geometry
+            .surfaces
+            .iter()
+            .find(|x| x.name == name)
+            .unwrap();
+        let h = tail.hinge.unwrap();
+        let dir = (h.b - h.a).normalize();
+        assert!((y - dir).norm() <= 1e-12, "{}: {y:?}", cs.label);
+        let off = (h.a - s.origin) - y * (h.a - s.origin).dot(&y);
+        assert!(off.norm() <= 1e-12, "{}: hinge point off by {off:?}", cs.label);
+    }
+    covered.sort_unstable();
+    let mut want = elevator.clone();
+    want.sort_unstable();
+    assert_eq!(covered, want);
+}
+
+#[test]
+fn export_case_writes_the_lattice_and_its_vtk() {
+    let dir = std::env::temp_dir().join(format!("flexrom_xhale_deck_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let bin = env!("CARGO_BIN_EXE_flexrom");
+    let out = std::process::Command::new(bin)
+        .args(["aero", "--export-case"])
+        .arg(deck())
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("24 panel(s), 710 box(es)"), "{stdout}");
+    let file = dir.join("xhale_aero_lattice.toml");
+    let exported = AeroCase::from_file(&file).unwrap();
+    let built = deck_case();
+    assert_eq!(exported.geometry.surfaces.len(), 24);
+    for (a, b) in exported.geometry.surfaces.iter().zip(&built.geometry.surfaces) {
+        assert_eq!(a.name, b.name);
+        let worst = largest_difference(&a.grid(0.0).corners, &b.grid(0.0).corners);
+        assert!(worst <= 1e-12, "{}: {worst}", a.name);
+    }
+    // the exported case runs; its lattice file holds every box
+    let run = dir.join("run");
+    let out = std::process::Command::new(bin)
+        .arg("aero")
+        .arg(&file)
+        .arg("--out")
+        .arg(&run)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let vtk = std::fs::read_to_string(run.join("lattice_00000.vtk")).unwrap();
+    assert!(vtk.contains("\nPOLYGONS 710 "), "the VTK has the 710 boxes");
+    let _ = std::fs::remove_dir_all(&dir);
+}
