@@ -17,7 +17,9 @@
 //!    trailing edge and the camber): this is why the trim of the TOML case cannot be reproduced from CAERO1 cards;
 //! 3. riding: each panel rides exactly the grids, in the same order, of the TOML `[[ride]]` table of its surface;
 //! 4. elevators: the AESURF boxes are all the boxes of the eight half-tails the TOML trim deflects (`[trim]
-//!    elevator`), and the hinge line (CID1's y axis) is the TOML hinge line x = 0.65 m, z = 0, along +y;
+//!    elevator`), and the hinge line (CID1's y axis) is the TOML hinge line x = 0.65 m, z = 0, along +y; so each
+//!    half-tail is an all-moving lattice surface, and deflected by 0.1 rad its corners are the TOML tail's
+//!    deflected by as much, to 1e-12 m (the other surfaces have no hinge);
 //! 5. `flexrom aero --export-case` on the deck writes the lattice case, which reads back to the same corners, and
 //!    `flexrom aero` on it writes the lattice VTK with all 710 panels.
 
@@ -130,6 +132,7 @@ fn deck_lattice_is_the_toml_lattice() {
     assert_eq!(from_deck.geometry.surfaces.len(), nd);
     assert_eq!(toml.geometry.surfaces.len(), MAPPING.len());
     let mut boxes = [0usize; 2];
+    let mut hinged = 0;
     for (name, eids) in MAPPING {
         let spec: &SurfaceSpec = toml
             .geometry
@@ -163,8 +166,47 @@ fn deck_lattice_is_the_toml_lattice() {
             let worst = largest_difference(&got, &want.corners);
             assert!(worst <= 1e-12, "{name}: {worst}");
         }
+        // an all-moving tail (a CAERO1 all of whose boxes are one AESURF's) turns about the TOML's hinge line:
+        // deflected by 0.1 rad its corners are the TOML tail's deflected by as much
+        if let Some(h) = spec.hinge {
+            let e = format!("caero{}", eids[0]);
+            let k = from_deck
+                .geometry
+                .surfaces
+                .iter()
+                .position(|s| s.name == e)
+                .unwrap();
+            let s = &from_deck.geometry.surfaces[k];
+            let hd = s
+                .hinge
+                .unwrap_or_else(|| panic!("{name}: the AESURF gives the hinge"));
+            assert!(from_deck.geometry.deflections[k].is_some());
+            let worst = largest_difference(&s.grid(0.1).corners, &spec.grid(0.1).corners);
+            println!(
+                "{name}: hinge {:?} -> {:?} (TOML {:?} -> {:?}); 0.1 rad: {worst:e} m",
+                hd.a, hd.b, h.a, h.b
+            );
+            assert!(worst <= 1e-12, "{name} deflected: {worst}");
+            hinged += 1;
+        } else {
+            assert!(
+                eids.iter().all(|e| {
+                    let n = format!("caero{e}");
+                    from_deck
+                        .geometry
+                        .surfaces
+                        .iter()
+                        .find(|s| s.name == n)
+                        .unwrap()
+                        .hinge
+                        .is_none()
+                }),
+                "{name} has no hinge"
+            );
+        }
     }
     assert_eq!(boxes, [710, 710]);
+    assert_eq!(hinged, 8, "the eight half-tails are all-moving");
     let (r, t) = (from_deck.reference, toml.reference);
     assert_eq!(
         (r.area_m2, r.chord_m, r.span_m),
@@ -177,8 +219,9 @@ fn deck_lattice_is_the_toml_lattice() {
 fn deck_rides_and_elevators_are_the_trim_case_s() {
     let (aero, _) = read_deck_aero(&[deck()]).unwrap();
     assert!(!aero.reference.symmetric_xz, "the whole aircraft");
-    let trim = AeroelasticCase::from_file(&root().join("bdf-examples/flight/xhale_trim.toml"), None)
-        .unwrap();
+    let trim =
+        AeroelasticCase::from_file(&root().join("bdf-examples/flight/xhale_trim.toml"), None)
+            .unwrap();
     // 3. riding
     let rides = deck_rides(&aero);
     assert_eq!(rides.len(), aero.panels.len(), "every panel rides");
@@ -210,7 +253,13 @@ fn deck_rides_and_elevators_are_the_trim_case_s() {
         for &k in &panels {
             let p = &aero.panels[k];
             let n = cs.boxes.iter().filter(|b| b.0 == k).count();
-            assert_eq!(n, p.n_boxes(), "AESURF {} takes all of CAERO1 {}", cs.label, p.id);
+            assert_eq!(
+                n,
+                p.n_boxes(),
+                "AESURF {} takes all of CAERO1 {}",
+                cs.label,
+                p.id
+            );
             covered.push(toml_name(p.id));
         }
         // CID1's y axis is the TOML hinge line (axis_a -> axis_b)
@@ -228,7 +277,11 @@ fn deck_rides_and_elevators_are_the_trim_case_s() {
         let dir = (h.b - h.a).normalize();
         assert!((y - dir).norm() <= 1e-12, "{}: {y:?}", cs.label);
         let off = (h.a - s.origin) - y * (h.a - s.origin).dot(&y);
-        assert!(off.norm() <= 1e-12, "{}: hinge point off by {off:?}", cs.label);
+        assert!(
+            off.norm() <= 1e-12,
+            "{}: hinge point off by {off:?}",
+            cs.label
+        );
     }
     covered.sort_unstable();
     let mut want = elevator.clone();
@@ -248,14 +301,23 @@ fn export_case_writes_the_lattice_and_its_vtk() {
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("24 panel(s), 710 box(es)"), "{stdout}");
     let file = dir.join("xhale_aero_lattice.toml");
     let exported = AeroCase::from_file(&file).unwrap();
     let built = deck_case();
     assert_eq!(exported.geometry.surfaces.len(), 24);
-    for (a, b) in exported.geometry.surfaces.iter().zip(&built.geometry.surfaces) {
+    for (a, b) in exported
+        .geometry
+        .surfaces
+        .iter()
+        .zip(&built.geometry.surfaces)
+    {
         assert_eq!(a.name, b.name);
         let worst = largest_difference(&a.grid(0.0).corners, &b.grid(0.0).corners);
         assert!(worst <= 1e-12, "{}: {worst}", a.name);
@@ -269,7 +331,11 @@ fn export_case_writes_the_lattice_and_its_vtk() {
         .arg(&run)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let vtk = std::fs::read_to_string(run.join("lattice_00000.vtk")).unwrap();
     assert!(vtk.contains("\nPOLYGONS 710 "), "the VTK has the 710 boxes");
     let _ = std::fs::remove_dir_all(&dir);

@@ -10,8 +10,10 @@
 //! `panels_span` / `panels_chord`; spanwise AEFACT fractions become one outline segment per box strip (one
 //! panel each, exactly the Nastran box edges); chordwise AEFACT fractions must be equal or full-cosine steps
 //! (the lattice's chordwise spacings), anything else is refused by name. The splines' USAGE (FORCE, DISP, BOTH)
-//! is read and not used (one map serves both directions), and AESURF control surfaces are resolved
-//! (`model::aero_deck`) but not laid into the lattice (its hinges turn whole surfaces).
+//! is read and not used (one map serves both directions). A panel whose boxes all belong to one AESURF is an
+//! all-moving surface: its `[surface.hinge]` is the y axis of the AESURF's CID1 (positive deflection trailing edge
+//! down, as Nastran's); AESURFs over part of a panel are resolved (`model::aero_deck`) but not laid into the
+//! lattice (its hinges turn whole surfaces).
 
 use crate::aero::spline::{RotationTerm, SplineError, SplineMatrix, beam_spline, plate_spline};
 use crate::app::aero_case::AeroCase;
@@ -172,7 +174,7 @@ pub fn lattice_case_toml(
         r.chord_m
     );
     let _ = writeln!(t, "\n[run]\nmode = \"steady\"");
-    for p in &aero.panels {
+    for (k, p) in aero.panels.iter().enumerate() {
         let spacing = chord_spacing(p)?;
         let [p1, p2, p3, p4] = p.corners;
         let (le, te, counts): (Vec<Vec3>, Vec<Vec3>, String) = if p.span_equal {
@@ -191,6 +193,14 @@ pub fn lattice_case_toml(
         let _ = writeln!(t, "panels_chord = {}", p.n_chord());
         let _ = writeln!(t, "spacing_span = \"uniform\"");
         let _ = writeln!(t, "spacing_chord = \"{spacing}\"");
+        if let Some(c) = aero.all_moving_control(k) {
+            let a = c.hinge_system.origin;
+            let y: Vec3 = c.hinge_system.axes.column(1).into();
+            let _ = writeln!(t, "# all-moving: AESURF {} {}", c.id, c.label);
+            let _ = writeln!(t, "[surface.hinge]");
+            let _ = writeln!(t, "axis_a_m = {}", point(&a));
+            let _ = writeln!(t, "axis_b_m = {}", point(&(a + y)));
+        }
     }
     Ok(t)
 }

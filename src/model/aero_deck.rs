@@ -529,6 +529,23 @@ impl AeroModel {
         self.splines.iter().filter(move |s| s.panel == k)
     }
 
+    /// The control surface that moves panel `k` as a whole: the first AESURF whose boxes hold every box of the
+    /// panel (an all-moving surface, turning about the y axis of its CID1). `None` when no AESURF covers it all.
+    pub fn all_moving_control(&self, k: usize) -> Option<&ControlSurface> {
+        let n = self.panels[k].n_boxes();
+        self.control_surfaces.iter().find(|c| {
+            let mut own: Vec<(usize, usize)> = c
+                .boxes
+                .iter()
+                .filter(|b| b.0 == k)
+                .map(|b| (b.1, b.2))
+                .collect();
+            own.sort_unstable();
+            own.dedup();
+            own.len() == n
+        })
+    }
+
     /// Per panel, the grid ids of its splines' sets (each once, in order of appearance): the grids its corners
     /// ride on through rigid bars.
     pub fn riding_grids(&self) -> Vec<Vec<u32>> {
@@ -599,6 +616,19 @@ AEROS,0,0,1.,4.,2.,1
         assert!(a.reference.symmetric_xz);
         assert_eq!(a.reference.area_m2, Some(2.0));
         assert_eq!(a.riding_grids(), vec![vec![1, 2, 3]]);
+    }
+
+    #[test]
+    fn an_aesurf_over_all_boxes_moves_the_panel() {
+        // AELIST 20 holds boxes 1001 and 1003 of the four: a flap, not an all-moving panel
+        let a = aero(DECK).unwrap().unwrap();
+        assert!(a.all_moving_control(0).is_none());
+        let all = DECK.replace("AELIST,20,1001,1003", "AELIST,20,1000,THRU,1003");
+        let a = aero(&all).unwrap().unwrap();
+        assert_eq!(
+            a.all_moving_control(0).map(|c| c.label.as_str()),
+            Some("FLAP")
+        );
     }
 
     #[test]
