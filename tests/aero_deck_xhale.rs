@@ -21,14 +21,27 @@
 //!    half-tail is an all-moving lattice surface, and deflected by 0.1 rad its corners are the TOML tail's
 //!    deflected by as much, to 1e-12 m (the other surfaces have no hinge);
 //! 5. `flexrom aero --export-case` on the deck writes the lattice case, which reads back to the same corners, and
-//!    `flexrom aero` on it writes the lattice VTK with all 710 panels.
+//!    `flexrom aero` on it writes the lattice VTK with all 710 panels;
+//! 6. the free aircraft's trim at 16 m/s from the deck (`aero_deck/xhale_trim_deck.toml`: lattice, riding and
+//!    elevators from the deck) equals, to 1e-8 in alpha, elevator and thrust, the trim of the same case with the
+//!    lattice from the exported lattice TOML and the riding written as `[[ride]]` tables from
+//!    `flight/xhale_trim.toml`'s (surfaces renamed by [`MAPPING`]) and the elevators' hinges from the exported
+//!    `[surface.hinge]`: the deck route builds the same aircraft as the TOML route (6-mode ROM, both trims on it).
+//!    Both solve the same equations on the same lattice from the same guess, so they agree to the round-off of
+//!    identical iterations (1e-8 leaves room for summation order). It is not `xhale_trim.toml`'s trim: the deck's
+//!    wing lacks the incidence and camber (check 2) and its surfaces the polars.
 
 use flexrom::aero::geometry::SurfaceSpec;
 use flexrom::app::aero_case::AeroCase;
-use flexrom::app::aero_case_deck::{DeckFlow, aero_case_from_deck, deck_rides, read_deck_aero};
+use flexrom::app::aero_case_deck::{
+    DeckFlow, aero_case_from_deck, deck_rides, lattice_case_toml, read_deck_aero,
+};
 use flexrom::app::aeroelastic_case::AeroelasticCase;
+use flexrom::app::aeroelastic_run::trim_at;
 use flexrom::math::Vec3;
 use std::path::PathBuf;
+
+mod rom_common;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -339,4 +352,71 @@ fn export_case_writes_the_lattice_and_its_vtk() {
     let vtk = std::fs::read_to_string(run.join("lattice_00000.vtk")).unwrap();
     assert!(vtk.contains("\nPOLYGONS 710 "), "the VTK has the 710 boxes");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn deck_trim_equals_the_trim_of_its_lattice_written_as_toml() {
+    let rom = rom_common::xhale(6);
+    let dir = root().join("bdf-examples/aero_deck");
+    let deck_path = dir.join("xhale_trim_deck.toml");
+    let from_deck = AeroelasticCase::from_file(&deck_path, None).unwrap();
+    // the same case on the exported lattice, riding the TOML trim case's [[ride]] tables
+    let tmp = std::env::temp_dir().join(format!("flexrom_xhale_trim_deck_{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let (aero, _) = read_deck_aero(&[deck()]).unwrap();
+    let flow = DeckFlow {
+        speed_m_s: 16.0,
+        density_kg_m3: 1.22161,
+        alpha_deg: 0.0,
+    };
+    let lattice = tmp.join("lattice.toml");
+    std::fs::write(&lattice, lattice_case_toml(&aero, &flow, "xhale").unwrap()).unwrap();
+    let trim =
+        AeroelasticCase::from_file(&root().join("bdf-examples/flight/xhale_trim.toml"), None)
+            .unwrap();
+    let mut text = std::fs::read_to_string(&deck_path).unwrap().replace(
+        "aero = \"deck\"",
+        &format!("aero = {:?}", lattice.display().to_string()),
+    );
+    for (names, ids) in &trim.rides {
+        let surfaces: Vec<String> = names
+            .iter()
+            .flat_map(|n| {
+                let (_, eids) = MAPPING.iter().find(|(m, _)| m == n).unwrap();
+                eids.iter().map(|e| format!("\"caero{e}\""))
+            })
+            .collect();
+        text.push_str(&format!(
+            "\n[[ride]]\nsurfaces = [{}]\ngrids = {ids:?}\n",
+            surfaces.join(", ")
+        ));
+    }
+    let from_toml =
+        AeroelasticCase::from_text(&dir.join("xhale_trim_export.toml"), &text, None).unwrap();
+    assert_eq!(from_toml.rides.len(), trim.rides.len());
+    let solve = |case: &AeroelasticCase| {
+        let ac = case.aircraft(&rom).unwrap();
+        let guess = case.trim.as_ref().unwrap().guess;
+        let (sol, _) = trim_at(case, &ac, 16.0, guess, &flexrom::progress::Silent).unwrap();
+        [sol.alpha_rad, sol.elevator_rad, sol.thrust_n]
+    };
+    let want = solve(&from_toml);
+    let got = solve(&from_deck);
+    println!(
+        "TOML route: alpha {:.9} deg, elevator {:.9} deg, thrust {:.9} N",
+        want[0].to_degrees(),
+        want[1].to_degrees(),
+        want[2]
+    );
+    println!(
+        "deck route: alpha {:.9} deg, elevator {:.9} deg, thrust {:.9} N",
+        got[0].to_degrees(),
+        got[1].to_degrees(),
+        got[2]
+    );
+    for k in 0..3 {
+        let rel = (got[k] - want[k]).abs() / want[k].abs();
+        assert!(rel <= 1e-8, "{k}: {} vs {} ({rel:e})", got[k], want[k]);
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
 }
