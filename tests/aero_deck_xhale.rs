@@ -23,13 +23,14 @@
 //! 5. `flexrom aero --export-case` on the deck writes the lattice case, which reads back to the same corners, and
 //!    `flexrom aero` on it writes the lattice VTK with all 710 panels;
 //! 6. the free aircraft's trim at 16 m/s from the deck (`aero_deck/xhale_trim_deck.toml`: lattice, riding and
-//!    elevators from the deck) equals, to 1e-8 in alpha, elevator and thrust, the trim of the same case with the
-//!    lattice from the exported lattice TOML and the riding written as `[[ride]]` tables from
+//!    elevators from the deck, camber and polars from its `[[deck_surface]]` tables) equals, to 1e-8 in alpha,
+//!    elevator and thrust, the trim of the same case with the lattice from the exported lattice TOML (the camber
+//!    and polar files added to its surfaces by hand) and the riding written as `[[ride]]` tables from
 //!    `flight/xhale_trim.toml`'s (surfaces renamed by [`MAPPING`]) and the elevators' hinges from the exported
 //!    `[surface.hinge]`: the deck route builds the same aircraft as the TOML route (6-mode ROM, both trims on it).
 //!    Both solve the same equations on the same lattice from the same guess, so they agree to the round-off of
 //!    identical iterations (1e-8 leaves room for summation order). It is not `xhale_trim.toml`'s trim: the deck's
-//!    wing lacks the incidence and camber (check 2) and its surfaces the polars.
+//!    wing lacks the incidence (check 2), and the camber's normals at the wing's kinks are each segment's.
 
 use flexrom::aero::geometry::SurfaceSpec;
 use flexrom::app::aero_case::AeroCase;
@@ -369,12 +370,41 @@ fn deck_trim_equals_the_trim_of_its_lattice_written_as_toml() {
         density_kg_m3: 1.22161,
         alpha_deg: 0.0,
     };
+    // the airfoils of the deck case's [[deck_surface]] tables, put into the exported surfaces' tables by hand
+    let files = root().join("bdf-examples/aero/xhale");
+    let mut exported = String::new();
+    for line in lattice_case_toml(&aero, &flow, "xhale").unwrap().lines() {
+        exported.push_str(line);
+        exported.push('\n');
+        if let Some(name) = line.strip_prefix("name = \"caero") {
+            let eid: u32 = name.trim_end_matches('"').parse().unwrap();
+            let (camber, polar) = if eid < 30000 {
+                (Some("emx07.dat"), "emx07_polar.csv")
+            } else {
+                (None, "naca0008_polar.csv")
+            };
+            if let Some(c) = camber {
+                exported.push_str(&format!(
+                    "camber_file = {:?}\n",
+                    files.join(c).display().to_string()
+                ));
+            }
+            exported.push_str(&format!(
+                "polar_file = {:?}\n",
+                files.join(polar).display().to_string()
+            ));
+        }
+    }
     let lattice = tmp.join("lattice.toml");
-    std::fs::write(&lattice, lattice_case_toml(&aero, &flow, "xhale").unwrap()).unwrap();
+    std::fs::write(&lattice, exported).unwrap();
     let trim =
         AeroelasticCase::from_file(&root().join("bdf-examples/flight/xhale_trim.toml"), None)
             .unwrap();
-    let mut text = std::fs::read_to_string(&deck_path).unwrap().replace(
+    let case_text = std::fs::read_to_string(&deck_path).unwrap();
+    let own = case_text
+        .find("\n[[deck_surface]]")
+        .expect("the deck case adds airfoils");
+    let mut text = case_text[..own].replace(
         "aero = \"deck\"",
         &format!("aero = {:?}", lattice.display().to_string()),
     );
@@ -418,5 +448,13 @@ fn deck_trim_equals_the_trim_of_its_lattice_written_as_toml() {
         let rel = (got[k] - want[k]).abs() / want[k].abs();
         assert!(rel <= 1e-8, "{k}: {} vs {} ({rel:e})", got[k], want[k]);
     }
+    // For the record, not compared: the TOML case's own trim on the same ROM (its wing has the 5 deg incidence).
+    let own = solve(&trim);
+    println!(
+        "xhale_trim.toml: alpha {:.6} deg, elevator {:.6} deg, thrust {:.6} N",
+        own[0].to_degrees(),
+        own[1].to_degrees(),
+        own[2]
+    );
     let _ = std::fs::remove_dir_all(&tmp);
 }

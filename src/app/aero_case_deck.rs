@@ -3,6 +3,8 @@
 //! Nastran has them), the `[[ride]]`-equivalent rigid-bar riding (each panel on the grids of its splines' SET1),
 //! and the spline matrices of each panel (`aero::spline`).
 //!
+//! A case's `[[deck_surface]]` tables ([`DeckAirfoil`]) add camber lines and polars to named surfaces.
+//!
 //! One writer serves every use: [`lattice_case_toml`] writes the case text, which [`aero_case_from_deck`]
 //! parses with the TOML case's own reader (so a deck's lattice and the exported file are the same case) and
 //! `flexrom aero --export-case` writes out. A panel becomes the surface `caero<EID>` with its leading edge from
@@ -56,6 +58,17 @@ pub enum DeckAeroError {
     /// The case text written from the deck was refused by the case reader.
     #[error("the lattice case built from the deck: {0}")]
     Case(#[from] crate::aero::AeroError),
+    /// A case's `[[deck_surface]]` names a surface the deck does not have.
+    #[error(
+        "deck_surface[{entry}].surfaces: {name:?} is not a surface of the deck (its CAERO1 panels are the surfaces \
+         caero<EID>)"
+    )]
+    Surface {
+        /// The index of the `[[deck_surface]]` table.
+        entry: usize,
+        /// The name.
+        name: String,
+    },
     /// A spline cannot be built from its grids.
     #[error("{loc}: {card} {id}: {source}")]
     Spline {
@@ -80,6 +93,19 @@ pub struct DeckFlow {
     pub density_kg_m3: f64,
     /// Angle of attack [deg].
     pub alpha_deg: f64,
+}
+
+/// What a case adds to some of a deck's surfaces that CAERO1 cannot say (the case's `[[deck_surface]]` tables): a
+/// camber line and a viscous polar, files relative to the case's folder, written into those surfaces' tables of the
+/// lattice case ([`lattice_case_toml_with`]) and read there like a TOML lattice's.
+#[derive(Debug, Clone, Default)]
+pub struct DeckAirfoil {
+    /// The surfaces (`caero<EID>`).
+    pub surfaces: Vec<String>,
+    /// The camber line file (Selig order), relative to the case's folder.
+    pub camber_file: Option<std::path::PathBuf>,
+    /// The viscous polar file (CSV), relative to the case's folder.
+    pub polar_file: Option<std::path::PathBuf>,
 }
 
 /// The lattice surface name of panel `p`.
@@ -124,8 +150,29 @@ pub fn lattice_case_toml(
     flow: &DeckFlow,
     title: &str,
 ) -> Result<String, DeckAeroError> {
+    lattice_case_toml_with(aero, flow, title, &[])
+}
+
+/// [`lattice_case_toml`] with the camber lines and polars of `airfoils` in their surfaces' tables (a surface named
+/// by several: the last one's file of each kind). Every named surface must be a panel's (else
+/// [`DeckAeroError::Surface`]).
+pub fn lattice_case_toml_with(
+    aero: &AeroModel,
+    flow: &DeckFlow,
+    title: &str,
+    airfoils: &[DeckAirfoil],
+) -> Result<String, DeckAeroError> {
     if aero.panels.is_empty() {
         return Err(DeckAeroError::NoPanels);
+    }
+    let names: Vec<String> = aero.panels.iter().map(surface_name).collect();
+    for (i, a) in airfoils.iter().enumerate() {
+        if let Some(n) = a.surfaces.iter().find(|n| !names.contains(n)) {
+            return Err(DeckAeroError::Surface {
+                entry: i,
+                name: n.clone(),
+            });
+        }
     }
     let r = &aero.reference;
     let area = r.area_m2.unwrap_or_else(|| {
@@ -193,6 +240,20 @@ pub fn lattice_case_toml(
         let _ = writeln!(t, "panels_chord = {}", p.n_chord());
         let _ = writeln!(t, "spacing_span = \"uniform\"");
         let _ = writeln!(t, "spacing_chord = \"{spacing}\"");
+        let name = &names[k];
+        let files = |f: fn(&DeckAirfoil) -> &Option<std::path::PathBuf>| {
+            airfoils
+                .iter()
+                .filter(|a| a.surfaces.contains(name))
+                .filter_map(|a| f(a).as_ref())
+                .next_back()
+        };
+        if let Some(c) = files(|a| &a.camber_file) {
+            let _ = writeln!(t, "camber_file = {:?}", c.display().to_string());
+        }
+        if let Some(c) = files(|a| &a.polar_file) {
+            let _ = writeln!(t, "polar_file = {:?}", c.display().to_string());
+        }
         if let Some(c) = aero.all_moving_control(k) {
             let a = c.hinge_system.origin;
             let y: Vec3 = c.hinge_system.axes.column(1).into();
@@ -396,6 +457,7 @@ pub(crate) fn case_lattice(
     decks: &[std::path::PathBuf],
     rom_path: &Path,
     flight: &crate::app::aeroelastic_case_toml::RawFlight,
+    airfoils: &[DeckAirfoil],
     splines: bool,
 ) -> Result<(AeroCase, Vec<Ride>, bool, Vec<DeckSpline>), crate::app::aeroelastic_case::CaseError> {
     use crate::app::aeroelastic_case::CaseError;
@@ -431,7 +493,8 @@ pub(crate) fn case_lattice(
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "deck".into());
     let dir = case_path.parent().unwrap_or(Path::new("."));
-    let case = aero_case_from_deck(&aero, &flow, &title, dir)
+    let case = lattice_case_toml_with(&aero, &flow, &title, airfoils)
+        .and_then(|text| Ok(AeroCase::from_toml(&text, dir, &title)?))
         .map_err(|e| deck_error(format!("{}: {e}", paths[0].display())))?;
     let symmetric = aero.reference.symmetric_xz;
     let maps = if splines {
@@ -459,4 +522,66 @@ pub fn read_deck_aero(paths: &[std::path::PathBuf]) -> Result<(AeroModel, Model)
     let model = Model::from_deck(&deck)?;
     let aero = AeroModel::from_deck(&deck, &model)?.ok_or(DeckAeroError::NoPanels)?;
     Ok((aero, model))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DECK: &str = "\
+GRID,1,,0.,0.,0.
+GRID,2,,0.,1.,0.
+PAERO1,100
+CAERO1,1000,100,0,2,2,,,1,+
++,-0.5,0.,0.,1.,-0.5,1.,0.,1.
+CAERO1,2000,100,0,2,2,,,1,+
++,2.,0.,0.,1.,2.,1.,0.,1.
+";
+
+    fn text(airfoils: &[DeckAirfoil]) -> Result<String, DeckAeroError> {
+        let deck = crate::bdf::parse_str(DECK, "t.bdf").unwrap();
+        let model = Model::from_deck(&deck).unwrap();
+        let aero = AeroModel::from_deck(&deck, &model).unwrap().unwrap();
+        let flow = DeckFlow {
+            speed_m_s: 10.0,
+            density_kg_m3: 1.2,
+            alpha_deg: 0.0,
+        };
+        lattice_case_toml_with(&aero, &flow, "t", airfoils)
+    }
+
+    #[test]
+    fn airfoils_go_into_their_surfaces_tables() {
+        let a = DeckAirfoil {
+            surfaces: vec!["caero2000".into()],
+            camber_file: Some("c.dat".into()),
+            polar_file: Some("p.csv".into()),
+        };
+        let t = text(std::slice::from_ref(&a)).unwrap();
+        let second = t.find("name = \"caero2000\"").unwrap();
+        let (first, rest) = t.split_at(second);
+        assert!(!first.contains("_file"), "{first}");
+        assert!(rest.contains("camber_file = \"c.dat\""), "{rest}");
+        assert!(rest.contains("polar_file = \"p.csv\""), "{rest}");
+        // without airfoils: the plain writer's text
+        assert_eq!(text(&[]).unwrap(), {
+            let deck = crate::bdf::parse_str(DECK, "t.bdf").unwrap();
+            let model = Model::from_deck(&deck).unwrap();
+            let aero = AeroModel::from_deck(&deck, &model).unwrap().unwrap();
+            let flow = DeckFlow {
+                speed_m_s: 10.0,
+                density_kg_m3: 1.2,
+                alpha_deg: 0.0,
+            };
+            lattice_case_toml(&aero, &flow, "t").unwrap()
+        });
+        let bad = DeckAirfoil {
+            surfaces: vec!["caero2000".into(), "wing".into()],
+            ..a
+        };
+        let e = text(&[DeckAirfoil::default(), bad])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("deck_surface[1].surfaces: \"wing\""), "{e}");
+    }
 }

@@ -273,8 +273,28 @@ impl AeroelasticCase {
             _ => CouplingKind::Rigid,
         };
         let spline = coupling == CouplingKind::Spline;
+        let airfoils: Vec<crate::app::aero_case_deck::DeckAirfoil> = raw
+            .deck_surface
+            .iter()
+            .map(|d| crate::app::aero_case_deck::DeckAirfoil {
+                surfaces: d.surfaces.clone(),
+                camber_file: d.camber_file.clone(),
+                polar_file: d.polar_file.clone(),
+            })
+            .collect();
         let (aero, deck_rides, deck_symmetry, splines) = match &raw.aero {
             Some(a) if a.as_os_str() != "deck" => {
+                if !airfoils.is_empty() {
+                    return Err(CaseError::Config {
+                        path: path.to_path_buf(),
+                        key: "deck_surface".into(),
+                        message: format!(
+                            "adds camber lines and polars to the surfaces of a deck's lattice: it needs aero = \
+                             \"deck\"; the aero case {} gives them in its [[surface]] tables",
+                            a.display()
+                        ),
+                    });
+                }
                 if spline {
                     return Err(CaseError::Config {
                         path: path.to_path_buf(),
@@ -301,6 +321,7 @@ impl AeroelasticCase {
                 &decks,
                 &rom_path,
                 &raw.flight,
+                &airfoils,
                 spline,
             )?,
         };

@@ -43,6 +43,18 @@ pub(crate) struct RawCase {
     pub(crate) spc_set: Option<u32>,
     #[serde(default)]
     pub(crate) monitor: Vec<RawMonitor>,
+    /// With `aero = "deck"`: camber lines and polars of deck surfaces.
+    #[serde(default)]
+    pub(crate) deck_surface: Vec<RawDeckSurface>,
+}
+
+/// `[[deck_surface]]`: what CAERO1 cannot say about some deck surfaces (`caero<EID>`), files relative to the case.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawDeckSurface {
+    pub(crate) surfaces: Vec<String>,
+    pub(crate) camber_file: Option<PathBuf>,
+    pub(crate) polar_file: Option<PathBuf>,
 }
 
 #[derive(Debug, Deserialize, Clone, Copy)]
