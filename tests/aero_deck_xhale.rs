@@ -30,7 +30,10 @@
 //!    `[surface.hinge]`: the deck route builds the same aircraft as the TOML route (6-mode ROM, both trims on it).
 //!    Both solve the same equations on the same lattice from the same guess, so they agree to the round-off of
 //!    identical iterations (1e-8 leaves room for summation order). It is not `xhale_trim.toml`'s trim: the deck's
-//!    wing lacks the incidence (check 2), and the camber's normals at the wing's kinks are each segment's.
+//!    wing lacks the incidence (check 2), and the camber's normals at the wing's kinks are each segment's;
+//! 7. the same for a time response: 0.5 s of the 0.5 m/s DARPA gust of `flight/xhale_darpa_0p5.toml` from each
+//!    route's trim, height, pitch, CL, tips and modal coordinates at every step to 1e-8 of each one's largest
+//!    magnitude (seen: bit for bit).
 
 use flexrom::aero::geometry::SurfaceSpec;
 use flexrom::app::aero_case::AeroCase;
@@ -38,7 +41,7 @@ use flexrom::app::aero_case_deck::{
     DeckFlow, aero_case_from_deck, deck_rides, lattice_case_toml, read_deck_aero,
 };
 use flexrom::app::aeroelastic_case::AeroelasticCase;
-use flexrom::app::aeroelastic_run::trim_at;
+use flexrom::app::aeroelastic_run::{time_run, trim_at};
 use flexrom::math::Vec3;
 use std::path::PathBuf;
 
@@ -355,15 +358,16 @@ fn export_case_writes_the_lattice_and_its_vtk() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
-fn deck_trim_equals_the_trim_of_its_lattice_written_as_toml() {
-    let rom = rom_common::xhale(6);
+/// The deck case `aero_deck/xhale_trim_deck.toml` with `extra` appended, and its twin on the exported lattice (the
+/// deck case's camber and polar files added to the surfaces' tables by hand) riding `flight/xhale_trim.toml`'s
+/// `[[ride]]` tables (surfaces renamed by [`MAPPING`]); the lattice file is written in `tmp`.
+fn twin_cases(extra: &str, tmp: &std::path::Path) -> (AeroelasticCase, AeroelasticCase) {
     let dir = root().join("bdf-examples/aero_deck");
     let deck_path = dir.join("xhale_trim_deck.toml");
-    let from_deck = AeroelasticCase::from_file(&deck_path, None).unwrap();
-    // the same case on the exported lattice, riding the TOML trim case's [[ride]] tables
-    let tmp = std::env::temp_dir().join(format!("flexrom_xhale_trim_deck_{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).unwrap();
+    let case_text = std::fs::read_to_string(&deck_path).unwrap();
+    let from_deck =
+        AeroelasticCase::from_text(&deck_path, &format!("{case_text}{extra}"), None).unwrap();
+    std::fs::create_dir_all(tmp).unwrap();
     let (aero, _) = read_deck_aero(&[deck()]).unwrap();
     let flow = DeckFlow {
         speed_m_s: 16.0,
@@ -400,7 +404,6 @@ fn deck_trim_equals_the_trim_of_its_lattice_written_as_toml() {
     let trim =
         AeroelasticCase::from_file(&root().join("bdf-examples/flight/xhale_trim.toml"), None)
             .unwrap();
-    let case_text = std::fs::read_to_string(&deck_path).unwrap();
     let own = case_text
         .find("\n[[deck_surface]]")
         .expect("the deck case adds airfoils");
@@ -421,9 +424,21 @@ fn deck_trim_equals_the_trim_of_its_lattice_written_as_toml() {
             surfaces.join(", ")
         ));
     }
+    text.push_str(extra);
     let from_toml =
         AeroelasticCase::from_text(&dir.join("xhale_trim_export.toml"), &text, None).unwrap();
     assert_eq!(from_toml.rides.len(), trim.rides.len());
+    (from_deck, from_toml)
+}
+
+#[test]
+fn deck_trim_equals_the_trim_of_its_lattice_written_as_toml() {
+    let rom = rom_common::xhale(6);
+    let tmp = std::env::temp_dir().join(format!("flexrom_xhale_trim_deck_{}", std::process::id()));
+    let (from_deck, from_toml) = twin_cases("", &tmp);
+    let trim =
+        AeroelasticCase::from_file(&root().join("bdf-examples/flight/xhale_trim.toml"), None)
+            .unwrap();
     let solve = |case: &AeroelasticCase| {
         let ac = case.aircraft(&rom).unwrap();
         let guess = case.trim.as_ref().unwrap().guess;
@@ -456,5 +471,84 @@ fn deck_trim_equals_the_trim_of_its_lattice_written_as_toml() {
         own[1].to_degrees(),
         own[2]
     );
+    let _ = std::fs::remove_dir_all(&tmp);
+}
+
+/// A short gust response: 0.5 s (40 steps of the flight cases' 12.5 ms, 60 wake rows, half-step shedding) of the
+/// 0.5 m/s DARPA gust of `flight/xhale_darpa_0p5.toml` flown from each route's trim.
+const GUST: &str = "
+[time]
+duration_s = 0.5
+dt_s = 0.0125
+wake_rows = 60
+shed_fraction = 0.5
+tolerance = 1e-3
+accept_unconverged = true
+output_every = 1
+
+[[gust]]
+profile = \"darpa\"
+amplitude_m_s = 0.5
+length_m = 40.0
+semi_span_m = 3.0
+front_x_m = -1.0
+sign = -1.0
+";
+
+#[test]
+fn deck_gust_response_equals_that_of_its_lattice_written_as_toml() {
+    let rom = rom_common::xhale(6);
+    let tmp = std::env::temp_dir().join(format!("flexrom_xhale_gust_deck_{}", std::process::id()));
+    let (from_deck, from_toml) = twin_cases(GUST, &tmp);
+    let fly = |case: &AeroelasticCase| {
+        let ac = case.aircraft(&rom).unwrap();
+        let guess = case.trim.as_ref().unwrap().guess;
+        let (sol, solver) = trim_at(case, &ac, 16.0, guess, &flexrom::progress::Silent).unwrap();
+        let rec = time_run(case, &ac, solver, sol.point, &flexrom::progress::Silent).unwrap();
+        assert!(rec.stopped.is_none(), "{:?}", rec.stopped);
+        rec.rows
+    };
+    let want = fly(&from_toml);
+    let got = fly(&from_deck);
+    assert_eq!(got.len(), want.len());
+    assert!(want.len() >= 40, "{} rows", want.len());
+    // Channels: height, pitch, the tips, the modal coordinates; each compared to 1e-8 of its largest magnitude
+    // over the run (the same arithmetic on the same lattice: agreement to round-off, 1e-8 leaves room for summation
+    // order).
+    let channels = |r: &flexrom::app::aeroelastic_run::HistoryRow| -> Vec<f64> {
+        let mut v = vec![r.position_m[2], r.euler_deg[1], r.cl_cd[0]];
+        v.extend(&r.tip_m);
+        v.extend(&r.q);
+        v
+    };
+    let n = channels(&want[0]).len();
+    let mut worst = 0.0f64;
+    for c in 0..n {
+        let scale = want
+            .iter()
+            .map(|r| channels(r)[c].abs())
+            .fold(0.0, f64::max)
+            .max(1e-300);
+        let diff = got
+            .iter()
+            .zip(&want)
+            .map(|(a, b)| (channels(a)[c] - channels(b)[c]).abs())
+            .fold(0.0, f64::max);
+        worst = worst.max(diff / scale);
+    }
+    let last = (want.last().unwrap(), got.last().unwrap());
+    println!(
+        "t = {:.3} s: pitch {:.9} / {:.9} deg, tips {:?} / {:?} m; largest relative difference {worst:e}",
+        last.0.t_s, last.0.euler_deg[1], last.1.euler_deg[1], last.0.tip_m, last.1.tip_m
+    );
+    let excursion = want
+        .iter()
+        .map(|r| (r.euler_deg[1] - want[0].euler_deg[1]).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        excursion > 1e-4,
+        "the gust moves the aircraft ({excursion} deg)"
+    );
+    assert!(worst <= 1e-8, "{worst}");
     let _ = std::fs::remove_dir_all(&tmp);
 }
