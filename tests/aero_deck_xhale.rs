@@ -13,7 +13,8 @@
 //! 2. the wing: CAERO1's chords run along the aerodynamic x axis, so its boxes are the TOML wing without its 5 deg
 //!    incidence and EMX-07 camber. Checked to 1e-12 m against the TOML wing's own outline with each station's
 //!    trailing edge put 0.19924 m (its chord's x extent) behind its leading edge and no camber; the leading edges
-//!    are the TOML's. The size of what the deck leaves out is printed (the incidence's 0.0174 m drop of the
+//!    are the TOML's; joined as the trim case joins them, each side is one surface whose corners, cambered, are
+//!    the TOML wing's with those trailing edges to 1e-12 m. The size of what the deck leaves out is printed (the incidence's 0.0174 m drop of the
 //!    trailing edge and the camber): this is why the trim of the TOML case cannot be reproduced from CAERO1 cards;
 //! 3. riding: each panel rides exactly the grids, in the same order, of the TOML `[[ride]]` table of its surface;
 //! 4. elevators: the AESURF boxes are all the boxes of the eight half-tails the TOML trim deflects (`[trim]
@@ -23,14 +24,15 @@
 //! 5. `flexrom aero --export-case` on the deck writes the lattice case, which reads back to the same corners, and
 //!    `flexrom aero` on it writes the lattice VTK with all 710 panels;
 //! 6. the free aircraft's trim at 16 m/s from the deck (`aero_deck/xhale_trim_deck.toml`: lattice, riding and
-//!    elevators from the deck, camber and polars from its `[[deck_surface]]` tables) equals, to 1e-8 in alpha,
+//!    elevators from the deck, each wing side's three CAERO1 joined into one surface and the camber and polars
+//!    from its `[[deck_surface]]` tables) equals, to 1e-8 in alpha,
 //!    elevator and thrust, the trim of the same case with the lattice from the exported lattice TOML (the camber
 //!    and polar files added to its surfaces by hand) and the riding written as `[[ride]]` tables from
 //!    `flight/xhale_trim.toml`'s (surfaces renamed by [`MAPPING`]) and the elevators' hinges from the exported
 //!    `[surface.hinge]`: the deck route builds the same aircraft as the TOML route (6-mode ROM, both trims on it).
 //!    Both solve the same equations on the same lattice from the same guess, so they agree to the round-off of
 //!    identical iterations (1e-8 leaves room for summation order). It is not `xhale_trim.toml`'s trim: the deck's
-//!    wing lacks the incidence (check 2), and the camber's normals at the wing's kinks are each segment's;
+//!    wing lacks the incidence (check 2);
 //! 7. the same for a time response: 0.5 s of the 0.5 m/s DARPA gust of `flight/xhale_darpa_0p5.toml` from each
 //!    route's trim, height, pitch, CL, tips and modal coordinates at every step to 1e-8 of each one's largest
 //!    magnitude (seen: bit for bit).
@@ -38,7 +40,7 @@
 use flexrom::aero::geometry::SurfaceSpec;
 use flexrom::app::aero_case::AeroCase;
 use flexrom::app::aero_case_deck::{
-    DeckFlow, aero_case_from_deck, deck_rides, lattice_case_toml, read_deck_aero,
+    DeckAirfoil, DeckFlow, aero_case_from_deck, deck_rides, lattice_case_toml_with, read_deck_aero,
 };
 use flexrom::app::aeroelastic_case::AeroelasticCase;
 use flexrom::app::aeroelastic_run::{time_run, trim_at};
@@ -86,6 +88,20 @@ fn toml_name(eid: u32) -> &'static str {
         .find(|(_, ids)| ids.contains(&eid))
         .map(|(n, _)| *n)
         .unwrap_or_else(|| panic!("CAERO1 {eid} in no mapping"))
+}
+
+/// The `[[deck_surface]]` joins of `aero_deck/xhale_trim_deck.toml`: each wing side's three CAERO1 one surface,
+/// with the camber line `camber` (absolute path) when given.
+fn wing_joins(camber: Option<PathBuf>) -> Vec<DeckAirfoil> {
+    [[10001, 10101, 10201], [20001, 20101, 20201]]
+        .iter()
+        .map(|ids| DeckAirfoil {
+            surfaces: ids.iter().map(|e| format!("caero{e}")).collect(),
+            camber_file: camber.clone(),
+            polar_file: None,
+            join: true,
+        })
+        .collect()
 }
 
 fn deck_case() -> AeroCase {
@@ -223,6 +239,43 @@ fn deck_lattice_is_the_toml_lattice() {
         }
     }
     assert_eq!(boxes, [710, 710]);
+    // joined and cambered (the deck trim case's [[deck_surface]] tables): each wing side is one surface, the TOML
+    // wing's stations shared at the kinks and its camber laid on them as there, the chords along x
+    let (aero, _) = read_deck_aero(&[deck()]).unwrap();
+    let flow = DeckFlow {
+        speed_m_s: 16.0,
+        density_kg_m3: 1.22161,
+        alpha_deg: 0.0,
+    };
+    let camber = root().join("bdf-examples/aero/xhale/emx07.dat");
+    let text = lattice_case_toml_with(&aero, &flow, "deck", &wing_joins(Some(camber))).unwrap();
+    let joined_case = AeroCase::from_toml(&text, &root(), "deck").unwrap();
+    assert_eq!(joined_case.geometry.surfaces.len(), nd - 4);
+    for (name, eid) in [("wing_right", 10001), ("wing_left", 20001)] {
+        let spec = toml
+            .geometry
+            .surfaces
+            .iter()
+            .find(|s| s.name == name)
+            .unwrap();
+        let mut flat = spec.clone();
+        for (te, le) in flat.trailing_edge.iter_mut().zip(&spec.leading_edge) {
+            *te = le + Vec3::new(0.19924, 0.0, 0.0);
+        }
+        let e = format!("caero{eid}");
+        let got = joined_case
+            .geometry
+            .surfaces
+            .iter()
+            .find(|s| s.name == e)
+            .unwrap()
+            .grid(0.0);
+        let want = flat.grid(0.0);
+        assert_eq!((got.n_chord, got.n_span), (want.n_chord, want.n_span));
+        let worst = largest_difference(&got.corners, &want.corners);
+        println!("{name} joined, cambered: against the TOML wing without incidence {worst:e} m");
+        assert!(worst <= 1e-12, "{name}: {worst}");
+    }
     assert_eq!(hinged, 8, "the eight half-tails are all-moving");
     let (r, t) = (from_deck.reference, toml.reference);
     assert_eq!(
@@ -377,7 +430,10 @@ fn twin_cases(extra: &str, tmp: &std::path::Path) -> (AeroelasticCase, Aeroelast
     // the airfoils of the deck case's [[deck_surface]] tables, put into the exported surfaces' tables by hand
     let files = root().join("bdf-examples/aero/xhale");
     let mut exported = String::new();
-    for line in lattice_case_toml(&aero, &flow, "xhale").unwrap().lines() {
+    for line in lattice_case_toml_with(&aero, &flow, "xhale", &wing_joins(None))
+        .unwrap()
+        .lines()
+    {
         exported.push_str(line);
         exported.push('\n');
         if let Some(name) = line.strip_prefix("name = \"caero") {
@@ -416,6 +472,12 @@ fn twin_cases(extra: &str, tmp: &std::path::Path) -> (AeroelasticCase, Aeroelast
             .iter()
             .flat_map(|n| {
                 let (_, eids) = MAPPING.iter().find(|(m, _)| m == n).unwrap();
+                // the joined wing is its first panel's surface
+                let eids = if n.starts_with("wing") {
+                    &eids[..1]
+                } else {
+                    eids
+                };
                 eids.iter().map(|e| format!("\"caero{e}\""))
             })
             .collect();

@@ -3,7 +3,8 @@
 //! Nastran has them), the `[[ride]]`-equivalent rigid-bar riding (each panel on the grids of its splines' SET1),
 //! and the spline matrices of each panel (`aero::spline`).
 //!
-//! A case's `[[deck_surface]]` tables ([`DeckAirfoil`]) add camber lines and polars to named surfaces.
+//! A case's `[[deck_surface]]` tables ([`DeckAirfoil`]) add camber lines and polars to named surfaces, and may
+//! join consecutive CAERO1 that meet edge to edge into one lattice surface ([`surface_groups`]).
 //!
 //! One writer serves every use: [`lattice_case_toml`] writes the case text, which [`aero_case_from_deck`]
 //! parses with the TOML case's own reader (so a deck's lattice and the exported file are the same case) and
@@ -20,6 +21,7 @@
 use crate::aero::spline::{RotationTerm, SplineError, SplineMatrix, beam_spline, plate_spline};
 use crate::app::aero_case::AeroCase;
 use crate::app::aeroelastic_case::Ride;
+pub use crate::app::deck_surfaces::{DeckAirfoil, rides_of, surface_groups};
 use crate::bdf::Location;
 use crate::math::Vec3;
 use crate::model::Model;
@@ -69,6 +71,14 @@ pub enum DeckAeroError {
         /// The name.
         name: String,
     },
+    /// A `[[deck_surface]]` join the lattice cannot make.
+    #[error("deck_surface[{entry}]: join: {msg}")]
+    Join {
+        /// The index of the `[[deck_surface]]` table.
+        entry: usize,
+        /// Why.
+        msg: String,
+    },
     /// A spline cannot be built from its grids.
     #[error("{loc}: {card} {id}: {source}")]
     Spline {
@@ -93,19 +103,6 @@ pub struct DeckFlow {
     pub density_kg_m3: f64,
     /// Angle of attack [deg].
     pub alpha_deg: f64,
-}
-
-/// What a case adds to some of a deck's surfaces that CAERO1 cannot say (the case's `[[deck_surface]]` tables): a
-/// camber line and a viscous polar, files relative to the case's folder, written into those surfaces' tables of the
-/// lattice case ([`lattice_case_toml_with`]) and read there like a TOML lattice's.
-#[derive(Debug, Clone, Default)]
-pub struct DeckAirfoil {
-    /// The surfaces (`caero<EID>`).
-    pub surfaces: Vec<String>,
-    /// The camber line file (Selig order), relative to the case's folder.
-    pub camber_file: Option<std::path::PathBuf>,
-    /// The viscous polar file (CSV), relative to the case's folder.
-    pub polar_file: Option<std::path::PathBuf>,
 }
 
 /// The lattice surface name of panel `p`.
@@ -221,15 +218,43 @@ pub fn lattice_case_toml_with(
         r.chord_m
     );
     let _ = writeln!(t, "\n[run]\nmode = \"steady\"");
-    for (k, p) in aero.panels.iter().enumerate() {
+    for group in surface_groups(aero, airfoils)? {
+        let k = group[0];
+        let p = &aero.panels[k];
         let spacing = chord_spacing(p)?;
-        let [p1, p2, p3, p4] = p.corners;
-        let (le, te, counts): (Vec<Vec3>, Vec<Vec3>, String) = if p.span_equal {
-            (vec![p1, p4], vec![p2, p3], p.n_span().to_string())
+        let members: Vec<&AeroPanel> = group.iter().map(|&m| &aero.panels[m]).collect();
+        let (mut le, mut te, mut counts) = (Vec::new(), Vec::new(), Vec::new());
+        if members.iter().all(|m| m.span_equal) {
+            for (n, m) in members.iter().enumerate() {
+                let [p1, p2, p3, p4] = m.corners;
+                if n == 0 {
+                    le.push(p1);
+                    te.push(p2);
+                }
+                le.push(p4);
+                te.push(p3);
+                counts.push(m.n_span());
+            }
         } else {
-            let le = p.span_fractions.iter().map(|&e| p.point(0.0, e)).collect();
-            let te = p.span_fractions.iter().map(|&e| p.point(1.0, e)).collect();
-            (le, te, format!("[{}]", vec!["1"; p.n_span()].join(", ")))
+            // one segment per box strip (one panel each): exactly the Nastran box edges
+            for (n, m) in members.iter().enumerate() {
+                let from = usize::from(n > 0);
+                le.extend(m.span_fractions[from..].iter().map(|&e| m.point(0.0, e)));
+                te.extend(m.span_fractions[from..].iter().map(|&e| m.point(1.0, e)));
+                counts.extend(std::iter::repeat_n(1, m.n_span()));
+            }
+        }
+        let counts = if counts.len() == 1 {
+            counts[0].to_string()
+        } else {
+            format!(
+                "[{}]",
+                counts
+                    .iter()
+                    .map(|c| c.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
         };
         let list = |v: &[Vec3]| v.iter().map(point).collect::<Vec<_>>().join(", ");
         let _ = writeln!(t, "\n[[surface]]");
@@ -281,12 +306,10 @@ pub fn aero_case_from_deck(
 /// The `[[ride]]`-equivalent of a deck: per panel with splines, (its surface name, the grid ids of its
 /// splines' sets); each corner then rides the nearest of them through a rigid bar.
 pub fn deck_rides(aero: &AeroModel) -> Vec<Ride> {
-    aero.panels
-        .iter()
-        .zip(aero.riding_grids())
-        .filter(|(_, ids)| !ids.is_empty())
-        .map(|(p, ids)| (vec![surface_name(p)], ids))
-        .collect()
+    rides_of(
+        aero,
+        &(0..aero.panels.len()).map(|k| vec![k]).collect::<Vec<_>>(),
+    )
 }
 
 /// The spline map of one panel: the structural grids it reads and `G` from their 6 displacements and rotations
@@ -493,6 +516,16 @@ pub(crate) fn case_lattice(
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "deck".into());
     let dir = case_path.parent().unwrap_or(Path::new("."));
+    if splines && airfoils.iter().any(|a| a.join) {
+        return Err(CaseError::Config {
+            path: case_path.to_path_buf(),
+            key: "deck_surface".into(),
+            message: "join = true makes several CAERO1 one lattice surface, and coupling = \"spline\" carries \
+                      each CAERO1's own corners through its spline: join with rigid bars only"
+                .into(),
+        });
+    }
+    let groups = surface_groups(&aero, airfoils).map_err(|e| deck_error(e.to_string()))?;
     let case = lattice_case_toml_with(&aero, &flow, &title, airfoils)
         .and_then(|text| Ok(AeroCase::from_toml(&text, dir, &title)?))
         .map_err(|e| deck_error(format!("{}: {e}", paths[0].display())))?;
@@ -513,7 +546,7 @@ pub(crate) fn case_lattice(
             ),
         });
     }
-    Ok((case, deck_rides(&aero), symmetric, maps))
+    Ok((case, rides_of(&aero, &groups), symmetric, maps))
 }
 
 /// Read decks and cross-reference their structure and aerodynamic model (no CAERO1: [`DeckAeroError::NoPanels`]).
@@ -556,6 +589,7 @@ CAERO1,2000,100,0,2,2,,,1,+
             surfaces: vec!["caero2000".into()],
             camber_file: Some("c.dat".into()),
             polar_file: Some("p.csv".into()),
+            join: false,
         };
         let t = text(std::slice::from_ref(&a)).unwrap();
         let second = t.find("name = \"caero2000\"").unwrap();
@@ -577,7 +611,7 @@ CAERO1,2000,100,0,2,2,,,1,+
         });
         let bad = DeckAirfoil {
             surfaces: vec!["caero2000".into(), "wing".into()],
-            ..a
+            ..a.clone()
         };
         let e = text(&[DeckAirfoil::default(), bad])
             .unwrap_err()

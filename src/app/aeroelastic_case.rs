@@ -280,6 +280,7 @@ impl AeroelasticCase {
                 surfaces: d.surfaces.clone(),
                 camber_file: d.camber_file.clone(),
                 polar_file: d.polar_file.clone(),
+                join: d.join,
             })
             .collect();
         let (aero, deck_rides, deck_symmetry, splines) = match &raw.aero {

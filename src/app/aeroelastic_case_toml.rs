@@ -55,6 +55,8 @@ pub(crate) struct RawDeckSurface {
     pub(crate) surfaces: Vec<String>,
     pub(crate) camber_file: Option<PathBuf>,
     pub(crate) polar_file: Option<PathBuf>,
+    #[serde(default)]
+    pub(crate) join: bool,
 }
 
 #[derive(Debug, Deserialize, Clone, Copy)]

@@ -14,6 +14,7 @@ pub mod aeroelastic_case_toml;
 pub mod aeroelastic_path;
 pub mod aeroelastic_run;
 pub mod deck_analysis;
+pub mod deck_surfaces;
 pub mod flight_compare;
 pub mod free_flight_check;
 pub mod full_flight_run;
