@@ -35,7 +35,9 @@
 //!    wing lacks the incidence (check 2);
 //! 7. the same for a time response: 0.5 s of the 0.5 m/s DARPA gust of `flight/xhale_darpa_0p5.toml` from each
 //!    route's trim, height, pitch, CL, tips and modal coordinates at every step to 1e-8 of each one's largest
-//!    magnitude (seen: bit for bit).
+//!    magnitude (seen: bit for bit);
+//! 8. bad `[[deck_surface]]` tables are refused naming the key: a join with spline coupling, an unknown surface,
+//!    a join of panels that are not consecutive cards, the tables with an aero case file.
 
 use flexrom::aero::geometry::SurfaceSpec;
 use flexrom::app::aero_case::AeroCase;
@@ -613,4 +615,48 @@ fn deck_gust_response_equals_that_of_its_lattice_written_as_toml() {
     );
     assert!(worst <= 1e-8, "{worst}");
     let _ = std::fs::remove_dir_all(&tmp);
+}
+
+#[test]
+fn bad_deck_surface_tables_are_refused_by_key() {
+    let path = root().join("bdf-examples/aero_deck/xhale_trim_deck.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let refused = |t: &str| match AeroelasticCase::from_text(&path, t, None) {
+        Ok(_) => panic!("accepted"),
+        Err(e) => e.to_string(),
+    };
+    // a join carries several CAERO1's corners as one surface: not through their own splines
+    let e = refused(&text.replace(
+        "\naero = \"deck\"",
+        "\naero = \"deck\"\ncoupling = \"spline\"",
+    ));
+    assert!(
+        e.contains("deck_surface") && e.contains("rigid bars only"),
+        "{e}"
+    );
+    // a surface the deck does not have
+    let e = refused(&text.replacen("\"caero10201\"]", "\"caero10202\"]", 1));
+    assert!(
+        e.contains("deck_surface[0].surfaces: \"caero10202\""),
+        "{e}"
+    );
+    // a join of panels that do not meet
+    let e = refused(&text.replacen(
+        "\"caero10101\", \"caero10201\"]",
+        "\"caero10201\", \"caero10101\"]",
+        1,
+    ));
+    assert!(
+        e.contains("deck_surface[0]: join: caero10201 is not the CAERO1 card after caero10001"),
+        "{e}"
+    );
+    // with an aero case file the surfaces have their own tables
+    let e = refused(&text.replace(
+        "\naero = \"deck\"",
+        "\naero = \"../aero/xhale_steady.toml\"",
+    ));
+    assert!(
+        e.contains("deck_surface") && e.contains("[[surface]] tables"),
+        "{e}"
+    );
 }
