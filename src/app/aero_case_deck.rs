@@ -3,6 +3,9 @@
 //! Nastran has them), the `[[ride]]`-equivalent rigid-bar riding (each panel on the grids of its splines' SET1),
 //! and the spline matrices of each panel (`aero::spline`).
 //!
+//! A case's `[[deck_surface]]` tables ([`DeckAirfoil`]) add camber lines and polars to named surfaces, and may
+//! join consecutive CAERO1 that meet edge to edge into one lattice surface ([`surface_groups`]).
+//!
 //! One writer serves every use: [`lattice_case_toml`] writes the case text, which [`aero_case_from_deck`]
 //! parses with the TOML case's own reader (so a deck's lattice and the exported file are the same case) and
 //! `flexrom aero --export-case` writes out. A panel becomes the surface `caero<EID>` with its leading edge from
@@ -10,12 +13,15 @@
 //! `panels_span` / `panels_chord`; spanwise AEFACT fractions become one outline segment per box strip (one
 //! panel each, exactly the Nastran box edges); chordwise AEFACT fractions must be equal or full-cosine steps
 //! (the lattice's chordwise spacings), anything else is refused by name. The splines' USAGE (FORCE, DISP, BOTH)
-//! is read and not used (one map serves both directions), and AESURF control surfaces are resolved
-//! (`model::aero_deck`) but not laid into the lattice (its hinges turn whole surfaces).
+//! is read and not used (one map serves both directions). A panel whose boxes all belong to one AESURF is an
+//! all-moving surface: its `[surface.hinge]` is the y axis of the AESURF's CID1 (positive deflection trailing edge
+//! down, as Nastran's); AESURFs over part of a panel are resolved (`model::aero_deck`) but not laid into the
+//! lattice (its hinges turn whole surfaces).
 
 use crate::aero::spline::{RotationTerm, SplineError, SplineMatrix, beam_spline, plate_spline};
 use crate::app::aero_case::AeroCase;
 use crate::app::aeroelastic_case::Ride;
+pub use crate::app::deck_surfaces::{DeckAirfoil, rides_of, surface_groups};
 use crate::bdf::Location;
 use crate::math::Vec3;
 use crate::model::Model;
@@ -54,6 +60,25 @@ pub enum DeckAeroError {
     /// The case text written from the deck was refused by the case reader.
     #[error("the lattice case built from the deck: {0}")]
     Case(#[from] crate::aero::AeroError),
+    /// A case's `[[deck_surface]]` names a surface the deck does not have.
+    #[error(
+        "deck_surface[{entry}].surfaces: {name:?} is not a surface of the deck (its CAERO1 panels are the surfaces \
+         caero<EID>)"
+    )]
+    Surface {
+        /// The index of the `[[deck_surface]]` table.
+        entry: usize,
+        /// The name.
+        name: String,
+    },
+    /// A `[[deck_surface]]` join the lattice cannot make.
+    #[error("deck_surface[{entry}]: join: {msg}")]
+    Join {
+        /// The index of the `[[deck_surface]]` table.
+        entry: usize,
+        /// Why.
+        msg: String,
+    },
     /// A spline cannot be built from its grids.
     #[error("{loc}: {card} {id}: {source}")]
     Spline {
@@ -122,8 +147,29 @@ pub fn lattice_case_toml(
     flow: &DeckFlow,
     title: &str,
 ) -> Result<String, DeckAeroError> {
+    lattice_case_toml_with(aero, flow, title, &[])
+}
+
+/// [`lattice_case_toml`] with the camber lines and polars of `airfoils` in their surfaces' tables (a surface named
+/// by several: the last one's file of each kind). Every named surface must be a panel's (else
+/// [`DeckAeroError::Surface`]).
+pub fn lattice_case_toml_with(
+    aero: &AeroModel,
+    flow: &DeckFlow,
+    title: &str,
+    airfoils: &[DeckAirfoil],
+) -> Result<String, DeckAeroError> {
     if aero.panels.is_empty() {
         return Err(DeckAeroError::NoPanels);
+    }
+    let names: Vec<String> = aero.panels.iter().map(surface_name).collect();
+    for (i, a) in airfoils.iter().enumerate() {
+        if let Some(n) = a.surfaces.iter().find(|n| !names.contains(n)) {
+            return Err(DeckAeroError::Surface {
+                entry: i,
+                name: n.clone(),
+            });
+        }
     }
     let r = &aero.reference;
     let area = r.area_m2.unwrap_or_else(|| {
@@ -172,15 +218,43 @@ pub fn lattice_case_toml(
         r.chord_m
     );
     let _ = writeln!(t, "\n[run]\nmode = \"steady\"");
-    for p in &aero.panels {
+    for group in surface_groups(aero, airfoils)? {
+        let k = group[0];
+        let p = &aero.panels[k];
         let spacing = chord_spacing(p)?;
-        let [p1, p2, p3, p4] = p.corners;
-        let (le, te, counts): (Vec<Vec3>, Vec<Vec3>, String) = if p.span_equal {
-            (vec![p1, p4], vec![p2, p3], p.n_span().to_string())
+        let members: Vec<&AeroPanel> = group.iter().map(|&m| &aero.panels[m]).collect();
+        let (mut le, mut te, mut counts) = (Vec::new(), Vec::new(), Vec::new());
+        if members.iter().all(|m| m.span_equal) {
+            for (n, m) in members.iter().enumerate() {
+                let [p1, p2, p3, p4] = m.corners;
+                if n == 0 {
+                    le.push(p1);
+                    te.push(p2);
+                }
+                le.push(p4);
+                te.push(p3);
+                counts.push(m.n_span());
+            }
         } else {
-            let le = p.span_fractions.iter().map(|&e| p.point(0.0, e)).collect();
-            let te = p.span_fractions.iter().map(|&e| p.point(1.0, e)).collect();
-            (le, te, format!("[{}]", vec!["1"; p.n_span()].join(", ")))
+            // one segment per box strip (one panel each): exactly the Nastran box edges
+            for (n, m) in members.iter().enumerate() {
+                let from = usize::from(n > 0);
+                le.extend(m.span_fractions[from..].iter().map(|&e| m.point(0.0, e)));
+                te.extend(m.span_fractions[from..].iter().map(|&e| m.point(1.0, e)));
+                counts.extend(std::iter::repeat_n(1, m.n_span()));
+            }
+        }
+        let counts = if counts.len() == 1 {
+            counts[0].to_string()
+        } else {
+            format!(
+                "[{}]",
+                counts
+                    .iter()
+                    .map(|c| c.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
         };
         let list = |v: &[Vec3]| v.iter().map(point).collect::<Vec<_>>().join(", ");
         let _ = writeln!(t, "\n[[surface]]");
@@ -191,6 +265,28 @@ pub fn lattice_case_toml(
         let _ = writeln!(t, "panels_chord = {}", p.n_chord());
         let _ = writeln!(t, "spacing_span = \"uniform\"");
         let _ = writeln!(t, "spacing_chord = \"{spacing}\"");
+        let name = &names[k];
+        let files = |f: fn(&DeckAirfoil) -> &Option<std::path::PathBuf>| {
+            airfoils
+                .iter()
+                .filter(|a| a.surfaces.contains(name))
+                .filter_map(|a| f(a).as_ref())
+                .next_back()
+        };
+        if let Some(c) = files(|a| &a.camber_file) {
+            let _ = writeln!(t, "camber_file = {:?}", c.display().to_string());
+        }
+        if let Some(c) = files(|a| &a.polar_file) {
+            let _ = writeln!(t, "polar_file = {:?}", c.display().to_string());
+        }
+        if let Some(c) = aero.all_moving_control(k) {
+            let a = c.hinge_system.origin;
+            let y: Vec3 = c.hinge_system.axes.column(1).into();
+            let _ = writeln!(t, "# all-moving: AESURF {} {}", c.id, c.label);
+            let _ = writeln!(t, "[surface.hinge]");
+            let _ = writeln!(t, "axis_a_m = {}", point(&a));
+            let _ = writeln!(t, "axis_b_m = {}", point(&(a + y)));
+        }
     }
     Ok(t)
 }
@@ -210,12 +306,10 @@ pub fn aero_case_from_deck(
 /// The `[[ride]]`-equivalent of a deck: per panel with splines, (its surface name, the grid ids of its
 /// splines' sets); each corner then rides the nearest of them through a rigid bar.
 pub fn deck_rides(aero: &AeroModel) -> Vec<Ride> {
-    aero.panels
-        .iter()
-        .zip(aero.riding_grids())
-        .filter(|(_, ids)| !ids.is_empty())
-        .map(|(p, ids)| (vec![surface_name(p)], ids))
-        .collect()
+    rides_of(
+        aero,
+        &(0..aero.panels.len()).map(|k| vec![k]).collect::<Vec<_>>(),
+    )
 }
 
 /// The spline map of one panel: the structural grids it reads and `G` from their 6 displacements and rotations
@@ -386,6 +480,7 @@ pub(crate) fn case_lattice(
     decks: &[std::path::PathBuf],
     rom_path: &Path,
     flight: &crate::app::aeroelastic_case_toml::RawFlight,
+    airfoils: &[DeckAirfoil],
     splines: bool,
 ) -> Result<(AeroCase, Vec<Ride>, bool, Vec<DeckSpline>), crate::app::aeroelastic_case::CaseError> {
     use crate::app::aeroelastic_case::CaseError;
@@ -421,7 +516,18 @@ pub(crate) fn case_lattice(
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "deck".into());
     let dir = case_path.parent().unwrap_or(Path::new("."));
-    let case = aero_case_from_deck(&aero, &flow, &title, dir)
+    if splines && airfoils.iter().any(|a| a.join) {
+        return Err(CaseError::Config {
+            path: case_path.to_path_buf(),
+            key: "deck_surface".into(),
+            message: "join = true makes several CAERO1 one lattice surface, and coupling = \"spline\" carries \
+                      each CAERO1's own corners through its spline: join with rigid bars only"
+                .into(),
+        });
+    }
+    let groups = surface_groups(&aero, airfoils).map_err(|e| deck_error(e.to_string()))?;
+    let case = lattice_case_toml_with(&aero, &flow, &title, airfoils)
+        .and_then(|text| Ok(AeroCase::from_toml(&text, dir, &title)?))
         .map_err(|e| deck_error(format!("{}: {e}", paths[0].display())))?;
     let symmetric = aero.reference.symmetric_xz;
     let maps = if splines {
@@ -440,7 +546,7 @@ pub(crate) fn case_lattice(
             ),
         });
     }
-    Ok((case, deck_rides(&aero), symmetric, maps))
+    Ok((case, rides_of(&aero, &groups), symmetric, maps))
 }
 
 /// Read decks and cross-reference their structure and aerodynamic model (no CAERO1: [`DeckAeroError::NoPanels`]).
@@ -449,4 +555,67 @@ pub fn read_deck_aero(paths: &[std::path::PathBuf]) -> Result<(AeroModel, Model)
     let model = Model::from_deck(&deck)?;
     let aero = AeroModel::from_deck(&deck, &model)?.ok_or(DeckAeroError::NoPanels)?;
     Ok((aero, model))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DECK: &str = "\
+GRID,1,,0.,0.,0.
+GRID,2,,0.,1.,0.
+PAERO1,100
+CAERO1,1000,100,0,2,2,,,1,+
++,-0.5,0.,0.,1.,-0.5,1.,0.,1.
+CAERO1,2000,100,0,2,2,,,1,+
++,2.,0.,0.,1.,2.,1.,0.,1.
+";
+
+    fn text(airfoils: &[DeckAirfoil]) -> Result<String, DeckAeroError> {
+        let deck = crate::bdf::parse_str(DECK, "t.bdf").unwrap();
+        let model = Model::from_deck(&deck).unwrap();
+        let aero = AeroModel::from_deck(&deck, &model).unwrap().unwrap();
+        let flow = DeckFlow {
+            speed_m_s: 10.0,
+            density_kg_m3: 1.2,
+            alpha_deg: 0.0,
+        };
+        lattice_case_toml_with(&aero, &flow, "t", airfoils)
+    }
+
+    #[test]
+    fn airfoils_go_into_their_surfaces_tables() {
+        let a = DeckAirfoil {
+            surfaces: vec!["caero2000".into()],
+            camber_file: Some("c.dat".into()),
+            polar_file: Some("p.csv".into()),
+            join: false,
+        };
+        let t = text(std::slice::from_ref(&a)).unwrap();
+        let second = t.find("name = \"caero2000\"").unwrap();
+        let (first, rest) = t.split_at(second);
+        assert!(!first.contains("_file"), "{first}");
+        assert!(rest.contains("camber_file = \"c.dat\""), "{rest}");
+        assert!(rest.contains("polar_file = \"p.csv\""), "{rest}");
+        // without airfoils: the plain writer's text
+        assert_eq!(text(&[]).unwrap(), {
+            let deck = crate::bdf::parse_str(DECK, "t.bdf").unwrap();
+            let model = Model::from_deck(&deck).unwrap();
+            let aero = AeroModel::from_deck(&deck, &model).unwrap().unwrap();
+            let flow = DeckFlow {
+                speed_m_s: 10.0,
+                density_kg_m3: 1.2,
+                alpha_deg: 0.0,
+            };
+            lattice_case_toml(&aero, &flow, "t").unwrap()
+        });
+        let bad = DeckAirfoil {
+            surfaces: vec!["caero2000".into(), "wing".into()],
+            ..a.clone()
+        };
+        let e = text(&[DeckAirfoil::default(), bad])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("deck_surface[1].surfaces: \"wing\""), "{e}");
+    }
 }
