@@ -268,3 +268,70 @@ fn flap_case_file_and_its_refusals() {
         "{e}"
     );
 }
+
+/// The same flap from a Nastran deck: a CAERO1 of 16 x 40 boxes and an AESURF (hinge line the y axis of its CID1,
+/// at x = 0.75 m) over its aft 4 chordwise rows over the whole span becomes a surface whose `[surface.hinge]` turns
+/// those rows (`flap_chord_fraction` 0.25); at 2 deg its lift and hinge moment equal the TOML case's with the
+/// same (uniform) spanwise panels to round-off. An AESURF over part of the span is no flap: the surface has no
+/// hinge.
+#[test]
+fn aesurf_over_the_aft_rows_is_a_flap() {
+    use flexrom::app::aero_case::{AeroCase, DeflectionSchedule};
+    use flexrom::app::aero_case_deck::{DeckFlow, aero_case_from_deck};
+    use flexrom::model::Model;
+    use flexrom::model::aero_deck::AeroModel;
+    let (nc, ns, eid) = (16usize, 40usize, 1001u32);
+    let deck_text = |spans: std::ops::Range<usize>| {
+        let ids: Vec<String> = spans
+            .flat_map(|j| (12..nc).map(move |i| (eid as usize + i + nc * j).to_string()))
+            .collect();
+        let mut aelist = String::from("AELIST,10");
+        for (n, id) in ids.iter().enumerate() {
+            if n == 7 || (n > 7 && (n - 7) % 8 == 0) {
+                aelist += ",+\n+";
+            }
+            aelist += ",";
+            aelist += id;
+        }
+        format!(
+            "CEND\nBEGIN BULK\nGRID,1,,0.0,0.0,0.0\nAERO,0,10.0,1.0,1.225\nAEROS,0,0,1.0,20.0,20.0\n\
+             PAERO1,1000\nCAERO1,{eid},1000,,{ns},{nc},,,1,+\n+,0.0,-10.0,0.0,1.0,0.0,10.0,0.0,1.0\n\
+             CORD2R,5,,0.75,0.0,0.0,0.75,0.0,1.0,+\n+,1.75,0.0,0.0\nAESURF,1,FLAP,5,10\n{aelist}\nENDDATA\n"
+        )
+    };
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("bdf-examples/aero");
+    let flow = DeckFlow {
+        speed_m_s: 10.0,
+        density_kg_m3: 1.225,
+        alpha_deg: 0.0,
+    };
+    let case_of = |text: &str| {
+        let deck = flexrom::bdf::parse_str(text, "flap.bdf").unwrap();
+        let model = Model::from_deck(&deck).unwrap();
+        let aero = AeroModel::from_deck(&deck, &model).unwrap().unwrap();
+        aero_case_from_deck(&aero, &flow, "flap", &dir).unwrap()
+    };
+    let mut deck_case = case_of(&deck_text(0..ns));
+    let h = deck_case.geometry.surfaces[0]
+        .hinge
+        .expect("the AESURF's flap");
+    assert_eq!(h.first_row, 12);
+    deck_case.geometry.deflections[0] = Some(DeflectionSchedule::constant(2f64.to_radians()));
+    let text = std::fs::read_to_string(dir.join("flap_rect_ar20.toml"))
+        .unwrap()
+        .replace("spacing_span = \"cosine\"", "spacing_span = \"uniform\"")
+        .replace("alpha_sweep_deg = [0.0, 2.0]", "alpha_sweep_deg = [0.0]");
+    let toml_case = AeroCase::from_toml(&text, &dir, "flap").unwrap();
+    let (d, t) = (deck_case.run(false).unwrap(), toml_case.run(false).unwrap());
+    let (d, t) = (&d.rows[0], &t.rows[0]);
+    println!(
+        "deck: CL {:.9}, hinge {:.9e} N m; TOML: CL {:.9}, hinge {:.9e} N m",
+        d.cl, d.hinge_moment_nm[0], t.cl, t.hinge_moment_nm[0]
+    );
+    assert!(t.hinge_moment_nm[0] < 0.0);
+    assert!((d.cl / t.cl - 1.0).abs() < 1e-12);
+    assert!((d.hinge_moment_nm[0] / t.hinge_moment_nm[0] - 1.0).abs() < 1e-12);
+    // the AESURF over half the span only: not laid into the lattice
+    let half = case_of(&deck_text(0..ns / 2));
+    assert!(half.geometry.surfaces[0].hinge.is_none());
+}

@@ -15,8 +15,10 @@
 //! (the lattice's chordwise spacings), anything else is refused by name. The splines' USAGE (FORCE, DISP, BOTH)
 //! is read and not used (one map serves both directions). A panel whose boxes all belong to one AESURF is an
 //! all-moving surface: its `[surface.hinge]` is the y axis of the AESURF's CID1 (positive deflection trailing edge
-//! down, as Nastran's); AESURFs over part of a panel are resolved (`model::aero_deck`) but not laid into the
-//! lattice (its hinges turn whole surfaces).
+//! down, as Nastran's); one whose aft chordwise box rows over its whole span are an AESURF's boxes is a
+//! trailing-edge flap on the same axis (`flap_chord_fraction`: the hinge on the box edge, the axis on it). AESURFs
+//! over part of a panel's span, or boxes that are not its aft rows, are resolved (`model::aero_deck`) but not laid
+//! into the lattice.
 
 use crate::aero::spline::{RotationTerm, SplineError, SplineMatrix, beam_spline, plate_spline};
 use crate::app::aero_case::AeroCase;
@@ -279,13 +281,41 @@ pub fn lattice_case_toml_with(
         if let Some(c) = files(|a| &a.polar_file) {
             let _ = writeln!(t, "polar_file = {:?}", c.display().to_string());
         }
-        if let Some(c) = aero.all_moving_control(k) {
+        // the same control over the same rows of every panel of the surface (one panel unless joined)
+        let hinged = aero.hinged_control(k).filter(|(c, row)| {
+            group[1..].iter().all(|&m| {
+                aero.hinged_control(m)
+                    .is_some_and(|(cm, rm)| cm.id == c.id && rm == *row)
+            })
+        });
+        if let Some((c, row)) = hinged {
             let a = c.hinge_system.origin;
             let y: Vec3 = c.hinge_system.axes.column(1).into();
-            let _ = writeln!(t, "# all-moving: AESURF {} {}", c.id, c.label);
+            if row == 0 {
+                let _ = writeln!(t, "# all-moving: AESURF {} {}", c.id, c.label);
+            } else {
+                let _ = writeln!(
+                    t,
+                    "# trailing-edge flap, the aft {} of {} chordwise boxes: AESURF {} {}",
+                    p.n_chord() - row,
+                    p.n_chord(),
+                    c.id,
+                    c.label
+                );
+            }
             let _ = writeln!(t, "[surface.hinge]");
             let _ = writeln!(t, "axis_a_m = {}", point(&a));
             let _ = writeln!(t, "axis_b_m = {}", point(&(a + y)));
+            if row > 0 {
+                // the lattice's own chordwise fraction of the hinge row (the deck's is that within SPACING_TOL)
+                let xi = if spacing == "cosine" {
+                    crate::aero::geometry::Spacing::Cosine
+                } else {
+                    crate::aero::geometry::Spacing::Uniform
+                }
+                .fractions(p.n_chord())[row];
+                let _ = writeln!(t, "flap_chord_fraction = {:?}", 1.0 - xi);
+            }
         }
     }
     Ok(t)

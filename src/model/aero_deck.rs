@@ -532,8 +532,20 @@ impl AeroModel {
     /// The control surface that moves panel `k` as a whole: the first AESURF whose boxes hold every box of the
     /// panel (an all-moving surface, turning about the y axis of its CID1). `None` when no AESURF covers it all.
     pub fn all_moving_control(&self, k: usize) -> Option<&ControlSurface> {
-        let n = self.panels[k].n_boxes();
-        self.control_surfaces.iter().find(|c| {
+        self.hinged_control(k)
+            .filter(|(_, row)| *row == 0)
+            .map(|(c, _)| c)
+    }
+
+    /// The control surface that turns the aft part of panel `k` and the first chordwise box row it turns: the
+    /// first AESURF whose boxes in the panel are exactly every box from some chordwise row `r` aft, over the
+    /// whole span of the panel (`r = 0`: an all-moving surface; `r > 0`: a trailing-edge flap hinged on the box
+    /// edge at `chord_fractions[r]`). `None` when no AESURF moves such a set of the panel's boxes (a part-span
+    /// control, or boxes that are not the aft rows).
+    pub fn hinged_control(&self, k: usize) -> Option<(&ControlSurface, usize)> {
+        let p = &self.panels[k];
+        let (nc, ns) = (p.n_chord(), p.n_span());
+        self.control_surfaces.iter().find_map(|c| {
             let mut own: Vec<(usize, usize)> = c
                 .boxes
                 .iter()
@@ -542,7 +554,12 @@ impl AeroModel {
                 .collect();
             own.sort_unstable();
             own.dedup();
-            own.len() == n
+            if own.is_empty() || own.len() % ns != 0 {
+                return None;
+            }
+            let row = nc - own.len() / ns;
+            let aft = (row..nc).flat_map(|i| (0..ns).map(move |j| (i, j)));
+            own.iter().copied().eq(aft).then_some((c, row))
         })
     }
 
