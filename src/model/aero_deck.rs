@@ -554,7 +554,7 @@ impl AeroModel {
                 .collect();
             own.sort_unstable();
             own.dedup();
-            if own.is_empty() || own.len() % ns != 0 {
+            if own.is_empty() || !own.len().is_multiple_of(ns) {
                 return None;
             }
             let row = nc - own.len() / ns;
