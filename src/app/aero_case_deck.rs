@@ -44,6 +44,9 @@ pub enum DeckAeroError {
     /// The deck is inconsistent (names the card).
     #[error(transparent)]
     Model(#[from] crate::model::ModelError),
+    /// A MONPNT1 or AECOMP cannot be resolved (names the card and where it is).
+    #[error(transparent)]
+    Monitor(#[from] crate::model::aero_monitors::AeroMonitorError),
     /// The deck has no CAERO1.
     #[error("the deck has no CAERO1 panel: no lattice to build")]
     NoPanels,
@@ -512,7 +515,16 @@ pub(crate) fn case_lattice(
     flight: &crate::app::aeroelastic_case_toml::RawFlight,
     airfoils: &[DeckAirfoil],
     splines: bool,
-) -> Result<(AeroCase, Vec<Ride>, bool, Vec<DeckSpline>), crate::app::aeroelastic_case::CaseError> {
+) -> Result<
+    (
+        AeroCase,
+        Vec<Ride>,
+        bool,
+        Vec<DeckSpline>,
+        Vec<crate::app::deck_monitors::DeckMonitor>,
+    ),
+    crate::app::aeroelastic_case::CaseError,
+> {
     use crate::app::aeroelastic_case::CaseError;
     let deck_error = |message: String| CaseError::DeckLattice {
         path: case_path.to_path_buf(),
@@ -524,7 +536,8 @@ pub(crate) fn case_lattice(
         None
     };
     let paths = crate::app::full_order_run::decks_of(case_path, decks, rom_path, rom.as_ref())?;
-    let (aero, model) = read_deck_aero(&paths).map_err(|e| deck_error(e.to_string()))?;
+    let (aero, model, monitors) =
+        read_deck_aero_monitors(&paths).map_err(|e| deck_error(e.to_string()))?;
     let r = &aero.reference;
     if r.symxz == -1 || r.symxy != 0 {
         return Err(deck_error(format!(
@@ -576,15 +589,32 @@ pub(crate) fn case_lattice(
             ),
         });
     }
-    Ok((case, rides_of(&aero, &groups), symmetric, maps))
+    let monitors = crate::app::deck_monitors::lattice_monitors(&aero, &groups, &monitors);
+    Ok((case, rides_of(&aero, &groups), symmetric, maps, monitors))
 }
 
 /// Read decks and cross-reference their structure and aerodynamic model (no CAERO1: [`DeckAeroError::NoPanels`]).
 pub fn read_deck_aero(paths: &[std::path::PathBuf]) -> Result<(AeroModel, Model), DeckAeroError> {
+    read_deck_aero_monitors(paths).map(|(aero, model, _)| (aero, model))
+}
+
+/// [`read_deck_aero`] with the deck's MONPNT1 monitor points resolved against the panels
+/// (`model::aero_monitors`).
+pub fn read_deck_aero_monitors(
+    paths: &[std::path::PathBuf],
+) -> Result<
+    (
+        AeroModel,
+        Model,
+        Vec<crate::model::aero_monitors::AeroMonitor>,
+    ),
+    DeckAeroError,
+> {
     let deck = crate::bdf::parse_files(paths)?;
     let model = Model::from_deck(&deck)?;
     let aero = AeroModel::from_deck(&deck, &model)?.ok_or(DeckAeroError::NoPanels)?;
-    Ok((aero, model))
+    let monitors = crate::model::aero_monitors::aero_monitors(&deck, &model, &aero)?;
+    Ok((aero, model, monitors))
 }
 
 #[cfg(test)]

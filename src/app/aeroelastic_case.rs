@@ -269,6 +269,9 @@ pub struct AeroelasticCase {
     /// The monitor stations (`[[monitor]]`; empty: the default root and mid-span stations of every branch,
     /// `app::monitor_loads`).
     pub monitors: Vec<crate::loads::MonitorSpec>,
+    /// The deck's MONPNT1 monitor points on its lattice (`aero = "deck"`; empty otherwise): their integrated
+    /// aerodynamic loads go into every static, trim and flight result (`app::deck_monitors`).
+    pub deck_monitors: Vec<crate::app::deck_monitors::DeckMonitor>,
 }
 
 impl AeroelasticCase {
@@ -310,7 +313,7 @@ impl AeroelasticCase {
                 join: d.join,
             })
             .collect();
-        let (aero, deck_rides, deck_symmetry, splines) = match &raw.aero {
+        let (aero, deck_rides, deck_symmetry, splines, deck_monitors) = match &raw.aero {
             Some(a) if a.as_os_str() != "deck" => {
                 if !airfoils.is_empty() {
                     return Err(CaseError::Config {
@@ -341,6 +344,7 @@ impl AeroelasticCase {
                     })?,
                     Vec::new(),
                     false,
+                    Vec::new(),
                     Vec::new(),
                 )
             }
@@ -410,6 +414,7 @@ impl AeroelasticCase {
             rides,
             coupling,
             splines,
+            deck_monitors,
             motors,
             damping,
             trim,

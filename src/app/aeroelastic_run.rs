@@ -114,6 +114,10 @@ pub struct TrimReport {
     /// cut (the mode-displacement route; left out when empty, as for the full order).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub monitor_loads_element: Vec<MonitorRow>,
+    /// The deck's MONPNT1 monitor points (`app::deck_monitors`): the integrated lattice loads of each point's
+    /// AECOMP about the point in its CD axes [N, N m] (left out without them).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub monitor_points: Vec<crate::app::deck_monitors::MonitorPointLoads>,
     /// Wall time [s]: printed, not written to the JSON (a rerun must not change the file).
     #[serde(skip)]
     pub wall_time_s: f64,
@@ -157,6 +161,10 @@ pub struct StaticReport {
     /// cut (the mode-displacement route; left out when empty, as for the full order).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub monitor_loads_element: Vec<MonitorRow>,
+    /// The deck's MONPNT1 monitor points (`app::deck_monitors`): the integrated lattice loads of each point's
+    /// AECOMP about the point in its CD axes [N, N m] (left out without them).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub monitor_points: Vec<crate::app::deck_monitors::MonitorPointLoads>,
     /// Wall time [s]: printed, not written to the JSON (a rerun must not change the file).
     #[serde(skip)]
     pub wall_time_s: f64,
@@ -378,6 +386,10 @@ pub fn trim_report(
         stall: stall::of_loads(ac, &p.loads),
         monitor_loads,
         monitor_loads_element,
+        monitor_points: crate::app::deck_monitors::monitor_point_loads(
+            &case.deck_monitors,
+            &p.loads.panel,
+        ),
         wall_time_s: sol.seconds,
         allocation: sol.allocation.clone(),
     }
@@ -504,6 +516,10 @@ pub fn static_report(
         stall: stall::of_loads(ac, &p.loads),
         monitor_loads,
         monitor_loads_element,
+        monitor_points: crate::app::deck_monitors::monitor_point_loads(
+            &case.deck_monitors,
+            &p.loads.panel,
+        ),
         wall_time_s: sol.seconds,
     }
 }
@@ -546,6 +562,9 @@ pub struct HistoryRow {
     /// Loads at every monitor station `[Fx, Fy, Fz, Mx, My, Mz]` [N, N m], station axes (the order of
     /// [`TimeRecord::monitors`]).
     pub monitor: Vec<[f64; 6]>,
+    /// The deck's MONPNT1 loads `[Fx, Fy, Fz, Mx, My, Mz]` [N, N m] about each point in its CD axes (the order of
+    /// the case's `deck_monitors`; `app::deck_monitors`).
+    pub monitor_points: Vec<[f64; 6]>,
 }
 
 /// A time run's record.
@@ -651,6 +670,11 @@ fn row_of<S: FlyingStructure>(
         stalled_sections: stall.stalled_sections(),
         max_cl_over_cl_max: stall.max_cl_over_cl_max,
         monitor: Vec::new(),
+        monitor_points: case
+            .deck_monitors
+            .iter()
+            .map(|m| crate::app::deck_monitors::monitor_loads(m, &sim.loads().panel))
+            .collect(),
     }
 }
 
@@ -857,7 +881,8 @@ pub fn time_run(
 pub const MONITOR_COLUMNS: [&str; 6] = ["Fx_N", "Fy_N", "Fz_N", "Mx_Nm", "My_Nm", "Mz_Nm"];
 
 /// CSV text of a history (header with units); the columns of the monitor stations `monitor_names` (the order
-/// of the rows' `monitor`) come last, `mon_<station>_<Fx|Fy|Fz|Mx|My|Mz>_<N|Nm>`.
+/// of the rows' `monitor`) come after the others, `mon_<station>_<Fx|Fy|Fz|Mx|My|Mz>_<N|Nm>`, and the deck's
+/// MONPNT1 loads last, `mp_<name>_<Fx|...>_<N|Nm>` (`app::deck_monitors`).
 pub fn history_csv(
     case: &AeroelasticCase,
     rows: &[HistoryRow],
@@ -893,6 +918,9 @@ pub fn history_csv(
             let _ = write!(s, ",mon_{name}_{c}");
         }
     }
+    for c in crate::app::deck_monitors::history_columns(&case.deck_monitors) {
+        let _ = write!(s, ",{c}");
+    }
     s.push('\n');
     for r in rows {
         let _ = write!(s, "{:.6}", r.t_s);
@@ -921,7 +949,7 @@ pub fn history_csv(
             ",{:.9e},{},{},{:.6}",
             r.gust_nose_m_s, r.subiterations, r.stalled_sections, r.max_cl_over_cl_max
         );
-        for v in r.monitor.iter().flatten() {
+        for v in r.monitor.iter().chain(&r.monitor_points).flatten() {
             let _ = write!(s, ",{v:.9e}");
         }
         s.push('\n');

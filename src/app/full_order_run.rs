@@ -230,6 +230,10 @@ pub fn full_static_report(
         stall: crate::aeroelastic::stall::check(&surface_names(ac), &ac.polars, &sol.point.drag),
         monitor_loads: crate::app::monitor_loads::full_rows(case, s, &sol.state),
         monitor_loads_element: Vec::new(),
+        monitor_points: crate::app::deck_monitors::monitor_point_loads(
+            &case.deck_monitors,
+            &sol.point.panel,
+        ),
         wall_time_s: sol.seconds,
     }
 }
@@ -555,6 +559,10 @@ pub fn full_trim_report(
         stall: crate::aeroelastic::stall::check(&names, &ac.polars, &sol.point.drag),
         monitor_loads: crate::app::monitor_loads::full_rows(case, s, &sol.state),
         monitor_loads_element: Vec::new(),
+        monitor_points: crate::app::deck_monitors::monitor_point_loads(
+            &case.deck_monitors,
+            &sol.point.panel,
+        ),
         wall_time_s: sol.seconds,
         allocation: None,
     };

@@ -15,6 +15,7 @@ pub mod aeroelastic_path;
 pub mod aeroelastic_run;
 pub mod deck_analysis;
 pub mod deck_gust;
+pub mod deck_monitors;
 pub mod deck_surfaces;
 pub mod flight_compare;
 pub mod free_flight_check;

@@ -104,6 +104,25 @@ pub(crate) fn print_monitor_loads(rows: &[crate::app::monitor_loads::MonitorRow]
     }
 }
 
+/// The deck's MONPNT1 loads, one line each (nothing without them).
+pub(crate) fn print_monitor_points(points: &[crate::app::deck_monitors::MonitorPointLoads]) {
+    if points.is_empty() {
+        return;
+    }
+    println!("  MONPNT1 (lattice loads of the AECOMP about the point, CD axes):");
+    println!(
+        "  {:<16} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}",
+        "name", "Fx [N]", "Fy [N]", "Fz [N]", "Mx [N m]", "My [N m]", "Mz [N m]"
+    );
+    for p in points {
+        let l = &p.loads;
+        println!(
+            "  {:<16} {:>12.5} {:>12.5} {:>12.5} {:>12.5} {:>12.5} {:>12.5}",
+            p.name, l[0], l[1], l[2], l[3], l[4], l[5]
+        );
+    }
+}
+
 pub(crate) fn out_dir(case: &Path, out: &Option<PathBuf>) -> PathBuf {
     out.clone().unwrap_or_else(|| {
         PathBuf::from("outputs").join("flight").join(
@@ -186,6 +205,7 @@ pub(crate) fn print_trim(r: &TrimReport) {
         r.lateral_residuals[0], r.lateral_residuals[1], r.lateral_residuals[2]
     );
     print_monitor_loads(&r.monitor_loads);
+    print_monitor_points(&r.monitor_points);
     println!(
         "  {} Newton iterations ({} with a forward-difference Jacobian), {} lattice solves, {:.2} s",
         r.iterations, r.jacobians, r.evaluations, r.wall_time_s
@@ -276,6 +296,7 @@ pub fn run(args: &TrimArgs) -> anyhow::Result<()> {
             );
             print_root_loads(&rep.root_force_n, &rep.root_moment_nm);
             print_monitor_loads(&rep.monitor_loads);
+            print_monitor_points(&rep.monitor_points);
             println!(
                 "  {} Newton iterations, {:.2} s",
                 rep.iterations, rep.wall_time_s

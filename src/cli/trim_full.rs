@@ -8,7 +8,8 @@ use crate::app::aeroelastic_path::write_path;
 use crate::app::aeroelastic_run::trim_at;
 use crate::app::progress::{bar, suspend};
 use crate::cli::trim::{
-    TrimArgs, note_stall, parse_speeds, print_monitor_loads, print_root_loads, print_trim,
+    TrimArgs, note_stall, parse_speeds, print_monitor_loads, print_monitor_points,
+    print_root_loads, print_trim,
 };
 use crate::output::{write_atomic, write_json};
 use anyhow::Context;
@@ -71,6 +72,7 @@ pub(crate) fn run_full(args: &TrimArgs, case: &AeroelasticCase, out: &Path) -> a
         }
         print_root_loads(&rep.root_force_n, &rep.root_moment_nm);
         print_monitor_loads(&rep.monitor_loads);
+        print_monitor_points(&rep.monitor_points);
         println!(
             "  path: {} points, {} Newton iterations, {} lattice solves in all, {} cutbacks, {:.2} s",
             path.points.len(),
