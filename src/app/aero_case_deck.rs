@@ -515,16 +515,7 @@ pub(crate) fn case_lattice(
     flight: &crate::app::aeroelastic_case_toml::RawFlight,
     airfoils: &[DeckAirfoil],
     splines: bool,
-) -> Result<
-    (
-        AeroCase,
-        Vec<Ride>,
-        bool,
-        Vec<DeckSpline>,
-        Vec<crate::app::deck_monitors::DeckMonitor>,
-    ),
-    crate::app::aeroelastic_case::CaseError,
-> {
+) -> Result<DeckLattice, crate::app::aeroelastic_case::CaseError> {
     use crate::app::aeroelastic_case::CaseError;
     let deck_error = |message: String| CaseError::DeckLattice {
         path: case_path.to_path_buf(),
@@ -592,6 +583,17 @@ pub(crate) fn case_lattice(
     let monitors = crate::app::deck_monitors::lattice_monitors(&aero, &groups, &monitors);
     Ok((case, rides_of(&aero, &groups), symmetric, maps, monitors))
 }
+
+/// What [`case_lattice`] gives an aeroelastic case: the lattice case, the riding (surface, grid ids), whether
+/// the deck is a half model (SYMXZ = 1), the spline maps (with spline coupling) and the MONPNT1 monitor points on
+/// the lattice.
+pub(crate) type DeckLattice = (
+    AeroCase,
+    Vec<Ride>,
+    bool,
+    Vec<DeckSpline>,
+    Vec<crate::app::deck_monitors::DeckMonitor>,
+);
 
 /// Read decks and cross-reference their structure and aerodynamic model (no CAERO1: [`DeckAeroError::NoPanels`]).
 pub fn read_deck_aero(paths: &[std::path::PathBuf]) -> Result<(AeroModel, Model), DeckAeroError> {

@@ -875,6 +875,7 @@ mod tests {
             },
             monitor_loads: vec![],
             monitor_loads_element: vec![],
+            monitor_points: vec![],
             wall_time_s: 0.0,
             allocation: None,
         }
