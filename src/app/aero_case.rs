@@ -9,12 +9,13 @@
 use crate::aero::AeroError;
 use crate::aero::airfoil::CamberLine;
 use crate::aero::flow::{Gust, GustProfile, RigidMotion, SpanwiseShape};
-use crate::aero::geometry::{Hinge, SurfaceSpec};
+use crate::aero::geometry::SurfaceSpec;
 use crate::aero::lattice::{Lattice, SurfaceState};
 use crate::aero::polar::Polar;
 use crate::aero::solver::SolverSettings;
+use crate::app::aero_case_hinge::{check_flap_axis, flap_row, hinge_from_raw};
 use crate::app::aero_case_toml::{
-    Counts, Mode, RawCase, RawFlow, RawGust, RawHinge, RawMotion, RawProfile, RawReference, RawRun,
+    Counts, Mode, RawCase, RawFlow, RawGust, RawMotion, RawProfile, RawReference, RawRun,
     RawSurface,
 };
 use crate::math::Vec3;
@@ -26,8 +27,10 @@ const MAX_PANELS: usize = 40_000;
 /// A hinge deflection schedule [rad] over time [s]: constant, or linear between samples (held at the ends).
 #[derive(Debug, Clone)]
 pub struct DeflectionSchedule {
-    t_s: Vec<f64>,
-    rad: Vec<f64>,
+    /// Sample times [s], increasing.
+    pub(crate) t_s: Vec<f64>,
+    /// Deflection at each sample [rad].
+    pub(crate) rad: Vec<f64>,
 }
 
 impl DeflectionSchedule {
@@ -156,7 +159,7 @@ fn positive(key: &str, v: f64) -> Result<f64, AeroError> {
     }
 }
 
-fn vec3(a: [f64; 3]) -> Vec3 {
+pub(crate) fn vec3(a: [f64; 3]) -> Vec3 {
     Vec3::new(a[0], a[1], a[2])
 }
 
@@ -489,125 +492,6 @@ fn check_outline(s: &RawSurface) -> Result<(), AeroError> {
         }
     }
     Ok(())
-}
-
-/// A surface's `hinge` table checked: the hinge axis and its deflection schedule (`key` names the surface's keys).
-/// The chordwise corner row of a flap hinged at `1 - fraction` of the chord: it must be a panel edge of the
-/// surface's chordwise spacing (within 1e-9 of the chord), so that the flap is whole panels.
-fn flap_row(
-    key: &dyn Fn(&str) -> String,
-    s: &RawSurface,
-    fraction: f64,
-) -> Result<usize, AeroError> {
-    let k = key("hinge.flap_chord_fraction");
-    if !(fraction > 0.0 && fraction < 1.0) {
-        return Err(AeroError::config(
-            k,
-            format!(
-                "{fraction}: must lie strictly between 0 and 1 (the aft part of the chord that turns)"
-            ),
-        ));
-    }
-    let xi = s.spacing_chord.fractions(s.panels_chord);
-    let at = 1.0 - fraction;
-    match xi.iter().position(|x| (x - at).abs() < 1e-9) {
-        Some(i) => Ok(i),
-        None => {
-            let edges: Vec<String> = xi[1..xi.len() - 1]
-                .iter()
-                .map(|x| format!("{:.6}", 1.0 - x))
-                .collect();
-            Err(AeroError::config(
-                k,
-                format!(
-                    "{fraction}: the hinge at {at:.6} of the chord is not a chordwise panel edge; the flap \
-                     fractions that are: [{}]",
-                    edges.join(", ")
-                ),
-            ))
-        }
-    }
-}
-
-/// A flap's axis must lie on its hinge row (every corner of that row within 1e-6 of the largest chord from the
-/// axis line), or the flap would come apart from the surface ahead of it when it turns. An all-moving surface
-/// (row 0) may turn about any axis.
-fn check_flap_axis(
-    key: &dyn Fn(&str) -> String,
-    spec: &SurfaceSpec,
-    h: &Hinge,
-) -> Result<(), AeroError> {
-    if h.first_row == 0 {
-        return Ok(());
-    }
-    let g = spec.grid(0.0);
-    let w = g.n_span + 1;
-    let chord = spec
-        .leading_edge
-        .iter()
-        .zip(&spec.trailing_edge)
-        .map(|(l, t)| (t - l).norm())
-        .fold(0.0, f64::max);
-    let e = (h.b - h.a).normalize();
-    let worst = g.corners[h.first_row * w..(h.first_row + 1) * w]
-        .iter()
-        .map(|p| {
-            let d = p - h.a;
-            (d - e * e.dot(&d)).norm()
-        })
-        .fold(0.0, f64::max);
-    if worst > 1e-6 * chord {
-        return Err(AeroError::config(
-            key("hinge.axis_a_m"),
-            format!(
-                "the flap's axis is {worst:.3e} m from its hinge line (chordwise corner row {}): a flap turns \
-                 about the line where it meets the surface ahead of it",
-                h.first_row
-            ),
-        ));
-    }
-    Ok(())
-}
-
-fn hinge_from_raw(
-    key: &dyn Fn(&str) -> String,
-    h: &RawHinge,
-) -> Result<(Hinge, DeflectionSchedule), AeroError> {
-    let (a, b) = (vec3(h.axis_a_m), vec3(h.axis_b_m));
-    if !((b - a).norm() > 0.0) {
-        return Err(AeroError::config(
-            key("hinge.axis_b_m"),
-            "must differ from axis_a_m",
-        ));
-    }
-    let sched = if h.history_t_s.is_empty() && h.history_deflection_deg.is_empty() {
-        DeflectionSchedule {
-            t_s: vec![0.0],
-            rad: vec![h.deflection_deg.to_radians()],
-        }
-    } else {
-        if h.history_t_s.len() != h.history_deflection_deg.len() || h.history_t_s.is_empty() {
-            return Err(AeroError::config(
-                key("hinge.history_deflection_deg"),
-                "needs one value per history_t_s entry",
-            ));
-        }
-        if h.history_t_s.windows(2).any(|w| !(w[1] > w[0])) {
-            return Err(AeroError::config(
-                key("hinge.history_t_s"),
-                "times must increase",
-            ));
-        }
-        DeflectionSchedule {
-            t_s: h.history_t_s.clone(),
-            rad: h
-                .history_deflection_deg
-                .iter()
-                .map(|d| d.to_radians())
-                .collect(),
-        }
-    };
-    Ok((Hinge { a, b, first_row: 0 }, sched))
 }
 
 /// The schedule keys of `[run]` checked (the steady wake defaults to 1000 reference spans).

@@ -4,6 +4,7 @@
 
 pub mod aero_case;
 pub mod aero_case_deck;
+pub mod aero_case_hinge;
 pub mod aero_case_toml;
 pub mod aero_report;
 pub mod aero_run;
