@@ -619,11 +619,9 @@ pub fn read_deck_aero_monitors(
     Ok((aero, model, monitors))
 }
 
+/// Two flat CAERO1 panels of 2 x 2 boxes, one behind the other's span: the unit tests' deck.
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    const DECK: &str = "\
+pub(crate) const TEST_DECK: &str = "\
 GRID,1,,0.,0.,0.
 GRID,2,,0.,1.,0.
 PAERO1,100
@@ -633,8 +631,13 @@ CAERO1,2000,100,0,2,2,,,1,+
 +,2.,0.,0.,1.,2.,1.,0.,1.
 ";
 
-    fn text(airfoils: &[DeckAirfoil]) -> Result<String, DeckAeroError> {
-        let deck = crate::bdf::parse_str(DECK, "t.bdf").unwrap();
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The test deck's aerodynamic model and a flow for it.
+    fn fixture() -> (AeroModel, DeckFlow) {
+        let deck = crate::bdf::parse_str(TEST_DECK, "t.bdf").unwrap();
         let model = Model::from_deck(&deck).unwrap();
         let aero = AeroModel::from_deck(&deck, &model).unwrap().unwrap();
         let flow = DeckFlow {
@@ -642,6 +645,11 @@ CAERO1,2000,100,0,2,2,,,1,+
             density_kg_m3: 1.2,
             alpha_deg: 0.0,
         };
+        (aero, flow)
+    }
+
+    fn text(airfoils: &[DeckAirfoil]) -> Result<String, DeckAeroError> {
+        let (aero, flow) = fixture();
         lattice_case_toml_with(&aero, &flow, "t", airfoils)
     }
 
@@ -661,14 +669,7 @@ CAERO1,2000,100,0,2,2,,,1,+
         assert!(rest.contains("polar_file = \"p.csv\""), "{rest}");
         // without airfoils: the plain writer's text
         assert_eq!(text(&[]).unwrap(), {
-            let deck = crate::bdf::parse_str(DECK, "t.bdf").unwrap();
-            let model = Model::from_deck(&deck).unwrap();
-            let aero = AeroModel::from_deck(&deck, &model).unwrap().unwrap();
-            let flow = DeckFlow {
-                speed_m_s: 10.0,
-                density_kg_m3: 1.2,
-                alpha_deg: 0.0,
-            };
+            let (aero, flow) = fixture();
             lattice_case_toml(&aero, &flow, "t").unwrap()
         });
         let bad = DeckAirfoil {

@@ -122,15 +122,7 @@ mod tests {
     use crate::model::Model;
     use std::path::Path;
 
-    const DECK: &str = "\
-GRID,1,,0.,0.,0.
-GRID,2,,0.,1.,0.
-PAERO1,100
-CAERO1,1000,100,0,2,2,,,1,+
-+,-0.5,0.,0.,1.,-0.5,1.,0.,1.
-CAERO1,2000,100,0,2,2,,,1,+
-+,2.,0.,0.,1.,2.,1.,0.,1.
-";
+    use crate::app::aero_case_deck::TEST_DECK as DECK;
 
     #[test]
     fn joined_panels_are_one_surface_sharing_their_station() {
